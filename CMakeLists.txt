@@ -1,0 +1,34 @@
+cmake_minimum_required(VERSION 3.25)
+project(fdi_redundant_inertial VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(FDI_WARNINGS_AS_ERRORS "Treat compiler warnings as errors (on in CI)" OFF)
+option(FDI_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(FDI_BUILD_TESTS "Build the Catch2 test suite" ON)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(FdiWarnings)
+include(FdiSanitizers)
+include(FdiEmbed)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(Boost 1.74 REQUIRED)   # header-only Boost.Math: Beta quantile for Clopper-Pearson
+find_package(Threads REQUIRED)
+
+add_subdirectory(core)
+add_subdirectory(service)
+add_subdirectory(simulator)
+add_subdirectory(bench)
+
+if(FDI_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

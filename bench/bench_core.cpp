@@ -1,0 +1,175 @@
+// fdi-bench: per-epoch cost of the FDI core and Monte Carlo throughput.
+// A benchmark program, not a test: it prints medians over repetitions; see BENCHMARKS.md.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "fdi/detection.hpp"
+#include "fdi/filters.hpp"
+#include "fdi/geometry.hpp"
+#include "fdi/montecarlo.hpp"
+#include "fdi/rng.hpp"
+#include "fdi/sensor_model.hpp"
+#include "fdi/units.hpp"
+#include "runner.hpp"
+
+using namespace fdi;
+
+namespace {
+
+double now_s() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+SensorSpec main_spec() {
+  SensorSpec s;
+  s.name = "main";
+  s.bias_initial_sigma_deg_s = units::deg_h_to_deg_s(0.01);
+  s.noise_sigma_deg_s = units::deg_h_to_deg_s(0.01);
+  s.bias_rw_sigma_deg_s = units::deg_h_to_deg_s(0.001);
+  s.range_deg_s = 343;
+  return s;
+}
+
+GroupModel group(int n) {
+  GroupModel g;
+  g.name = n == 4 ? "four_main" : "five_main";
+  g.h = n == 4 ? tetrahedral() : class_i_cone(n);
+  g.sensors.assign(static_cast<std::size_t>(n), main_spec());
+  return g;
+}
+
+volatile double g_sink = 0.0;
+
+/// Pre-generated raw samples so that only the measured stage is timed.
+std::vector<double> make_samples(int n, long epochs) {
+  SensorArray sensors(group(n).h, group(n).sensors, 0.01, 42);
+  std::vector<double> raw(static_cast<std::size_t>(n * epochs));
+  for (long k = 0; k < epochs; ++k) sensors.sample(k, Eigen::Vector3d::Zero(), &raw[static_cast<std::size_t>(k * n)]);
+  return raw;
+}
+
+double ns_per_epoch_filters_detection(int n, const std::vector<double>& raw, long epochs) {
+  std::vector<ChannelFilter> filters(static_cast<std::size_t>(n), ChannelFilter(FilterSpec{}));
+  GroupDetector det(group(n).h, 4e-5);
+  std::vector<double> f(static_cast<std::size_t>(n));
+  long alarms = 0;
+  const double t0 = now_s();
+  for (long k = 0; k < epochs; ++k) {
+    bool ready = true;
+    for (int i = 0; i < n; ++i) ready = filters[static_cast<std::size_t>(i)].push(raw[static_cast<std::size_t>(k * n + i)], f[static_cast<std::size_t>(i)]) && ready;
+    if (ready && det.update(f.data())) ++alarms;
+  }
+  const double dt = now_s() - t0;
+  g_sink = g_sink + static_cast<double>(alarms) + det.last_statistic();
+  return dt / static_cast<double>(epochs) * 1e9;
+}
+
+/// Baseline 1: a textbook detector, each sub-group estimate an Eigen dynamic product per epoch.
+double ns_per_epoch_textbook_detection(int n, const std::vector<double>& raw, long epochs) {
+  const MatrixX3 h = group(n).h;
+  std::vector<Eigen::MatrixXd> est;
+  for (int out = 0; out < n; ++out) {
+    Eigen::MatrixXd sel = Eigen::MatrixXd::Zero(n - 1, n);
+    MatrixX3 sub(n - 1, 3);
+    for (int i = 0, r = 0; i < n; ++i)
+      if (i != out) {
+        sel(r, i) = 1.0;
+        sub.row(r++) = h.row(i);
+      }
+    est.push_back(pseudo_inverse(sub) * sel);
+  }
+  double acc = 0.0;
+  const double t0 = now_s();
+  for (long k = 0; k < epochs; ++k) {
+    const Eigen::Map<const Eigen::VectorXd> m(&raw[static_cast<std::size_t>(k * n)], n);
+    std::vector<Eigen::VectorXd> w;
+    for (const auto& e : est) w.push_back(e * m);
+    double mx = 0.0;
+    for (int i = 0; i < n; ++i)
+      for (int j = i + 1; j < n; ++j) mx = std::max(mx, (w[static_cast<std::size_t>(i)] - w[static_cast<std::size_t>(j)]).norm());
+    acc += mx;
+  }
+  const double dt = now_s() - t0;
+  g_sink = g_sink + acc;
+  return dt / static_cast<double>(epochs) * 1e9;
+}
+
+/// Baseline 2: producing the raw samples themselves (sensor model + RNG).
+double ns_per_epoch_sensor_model(int n, long epochs) {
+  SensorArray sensors(group(n).h, group(n).sensors, 0.01, 7);
+  std::vector<double> raw(static_cast<std::size_t>(n));
+  double acc = 0.0;
+  const double t0 = now_s();
+  for (long k = 0; k < epochs; ++k) {
+    sensors.sample(k, Eigen::Vector3d::Zero(), raw.data());
+    acc += raw[0];
+  }
+  const double dt = now_s() - t0;
+  g_sink = g_sink + acc;
+  return dt / static_cast<double>(epochs) * 1e9;
+}
+
+double mc_channel_samples_per_s(int n, int threads, long runs, double duration_s) {
+  DetectionTrial t;
+  t.group = group(n);
+  t.duration_s = duration_s;
+  t.taus_deg_s = {4e-5, 3e-5, 2e-5};
+  const double t0 = now_s();
+  const auto out = mc::run_trials({t}, runs, 1, threads);
+  const double dt = now_s() - t0;
+  g_sink = g_sink + out[0][0].max_statistic;
+  const double samples = static_cast<double>(runs) * duration_s * t.group.sample_rate_hz * n;
+  return samples / dt;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int reps = 7;
+  if (argc > 1) reps = std::max(1, std::atoi(argv[1]));
+  const long epochs = 2'000'000;
+  std::printf("fdi-bench: medians over %d repetitions\n\n", reps);
+  std::printf("%-44s %12s %12s\n", "per-epoch cost (one core)", "4 channels", "5 channels");
+  struct Row {
+    const char* name;
+    double v4, v5;
+  };
+  std::vector<Row> rows;
+  auto measure = [&](const char* name, auto fn) {
+    std::vector<double> a, b;
+    for (int r = 0; r < reps; ++r) {
+      a.push_back(fn(4));
+      b.push_back(fn(5));
+    }
+    rows.push_back({name, median(a), median(b)});
+    std::printf("%-44s %9.1f ns %9.1f ns\n", name, rows.back().v4, rows.back().v5);
+  };
+  const auto raw4 = make_samples(4, epochs);
+  const auto raw5 = make_samples(5, epochs);
+  auto raw = [&](int n) -> const std::vector<double>& { return n == 4 ? raw4 : raw5; };
+  measure("filters + detection (fdi core)", [&](int n) { return ns_per_epoch_filters_detection(n, raw(n), epochs); });
+  measure("baseline: textbook Eigen detection only", [&](int n) { return ns_per_epoch_textbook_detection(n, raw(n), epochs); });
+  measure("baseline: sensor model (sample generation)", [&](int n) { return ns_per_epoch_sensor_model(n, epochs); });
+  std::printf("ratio textbook detection / core filters+detection: %.2f (4 ch), %.2f (5 ch)\n\n", rows[1].v4 / rows[0].v4,
+              rows[1].v5 / rows[0].v5);
+
+  std::printf("%-44s %14s %14s\n", "Monte Carlo throughput (channel-samples/s)", "4 channels", "5 channels");
+  for (int threads : {1, 2}) {
+    std::vector<double> a, b;
+    for (int r = 0; r < std::max(1, reps / 2); ++r) {
+      a.push_back(mc_channel_samples_per_s(4, threads, 40, 100.0));
+      b.push_back(mc_channel_samples_per_s(5, threads, 40, 100.0));
+    }
+    std::printf("%d thread%-36s %14.3e %14.3e\n", threads, threads == 1 ? "" : "s", median(a), median(b));
+  }
+  return 0;
+}

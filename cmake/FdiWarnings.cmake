@@ -1,0 +1,8 @@
+# fdi_set_warnings(target): the project's warning set; -Werror when FDI_WARNINGS_AS_ERRORS.
+function(fdi_set_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+    -Wno-sign-conversion -Wnon-virtual-dtor -Wold-style-cast -Woverloaded-virtual)
+  if(FDI_WARNINGS_AS_ERRORS)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+endfunction()

@@ -1,0 +1,82 @@
+#pragma once
+// Per-channel filters of sec. 2.4, streaming: push one raw sample, maybe get one output.
+// Each reports its delay in samples: the output emitted on push k belongs to sample k - delay.
+#include <vector>
+
+namespace fdi {
+
+/// z-score of x against centre t and MAD-based scale (eq. 2.52-2.53) of a window.
+/// Returns 0 when x == t, +inf when the scale is 0 and x != t.
+double robust_z_score(double x, const double* window, int n);
+/// Median of n values (copies; n small).
+double median_of(const double* values, int n);
+/// S = 1.483 * median |x_j - median(x)| (eq. 2.52).
+double mad_scale(const double* values, int n);
+
+/// Recursive median filter with z-score replacement (sec. 2.4.1.2): window l (odd),
+/// centre x_i, T = median{y_{i-h}..y_{i-1}, x_i, x_{i+1}..x_{i+h}} with h = (l-1)/2 and the
+/// past already filtered. x_i is replaced by T only if |x_i - T| / S > z_limit. The first h
+/// samples have no filtered past and pass through. Delay h samples.
+class RecursiveMedianFilter {
+ public:
+  RecursiveMedianFilter(int window, double z_limit);
+  /// Returns true and sets out when an output is ready.
+  bool push(double x, double& out);
+  int delay_samples() const { return half_; }
+  int window() const { return window_; }
+  void reset();
+
+ private:
+  int window_;
+  int half_;
+  double z_limit_;
+  std::vector<double> past_;    // last h filtered outputs, oldest first
+  std::vector<double> future_;  // raw samples x_i .. x_{i+h}, oldest first
+  int filled_ = 0;              // raw samples seen (saturates at h + 1)
+  std::vector<double> scratch_;
+};
+
+/// Triangular weighted moving average (sec. 2.4.2): half-width m, weights p_k = m + 1 - |k|
+/// (eq. 2.72), sum (m+1)^2 (eq. 2.73). Delay m samples; first output after 2m + 1 inputs.
+class TriangularMovingAverage {
+ public:
+  explicit TriangularMovingAverage(int half_width);
+  bool push(double x, double& out);
+  int delay_samples() const { return m_; }
+  const std::vector<double>& weights() const { return w_; }  // normalised, length 2m+1
+  void reset();
+
+ private:
+  int m_;
+  std::vector<double> w_;
+  std::vector<double> ring_;
+  int head_ = 0;
+  int count_ = 0;
+};
+
+/// Frequency response of the triangular average, eq. 2.74, at normalised frequency omega.
+double triangular_response(int half_width, double omega_rad);
+
+struct FilterSpec {
+  int median_window = 3;       // l
+  double median_z_limit = 1.0; // z_lim
+  int wma_half_width = 2;      // m
+};
+
+/// Median first, then the weighted average (sec. 2.4.3). Delay (l-1)/2 + m samples.
+class ChannelFilter {
+ public:
+  explicit ChannelFilter(const FilterSpec& spec);
+  bool push(double x, double& out);
+  int delay_samples() const { return median_.delay_samples() + wma_.delay_samples(); }
+  void reset();
+
+ private:
+  RecursiveMedianFilter median_;
+  TriangularMovingAverage wma_;
+};
+
+/// Throws ModelError for an even or non-positive window, negative z limit or half-width.
+void validate_filter_spec(const FilterSpec& spec);
+
+}  // namespace fdi

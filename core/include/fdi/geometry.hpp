@@ -1,0 +1,43 @@
+#pragma once
+// Sensor-block geometry (sec. 2.3.4-2.3.5): H holds one unit input axis per row.
+#include <Eigen/Dense>
+#include <string>
+#include <vector>
+
+namespace fdi {
+
+using MatrixX3 = Eigen::Matrix<double, Eigen::Dynamic, 3>;
+
+/// eq. 2.45: the regular tetrahedron, rows = sensors 1..4, GDOP 1.5.
+MatrixX3 tetrahedral();
+/// n axes on a cone of half-angle alpha_I = atan(sqrt 2) (eq. 2.46), spaced 360/n deg.
+MatrixX3 class_i_cone(int n);
+/// One axis on the cone's symmetry axis, n-1 on a cone of alpha_II (eq. 2.47).
+MatrixX3 class_ii_cone(int n);
+/// x, y, z plus the skew axis (1,1,1)/sqrt 3 (GDOP ~ 1.581).
+MatrixX3 orthogonal_plus_skew();
+/// Unit vector from azimuth/elevation in degrees (elevation from the x-y plane).
+Eigen::Vector3d axis_from_az_el_deg(double azimuth_deg, double elevation_deg);
+
+/// Moore-Penrose pseudo-inverse (H^T H)^-1 H^T (appendix A.1); H must have full column rank.
+Eigen::Matrix<double, 3, Eigen::Dynamic> pseudo_inverse(const MatrixX3& h);
+/// GDOP = sqrt(tr((H^T H)^-1)).
+double gdop(const MatrixX3& h);
+/// WGDOP = sqrt(tr((H^T W H)^-1)), W = Cov[nu]^-1 given by its diagonal (per-channel weights).
+double wgdop(const MatrixX3& h, const Eigen::VectorXd& weights);
+/// Condition number (ratio of extreme singular values) of a matrix.
+double condition_number(const Eigen::MatrixXd& m);
+
+/// Absolute determinant below which three unit axes count as coplanar.
+inline constexpr double kCoplanarDetTolerance = 1e-6;
+
+struct GeometryProblem {
+  std::vector<int> sensors;  // 1-based sensor numbers involved
+  std::string message;
+};
+/// Every problem found: non-unit rows, rank deficiency, coplanar triads. Empty = valid.
+std::vector<GeometryProblem> geometry_problems(const MatrixX3& h);
+/// Throws ModelError naming the sensors of the first problem.
+void validate_geometry(const MatrixX3& h);
+
+}  // namespace fdi

@@ -1,0 +1,78 @@
+#pragma once
+// One Monte Carlo trial of the detection protocols (digest sec. 8), pure: everything it
+// needs is passed in, the result depends only on the trial and its seed.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "fdi/faults.hpp"
+#include "fdi/filters.hpp"
+#include "fdi/geometry.hpp"
+#include "fdi/sensor_model.hpp"
+#include "fdi/statistics.hpp"
+#include "fdi/trajectory.hpp"
+
+namespace fdi {
+
+/// A sensor group: geometry, one spec per channel, filters and the detection threshold.
+struct GroupModel {
+  std::string name;
+  MatrixX3 h;
+  std::vector<SensorSpec> sensors;
+  FilterSpec filters;
+  double sample_rate_hz = 100.0;
+  double tau_deg_s = 4e-5;
+  double dt_s() const { return 1.0 / sample_rate_hz; }
+};
+
+/// Throws ModelError if the group cannot be run (geometry, specs, filters, channel count).
+void validate_group(const GroupModel& group);
+
+struct DetectionTrial {
+  GroupModel group;
+  Trajectory trajectory;
+  double duration_s = 600.0;
+  std::optional<FaultSpec> fault;    // none: a false-alarm run
+  std::vector<double> taus_deg_s;    // every threshold evaluated on the same run
+};
+
+struct TrialOutcome {
+  /// Per tau: first epoch k at or after the fault onset (or from the start when there is no
+  /// fault) with statistic > tau, or -1.
+  std::vector<long> first_alarm_k;
+  /// Per tau: whether an alarm was raised before the onset (a false alarm in a fault run).
+  std::vector<bool> alarm_before_onset;
+  double max_statistic = 0.0;  // over the whole run
+  long onset_k = 0;
+};
+
+/// Seed of run r of an experiment with master seed s (independent of thread layout).
+inline std::uint64_t run_seed(std::uint64_t master_seed, std::uint64_t run_index) {
+  return derive_seed(master_seed, run_index, 0x5EEDULL);
+}
+
+TrialOutcome run_detection_trial(const DetectionTrial& trial, std::uint64_t seed);
+
+/// Delay convention: the onset sample counts as one sample of delay, as in the thesis's
+/// tables (its fastest detections read 0.03 s with a 3-sample filter delay):
+/// delay_s = (k_alarm - k_onset + 1) * dt.
+inline double detection_delay_s(long k_alarm, long k_onset, double dt_s) {
+  return static_cast<double>(k_alarm - k_onset + 1) * dt_s;
+}
+
+struct DetectionSummary {
+  long runs = 0;
+  long detections = 0;        // alarm at or after onset (all alarms when there is no fault)
+  long pre_onset_alarms = 0;  // runs with an alarm before the onset
+  Interval cp{0.0, 0.0};      // Clopper-Pearson 95 % of detections / runs
+  RunningStats delay_s;       // over detected runs
+  RunningStats magnitude_at_detection_deg_s;  // ramp: slope * delay (as the thesis reports)
+  double rate() const { return runs ? static_cast<double>(detections) / static_cast<double>(runs) : 0.0; }
+};
+
+/// Folds the outcomes for threshold index tau_index of a trial.
+DetectionSummary summarize_detection(const DetectionTrial& trial,
+                                     const std::vector<TrialOutcome>& outcomes, std::size_t tau_index);
+
+}  // namespace fdi

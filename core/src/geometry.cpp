@@ -1,0 +1,125 @@
+#include "fdi/geometry.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "fdi/error.hpp"
+#include "fdi/units.hpp"
+
+namespace fdi {
+
+MatrixX3 tetrahedral() {
+  MatrixX3 h(4, 3);
+  const double s2 = std::sqrt(2.0);
+  const double s6 = std::sqrt(6.0);
+  const double s8 = std::sqrt(8.0);
+  h << 0.0, 0.0, -1.0,               //
+      s2 / 3.0, s6 / 3.0, 1.0 / 3.0,   //
+      s2 / 3.0, -s6 / 3.0, 1.0 / 3.0,  //
+      -s8 / 3.0, 0.0, 1.0 / 3.0;
+  return h;
+}
+
+namespace {
+Eigen::RowVector3d cone_axis(double half_angle_rad, double azimuth_rad) {
+  return {std::sin(half_angle_rad) * std::cos(azimuth_rad),
+          std::sin(half_angle_rad) * std::sin(azimuth_rad), std::cos(half_angle_rad)};
+}
+}  // namespace
+
+MatrixX3 class_i_cone(int n) {
+  if (n < 3) throw ModelError("class_i_cone needs n >= 3 sensors, got " + std::to_string(n));
+  const double alpha = std::atan(std::sqrt(2.0));  // eq. 2.46
+  MatrixX3 h(n, 3);
+  for (int i = 0; i < n; ++i) h.row(i) = cone_axis(alpha, 2.0 * units::kPi * i / n);
+  return h;
+}
+
+MatrixX3 class_ii_cone(int n) {
+  if (n < 4) throw ModelError("class_ii_cone needs n >= 4 sensors, got " + std::to_string(n));
+  const double alpha = std::acos(std::sqrt((n - 3.0) / (3.0 * (n - 1.0))));  // eq. 2.47
+  MatrixX3 h(n, 3);
+  h.row(0) << 0.0, 0.0, 1.0;
+  for (int i = 1; i < n; ++i) h.row(i) = cone_axis(alpha, 2.0 * units::kPi * (i - 1) / (n - 1));
+  return h;
+}
+
+MatrixX3 orthogonal_plus_skew() {
+  MatrixX3 h(4, 3);
+  const double c = 1.0 / std::sqrt(3.0);
+  h << 1, 0, 0, 0, 1, 0, 0, 0, 1, c, c, c;
+  return h;
+}
+
+Eigen::Vector3d axis_from_az_el_deg(double azimuth_deg, double elevation_deg) {
+  const double az = units::deg_to_rad(azimuth_deg);
+  const double el = units::deg_to_rad(elevation_deg);
+  return {std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el)};
+}
+
+Eigen::Matrix<double, 3, Eigen::Dynamic> pseudo_inverse(const MatrixX3& h) {
+  const Eigen::Matrix3d hth = h.transpose() * h;
+  return hth.ldlt().solve(h.transpose());
+}
+
+double gdop(const MatrixX3& h) {
+  const Eigen::Matrix3d hth = h.transpose() * h;
+  return std::sqrt(hth.inverse().trace());
+}
+
+double wgdop(const MatrixX3& h, const Eigen::VectorXd& weights) {
+  const Eigen::Matrix3d htwh = h.transpose() * weights.asDiagonal() * h;
+  return std::sqrt(htwh.inverse().trace());
+}
+
+double condition_number(const Eigen::MatrixXd& m) {
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(m);
+  const auto& s = svd.singularValues();
+  if (s.size() == 0 || s(s.size() - 1) <= 0.0) return std::numeric_limits<double>::infinity();
+  return s(0) / s(s.size() - 1);
+}
+
+std::vector<GeometryProblem> geometry_problems(const MatrixX3& h) {
+  std::vector<GeometryProblem> problems;
+  const int n = static_cast<int>(h.rows());
+  if (n < 3) {
+    problems.push_back({{}, "a sensor group needs at least 3 axes, got " + std::to_string(n)});
+    return problems;
+  }
+  for (int i = 0; i < n; ++i) {
+    const double norm = h.row(i).norm();
+    if (!std::isfinite(norm) || std::abs(norm - 1.0) > 1e-6) {
+      std::ostringstream os;
+      os << "sensor " << i + 1 << " axis has norm " << norm << "; direction cosines must form a unit vector";
+      problems.push_back({{i + 1}, os.str()});
+    }
+  }
+  if (!problems.empty()) return problems;
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(h);
+  if (svd.singularValues()(2) < 1e-9) {
+    problems.push_back({{}, "H is rank-deficient (rank < 3): the axes do not span 3-D space"});
+  }
+  for (int a = 0; a < n; ++a)
+    for (int b = a + 1; b < n; ++b)
+      for (int c = b + 1; c < n; ++c) {
+        Eigen::Matrix3d t;
+        t.row(0) = h.row(a);
+        t.row(1) = h.row(b);
+        t.row(2) = h.row(c);
+        const double det = std::abs(t.determinant());
+        if (det < kCoplanarDetTolerance) {
+          std::ostringstream os;
+          os << "sensors " << a + 1 << ", " << b + 1 << " and " << c + 1
+             << " are coplanar (|det| = " << det << "): that triad cannot estimate the vector";
+          problems.push_back({{a + 1, b + 1, c + 1}, os.str()});
+        }
+      }
+  return problems;
+}
+
+void validate_geometry(const MatrixX3& h) {
+  const auto problems = geometry_problems(h);
+  if (!problems.empty()) throw ModelError(problems.front().message);
+}
+
+}  // namespace fdi

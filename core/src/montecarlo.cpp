@@ -1,0 +1,98 @@
+#include "fdi/montecarlo.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "fdi/detection.hpp"
+#include "fdi/error.hpp"
+
+namespace fdi {
+
+void validate_group(const GroupModel& g) {
+  validate_geometry(g.h);
+  if (static_cast<long>(g.sensors.size()) != g.h.rows())
+    throw ModelError("group '" + g.name + "': " + std::to_string(g.sensors.size()) + " sensor specs for " +
+                     std::to_string(g.h.rows()) + " axes");
+  for (const auto& s : g.sensors) validate_sensor_spec(s);
+  validate_filter_spec(g.filters);
+  if (!(g.sample_rate_hz > 0.0) || !std::isfinite(g.sample_rate_hz))
+    throw ModelError("group '" + g.name + "': sample rate must be > 0 Hz");
+  if (g.h.rows() < 4) throw ModelError("group '" + g.name + "': detection needs at least 4 channels");
+}
+
+TrialOutcome run_detection_trial(const DetectionTrial& trial, std::uint64_t seed) {
+  const GroupModel& g = trial.group;
+  const double dt = g.dt_s();
+  const int n = static_cast<int>(g.h.rows());
+  const long epochs = std::lround(trial.duration_s / dt);
+
+  SensorArray sensors(g.h, g.sensors, dt, seed);
+  TrialOutcome out;
+  out.onset_k = 0;
+  if (trial.fault) {
+    sensors.add_fault(*trial.fault, seed);
+    out.onset_k = onset_index(trial.fault->onset_s, dt);
+  }
+  GroupDetector detector(g.h, 0.0);
+  std::vector<ChannelFilter> filters(n, ChannelFilter(g.filters));
+
+  // Thresholds ascending, so that a new running maximum marks a prefix-free range.
+  std::vector<std::size_t> order(trial.taus_deg_s.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return trial.taus_deg_s[a] < trial.taus_deg_s[b]; });
+  out.first_alarm_k.assign(order.size(), -1);
+  out.alarm_before_onset.assign(order.size(), false);
+  std::size_t crossed_after = 0;  // thresholds (in ascending order) already crossed after onset
+  double max_before = -1.0;
+  double max_all = 0.0;
+
+  std::vector<double> raw(n);
+  std::vector<double> filt(n);
+  const bool zero_truth = trial.trajectory.kind == Trajectory::Kind::zero;
+  const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
+  for (long k = 0; k < epochs; ++k) {
+    const double t = static_cast<double>(k) * dt;
+    sensors.sample(k, zero_truth ? zero : trial.trajectory.at(t), raw.data());
+    bool ready = true;
+    for (int i = 0; i < n; ++i) ready = filters[i].push(raw[i], filt[i]) && ready;
+    if (!ready) continue;
+    const double stat = detector.statistic(filt.data());
+    if (stat > max_all) max_all = stat;
+    if (k < out.onset_k) {
+      if (stat > max_before) max_before = stat;
+      continue;
+    }
+    // First crossing after onset for every threshold below stat (eq. 3.4: stat > tau).
+    while (crossed_after < order.size() && stat > trial.taus_deg_s[order[crossed_after]]) {
+      out.first_alarm_k[order[crossed_after]] = k;
+      ++crossed_after;
+    }
+  }
+  for (std::size_t i = 0; i < order.size(); ++i)
+    out.alarm_before_onset[i] = max_before > trial.taus_deg_s[i];
+  out.max_statistic = max_all;
+  return out;
+}
+
+DetectionSummary summarize_detection(const DetectionTrial& trial, const std::vector<TrialOutcome>& outcomes,
+                                     std::size_t tau_index) {
+  DetectionSummary s;
+  const double dt = trial.group.dt_s();
+  for (const auto& o : outcomes) {
+    ++s.runs;
+    if (o.alarm_before_onset[tau_index]) ++s.pre_onset_alarms;
+    const long k = o.first_alarm_k[tau_index];
+    if (k < 0) continue;
+    ++s.detections;
+    if (trial.fault) {
+      const double delay = detection_delay_s(k, o.onset_k, dt);
+      s.delay_s.add(delay);
+      if (trial.fault->type == FaultType::ramp) s.magnitude_at_detection_deg_s.add(trial.fault->slope_deg_s2 * delay);
+    }
+  }
+  s.cp = s.runs > 0 ? clopper_pearson(s.detections, s.runs) : Interval{0.0, 0.0};
+  return s;
+}
+
+}  // namespace fdi

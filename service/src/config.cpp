@@ -1,0 +1,525 @@
+#include "fdi/config.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <set>
+#include <sstream>
+
+#include "fdi/error.hpp"
+#include "fdi/units.hpp"
+
+namespace fdi::config {
+
+namespace fs = std::filesystem;
+
+ConfigError::ConfigError(std::string file, int line, std::string key, const std::string& message)
+    : std::runtime_error([&] {
+        std::ostringstream os;
+        os << file;
+        if (line > 0) os << ':' << line;
+        os << ": ";
+        if (!key.empty()) os << "key '" << key << "': ";
+        os << message;
+        return os.str();
+      }()),
+      file_(std::move(file)),
+      line_(line),
+      key_(std::move(key)) {}
+
+const char* to_string(FileKind kind) {
+  switch (kind) {
+    case FileKind::sensor_model: return "sensor_model";
+    case FileKind::group: return "group";
+    case FileKind::experiment: return "experiment";
+  }
+  return "unknown";
+}
+
+namespace {
+
+struct Source {
+  std::string file;
+  std::string dir;
+};
+
+std::string join_key(const std::string& parent, const std::string& child) {
+  return parent.empty() ? child : parent + "." + child;
+}
+
+/// A YAML node with the file and dotted key it came from, so every error can name them.
+class Cursor {
+ public:
+  Cursor(YAML::Node node, std::string key, const Source* src, int fallback_line)
+      : node_(std::move(node)), key_(std::move(key)), src_(src), fallback_line_(fallback_line) {}
+
+  int line() const {
+    const YAML::Mark m = node_.Mark();
+    return m.line >= 0 ? m.line + 1 : fallback_line_;
+  }
+  const std::string& key() const { return key_; }
+  const Source& source() const { return *src_; }
+  const YAML::Node& node() const { return node_; }
+
+  [[noreturn]] void fail(const std::string& message) const {
+    throw ConfigError(src_->file, line(), key_, message);
+  }
+
+  bool is_map() const { return node_.IsMap(); }
+  bool is_seq() const { return node_.IsSequence(); }
+  bool is_scalar() const { return node_.IsScalar(); }
+
+  void require_map() const {
+    if (!node_.IsMap()) fail("expected a mapping of keys to values");
+  }
+
+  /// Rejects keys not in `allowed` and duplicated keys, naming the offending key's line.
+  void allow_only(const std::set<std::string>& allowed) const {
+    require_map();
+    std::set<std::string> seen;
+    for (auto it = node_.begin(); it != node_.end(); ++it) {
+      const YAML::Mark m = it->first.Mark();
+      const int ln = m.line >= 0 ? m.line + 1 : line();
+      if (!it->first.IsScalar()) throw ConfigError(src_->file, ln, key_, "keys must be plain names");
+      const std::string name = it->first.Scalar();
+      if (!seen.insert(name).second)
+        throw ConfigError(src_->file, ln, join_key(key_, name), "duplicate key");
+      if (!allowed.count(name)) {
+        std::string list;
+        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+        throw ConfigError(src_->file, ln, join_key(key_, name), "unknown key (expected one of: " + list + ")");
+      }
+    }
+  }
+
+  bool has(const std::string& name) const { return node_.IsMap() && node_[name].IsDefined(); }
+
+  std::optional<Cursor> opt(const std::string& name) const {
+    require_map();
+    YAML::Node child = node_[name];
+    if (!child.IsDefined()) return std::nullopt;
+    Cursor c(child, join_key(key_, name), src_, line());
+    if (child.IsNull()) c.fail("has no value");
+    return c;
+  }
+
+  Cursor at(const std::string& name) const {
+    auto c = opt(name);
+    if (!c) throw ConfigError(src_->file, line(), join_key(key_, name), "missing required key");
+    return *c;
+  }
+
+  std::string text() const {
+    if (!node_.IsScalar()) fail("expected a text value");
+    return node_.Scalar();
+  }
+
+  double number() const {
+    if (!node_.IsScalar()) fail("expected a number");
+    double v = 0.0;
+    try {
+      v = node_.as<double>();
+    } catch (const YAML::Exception&) {
+      fail("expected a number, got '" + node_.Scalar() + "'");
+    }
+    if (!std::isfinite(v)) fail("must be a finite number");
+    return v;
+  }
+
+  double non_negative() const {
+    const double v = number();
+    if (v < 0.0) fail("must be >= 0, got " + node_.Scalar());
+    return v;
+  }
+
+  double positive() const {
+    const double v = number();
+    if (!(v > 0.0)) fail("must be > 0, got " + node_.Scalar());
+    return v;
+  }
+
+  long integer(long lo, long hi) const {
+    if (!node_.IsScalar()) fail("expected a whole number");
+    long long v = 0;
+    try {
+      v = node_.as<long long>();
+    } catch (const YAML::Exception&) {
+      fail("expected a whole number, got '" + node_.Scalar() + "'");
+    }
+    if (v < lo || v > hi) fail("must be between " + std::to_string(lo) + " and " + std::to_string(hi));
+    return static_cast<long>(v);
+  }
+
+  std::vector<Cursor> items() const {
+    if (!node_.IsSequence()) fail("expected a list");
+    std::vector<Cursor> out;
+    for (std::size_t i = 0; i < node_.size(); ++i)
+      out.emplace_back(node_[i], key_ + "[" + std::to_string(i) + "]", src_, line());
+    return out;
+  }
+
+  /// A number or a list of numbers.
+  std::vector<double> numbers() const {
+    if (node_.IsScalar()) return {number()};
+    std::vector<double> out;
+    for (const auto& c : items()) out.push_back(c.number());
+    if (out.empty()) fail("the list is empty");
+    return out;
+  }
+
+ private:
+  YAML::Node node_;
+  std::string key_;
+  const Source* src_;
+  int fallback_line_;
+};
+
+YAML::Node load_text(const std::string& yaml, const std::string& file) {
+  try {
+    return YAML::Load(yaml);
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError(file, e.mark.line >= 0 ? e.mark.line + 1 : 0, "", "malformed YAML: " + e.msg);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(file, 0, "", std::string("malformed YAML: ") + e.what());
+  }
+}
+
+std::string read_file(const std::string& path) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) throw ConfigError(path, 0, "", "is a directory, not a config file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ConfigError(path, 0, "", "cannot open file (missing or unreadable)");
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str();
+}
+
+std::string dir_of(const std::string& path) {
+  const fs::path p = fs::path(path).parent_path();
+  return p.empty() ? std::string(".") : p.string();
+}
+
+/// The single top-level key of a file, which must be `expected` (or any known kind if empty).
+Cursor top(const YAML::Node& root, const Source& src, const std::string& expected) {
+  Cursor c(root, "", &src, 1);
+  if (!root.IsMap() || root.size() != 1) {
+    c.fail(expected.empty() ? "a config file holds exactly one top-level key: sensor_model, group or experiment"
+                            : "a " + expected + " file holds exactly one top-level key '" + expected + "'");
+  }
+  const std::string name = root.begin()->first.Scalar();
+  if (!expected.empty() && name != expected) {
+    throw ConfigError(src.file, root.begin()->first.Mark().line + 1, name,
+                      "unexpected top-level key; this file must be a '" + expected + "' file");
+  }
+  return c.at(name);
+}
+
+std::string resolve(const Source& src, const std::string& rel) {
+  const fs::path p(rel);
+  return p.is_absolute() ? rel : (fs::path(src.dir) / p).lexically_normal().string();
+}
+
+/// A sigma given with either unit suffix: `<base>_deg_h` or `<base>_deg_s`, exactly one.
+double sigma_deg_s(const Cursor& c, const std::string& base, bool required) {
+  const bool h = c.has(base + "_deg_h");
+  const bool s = c.has(base + "_deg_s");
+  if (h && s) c.at(base + "_deg_s").fail("give either " + base + "_deg_h or " + base + "_deg_s, not both");
+  if (h) return units::deg_h_to_deg_s(c.at(base + "_deg_h").non_negative());
+  if (s) return c.at(base + "_deg_s").non_negative();
+  if (required)
+    throw ConfigError(c.source().file, c.line(), join_key(c.key(), base + "_deg_h"),
+                      "missing required key (or " + base + "_deg_s)");
+  return 0.0;
+}
+
+SensorSpec sensor_from(const Cursor& c) {
+  c.allow_only({"name", "price_usd", "bias_initial_sigma_deg_h", "bias_initial_sigma_deg_s", "noise_sigma_deg_h",
+                "noise_sigma_deg_s", "bias_rw_sigma_deg_h", "bias_rw_sigma_deg_s", "range_deg_s",
+                "misalignment_sigma_mrad"});
+  SensorSpec s;
+  s.name = c.at("name").text();
+  if (auto p = c.opt("price_usd")) s.price_usd = p->non_negative();
+  s.bias_initial_sigma_deg_s = sigma_deg_s(c, "bias_initial_sigma", true);
+  s.noise_sigma_deg_s = sigma_deg_s(c, "noise_sigma", true);
+  s.bias_rw_sigma_deg_s = sigma_deg_s(c, "bias_rw_sigma", true);
+  s.range_deg_s = c.at("range_deg_s").positive();
+  if (auto m = c.opt("misalignment_sigma_mrad")) s.misalignment_sigma_rad = m->non_negative() * 1e-3;
+  return s;
+}
+
+SensorSpec sensor_model_from_file(const std::string& path) {
+  const std::string text = read_file(path);
+  Source src{path, dir_of(path)};
+  const YAML::Node root = load_text(text, path);
+  return sensor_from(top(root, src, "sensor_model"));
+}
+
+/// `model:` is either a path to a sensor-model file or an inline sensor_model mapping.
+SensorSpec model_ref(const Cursor& c) {
+  if (c.is_map()) return sensor_from(c);
+  const std::string rel = c.text();
+  const std::string path = resolve(c.source(), rel);
+  std::error_code ec;
+  if (!fs::exists(path, ec)) c.fail("sensor model file '" + rel + "' not found (looked for " + path + ")");
+  return sensor_model_from_file(path);
+}
+
+MatrixX3 geometry_from(const Cursor& c) {
+  c.allow_only({"preset", "n", "rows"});
+  MatrixX3 h;
+  const bool has_preset = c.has("preset");
+  const bool has_rows = c.has("rows");
+  if (has_preset == has_rows) c.fail("give exactly one of 'preset' or 'rows'");
+  if (has_rows) {
+    const auto rows = c.at("rows").items();
+    h.resize(static_cast<long>(rows.size()), 3);
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      const auto v = rows[i].items();
+      if (v.size() != 3) rows[i].fail("each row holds 3 direction cosines");
+      for (int j = 0; j < 3; ++j) h(static_cast<long>(i), j) = v[j].number();
+    }
+    if (c.has("n")) c.at("n").fail("'n' goes with a cone preset, not with explicit rows");
+  } else {
+    const Cursor p = c.at("preset");
+    const std::string name = p.text();
+    const bool cone = name == "class_i_cone" || name == "class_ii_cone";
+    if (cone) {
+      const long n = c.at("n").integer(name == "class_i_cone" ? 3 : 4, 32);
+      h = name == "class_i_cone" ? class_i_cone(static_cast<int>(n)) : class_ii_cone(static_cast<int>(n));
+    } else {
+      if (c.has("n")) c.at("n").fail("'n' applies only to class_i_cone and class_ii_cone");
+      if (name == "tetrahedral") h = tetrahedral();
+      else if (name == "orthogonal_plus_skew") h = orthogonal_plus_skew();
+      else p.fail("unknown preset '" + name + "' (expected tetrahedral, class_i_cone, class_ii_cone, orthogonal_plus_skew)");
+    }
+  }
+  const auto problems = geometry_problems(h);
+  if (!problems.empty()) c.fail(problems.front().message);
+  return h;
+}
+
+FilterSpec filters_from(const Cursor& c) {
+  c.allow_only({"median_window", "median_z_limit", "wma_half_width"});
+  FilterSpec f;
+  if (auto w = c.opt("median_window")) {
+    f.median_window = static_cast<int>(w->integer(1, 63));
+    if (f.median_window % 2 == 0) w->fail("the median window must be odd");
+  }
+  if (auto z = c.opt("median_z_limit")) f.median_z_limit = z->non_negative();
+  if (auto m = c.opt("wma_half_width")) f.wma_half_width = static_cast<int>(m->integer(0, 1000));
+  return f;
+}
+
+GroupModel group_from(const Cursor& c) {
+  c.allow_only({"name", "sample_rate_hz", "geometry", "sensors", "filters", "detection"});
+  GroupModel g;
+  g.name = c.at("name").text();
+  if (auto r = c.opt("sample_rate_hz")) g.sample_rate_hz = r->positive();
+  g.h = geometry_from(c.at("geometry"));
+  const Cursor s = c.at("sensors");
+  if (s.is_map()) {
+    s.allow_only({"model"});
+    g.sensors.assign(static_cast<std::size_t>(g.h.rows()), model_ref(s.at("model")));
+  } else if (s.is_seq()) {
+    for (const auto& item : s.items()) {
+      item.allow_only({"model"});
+      g.sensors.push_back(model_ref(item.at("model")));
+    }
+    if (static_cast<long>(g.sensors.size()) != g.h.rows())
+      s.fail("lists " + std::to_string(g.sensors.size()) + " sensors but the geometry has " +
+             std::to_string(g.h.rows()) + " axes");
+  } else {
+    s.fail("expected {model: ...} for every channel, or a list with one {model: ...} per channel");
+  }
+  if (auto f = c.opt("filters")) g.filters = filters_from(*f);
+  if (auto d = c.opt("detection")) {
+    d->allow_only({"tau_deg_s"});
+    if (auto t = d->opt("tau_deg_s")) g.tau_deg_s = t->positive();
+  }
+  if (g.h.rows() < 4) c.at("geometry").fail("detection needs at least 4 channels");
+  return g;
+}
+
+GroupModel group_from_file(const std::string& path) {
+  const std::string text = read_file(path);
+  Source src{path, dir_of(path)};
+  const YAML::Node root = load_text(text, path);
+  return group_from(top(root, src, "group"));
+}
+
+const std::set<std::string>& fault_keys_for(FaultType t) {
+  static const std::set<std::string> step{"magnitude_deg_s"}, ramp{"slope_deg_s2"}, none{},
+      cyclic{"amplitude_deg_s", "frequency_hz"}, erratic{"sigma_deg_s", "correlation_time_s"},
+      spike{"magnitude_deg_s", "spike_count", "spike_interval_s"},
+      stuck_var{"sigma_deg_s", "sigma_growth_deg_s2"}, sat{"limit_deg_s", "gain_beyond"};
+  switch (t) {
+    case FaultType::step: return step;
+    case FaultType::ramp: return ramp;
+    case FaultType::stuck: return none;
+    case FaultType::cyclic: return cyclic;
+    case FaultType::erratic: return erratic;
+    case FaultType::spike: return spike;
+    case FaultType::stuck_variance: return stuck_var;
+    case FaultType::saturation: return sat;
+  }
+  return none;
+}
+
+}  // namespace
+
+bool set_fault_parameter(FaultSpec& f, const std::string& key, double v) {
+  if (key == "magnitude_deg_s") f.magnitude_deg_s = v;
+  else if (key == "slope_deg_s2") f.slope_deg_s2 = v;
+  else if (key == "amplitude_deg_s") f.amplitude_deg_s = v;
+  else if (key == "frequency_hz") f.frequency_hz = v;
+  else if (key == "sigma_deg_s") f.sigma_deg_s = v;
+  else if (key == "correlation_time_s") f.correlation_time_s = v;
+  else if (key == "sigma_growth_deg_s2") f.sigma_growth_deg_s2 = v;
+  else if (key == "spike_count") f.spike_count = static_cast<int>(std::lround(v));
+  else if (key == "spike_interval_s") f.spike_interval_s = v;
+  else if (key == "limit_deg_s") f.limit_deg_s = v;
+  else if (key == "gain_beyond") f.gain_beyond = v;
+  else if (key == "onset_s") f.onset_s = v;
+  else if (key == "duration_s") f.duration_s = v;
+  else return false;
+  return true;
+}
+
+namespace {
+
+ExperimentConfig experiment_from(const Cursor& c) {
+  c.allow_only({"name", "group", "protocol", "runs", "seed", "duration_s", "trajectory", "tau_deg_s", "fault"});
+  ExperimentConfig e;
+  e.name = c.at("name").text();
+  const Cursor gref = c.at("group");
+  if (gref.is_map()) {
+    e.group = group_from(gref);
+  } else {
+    const std::string rel = gref.text();
+    const std::string path = resolve(c.source(), rel);
+    std::error_code ec;
+    if (!fs::exists(path, ec)) gref.fail("group file '" + rel + "' not found (looked for " + path + ")");
+    e.group = group_from_file(path);
+  }
+  const Cursor proto = c.at("protocol");
+  const std::string p = proto.text();
+  if (p == "false_alarm") e.protocol = Protocol::false_alarm;
+  else if (p == "detection") e.protocol = Protocol::detection;
+  else proto.fail("unknown protocol '" + p + "' (expected false_alarm or detection)");
+  if (auto r = c.opt("runs")) e.runs = r->integer(1, 10000000);
+  if (auto s = c.opt("seed")) e.seed = static_cast<std::uint64_t>(s->integer(0, std::numeric_limits<long>::max()));
+  e.duration_s = c.at("duration_s").positive();
+  if (auto t = c.opt("trajectory")) {
+    if (t->is_map()) {
+      t->allow_only({"constant_deg_s"});
+      const auto v = t->at("constant_deg_s").items();
+      if (v.size() != 3) t->at("constant_deg_s").fail("expected [x, y, z]");
+      e.trajectory.kind = Trajectory::Kind::constant;
+      for (int i = 0; i < 3; ++i) e.trajectory.constant_deg_s(i) = v[i].number();
+    } else {
+      const std::string k = t->text();
+      if (k == "zero") e.trajectory.kind = Trajectory::Kind::zero;
+      else if (k == "thesis_eq_4_1") e.trajectory.kind = Trajectory::Kind::thesis_eq_4_1;
+      else t->fail("unknown trajectory '" + k + "' (expected zero, thesis_eq_4_1 or {constant_deg_s: [x, y, z]})");
+    }
+  }
+  if (auto t = c.opt("tau_deg_s")) {
+    e.taus_deg_s = t->numbers();
+    for (double v : e.taus_deg_s)
+      if (!(v > 0.0)) t->fail("every tolerance must be > 0");
+  } else {
+    e.taus_deg_s = {e.group.tau_deg_s};
+  }
+  const auto fault = c.opt("fault");
+  if (e.protocol == Protocol::false_alarm && fault) fault->fail("a false_alarm experiment has no fault");
+  if (e.protocol == Protocol::detection) {
+    if (!fault) c.at("fault");  // throws "missing required key"
+    const Cursor& f = *fault;
+    f.require_map();
+    const Cursor type_c = f.at("type");
+    const auto type = fault_type_from_string(type_c.text());
+    if (!type) type_c.fail("unknown fault type '" + type_c.text() +
+                           "' (expected step, ramp, stuck, cyclic, erratic, spike, stuck_variance, saturation)");
+    std::set<std::string> allowed = fault_keys_for(*type);
+    allowed.insert({"type", "channel", "onset_s", "duration_s"});
+    f.allow_only(allowed);
+    FaultSpec spec;
+    spec.type = *type;
+    spec.channel = static_cast<int>(f.at("channel").integer(1, e.group.h.rows())) - 1;
+    spec.onset_s = f.at("onset_s").non_negative();
+    if (spec.onset_s >= e.duration_s) f.at("onset_s").fail("the onset must come before the end of the run (duration_s)");
+    if (auto d = f.opt("duration_s")) spec.duration_s = d->non_negative();
+    for (const auto& key : fault_keys_for(*type)) {
+      auto v = f.opt(key);
+      if (!v) continue;
+      if (v->is_seq()) {
+        if (!e.sweep_parameter.empty()) v->fail("only one fault parameter may be a list (already sweeping " + e.sweep_parameter + ")");
+        e.sweep_parameter = key;
+        e.sweep_values = v->numbers();
+        set_fault_parameter(spec, key, e.sweep_values.front());
+      } else {
+        set_fault_parameter(spec, key, v->number());
+      }
+    }
+    try {
+      validate_fault_spec(spec);
+      for (double sv : e.sweep_values) {
+        FaultSpec probe = spec;
+        set_fault_parameter(probe, e.sweep_parameter, sv);
+        validate_fault_spec(probe);
+      }
+    } catch (const ModelError& err) {
+      f.fail(err.what());
+    }
+    e.fault = spec;
+  }
+  return e;
+}
+
+}  // namespace
+
+SensorSpec parse_sensor_model(const std::string& yaml, const std::string& file, const std::string& base_dir) {
+  Source src{file, base_dir};
+  return sensor_from(top(load_text(yaml, file), src, "sensor_model"));
+}
+GroupModel parse_group(const std::string& yaml, const std::string& file, const std::string& base_dir) {
+  Source src{file, base_dir};
+  return group_from(top(load_text(yaml, file), src, "group"));
+}
+ExperimentConfig parse_experiment(const std::string& yaml, const std::string& file, const std::string& base_dir) {
+  Source src{file, base_dir};
+  return experiment_from(top(load_text(yaml, file), src, "experiment"));
+}
+
+SensorSpec load_sensor_model(const std::string& path) { return sensor_model_from_file(path); }
+GroupModel load_group(const std::string& path) { return group_from_file(path); }
+ExperimentConfig load_experiment(const std::string& path) {
+  return parse_experiment(read_file(path), path, dir_of(path));
+}
+
+FileKind validate_file(const std::string& path) {
+  const std::string text = read_file(path);
+  const YAML::Node root = load_text(text, path);
+  Source src{path, dir_of(path)};
+  const Cursor c = top(root, src, "");
+  const std::string kind = root.begin()->first.Scalar();
+  if (kind == "sensor_model") {
+    sensor_from(c);
+    return FileKind::sensor_model;
+  }
+  if (kind == "group") {
+    group_from(c);
+    return FileKind::group;
+  }
+  if (kind == "experiment") {
+    experiment_from(c);
+    return FileKind::experiment;
+  }
+  throw ConfigError(path, root.begin()->first.Mark().line + 1, kind,
+                    "unknown top-level key (expected sensor_model, group or experiment)");
+}
+
+}  // namespace fdi::config

@@ -1,0 +1,16 @@
+# Monte Carlo runner (threads live here, not in the core) and the fdi-montecarlo CLI.
+file(GLOB FDI_THESIS_CSV ${PROJECT_SOURCE_DIR}/tests/data/thesis/*.csv)
+list(SORT FDI_THESIS_CSV)
+fdi_embed_files(${CMAKE_CURRENT_BINARY_DIR}/thesis_tables_embedded.cpp NAMESPACE fdi::mc::embedded FILES ${FDI_THESIS_CSV})
+
+add_library(fdi_montecarlo runner.cpp csv.cpp tables.cpp ${CMAKE_CURRENT_BINARY_DIR}/thesis_tables_embedded.cpp)
+target_include_directories(fdi_montecarlo PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(fdi_montecarlo PUBLIC fdi::core Threads::Threads)
+fdi_set_warnings(fdi_montecarlo)
+
+add_executable(fdi-montecarlo main.cpp)
+target_link_libraries(fdi-montecarlo PRIVATE fdi_montecarlo fdi::shell)
+target_compile_definitions(fdi-montecarlo PRIVATE FDI_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/configs")
+fdi_set_warnings(fdi-montecarlo)
+install(TARGETS fdi-montecarlo RUNTIME DESTINATION bin)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/configs/ DESTINATION share/fdi/configs)

@@ -1,0 +1,329 @@
+// fdi-montecarlo: reproduces the thesis's tables and runs Monte Carlo experiments from YAML.
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "fdi/config.hpp"
+#include "fdi/error.hpp"
+#include "runner.hpp"
+#include "tables.hpp"
+
+namespace fs = std::filesystem;
+using namespace fdi;
+
+namespace {
+
+constexpr int kExitOk = 0;
+constexpr int kExitFailure = 1;  // run-time failure, or --check found a mismatch
+constexpr int kExitUsage = 2;    // bad command line or bad configuration
+
+const char* kHelp = R"(fdi-montecarlo - Monte Carlo runs of the redundant-inertial-sensor FDI core
+
+Usage:
+  fdi-montecarlo reproduce <table-id>|all [options]
+  fdi-montecarlo run --config FILE [options]
+  fdi-montecarlo validate FILE [FILE...]
+  fdi-montecarlo list
+  fdi-montecarlo --help
+
+Commands:
+  reproduce   Re-simulate one thesis table (or all of them) and compare it with the
+              thesis row by row. Writes CSV with the thesis's own column names (our
+              values, our 95 % Clopper-Pearson bounds in cp_low_pct/cp_high_pct) to
+              --out or stdout, and a side-by-side comparison on stderr: ours against
+              the thesis with both intervals, flagging rows whose intervals do not
+              overlap (NO-OVERLAP) or whose mean delay disagrees (DELAY) beyond
+              max(0.01 s, 20 %, 3 standard errors of the thesis mean).
+              Tables: 4.1 4.2 A.1-A.8 A.36-A.43 (see 'list').
+  run         Run an experiment described in a YAML file (see configs/experiments/).
+              CSV to --out or stdout, a summary on stderr.
+  validate    Check config files (sensor_model, group or experiment). Exit 0 when all
+              are valid, 2 with 'file:line: key '...': message' on the first error.
+  list        List the reproducible tables and their protocols.
+
+Options:
+  --runs N       Monte Carlo runs per row (default 300, as in the thesis)
+  --seed S       master seed (default 1). Run r of every row uses a stream derived
+                 from (S, r) only: same seed, same numbers, whatever the thread count.
+  --threads T    worker threads (default: all cores)
+  --out FILE     write the CSV here instead of stdout
+  --plot FILE    (reproduce) draw ours with its interval band over the thesis's points
+                 as a PNG (needs gnuplot)
+  --out-dir DIR  (reproduce all) write table_<id>.csv and table_<id>.png per table in DIR
+  --check        (reproduce) exit 1 if any row disagrees with the thesis and no known
+                 thesis anomaly explains it
+  --configs DIR  where configs/groups/*.yaml live (default: $FDI_CONFIG_DIR, then the
+                 install prefix's share/fdi/configs, then the source tree)
+  --group FILE   (reproduce) use this group file instead of the table's default
+  --trajectory T (reproduce) true rate for the fault tables: zero or thesis_eq_4_1
+                 (default: zero for false-alarm tables, thesis_eq_4_1 for the others)
+  --config FILE  (run) the experiment file
+  --quiet        no comparison table or summary on stderr
+
+Exit status: 0 success, 1 run-time failure or --check mismatch, 2 usage or config error.
+)";
+
+struct Options {
+  std::string command;
+  std::vector<std::string> positional;
+  long runs = 300;
+  bool runs_given = false;
+  std::uint64_t seed = 1;
+  bool seed_given = false;
+  int threads = 0;
+  std::string out, plot, out_dir, configs, group, config, trajectory;
+  bool check = false;
+  bool quiet = false;
+};
+
+[[noreturn]] void usage_error(const std::string& msg) {
+  std::fprintf(stderr, "fdi-montecarlo: %s\nTry 'fdi-montecarlo --help'.\n", msg.c_str());
+  std::exit(kExitUsage);
+}
+
+long parse_long(const std::string& flag, const std::string& v, long lo, long hi) {
+  char* end = nullptr;
+  errno = 0;
+  const long long x = std::strtoll(v.c_str(), &end, 10);
+  if (v.empty() || *end != '\0' || errno != 0 || x < lo || x > hi)
+    usage_error(flag + " expects a whole number between " + std::to_string(lo) + " and " + std::to_string(hi) +
+                ", got '" + v + "'");
+  return static_cast<long>(x);
+}
+
+Options parse_args(int argc, char** argv) {
+  Options o;
+  std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.empty()) usage_error("no command given");
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= args.size()) usage_error(a + " needs a value");
+      return args[++i];
+    };
+    if (a == "--help" || a == "-h" || a == "help") {
+      std::fputs(kHelp, stdout);
+      std::exit(kExitOk);
+    } else if (a == "--runs") {
+      o.runs = parse_long(a, value(), 1, 10000000);
+      o.runs_given = true;
+    } else if (a == "--seed") {
+      o.seed = static_cast<std::uint64_t>(parse_long(a, value(), 0, std::numeric_limits<long>::max()));
+      o.seed_given = true;
+    } else if (a == "--threads") {
+      o.threads = static_cast<int>(parse_long(a, value(), 1, 1024));
+    } else if (a == "--out") {
+      o.out = value();
+    } else if (a == "--plot") {
+      o.plot = value();
+    } else if (a == "--out-dir") {
+      o.out_dir = value();
+    } else if (a == "--configs") {
+      o.configs = value();
+    } else if (a == "--group") {
+      o.group = value();
+    } else if (a == "--trajectory") {
+      o.trajectory = value();
+      if (o.trajectory != "zero" && o.trajectory != "thesis_eq_4_1")
+        usage_error("--trajectory expects zero or thesis_eq_4_1, got '" + o.trajectory + "'");
+    } else if (a == "--config") {
+      o.config = value();
+    } else if (a == "--check") {
+      o.check = true;
+    } else if (a == "--quiet") {
+      o.quiet = true;
+    } else if (a.size() > 1 && a[0] == '-') {
+      usage_error("unknown option '" + a + "'");
+    } else if (o.command.empty()) {
+      o.command = a;
+    } else {
+      o.positional.push_back(a);
+    }
+  }
+  if (o.threads == 0) o.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  return o;
+}
+
+std::string exe_dir() {
+  std::error_code ec;
+  const fs::path p = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string(".") : p.parent_path().string();
+}
+
+std::string find_configs_dir(const Options& o) {
+  std::vector<std::string> candidates;
+  if (!o.configs.empty()) candidates.push_back(o.configs);
+  if (const char* env = std::getenv("FDI_CONFIG_DIR")) candidates.emplace_back(env);
+  candidates.push_back(exe_dir() + "/../share/fdi/configs");
+  candidates.emplace_back(FDI_SOURCE_CONFIG_DIR);
+  for (const auto& c : candidates) {
+    std::error_code ec;
+    if (fs::is_directory(fs::path(c) / "groups", ec)) return c;
+  }
+  usage_error("cannot find the configs directory (looked in --configs, $FDI_CONFIG_DIR, the install prefix and " +
+              std::string(FDI_SOURCE_CONFIG_DIR) + ")");
+}
+
+void write_output(const std::string& path, const std::string& text) {
+  if (path.empty()) {
+    std::fwrite(text.data(), 1, text.size(), stdout);
+    std::fflush(stdout);
+    return;
+  }
+  const fs::path p(path);
+  std::error_code ec;
+  if (p.has_parent_path()) fs::create_directories(p.parent_path(), ec);
+  std::ofstream f(path, std::ios::binary);
+  f << text;
+  if (!f) throw std::runtime_error("cannot write " + path);
+}
+
+std::string file_id(const std::string& id) {
+  std::string s = id;
+  for (auto& ch : s)
+    if (ch == '.') ch = '_';
+  return s;
+}
+
+int cmd_list() {
+  std::printf("%-6s %-16s %-10s %8s %8s  %s\n", "table", "protocol", "group", "run (s)", "onset", "thesis file");
+  for (const auto& s : mc::table_specs()) {
+    const char* k = s.kind == mc::TableKind::false_alarm ? "false_alarm" : s.kind == mc::TableKind::step_detection ? "step_detection" : "ramp_detection";
+    std::printf("%-6s %-16s %-10s %8.0f %8.0f  %s\n", s.id.c_str(), k, s.group.c_str(), s.duration_s, s.onset_s, s.file.c_str());
+  }
+  return kExitOk;
+}
+
+int cmd_reproduce(const Options& o) {
+  if (o.positional.size() != 1) usage_error("reproduce takes one table id (or 'all'); see 'fdi-montecarlo list'");
+  const std::string id = o.positional[0];
+  std::vector<const mc::TableSpec*> specs;
+  if (id == "all") {
+    if (!o.out.empty() || !o.plot.empty()) usage_error("reproduce all writes one file per table: use --out-dir DIR");
+    for (const auto& s : mc::table_specs()) specs.push_back(&s);
+  } else {
+    const mc::TableSpec* s = mc::find_table(id);
+    if (!s) usage_error("unknown table '" + id + "'; reproducible tables: see 'fdi-montecarlo list'");
+    specs.push_back(s);
+  }
+  const std::string configs = o.group.empty() ? find_configs_dir(o) : "";
+  long mismatches = 0;
+  for (const auto* spec : specs) {
+    const std::string group_file = o.group.empty() ? configs + "/groups/" + spec->group + ".yaml" : o.group;
+    const GroupModel group = config::load_group(group_file);
+    mc::TableSpec run_spec = *spec;
+    if (!o.trajectory.empty() && run_spec.kind != mc::TableKind::false_alarm)
+      run_spec.trajectory = o.trajectory == "zero" ? Trajectory::Kind::zero : Trajectory::Kind::thesis_eq_4_1;
+    mc::ProgressBar bar("table " + spec->id);
+    auto rep = mc::reproduce_table(run_spec, group, o.runs, o.seed, o.threads, std::ref(bar));
+    bar.finish();
+    const std::string csv = rep.ours.to_string();
+    if (!o.out_dir.empty()) {
+      write_output(o.out_dir + "/table_" + file_id(spec->id) + ".csv", csv);
+      mc::plot_reproduction(rep, o.out_dir + "/table_" + file_id(spec->id) + ".png");
+    } else {
+      write_output(o.out, csv);
+      if (!o.plot.empty()) mc::plot_reproduction(rep, o.plot);
+    }
+    if (!o.quiet) mc::print_comparison(rep, stderr);
+    mismatches += rep.unexplained_mismatches();
+  }
+  if (specs.size() > 1 && !o.quiet) std::fprintf(stderr, "\n%zu tables, %ld unexplained mismatches\n", specs.size(), mismatches);
+  return (o.check && mismatches > 0) ? kExitFailure : kExitOk;
+}
+
+int cmd_run(const Options& o) {
+  if (o.config.empty()) usage_error("run needs --config FILE");
+  config::ExperimentConfig e = config::load_experiment(o.config);
+  const long runs = o.runs_given ? o.runs : e.runs;
+  const std::uint64_t seed = o.seed_given ? o.seed : e.seed;
+  std::vector<DetectionTrial> trials;
+  std::vector<double> values = e.sweep_values.empty() ? std::vector<double>{std::nan("")} : e.sweep_values;
+  for (double v : values) {
+    DetectionTrial t;
+    t.group = e.group;
+    t.trajectory = e.trajectory;
+    t.duration_s = e.duration_s;
+    t.taus_deg_s = e.taus_deg_s;
+    if (e.fault) {
+      FaultSpec f = *e.fault;
+      if (!e.sweep_parameter.empty()) config::set_fault_parameter(f, e.sweep_parameter, v);
+      t.fault = f;
+    }
+    trials.push_back(std::move(t));
+  }
+  mc::ProgressBar bar("experiment " + e.name);
+  const auto outcomes = mc::run_trials(trials, runs, seed, o.threads, std::ref(bar));
+  bar.finish();
+  mc::CsvTable out;
+  out.header = {"experiment", "protocol", "fault_type", "swept_parameter", "swept_value", "tau_deg_s", "n_runs",
+                "detections", "rate_pct", "cp_low_pct", "cp_high_pct", "mean_delay_s", "std_delay_s",
+                "mean_magnitude_at_detection_deg_s", "pre_onset_alarm_runs"};
+  auto num = [](const char* f, double v) {
+    char b[64];
+    std::snprintf(b, sizeof b, f, v);
+    return std::string(b);
+  };
+  if (!o.quiet) std::fprintf(stderr, "%-14s %-10s %8s %26s %10s\n", "swept value", "tau", "runs", "rate % [95% CP]", "delay s");
+  for (std::size_t j = 0; j < trials.size(); ++j) {
+    for (std::size_t k = 0; k < e.taus_deg_s.size(); ++k) {
+      const DetectionSummary s = summarize_detection(trials[j], outcomes[j], k);
+      const bool any = s.detections > 0 && e.fault;
+      out.rows.push_back({e.name, e.protocol == config::Protocol::false_alarm ? "false_alarm" : "detection",
+                          e.fault ? to_string(e.fault->type) : "none", e.sweep_parameter,
+                          e.sweep_parameter.empty() ? "" : num("%g", values[j]), num("%g", e.taus_deg_s[k]),
+                          std::to_string(s.runs), std::to_string(s.detections), num("%.2f", 100.0 * s.rate()),
+                          num("%.2f", 100.0 * s.cp.low), num("%.2f", 100.0 * s.cp.high),
+                          any ? num("%.5f", s.delay_s.mean()) : "", any && s.detections > 1 ? num("%.5f", s.delay_s.stddev()) : "",
+                          s.magnitude_at_detection_deg_s.count() ? num("%.4E", s.magnitude_at_detection_deg_s.mean()) : "",
+                          std::to_string(s.pre_onset_alarms)});
+      if (!o.quiet)
+        std::fprintf(stderr, "%-14s %-10g %8ld %8.2f [%6.2f, %6.2f] %10s\n",
+                     e.sweep_parameter.empty() ? "-" : num("%g", values[j]).c_str(), e.taus_deg_s[k], s.runs,
+                     100.0 * s.rate(), 100.0 * s.cp.low, 100.0 * s.cp.high, any ? num("%.4f", s.delay_s.mean()).c_str() : "");
+    }
+  }
+  write_output(o.out, out.to_string());
+  return kExitOk;
+}
+
+int cmd_validate(const Options& o) {
+  if (o.positional.empty()) usage_error("validate needs at least one FILE");
+  for (const auto& f : o.positional) {
+    const auto kind = config::validate_file(f);
+    std::printf("%s: valid %s file\n", f.c_str(), config::to_string(kind));
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Options o = parse_args(argc, argv);
+  try {
+    if (o.command == "reproduce") return cmd_reproduce(o);
+    if (o.command == "run") return cmd_run(o);
+    if (o.command == "validate") return cmd_validate(o);
+    if (o.command == "list") return cmd_list();
+    usage_error(o.command.empty() ? "no command given" : "unknown command '" + o.command + "'");
+  } catch (const config::ConfigError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return kExitUsage;
+  } catch (const ModelError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return kExitUsage;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "fdi-montecarlo: %s\n", e.what());
+    return kExitFailure;
+  }
+}

@@ -1,0 +1,30 @@
+find_package(Catch2 2 REQUIRED)
+include(Catch)
+
+add_library(fdi_test_main OBJECT unit/test_main.cpp)
+target_link_libraries(fdi_test_main PUBLIC Catch2::Catch2)
+
+add_executable(fdi-unit-tests
+  unit/test_geometry.cpp unit/test_sensor_model.cpp unit/test_faults.cpp unit/test_filters.cpp
+  unit/test_detection.cpp unit/test_statistics.cpp unit/test_config.cpp unit/test_montecarlo.cpp
+  unit/test_tables.cpp)
+target_link_libraries(fdi-unit-tests PRIVATE fdi_test_main fdi::core fdi::shell fdi_montecarlo Catch2::Catch2)
+target_compile_definitions(fdi-unit-tests PRIVATE
+  FDI_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FDI_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+fdi_set_warnings(fdi-unit-tests)
+# Each TEST_CASE becomes one CTest test; the slow reproduction tests carry the [slow] tag.
+catch_discover_tests(fdi-unit-tests PROPERTIES TIMEOUT 900)
+
+# CLI behaviour: exit status 2 and a 'file:line: key' message for every malformed config.
+add_test(NAME cli.validate_bad_configs
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/validate_bad_configs.sh $<TARGET_FILE:fdi-montecarlo>
+          ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_configs)
+add_test(NAME cli.validate_project_configs
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/validate_project_configs.sh $<TARGET_FILE:fdi-montecarlo>
+          ${PROJECT_SOURCE_DIR}/configs)
+add_test(NAME cli.usage_and_help
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/usage_and_help.sh $<TARGET_FILE:fdi-montecarlo>)
+add_test(NAME cli.reproduce_4_1_csv_and_plot
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/reproduce_csv_and_plot.sh $<TARGET_FILE:fdi-montecarlo>
+          ${CMAKE_CURRENT_SOURCE_DIR}/data/thesis)
+set_tests_properties(cli.reproduce_4_1_csv_and_plot PROPERTIES TIMEOUT 600)
