@@ -1,1 +1,202 @@
 #include <catch2/catch.hpp>
+#include <string>
+
+#include "fdi/config.hpp"
+#include "fdi/units.hpp"
+
+using namespace fdi;
+using namespace fdi::config;
+using Catch::Matchers::Contains;
+
+namespace {
+const std::string kSensors = std::string(FDI_SOURCE_DIR) + "/configs/sensors";
+
+std::string group_yaml(const std::string& geometry = "    preset: tetrahedral\n",
+                       const std::string& extra = "") {
+  return "group:\n"
+         "  name: g\n"
+         "  sample_rate_hz: 100\n"
+         "  geometry:\n" +
+         geometry +
+         "  sensors:\n"
+         "    model: main_eg1300.yaml\n" +
+         extra;
+}
+
+/// Runs f, which must throw ConfigError, and returns it.
+template <class F>
+ConfigError config_error(F&& f) {
+  try {
+    f();
+  } catch (const ConfigError& e) {
+    return e;
+  }
+  FAIL("no ConfigError was thrown");
+  return ConfigError("", 0, "", "");
+}
+}  // namespace
+
+TEST_CASE("the project's configs load with the thesis's parameters", "[config]") {
+  const std::string dir = std::string(FDI_SOURCE_DIR) + "/configs";
+  const SensorSpec main = load_sensor_model(dir + "/sensors/main_eg1300.yaml");
+  CHECK(main.noise_sigma_deg_s == Approx(units::deg_h_to_deg_s(0.01)));
+  CHECK(main.bias_rw_sigma_deg_s == Approx(units::deg_h_to_deg_s(0.001)));
+  CHECK(main.range_deg_s == 343.0);
+  const SensorSpec cl = load_sensor_model(dir + "/sensors/cluster_crs07.yaml");
+  CHECK(cl.noise_sigma_deg_s == Approx(0.05));  // given in deg/s
+  CHECK(cl.bias_initial_sigma_deg_s == Approx(100.0 / 3600.0));
+  const GroupModel four = load_group(dir + "/groups/four_main.yaml");
+  CHECK(four.h.rows() == 4);
+  CHECK(four.sensors.size() == 4);
+  CHECK(four.filters.median_window == 3);
+  CHECK(four.filters.wma_half_width == 2);
+  CHECK(four.tau_deg_s == Approx(4e-5));
+  const GroupModel five = load_group(dir + "/groups/five_main.yaml");
+  CHECK(five.h.rows() == 5);
+  const ExperimentConfig e = load_experiment(dir + "/experiments/four_main_step_detection.yaml");
+  CHECK(e.protocol == Protocol::detection);
+  REQUIRE(e.fault.has_value());
+  CHECK(e.fault->channel == 0);  // 1-based in the file
+  CHECK(e.sweep_parameter == "magnitude_deg_s");
+  CHECK(e.sweep_values.size() == 6);
+  CHECK(validate_file(dir + "/groups/five_main.yaml") == FileKind::group);
+}
+
+TEST_CASE("a group can use explicit rows and per-channel sensor models", "[config]") {
+  const std::string yaml =
+      "group:\n  name: mixed\n  geometry:\n    rows: [[1, 0, 0], [0, 1, 0], [0, 0, 1], [0.5773502691896258, 0.5773502691896258, 0.5773502691896258]]\n"
+      "  sensors:\n    - model: main_eg1300.yaml\n    - model: main_eg1300.yaml\n    - model: main_eg1300.yaml\n"
+      "    - model: {name: inline, bias_initial_sigma_deg_h: 1, noise_sigma_deg_s: 0.001, bias_rw_sigma_deg_h: 0, range_deg_s: 100}\n";
+  const GroupModel g = parse_group(yaml, "mixed.yaml", kSensors);
+  CHECK(g.sensors[3].name == "inline");
+  CHECK(g.sensors[3].noise_sigma_deg_s == Approx(0.001));
+  CHECK(g.sample_rate_hz == 100.0);  // default
+}
+
+// At least ten distinct kinds of malformed input, each with file, line and key.
+TEST_CASE("malformed configs give one clear error naming file, line and key", "[config]") {
+  SECTION("malformed YAML") {
+    const auto e = config_error([] { parse_group("group:\n  name: [unclosed\n", "bad.yaml", kSensors); });
+    CHECK(e.file() == "bad.yaml");
+    CHECK(e.line() >= 2);
+    CHECK_THAT(e.what(), Contains("malformed YAML"));
+  }
+  SECTION("unknown key") {
+    const auto e = config_error([] { parse_group(group_yaml("    preset: tetrahedral\n", "  colour: blue\n"), "g.yaml", kSensors); });
+    CHECK(e.key() == "group.colour");
+    CHECK(e.line() == 8);
+    CHECK_THAT(e.what(), Contains("g.yaml:8: key 'group.colour': unknown key"));
+  }
+  SECTION("wrong type") {
+    const auto e = config_error([] {
+      parse_group(group_yaml("    preset: tetrahedral\n", "  detection:\n    tau_deg_s: small\n"), "g.yaml", kSensors);
+    });
+    CHECK(e.key() == "group.detection.tau_deg_s");
+    CHECK(e.line() == 9);
+    CHECK_THAT(e.what(), Contains("expected a number"));
+  }
+  SECTION("missing field") {
+    const auto e = config_error([] { parse_group("group:\n  name: g\n  geometry: {preset: tetrahedral}\n", "g.yaml", kSensors); });
+    CHECK(e.key() == "group.sensors");
+    CHECK(e.line() == 2);
+    CHECK_THAT(e.what(), Contains("missing required key"));
+  }
+  SECTION("negative sigma") {
+    const auto e = config_error([] {
+      parse_sensor_model("sensor_model:\n  name: s\n  bias_initial_sigma_deg_h: 0.01\n  noise_sigma_deg_h: -0.01\n"
+                         "  bias_rw_sigma_deg_h: 0\n  range_deg_s: 100\n",
+                         "s.yaml");
+    });
+    CHECK(e.key() == "sensor_model.noise_sigma_deg_h");
+    CHECK(e.line() == 4);
+    CHECK_THAT(e.what(), Contains(">= 0"));
+  }
+  SECTION("coplanar axes name the sensors") {
+    const auto e = config_error([] {
+      parse_group(group_yaml("    rows: [[0, 0, -1], [0.4714045207910317, 0.816496580927726, 0.3333333333333333], "
+                             "[1, 0, 0], [-0.9428090415820634, 0, 0.3333333333333333]]\n"),
+                  "g.yaml", kSensors);
+    });
+    CHECK(e.key() == "group.geometry");
+    CHECK(e.line() == 5);
+    CHECK_THAT(e.what(), Contains("sensors 1, 3 and 4 are coplanar"));
+  }
+  SECTION("missing referenced file") {
+    const auto e = config_error([] {
+      parse_group("group:\n  name: g\n  geometry: {preset: tetrahedral}\n  sensors:\n    model: nowhere.yaml\n", "g.yaml", kSensors);
+    });
+    CHECK(e.key() == "group.sensors.model");
+    CHECK(e.line() == 5);
+    CHECK_THAT(e.what(), Contains("'nowhere.yaml' not found"));
+  }
+  SECTION("missing file") {
+    const auto e = config_error([] { load_group("/nonexistent/dir/group.yaml"); });
+    CHECK(e.file() == "/nonexistent/dir/group.yaml");
+    CHECK_THAT(e.what(), Contains("cannot open file"));
+  }
+  SECTION("both unit variants of one quantity") {
+    const auto e = config_error([] {
+      parse_sensor_model("sensor_model:\n  name: s\n  bias_initial_sigma_deg_h: 0.01\n  noise_sigma_deg_h: 0.01\n"
+                         "  noise_sigma_deg_s: 0.01\n  bias_rw_sigma_deg_h: 0\n  range_deg_s: 100\n",
+                         "s.yaml");
+    });
+    CHECK_THAT(e.what(), Contains("not both"));
+    CHECK(e.line() == 5);
+  }
+  SECTION("even median window") {
+    const auto e = config_error([] {
+      parse_group(group_yaml("    preset: tetrahedral\n", "  filters:\n    median_window: 4\n"), "g.yaml", kSensors);
+    });
+    CHECK(e.key() == "group.filters.median_window");
+    CHECK_THAT(e.what(), Contains("odd"));
+  }
+  SECTION("unknown geometry preset") {
+    const auto e = config_error([] { parse_group(group_yaml("    preset: octahedral\n"), "g.yaml", kSensors); });
+    CHECK(e.key() == "group.geometry.preset");
+    CHECK(e.line() == 5);
+  }
+  SECTION("duplicate key") {
+    const auto e = config_error([] { parse_group(group_yaml("    preset: tetrahedral\n", "  name: again\n"), "g.yaml", kSensors); });
+    CHECK(e.key() == "group.name");
+    CHECK_THAT(e.what(), Contains("duplicate key"));
+  }
+  SECTION("fault channel out of range") {
+    const auto e = config_error([] {
+      parse_experiment("experiment:\n  name: e\n  group: ../groups/four_main.yaml\n  protocol: detection\n  duration_s: 60\n"
+                       "  fault:\n    type: step\n    channel: 5\n    onset_s: 20\n    magnitude_deg_s: 1e-4\n",
+                       "e.yaml", kSensors);
+    });
+    CHECK(e.key() == "experiment.fault.channel");
+    CHECK(e.line() == 8);
+  }
+  SECTION("fault onset after the end of the run") {
+    const auto e = config_error([] {
+      parse_experiment("experiment:\n  name: e\n  group: ../groups/four_main.yaml\n  protocol: detection\n  duration_s: 10\n"
+                       "  fault:\n    type: ramp\n    channel: 1\n    onset_s: 20\n    slope_deg_s2: 1e-4\n",
+                       "e.yaml", kSensors);
+    });
+    CHECK(e.key() == "experiment.fault.onset_s");
+  }
+  SECTION("a parameter that does not belong to the fault type") {
+    const auto e = config_error([] {
+      parse_experiment("experiment:\n  name: e\n  group: ../groups/four_main.yaml\n  protocol: detection\n  duration_s: 60\n"
+                       "  fault:\n    type: step\n    channel: 1\n    onset_s: 20\n    slope_deg_s2: 1e-4\n",
+                       "e.yaml", kSensors);
+    });
+    CHECK(e.key() == "experiment.fault.slope_deg_s2");
+    CHECK(e.line() == 10);
+  }
+  SECTION("a false-alarm experiment with a fault") {
+    const auto e = config_error([] {
+      parse_experiment("experiment:\n  name: e\n  group: ../groups/four_main.yaml\n  protocol: false_alarm\n  duration_s: 60\n"
+                       "  fault:\n    type: step\n",
+                       "e.yaml", kSensors);
+    });
+    CHECK(e.key() == "experiment.fault");
+  }
+  SECTION("a file of the wrong kind") {
+    const auto e = config_error([] { parse_group("sensor_model:\n  name: x\n", "g.yaml", kSensors); });
+    CHECK(e.line() == 1);
+    CHECK_THAT(e.what(), Contains("must be a 'group' file"));
+  }
+}

@@ -1,1 +1,65 @@
 #include <catch2/catch.hpp>
+#include <cmath>
+
+#include "fdi/config.hpp"
+#include "tables.hpp"
+
+using namespace fdi;
+
+namespace {
+GroupModel group(const std::string& name) {
+  return config::load_group(std::string(FDI_SOURCE_DIR) + "/configs/groups/" + name + ".yaml");
+}
+}  // namespace
+
+TEST_CASE("every listed table is embedded, with its thesis rows", "[tables]") {
+  const char* ids[] = {"4.1", "4.2", "A.1", "A.2", "A.3", "A.4", "A.5", "A.6", "A.7", "A.8",
+                       "A.36", "A.37", "A.38", "A.39", "A.40", "A.41", "A.42", "A.43"};
+  for (const char* id : ids) {
+    const auto* spec = mc::find_table(id);
+    REQUIRE(spec != nullptr);
+    const auto t = mc::thesis_table(*spec);
+    CHECK(t.rows.size() >= 11);
+    CHECK(t.cell(0, "table_id") == id);
+  }
+  CHECK(mc::find_table("4.3") == nullptr);  // isolation tables come with the plugins
+}
+
+TEST_CASE("interval overlap and delay tolerance", "[tables]") {
+  CHECK(mc::intervals_overlap(0.0, 1.22, 0.01, 1.84));
+  CHECK_FALSE(mc::intervals_overlap(91.08, 96.66, 98.16, 99.99));
+  CHECK(mc::delay_tolerance_s(0.03, 0.0, 300) == Approx(0.01).margin(1e-8));
+  CHECK(mc::delay_tolerance_s(1.0, 0.0, 300) == Approx(0.2).margin(1e-8));
+  CHECK(mc::delay_tolerance_s(1.0, 10.0, 100) == Approx(3.0).margin(1e-8));
+}
+
+// A reproduction test of table 4.1 at 100 runs (the CLI default is 300). With fewer runs
+// our intervals are wider, so overlap is easier; the exact end rows pin the curve down.
+TEST_CASE("table 4.1 is reproduced: every row's interval overlaps the thesis's", "[tables][slow]") {
+  const auto* spec = mc::find_table("4.1");
+  const auto rep = mc::reproduce_table(*spec, group("four_main"), 100, 1, 2);
+  REQUIRE(rep.rows.size() == 11);
+  for (const auto& r : rep.rows) {
+    INFO(r.label << ": ours [" << r.ours_lo << ", " << r.ours_hi << "] thesis [" << r.thesis_lo << ", " << r.thesis_hi << "]");
+    CHECK(r.rate_ok);
+  }
+  CHECK(rep.summaries.front().detections == 0);   // tau = 1e-4: no false alarm
+  CHECK(rep.summaries.back().detections == 100);  // tau = 1e-5: always
+  // the transition sits where the thesis has it: half the runs alarm near tau = 2e-5
+  CHECK(rep.rows[7].ours_pct > 35.0);
+  CHECK(rep.rows[7].ours_pct < 75.0);
+  CHECK(rep.ours.header == rep.thesis.header);
+  CHECK(rep.ours.cell(0, "n_runs") == "100");
+}
+
+TEST_CASE("ramp-detection delays of table A.5 are reproduced", "[tables][slow]") {
+  const auto* spec = mc::find_table("A.5");
+  const auto rep = mc::reproduce_table(*spec, group("four_main"), 40, 1, 2);
+  for (const auto& r : rep.rows) {
+    INFO(r.label << ": ours " << r.ours_delay_s << " s, thesis " << r.thesis_delay_s << " s, tol " << r.delay_tol_s);
+    CHECK(r.delay_ok);
+  }
+  // the three steepest ramps are deterministic: 0.03, 0.05 and 0.06 s
+  CHECK(rep.ours.cell(0, "mean_delay_s") == "3.000E-02");
+  CHECK(rep.ours.cell(1, "mean_delay_s") == "5.000E-02");
+}

@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# Installs the Debian (bookworm) packages this project builds with, only those missing.
+# Run as root (or with sudo available). Safe to run again: it does nothing when all are there.
+set -euo pipefail
+packages=(
+  cmake g++ make pkg-config
+  libeigen3-dev libyaml-cpp-dev libspdlog-dev catch2
+  libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
+  libboost-math-dev   # Beta quantile for Clopper-Pearson intervals (boost::math::quantile)
+  gnuplot-nox         # --plot: PNG figures of the reproduced tables
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")
+done
+if ((${#missing[@]} == 0)); then
+  exit 0
+fi
+echo "bootstrap: installing ${missing[*]}" >&2
+sudo=()
+if [ "$(id -u)" -ne 0 ]; then
+  command -v sudo >/dev/null || { echo "bootstrap: need root (or sudo) to install: ${missing[*]}" >&2; exit 1; }
+  sudo=(sudo)
+fi
+"${sudo[@]}" apt-get update -qq
+DEBIAN_FRONTEND=noninteractive "${sudo[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2

@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# Command-line behaviour: --help documents the commands; usage errors exit 2.
+set -u
+exe=$1
+fail=0
+check() {  # check <expected exit> <text expected in output> <args...>
+  local want=$1 text=$2; shift 2
+  out=$("$exe" "$@" 2>&1); rc=$?
+  if [ "$rc" -ne "$want" ] || [[ "$out" != *"$text"* ]]; then
+    echo "FAIL '$*': exit $rc (want $want), output: $out"; fail=1
+  else
+    echo "ok   '$*' -> $rc"
+  fi
+}
+check 0 "reproduce <table-id>" --help
+check 0 "Clopper-Pearson" help
+check 0 "A.43" list
+check 2 "no command given"
+check 2 "unknown command 'frobnicate'" frobnicate
+check 2 "unknown table '9.9'" reproduce 9.9
+check 2 "--runs expects a whole number" reproduce 4.1 --runs many
+check 2 "--runs expects a whole number" reproduce 4.1 --runs 0
+check 2 "unknown option '--colour'" reproduce 4.1 --colour
+check 2 "run needs --config FILE" run
+check 2 "--threads needs a value" reproduce 4.1 --threads
+exit $fail

@@ -1,0 +1,6 @@
+# expect: 01_malformed_yaml.yaml:5: malformed YAML
+group:
+  name: broken
+  geometry: {preset: tetrahedral
+  sensors:
+    model: x.yaml
