@@ -73,6 +73,16 @@ double ns_per_epoch_filters_detection(int n, const std::vector<double>& raw, lon
   return dt / static_cast<double>(epochs) * 1e9;
 }
 
+double ns_per_epoch_detection(int n, const std::vector<double>& raw, long epochs) {
+  GroupDetector det(group(n).h, 4e-5);
+  double acc = 0.0;
+  const double t0 = now_s();
+  for (long k = 0; k < epochs; ++k) acc += det.statistic(&raw[static_cast<std::size_t>(k * n)]);
+  const double dt = now_s() - t0;
+  g_sink = g_sink + acc;
+  return dt / static_cast<double>(epochs) * 1e9;
+}
+
 /// Baseline 1: a textbook detector, each sub-group estimate an Eigen dynamic product per epoch.
 double ns_per_epoch_textbook_detection(int n, const std::vector<double>& raw, long epochs) {
   const MatrixX3 h = group(n).h;
@@ -157,10 +167,11 @@ int main(int argc, char** argv) {
   const auto raw5 = make_samples(5, epochs);
   auto raw = [&](int n) -> const std::vector<double>& { return n == 4 ? raw4 : raw5; };
   measure("filters + detection (fdi core)", [&](int n) { return ns_per_epoch_filters_detection(n, raw(n), epochs); });
+  measure("detection only (fdi core)", [&](int n) { return ns_per_epoch_detection(n, raw(n), epochs); });
   measure("baseline: textbook Eigen detection only", [&](int n) { return ns_per_epoch_textbook_detection(n, raw(n), epochs); });
   measure("baseline: sensor model (sample generation)", [&](int n) { return ns_per_epoch_sensor_model(n, epochs); });
-  std::printf("ratio textbook detection / core filters+detection: %.2f (4 ch), %.2f (5 ch)\n\n", rows[1].v4 / rows[0].v4,
-              rows[1].v5 / rows[0].v5);
+  std::printf("ratio textbook detection / core detection: %.1f (4 ch), %.1f (5 ch)\n\n", rows[2].v4 / rows[1].v4,
+              rows[2].v5 / rows[1].v5);
 
   std::printf("%-44s %14s %14s\n", "Monte Carlo throughput (channel-samples/s)", "4 channels", "5 channels");
   for (int threads : {1, 2}) {

@@ -9,7 +9,7 @@
 namespace fdi {
 
 namespace {
-constexpr int kMaxWindow = 63;  // keeps the per-sample work on the stack
+constexpr int kMaxWindow = kMaxMedianWindow;
 
 void insertion_sort(double* v, int n) {
   for (int i = 1; i < n; ++i) {
@@ -21,6 +21,10 @@ void insertion_sort(double* v, int n) {
     }
     v[j + 1] = x;
   }
+}
+
+inline double median3(double a, double b, double c) {
+  return std::max(std::min(a, b), std::min(std::max(a, b), c));
 }
 
 double sorted_median(const double* v, int n) {
@@ -63,34 +67,53 @@ void validate_filter_spec(const FilterSpec& f) {
 RecursiveMedianFilter::RecursiveMedianFilter(int window, double z_limit)
     : window_(window), half_((window - 1) / 2), z_limit_(z_limit) {
   validate_filter_spec({window, z_limit, 0});
-  past_.reserve(half_);
-  future_.reserve(half_ + 1);
-  scratch_.resize(window_);
 }
 
 void RecursiveMedianFilter::reset() {
-  past_.clear();
-  future_.clear();
-  filled_ = 0;
+  past_count_ = 0;
+  future_count_ = 0;
 }
 
 bool RecursiveMedianFilter::push(double x, double& out) {
-  future_.push_back(x);
-  if (static_cast<int>(future_.size()) < half_ + 1) return false;
-  const double centre = future_.front();
+  future_[static_cast<std::size_t>(future_count_++)] = x;
+  if (future_count_ < half_ + 1) return false;
+  const double centre = future_[0];
   double y = centre;
-  if (static_cast<int>(past_.size()) == half_ && half_ > 0) {
-    // window = {y_{i-h}..y_{i-1}, x_i, ..., x_{i+h}}
-    std::copy(past_.begin(), past_.end(), scratch_.begin());
-    std::copy(future_.begin(), future_.end(), scratch_.begin() + half_);
-    const double z = robust_z_score(centre, scratch_.data(), window_);
-    if (std::abs(z) > z_limit_) y = median_of(scratch_.data(), window_);
+  if (window_ == 3 && past_count_ == 1) {
+    // the thesis's l = 3: the same arithmetic as the general branch, without the sorts
+    const double a = past_[0];
+    const double c = future_[1];
+    const double t = median3(a, centre, c);
+    if (centre != t) {
+      const double s = 1.483 * median3(std::abs(a - t), std::abs(centre - t), std::abs(c - t));
+      if (s == 0.0 || std::abs(centre - t) / s > z_limit_) y = t;
+    }
+  } else if (past_count_ == half_ && half_ > 0) {
+    // window = {y_{i-h}..y_{i-1}, x_i, ..., x_{i+h}}; T = its median, S = 1.483 MAD (eq. 2.52)
+    double sorted[kMaxWindow];
+    std::copy(past_.begin(), past_.begin() + half_, sorted);
+    std::copy(future_.begin(), future_.begin() + half_ + 1, sorted + half_);
+    double dev[kMaxWindow];
+    insertion_sort(sorted, window_);
+    const double t = sorted[half_];
+    if (centre != t) {
+      for (int j = 0; j < window_; ++j) dev[j] = std::abs(sorted[j] - t);
+      insertion_sort(dev, window_);
+      const double s = 1.483 * dev[half_];
+      // eq. 2.53: replace only outliers, |z| > z_lim (S = 0 makes any deviation an outlier)
+      if (s == 0.0 || std::abs(centre - t) / s > z_limit_) y = t;
+    }
   }
   if (half_ > 0) {
-    if (static_cast<int>(past_.size()) == half_) past_.erase(past_.begin());
-    past_.push_back(y);
+    if (past_count_ == half_) {
+      for (int j = 1; j < half_; ++j) past_[static_cast<std::size_t>(j - 1)] = past_[static_cast<std::size_t>(j)];
+      past_[static_cast<std::size_t>(half_ - 1)] = y;
+    } else {
+      past_[static_cast<std::size_t>(past_count_++)] = y;
+    }
   }
-  future_.erase(future_.begin());
+  for (int j = 1; j <= half_; ++j) future_[static_cast<std::size_t>(j - 1)] = future_[static_cast<std::size_t>(j)];
+  --future_count_;
   out = y;
   return true;
 }
@@ -99,9 +122,9 @@ TriangularMovingAverage::TriangularMovingAverage(int half_width) : m_(half_width
   validate_filter_spec({1, 0.0, half_width});
   const int len = 2 * m_ + 1;
   const double total = static_cast<double>((m_ + 1) * (m_ + 1));  // eq. 2.73
-  w_.resize(len);
-  for (int k = -m_; k <= m_; ++k) w_[k + m_] = static_cast<double>(m_ + 1 - std::abs(k)) / total;  // eq. 2.72
-  ring_.assign(len, 0.0);
+  w_.resize(static_cast<std::size_t>(len));
+  for (int k = -m_; k <= m_; ++k) w_[static_cast<std::size_t>(k + m_)] = static_cast<double>(m_ + 1 - std::abs(k)) / total;  // eq. 2.72
+  ring_.assign(static_cast<std::size_t>(2 * len), 0.0);  // each sample stored twice: the window is contiguous
 }
 
 void TriangularMovingAverage::reset() {
@@ -112,16 +135,14 @@ void TriangularMovingAverage::reset() {
 
 bool TriangularMovingAverage::push(double x, double& out) {
   const int len = 2 * m_ + 1;
-  ring_[head_] = x;
-  head_ = (head_ + 1) % len;
+  ring_[static_cast<std::size_t>(head_)] = x;
+  ring_[static_cast<std::size_t>(head_ + len)] = x;
+  head_ = (head_ + 1 == len) ? 0 : head_ + 1;
   if (count_ < len) ++count_;
   if (count_ < len) return false;
+  const double* window = &ring_[static_cast<std::size_t>(head_)];  // oldest first
   double acc = 0.0;
-  int idx = head_;  // oldest sample
-  for (int j = 0; j < len; ++j) {
-    acc += w_[j] * ring_[idx];
-    idx = (idx + 1 == len) ? 0 : idx + 1;
-  }
+  for (int j = 0; j < len; ++j) acc += w_[static_cast<std::size_t>(j)] * window[j];
   out = acc;
   return true;
 }

@@ -105,3 +105,19 @@ TEST_CASE("median then moving average: total delay (l-1)/2 + m", "[filters]") {
   CHECK(l5.delay_samples() == 5);
   CHECK_THROWS(ChannelFilter({4, 1.0, 2}));
 }
+
+TEST_CASE("a wider median window (l = 5) also removes spikes", "[filters]") {
+  RecursiveMedianFilter f(5, 2.5);
+  CHECK(f.delay_samples() == 2);
+  std::vector<double> y;
+  const std::vector<double> x = {0.0, 0.1, -0.1, 0.05, 5.0, 0.0, -0.05, 0.1, 0.0};
+  for (double v : x) {
+    double out = 0.0;
+    if (f.push(v, out)) y.push_back(out);
+  }
+  REQUIRE(y.size() == x.size() - 2);
+  // window {y2, y3, x4, x5, x6} = {-0.1, 0.05, 5.0, 0.0, -0.05}: the spike becomes its median 0
+  CHECK(y[4] == Approx(0.0).margin(1e-15));
+  CHECK(y[3] == Approx(0.05));  // an ordinary sample is kept
+  for (std::size_t i = 0; i < y.size(); ++i) CHECK(std::abs(y[i]) <= 0.1);
+}

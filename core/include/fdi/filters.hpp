@@ -1,9 +1,13 @@
 #pragma once
 // Per-channel filters of sec. 2.4, streaming: push one raw sample, maybe get one output.
 // Each reports its delay in samples: the output emitted on push k belongs to sample k - delay.
+#include <array>
 #include <vector>
 
 namespace fdi {
+
+/// Largest median window the filters accept (their per-sample work stays on the stack).
+inline constexpr int kMaxMedianWindow = 63;
 
 /// z-score of x against centre t and MAD-based scale (eq. 2.52-2.53) of a window.
 /// Returns 0 when x == t, +inf when the scale is 0 and x != t.
@@ -30,10 +34,11 @@ class RecursiveMedianFilter {
   int window_;
   int half_;
   double z_limit_;
-  std::vector<double> past_;    // last h filtered outputs, oldest first
-  std::vector<double> future_;  // raw samples x_i .. x_{i+h}, oldest first
-  int filled_ = 0;              // raw samples seen (saturates at h + 1)
-  std::vector<double> scratch_;
+  // window = past_[0..h) (filtered y_{i-h}..y_{i-1}) followed by future_[0..h] (raw x_i..x_{i+h})
+  std::array<double, kMaxMedianWindow / 2> past_{};
+  std::array<double, kMaxMedianWindow / 2 + 1> future_{};
+  int past_count_ = 0;
+  int future_count_ = 0;
 };
 
 /// Triangular weighted moving average (sec. 2.4.2): half-width m, weights p_k = m + 1 - |k|
