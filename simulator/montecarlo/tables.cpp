@@ -290,10 +290,10 @@ void plot_reproduction(const Reproduction& rep, const std::string& png_path) {
       g << "set xlabel 'tau x 10^5 (deg/s)'\nset ylabel 'false alarms (%)'\nset yrange [-2:102]\nset key top right\n";
     } else if (ramp) {
       g << "set title 'Table " << spec.id << ": ramp magnitude at detection (" << group << ", " << rep.runs << " runs)'\n";
-      g << "set logscale xy\nset xlabel 'ramp slope (deg/s^2)'\nset ylabel 'fault magnitude at detection (deg/s)'\n";
+      g << "set logscale xy\nset format x '10^{%L}'\nset format y '10^{%L}'\nset xlabel 'ramp slope (deg/s^2)'\nset ylabel 'fault magnitude at detection (deg/s)'\n";
     } else {
       g << "set title 'Table " << spec.id << ": step detection rate (" << group << ", " << rep.runs << " runs)'\n";
-      g << "set logscale x\nset xlabel 'step magnitude (deg/s)'\nset ylabel 'detected (%)'\nset yrange [-2:102]\n";
+      g << "set logscale x\nset format x '10^{%L}'\nset xlabel 'step magnitude (deg/s)'\nset ylabel 'detected (%)'\nset yrange [-2:102]\n";
     }
     const char* band = ramp ? "ours +- 1 std" : "ours 95% Clopper-Pearson";
     const char* pts = ramp ? "thesis +- 1 std" : "thesis with its 95% interval";
