@@ -24,6 +24,7 @@ find_package(Boost 1.74 REQUIRED)   # header-only Boost.Math: Beta quantile for 
 find_package(Threads REQUIRED)
 
 add_subdirectory(core)
+add_subdirectory(plugins)
 add_subdirectory(service)
 add_subdirectory(simulator)
 add_subdirectory(bench)

@@ -15,7 +15,15 @@
 
 namespace fdi {
 
-/// A sensor group: geometry, one spec per channel, filters and the detection threshold.
+/// The isolation strategy chosen in a group's config: a plugin name and its own settings.
+struct IsolationConfig {
+  std::string plugin;  // "" = none (detection only)
+  std::vector<std::pair<std::string, std::string>> params;  // flattened YAML subtree
+  std::string source;  // "file:line" of the isolation key, for error messages
+};
+
+/// A sensor group: geometry, one spec per channel, filters and the detection threshold,
+/// plus an optional helper (aux sensor or cluster on a 5th axis) used only for isolation.
 struct GroupModel {
   std::string name;
   MatrixX3 h;
@@ -23,7 +31,13 @@ struct GroupModel {
   FilterSpec filters;
   double sample_rate_hz = 100.0;
   double tau_deg_s = 4e-5;
+  int helper_count = 0;                                   // 0, 1 (aux) or N (cluster)
+  Eigen::Vector3d helper_axis = Eigen::Vector3d::Zero();  // shared by all helpers
+  SensorSpec helper_spec;
+  IsolationConfig isolation;
   double dt_s() const { return 1.0 / sample_rate_hz; }
+  /// H with the helper axis appended as a last row (when there is a helper).
+  MatrixX3 h_with_helper() const;
 };
 
 /// Throws ModelError if the group cannot be run (geometry, specs, filters, channel count).

@@ -1,0 +1,100 @@
+#pragma once
+// Isolation (sec. 3.3-3.4): the strategy interface the core drives, and the pure decision
+// logic the thesis's strategies share (the triad rule of eq. 3.5-3.7 with kappa
+// confirmations, and the kNN validation of a cluster, sec. 2.5).
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "fdi/geometry.hpp"
+
+namespace fdi {
+
+/// One epoch as an isolation strategy sees it (filtered values).
+struct IsolationEpoch {
+  long k = 0;
+  const double* main = nullptr;      // n_main values
+  const std::uint8_t* active = nullptr;  // n_main flags
+  const double* helper = nullptr;    // n_helper values, or nullptr
+  bool detected = false;             // detection latched
+  double statistic_deg_s = 0.0;
+};
+
+struct IsolationOutput {
+  int accused = -1;    // sole accused this epoch (n_main = the helper), -1 none
+  int isolated = -1;   // committed this epoch, -1 none
+  unsigned confirmations = 0;
+  double confidence = 0.0;
+  std::uint64_t helper_good_mask = 0;
+  double helper_value_deg_s = 0.0;
+  bool helper_fault = false;
+};
+
+/// What the core needs from a strategy. Implemented over the plugin C ABI by the shell.
+class IsolationStrategy {
+ public:
+  virtual ~IsolationStrategy() = default;
+  /// false on failure, with a message in error; the caller then disables the strategy.
+  virtual bool evaluate(const IsolationEpoch& epoch, IsolationOutput& out, std::string& error) = 0;
+  virtual void reset() = 0;
+  virtual const std::string& name() const = 0;
+};
+using StrategyFactory = std::function<std::unique_ptr<IsolationStrategy>()>;
+
+struct TriadRuleParams {
+  int kappa = 10;          // confirmations
+  double eps_deg_s = 0.0;  // eq. 3.6: triads without k agree within eps
+  double phi_deg_s = 0.0;  // eq. 3.7: triads with k disagree by more than phi
+};
+
+/// The triad rule over 5 channels (4 mains + helper, or 5 mains). For every candidate k:
+///   eq. 3.6: max ||w_T - w_U|| < eps over the triads T, U that exclude k;
+///   eq. 3.7: max ||w_T - w_U|| > phi over the triads T, U that both contain k;
+/// w_T = H_T^-1 m_T (eq. 3.5). k is isolated after kappa consecutive epochs as the sole
+/// accused; a gap or a change of accused resets the count.
+/// Helper tie (documented in docs/isolation.md): when exactly one main and the helper are
+/// accused together, the main is taken as the accused. Read literally, (3.6)-(3.7) accuse
+/// both whenever eps > ~1.22 |fault|, because the helper's own test compares only main
+/// triads, which then agree within eps merely because the fault is small against eps; the
+/// main's accusation is the stronger evidence, and the helper is never a navigation sensor.
+class TriadIsolator {
+ public:
+  /// h: 5 x 3 (rows = channels). helper_index: the helper's row, or -1 (5 mains).
+  TriadIsolator(const MatrixX3& h, int helper_index, TriadRuleParams params);
+  /// Accusations of this epoch without touching the confirmation state: bit k set = accused.
+  unsigned accusations(const double* m) const;
+  /// The sole accused after the helper-tie rule, or -1.
+  int sole_accused(unsigned mask) const;
+  /// Streams one epoch: updates the confirmation count, sets out.accused/isolated/confirmations.
+  void step(const double* m, IsolationOutput& out);
+  void reset();
+  const TriadRuleParams& params() const { return params_; }
+  /// Largest triad-pair difference that excludes / contains candidate k (for tests and reports).
+  void candidate_spreads(const double* m, int k, double& without_k, double& with_k) const;
+
+ private:
+  void triad_estimates(const double* m, double* w) const;  // 10 x 3
+  int helper_;
+  TriadRuleParams params_;
+  std::vector<std::array<int, 3>> triads_;       // channel indices of each triad
+  std::vector<Eigen::Matrix3d> inverses_;        // H_T^-1
+  std::vector<std::vector<std::pair<int, int>>> pairs_without_;  // per candidate
+  std::vector<std::vector<std::pair<int, int>>> pairs_with_;
+  int current_ = -1;
+  unsigned count_ = 0;
+};
+
+/// kNN validation of a cluster (sec. 2.5, 3.4): member i is good if at least k other members
+/// lie within rho of it. The 5th measurement is the mean of the good members, or the median
+/// of all members when none is good.
+struct KnnResult {
+  double value = 0.0;
+  std::uint64_t good_mask = 0;
+  int good_count = 0;
+};
+KnnResult knn_validate(const double* x, int n, int k_neighbors, double rho_deg_s);
+
+}  // namespace fdi

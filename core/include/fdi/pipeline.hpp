@@ -1,0 +1,57 @@
+#pragma once
+// The streaming FDI chain for one group, as the service and the Monte Carlo runner drive it:
+// filters -> detection -> isolation (only after detection) -> recovery (sec. 3.5).
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "fdi/detection.hpp"
+#include "fdi/filters.hpp"
+#include "fdi/isolation.hpp"
+#include "fdi/montecarlo.hpp"
+
+namespace fdi {
+
+struct PipelineOutput {
+  bool ready = false;               // filters warmed up: the fields below are valid
+  long filtered_k = -1;             // epoch the filtered values belong to (k - delay)
+  double statistic_deg_s = 0.0;     // detection statistic on the active mains
+  bool alarm = false;               // statistic > tau this epoch
+  bool detected = false;            // latched since the last isolation
+  int isolated_now = -1;            // channel isolated on this epoch
+  std::vector<int> isolated;        // all channels isolated so far, in order
+  bool can_detect = true;           // >= 4 active mains remain
+  Eigen::Vector3d estimate_deg_s = Eigen::Vector3d::Zero();  // least squares on the active mains
+  double gdop = 0.0;                // of the active mains
+  IsolationOutput isolation;        // the strategy's last answer
+  bool strategy_disabled = false;
+  std::string strategy_error;       // why it was disabled
+};
+
+class FdiPipeline {
+ public:
+  /// strategy may be null (detection and estimation only).
+  FdiPipeline(const GroupModel& group, std::unique_ptr<IsolationStrategy> strategy);
+  /// One epoch: n_main raw main samples and helper_count raw helper samples.
+  const PipelineOutput& step(long k, const double* main_raw, const double* helper_raw);
+  const PipelineOutput& output() const { return out_; }
+  int filter_delay_samples() const { return delay_; }
+  void reset();
+
+ private:
+  void rebuild();  // detector and estimator for the active set (sec. 3.5)
+  GroupModel group_;
+  std::unique_ptr<IsolationStrategy> strategy_;
+  int n_;
+  int delay_;
+  std::vector<ChannelFilter> main_filters_;
+  std::vector<ChannelFilter> helper_filters_;
+  std::vector<double> main_f_;
+  std::vector<double> helper_f_;
+  std::vector<std::uint8_t> active_;
+  std::unique_ptr<GroupDetector> detector_;
+  Eigen::Matrix<double, 3, Eigen::Dynamic> estimator_;
+  PipelineOutput out_;
+};
+
+}  // namespace fdi

@@ -1,0 +1,139 @@
+#include "fdi/isolation.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "fdi/error.hpp"
+#include "fdi/filters.hpp"
+
+namespace fdi {
+
+TriadIsolator::TriadIsolator(const MatrixX3& h, int helper_index, TriadRuleParams params)
+    : helper_(helper_index), params_(params) {
+  if (h.rows() != 5) throw ModelError("the triad rule needs exactly 5 channels, got " + std::to_string(h.rows()));
+  if (helper_index < -1 || helper_index > 4) throw ModelError("helper index out of range");
+  if (params.kappa < 1) throw ModelError("kappa must be >= 1");
+  if (!(params.eps_deg_s > 0.0) || !(params.phi_deg_s > 0.0)) throw ModelError("eps and phi must be > 0");
+  validate_geometry(h);
+  for (int a = 0; a < 5; ++a)
+    for (int b = a + 1; b < 5; ++b)
+      for (int c = b + 1; c < 5; ++c) {
+        triads_.push_back({a, b, c});
+        Eigen::Matrix3d t;
+        t.row(0) = h.row(a);
+        t.row(1) = h.row(b);
+        t.row(2) = h.row(c);
+        inverses_.push_back(t.inverse());  // eq. 3.5 with 3 rows: H_T^+ = H_T^-1
+      }
+  const int nt = static_cast<int>(triads_.size());
+  auto contains = [&](int t, int k) {
+    return triads_[t][0] == k || triads_[t][1] == k || triads_[t][2] == k;
+  };
+  pairs_without_.resize(5);
+  pairs_with_.resize(5);
+  for (int k = 0; k < 5; ++k)
+    for (int t = 0; t < nt; ++t)
+      for (int u = t + 1; u < nt; ++u) {
+        const bool ct = contains(t, k);
+        const bool cu = contains(u, k);
+        if (!ct && !cu) pairs_without_[k].push_back({t, u});
+        if (ct && cu) pairs_with_[k].push_back({t, u});
+      }
+}
+
+void TriadIsolator::triad_estimates(const double* m, double* w) const {
+  for (std::size_t t = 0; t < triads_.size(); ++t) {
+    const auto& tr = triads_[t];
+    const Eigen::Vector3d v(m[tr[0]], m[tr[1]], m[tr[2]]);
+    const Eigen::Vector3d e = inverses_[t] * v;
+    w[3 * t] = e(0);
+    w[3 * t + 1] = e(1);
+    w[3 * t + 2] = e(2);
+  }
+}
+
+namespace {
+double max_pair_sq(const double* w, const std::vector<std::pair<int, int>>& pairs) {
+  double mx = 0.0;
+  for (const auto& [t, u] : pairs) {
+    const double dx = w[3 * t] - w[3 * u];
+    const double dy = w[3 * t + 1] - w[3 * u + 1];
+    const double dz = w[3 * t + 2] - w[3 * u + 2];
+    mx = std::max(mx, dx * dx + dy * dy + dz * dz);
+  }
+  return mx;
+}
+}  // namespace
+
+void TriadIsolator::candidate_spreads(const double* m, int k, double& without_k, double& with_k) const {
+  double w[30];
+  triad_estimates(m, w);
+  without_k = std::sqrt(max_pair_sq(w, pairs_without_[k]));
+  with_k = std::sqrt(max_pair_sq(w, pairs_with_[k]));
+}
+
+unsigned TriadIsolator::accusations(const double* m) const {
+  double w[30];
+  triad_estimates(m, w);
+  const double eps2 = params_.eps_deg_s * params_.eps_deg_s;
+  const double phi2 = params_.phi_deg_s * params_.phi_deg_s;
+  unsigned mask = 0;
+  for (int k = 0; k < 5; ++k) {
+    if (max_pair_sq(w, pairs_without_[k]) < eps2 &&  // eq. 3.6
+        max_pair_sq(w, pairs_with_[k]) > phi2)        // eq. 3.7
+      mask |= 1u << k;
+  }
+  return mask;
+}
+
+int TriadIsolator::sole_accused(unsigned mask) const {
+  if (mask == 0) return -1;
+  if (helper_ >= 0 && (mask & (1u << helper_)) && mask != (1u << helper_)) {
+    const unsigned mains = mask & ~(1u << helper_);
+    if ((mains & (mains - 1)) == 0) mask = mains;  // helper tie: exactly one main with it
+  }
+  if ((mask & (mask - 1)) != 0) return -1;  // two or more accused: no decision
+  int k = 0;
+  while (!(mask & (1u << k))) ++k;
+  return k;
+}
+
+void TriadIsolator::step(const double* m, IsolationOutput& out) {
+  const int acc = sole_accused(accusations(m));
+  if (acc < 0 || acc != current_) count_ = 0;
+  current_ = acc;
+  if (acc >= 0) ++count_;
+  out.accused = acc;
+  out.confirmations = count_;
+  out.confidence = std::min(1.0, static_cast<double>(count_) / params_.kappa);
+  out.isolated = (acc >= 0 && count_ >= static_cast<unsigned>(params_.kappa)) ? acc : -1;
+}
+
+void TriadIsolator::reset() {
+  current_ = -1;
+  count_ = 0;
+}
+
+KnnResult knn_validate(const double* x, int n, int k_neighbors, double rho) {
+  KnnResult r;
+  if (n <= 0) return r;
+  int near[kMaxMedianWindow] = {0};
+  const int nn = std::min(n, kMaxMedianWindow);  // members beyond 63 are ignored (validated upstream)
+  for (int i = 0; i < nn; ++i)
+    for (int j = i + 1; j < nn; ++j)
+      if (std::abs(x[i] - x[j]) < rho) {
+        ++near[i];
+        ++near[j];
+      }
+  double sum = 0.0;
+  for (int i = 0; i < nn; ++i)
+    if (near[i] >= k_neighbors) {
+      r.good_mask |= std::uint64_t{1} << i;
+      ++r.good_count;
+      sum += x[i];
+    }
+  r.value = r.good_count > 0 ? sum / r.good_count : median_of(x, nn);
+  return r;
+}
+
+}  // namespace fdi

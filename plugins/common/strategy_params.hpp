@@ -1,0 +1,47 @@
+#pragma once
+// Internal helpers shared by this project's own plugins (not part of the SDK): typed access
+// to the flattened config subtree, with messages that name the key.
+#include <cmath>
+#include <cstdlib>
+#include <set>
+#include <string>
+
+#include "fdi/plugin_sdk.h"
+
+namespace fdi_plugins {
+
+class Params {
+ public:
+  explicit Params(const fdi_group_info& g) : g_(g) {}
+  const char* find(const std::string& key) const {
+    for (size_t i = 0; i < g_.n_params; ++i)
+      if (key == g_.params[i].key) return g_.params[i].value;
+    return nullptr;
+  }
+  /// Empty string when fine, else the message.
+  std::string number(const std::string& key, double& out, double lo, double hi, bool required = true) const {
+    const char* v = find(key);
+    if (!v) return required ? "missing required key '" + key + "'" : "";
+    char* end = nullptr;
+    const double x = std::strtod(v, &end);
+    if (end == v || *end != '\0' || !std::isfinite(x)) return "key '" + key + "': expected a number, got '" + v + "'";
+    if (x < lo || x > hi) return "key '" + key + "': must be between " + fmt(lo) + " and " + fmt(hi) + ", got " + v;
+    out = x;
+    return "";
+  }
+  std::string unknown_keys(const std::set<std::string>& allowed) const {
+    for (size_t i = 0; i < g_.n_params; ++i)
+      if (!allowed.count(g_.params[i].key)) return "unknown key '" + std::string(g_.params[i].key) + "'";
+    return "";
+  }
+
+ private:
+  static std::string fmt(double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%g", v);
+    return b;
+  }
+  const fdi_group_info& g_;
+};
+
+}  // namespace fdi_plugins

@@ -1,0 +1,102 @@
+#pragma once
+// The triad rule (eq. 3.5-3.7 + kappa) as a plugin class, shared by aux_sensor, knn_cluster
+// and five_principal; they differ in where the 5th measurement comes from.
+#include <memory>
+#include <set>
+#include <stdexcept>
+#include <string>
+
+#include "fdi/isolation.hpp"
+#include "fdi/plugin_sdk.h"
+#include "strategy_params.hpp"
+
+namespace fdi_plugins {
+
+enum class Fifth { aux_sensor, knn_cluster, five_principal };
+
+template <Fifth kind>
+class TriadStrategy {
+ public:
+  std::string initialize(const fdi_group_info& g) {
+    Params p(g);
+    std::set<std::string> allowed = {"kappa", "eps_deg_s", "phi_deg_s"};
+    if (kind == Fifth::knn_cluster) allowed.insert({"k_neighbors", "rho_deg_s"});
+    if (auto e = p.unknown_keys(allowed); !e.empty()) return e;
+    double kappa = 10, eps = 0, phi = 0;
+    if (auto e = p.number("kappa", kappa, 1, 100000, false); !e.empty()) return e;
+    if (auto e = p.number("eps_deg_s", eps, 1e-12, 1e6); !e.empty()) return e;
+    if (auto e = p.number("phi_deg_s", phi, 1e-12, 1e6); !e.empty()) return e;
+    if (kind == Fifth::knn_cluster) {
+      double k = 6, rho = 0;
+      if (auto e = p.number("k_neighbors", k, 1, 62); !e.empty()) return e;
+      if (auto e = p.number("rho_deg_s", rho, 1e-12, 1e6); !e.empty()) return e;
+      k_neighbors_ = static_cast<int>(k);
+      rho_ = rho;
+    }
+    fdi::MatrixX3 h(5, 3);
+    if (kind == Fifth::five_principal) {
+      if (g.n_main != 5 || g.n_helper != 0) return "five_principal needs 5 main channels and no helper";
+      for (int i = 0; i < 5; ++i)
+        for (int j = 0; j < 3; ++j) h(i, j) = g.h_main[3 * i + j];
+      helper_index_ = -1;
+    } else {
+      if (g.n_main != 4) return "needs 4 main channels, got " + std::to_string(g.n_main);
+      if (kind == Fifth::aux_sensor && g.n_helper != 1) return "aux_sensor needs exactly one helper (helper.count: 1)";
+      if (kind == Fifth::knn_cluster && (g.n_helper < 2 || g.n_helper > 63))
+        return "knn_cluster needs 2..63 cluster members (helper.count)";
+      if (kind == Fifth::knn_cluster && k_neighbors_ > static_cast<int>(g.n_helper) - 1)
+        return "key 'k_neighbors': must be below the number of cluster members";
+      if (!g.helper_axis) return "no helper axis given";
+      for (int i = 0; i < 4; ++i)
+        for (int j = 0; j < 3; ++j) h(i, j) = g.h_main[3 * i + j];
+      for (int j = 0; j < 3; ++j) h(4, j) = g.helper_axis[j];
+      helper_index_ = 4;
+    }
+    n_helper_ = static_cast<int>(g.n_helper);
+    isolator_ = std::make_unique<fdi::TriadIsolator>(h, helper_index_, fdi::TriadRuleParams{static_cast<int>(kappa), eps, phi});
+    return "";
+  }
+
+  void evaluate(const fdi_epoch& e, fdi_decision& d) {
+    if (!isolator_) throw std::runtime_error("evaluate before initialize");
+    double m[5];
+    const int n_main = helper_index_ < 0 ? 5 : 4;
+    for (int i = 0; i < n_main; ++i) {
+      if (!e.main_active[i]) {  // isolation needs all five; after a recovery we only report
+        d = fdi_decision{};
+        d.accused = -1;
+        d.isolated = -1;
+        return;
+      }
+      m[i] = e.main_deg_s[i];
+    }
+    d.helper_good_mask = 0;
+    if (kind == Fifth::aux_sensor) m[4] = e.helper_deg_s[0];
+    if (kind == Fifth::knn_cluster) {
+      const fdi::KnnResult r = fdi::knn_validate(e.helper_deg_s, n_helper_, k_neighbors_, rho_);
+      m[4] = r.value;
+      d.helper_good_mask = r.good_mask;
+    }
+    d.helper_value_deg_s = helper_index_ < 0 ? 0.0 : m[4];
+    fdi::IsolationOutput out;
+    isolator_->step(m, out);
+    d.accused = out.accused;
+    d.isolated = out.isolated;
+    d.confirmations = out.confirmations;
+    d.confidence = out.confidence;
+    d.flags = 0;
+  }
+
+  void reset() {
+    if (isolator_) isolator_->reset();
+  }
+
+ private:
+  std::unique_ptr<fdi::TriadIsolator> isolator_;
+  int helper_index_ = 4;
+  int n_helper_ = 0;
+  int k_neighbors_ = 6;
+  double rho_ = 0.1;
+};
+
+}  // namespace fdi_plugins

@@ -1,0 +1,185 @@
+#include "fdi/plugin_host.hpp"
+
+#include <dlfcn.h>
+
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <map>
+#include <mutex>
+#include <sstream>
+
+#include "fdi/plugin_sdk.h"
+
+namespace fdi {
+
+namespace fs = std::filesystem;
+
+LoadedPlugin::LoadedPlugin(void* handle, const fdi_plugin_descriptor* d, std::string path)
+    : handle_(handle), desc_(d), path_(std::move(path)), name_(d->name ? d->name : "") {}
+
+LoadedPlugin::~LoadedPlugin() {
+  if (handle_) dlclose(handle_);
+}
+
+std::string plugin_file_name(const std::string& name) { return "fdi_strategy_" + name + ".so"; }
+
+std::vector<std::string> plugin_search_dirs() {
+  std::vector<std::string> dirs;
+  if (const char* env = std::getenv("FDI_PLUGIN_PATH")) {
+    std::stringstream ss(env);
+    std::string d;
+    while (std::getline(ss, d, ':'))
+      if (!d.empty()) dirs.push_back(d);
+  }
+#ifdef FDI_BUILD_PLUGIN_DIR
+  dirs.emplace_back(FDI_BUILD_PLUGIN_DIR);
+#endif
+#ifdef FDI_INSTALL_PLUGIN_DIR
+  dirs.emplace_back(FDI_INSTALL_PLUGIN_DIR);
+#endif
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) dirs.push_back((exe.parent_path() / ".." / "lib" / "fdi" / "plugins").lexically_normal().string());
+  return dirs;
+}
+
+std::shared_ptr<LoadedPlugin> load_plugin_file(const std::string& path, const std::string& expected_name) {
+  const std::string who = "plugin '" + (expected_name.empty() ? path : expected_name) + "' (" + path + ")";
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw PluginError(who + ": file not found");
+  void* h = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+  if (!h) {
+    const char* e = dlerror();
+    throw PluginError(who + ": cannot load: " + (e ? e : "unknown dlopen error"));
+  }
+  dlerror();
+  void* sym = dlsym(h, FDI_PLUGIN_ENTRY_SYMBOL);
+  if (!sym) {
+    dlclose(h);
+    throw PluginError(who + ": symbol '" FDI_PLUGIN_ENTRY_SYMBOL "' missing: not an FDI strategy plugin");
+  }
+  using Entry = const fdi_plugin_descriptor* (*)();
+  Entry entry = nullptr;
+  static_assert(sizeof(entry) == sizeof(sym), "function and object pointers differ in size");
+  std::memcpy(&entry, &sym, sizeof entry);
+  const fdi_plugin_descriptor* d = entry();
+  auto fail = [&](const std::string& msg) {
+    dlclose(h);
+    throw PluginError(who + ": " + msg);
+  };
+  if (!d) fail("entry point returned no descriptor");
+  if (d->abi_major != FDI_PLUGIN_ABI_MAJOR)
+    fail("ABI mismatch: plugin built for ABI " + std::to_string(d->abi_major) + ", host speaks ABI " +
+         std::to_string(FDI_PLUGIN_ABI_MAJOR) + "; rebuild the plugin against this SDK");
+  if (d->struct_size < sizeof(fdi_plugin_descriptor))
+    fail("ABI mismatch: descriptor of " + std::to_string(d->struct_size) + " bytes, host needs " +
+         std::to_string(sizeof(fdi_plugin_descriptor)));
+  if (!d->name || !d->create || !d->destroy || !d->initialize || !d->evaluate || !d->reset)
+    fail("descriptor is incomplete (name, create, destroy, initialize, evaluate and reset are required)");
+  if (!expected_name.empty() && expected_name != d->name)
+    fail("file holds strategy '" + std::string(d->name) + "', not '" + expected_name + "'");
+  return std::make_shared<LoadedPlugin>(h, d, path);
+}
+
+std::shared_ptr<LoadedPlugin> load_plugin(const std::string& name) {
+  static std::mutex mu;
+  static std::map<std::string, std::weak_ptr<LoadedPlugin>> cache;
+  std::lock_guard<std::mutex> lock(mu);
+  if (auto it = cache.find(name); it != cache.end())
+    if (auto p = it->second.lock()) return p;
+  std::string looked;
+  for (const auto& dir : plugin_search_dirs()) {
+    const std::string path = (fs::path(dir) / plugin_file_name(name)).string();
+    std::error_code ec;
+    if (fs::exists(path, ec)) {
+      auto p = load_plugin_file(path, name);
+      cache[name] = p;
+      return p;
+    }
+    looked += (looked.empty() ? "" : ", ") + dir;
+  }
+  throw PluginError("plugin '" + name + "' (" + plugin_file_name(name) + "): file not found; searched " + looked +
+                    " (set FDI_PLUGIN_PATH to add directories)");
+}
+
+PluginStrategy::PluginStrategy(std::shared_ptr<LoadedPlugin> plugin, const GroupModel& group)
+    : plugin_(std::move(plugin)), n_main_(static_cast<int>(group.h.rows())) {
+  const auto& d = plugin_->descriptor();
+  const std::string who = "plugin '" + plugin_->name() + "' (" + plugin_->path() + ")";
+  instance_ = d.create();
+  if (!instance_) throw PluginError(who + ": create() failed");
+  std::vector<double> h(static_cast<std::size_t>(3 * n_main_));
+  std::vector<double> sig(static_cast<std::size_t>(n_main_));
+  for (int i = 0; i < n_main_; ++i) {
+    for (int j = 0; j < 3; ++j) h[static_cast<std::size_t>(3 * i + j)] = group.h(i, j);
+    sig[static_cast<std::size_t>(i)] = group.sensors[static_cast<std::size_t>(i)].noise_sigma_deg_s;
+  }
+  const double axis[3] = {group.helper_axis(0), group.helper_axis(1), group.helper_axis(2)};
+  std::vector<fdi_param> params;
+  for (const auto& [k, v] : group.isolation.params) params.push_back({k.c_str(), v.c_str()});
+  fdi_group_info info{};
+  info.n_main = static_cast<uint32_t>(n_main_);
+  info.h_main = h.data();
+  info.n_helper = static_cast<uint32_t>(group.helper_count);
+  info.helper_axis = group.helper_count ? axis : nullptr;
+  info.main_noise_sigma_deg_s = sig.data();
+  info.helper_noise_sigma_deg_s = group.helper_spec.noise_sigma_deg_s;
+  info.sample_rate_hz = group.sample_rate_hz;
+  info.tau_deg_s = group.tau_deg_s;
+  info.n_params = params.size();
+  info.params = params.data();
+  char err[512] = "";
+  if (d.initialize(instance_, &info, err, sizeof err) != 0) {
+    d.destroy(instance_);
+    instance_ = nullptr;
+    const std::string where = group.isolation.source.empty() ? "" : " (configured at " + group.isolation.source + ")";
+    throw PluginError(who + ": initialize failed: " + (err[0] ? err : "no message") + where);
+  }
+}
+
+PluginStrategy::~PluginStrategy() {
+  if (instance_) plugin_->descriptor().destroy(instance_);
+}
+
+bool PluginStrategy::evaluate(const IsolationEpoch& e, IsolationOutput& out, std::string& error) {
+  fdi_epoch ep{};
+  ep.k = static_cast<uint64_t>(e.k);
+  ep.main_deg_s = e.main;
+  ep.main_active = e.active;
+  ep.helper_deg_s = e.helper;
+  ep.fault_detected = e.detected ? 1 : 0;
+  ep.detection_statistic_deg_s = e.statistic_deg_s;
+  fdi_decision d{};
+  d.accused = -1;
+  d.isolated = -1;
+  char err[256] = "";
+  if (plugin_->descriptor().evaluate(instance_, &ep, &d, err, sizeof err) != 0) {
+    error = err[0] ? err : "evaluate failed without a message";
+    return false;
+  }
+  if (d.isolated < -1 || d.isolated > n_main_ || d.accused < -1 || d.accused > n_main_) {
+    error = "returned channel out of range (accused " + std::to_string(d.accused) + ", isolated " +
+            std::to_string(d.isolated) + ")";
+    return false;
+  }
+  out.accused = d.accused;
+  out.isolated = d.isolated;
+  out.confirmations = d.confirmations;
+  out.confidence = d.confidence;
+  out.helper_good_mask = d.helper_good_mask;
+  out.helper_value_deg_s = d.helper_value_deg_s;
+  out.helper_fault = (d.flags & FDI_DECISION_HELPER_FAULT) != 0;
+  return true;
+}
+
+void PluginStrategy::reset() { plugin_->descriptor().reset(instance_); }
+
+StrategyFactory make_strategy_factory(const GroupModel& group) {
+  if (group.isolation.plugin.empty()) throw PluginError("group '" + group.name + "' names no isolation plugin");
+  auto plugin = load_plugin(group.isolation.plugin);
+  PluginStrategy probe(plugin, group);  // initialize once now, so that config errors surface at set-up
+  return [plugin, group]() -> std::unique_ptr<IsolationStrategy> { return std::make_unique<PluginStrategy>(plugin, group); };
+}
+
+}  // namespace fdi
