@@ -1,6 +1,7 @@
 #include "fdi/geometry.hpp"
 
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "fdi/error.hpp"
@@ -77,6 +78,67 @@ double condition_number(const Eigen::MatrixXd& m) {
   const auto& s = svd.singularValues();
   if (s.size() == 0 || s(s.size() - 1) <= 0.0) return std::numeric_limits<double>::infinity();
   return s(0) / s(s.size() - 1);
+}
+
+double worst_triad_condition(const MatrixX3& h) {
+  double worst = 0.0;
+  const int n = static_cast<int>(h.rows());
+  for (int a = 0; a < n; ++a)
+    for (int b = a + 1; b < n; ++b)
+      for (int c = b + 1; c < n; ++c) {
+        Eigen::Matrix3d t;
+        t.row(0) = h.row(a);
+        t.row(1) = h.row(b);
+        t.row(2) = h.row(c);
+        worst = std::max(worst, condition_number(t));
+      }
+  return worst;
+}
+
+Eigen::Vector3d suggest_helper_axis(const MatrixX3& mains, double* worst_condition) {
+  MatrixX3 all(mains.rows() + 1, 3);
+  all.topRows(mains.rows()) = mains;
+  auto score = [&](const Eigen::Vector3d& a) {
+    all.row(mains.rows()) = a.normalized().transpose();
+    return worst_triad_condition(all);
+  };
+  // Fibonacci points on the upper hemisphere (an axis and its opposite are equivalent)
+  const int samples = 3000;
+  const double golden = units::kPi * (3.0 - std::sqrt(5.0));
+  Eigen::Vector3d best(0, 0, 1);
+  double best_score = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < samples; ++i) {
+    const double z = 1.0 - (i + 0.5) / samples;
+    const double r = std::sqrt(1.0 - z * z);
+    const Eigen::Vector3d a(r * std::cos(golden * i), r * std::sin(golden * i), z);
+    const double sc = score(a);
+    if (sc < best_score) {
+      best_score = sc;
+      best = a;
+    }
+  }
+  // local refinement: coordinate steps that shrink
+  for (double step = 0.02; step > 1e-7; step *= 0.5) {
+    bool improved = true;
+    while (improved) {
+      improved = false;
+      for (int d = 0; d < 3; ++d)
+        for (double sgn : {-1.0, 1.0}) {
+          Eigen::Vector3d a = best;
+          a(d) += sgn * step;
+          a.normalize();
+          const double sc = score(a);
+          if (sc < best_score - 1e-12) {
+            best_score = sc;
+            best = a;
+            improved = true;
+          }
+        }
+    }
+  }
+  if (best(2) < 0) best = -best;
+  if (worst_condition) *worst_condition = best_score;
+  return best.normalized();
 }
 
 std::vector<GeometryProblem> geometry_problems(const MatrixX3& h) {

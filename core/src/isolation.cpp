@@ -37,7 +37,8 @@ TriadIsolator::TriadIsolator(const MatrixX3& h, int helper_index, TriadRuleParam
         const bool ct = contains(t, k);
         const bool cu = contains(u, k);
         if (!ct && !cu) pairs_without_[k].push_back({t, u});
-        if (ct && cu) pairs_with_[k].push_back({t, u});
+        const bool take = params_.phi_pairs == PhiPairs::both_contain_k ? (ct && cu) : (ct != cu);
+        if (take) pairs_with_[k].push_back({t, u});
       }
 }
 

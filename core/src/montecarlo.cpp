@@ -5,6 +5,7 @@
 
 #include "fdi/detection.hpp"
 #include "fdi/error.hpp"
+#include "fdi/pipeline.hpp"
 
 namespace fdi {
 
@@ -85,6 +86,85 @@ TrialOutcome run_detection_trial(const DetectionTrial& trial, std::uint64_t seed
     out.alarm_before_onset[i] = max_before > trial.taus_deg_s[i];
   out.max_statistic = max_all;
   return out;
+}
+
+namespace {
+/// Wraps a borrowed strategy so that the pipeline can own "it" for one run.
+class BorrowedStrategy final : public IsolationStrategy {
+ public:
+  explicit BorrowedStrategy(IsolationStrategy& s) : s_(s) {}
+  bool evaluate(const IsolationEpoch& e, IsolationOutput& o, std::string& err) override { return s_.evaluate(e, o, err); }
+  void reset() override { s_.reset(); }
+  const std::string& name() const override { return s_.name(); }
+
+ private:
+  IsolationStrategy& s_;
+};
+}  // namespace
+
+IsolationOutcome run_isolation_trial(const IsolationTrial& trial, IsolationStrategy& strategy, std::uint64_t seed) {
+  const GroupModel& g = trial.group;
+  const double dt = g.dt_s();
+  const long epochs = std::lround(trial.duration_s / dt);
+  SensorArray mains(g.h, g.sensors, dt, seed);
+  mains.add_fault(trial.fault, seed);
+  const int nh = g.helper_count;
+  std::unique_ptr<SensorArray> helpers;
+  if (nh > 0) {
+    MatrixX3 hh(nh, 3);
+    for (int i = 0; i < nh; ++i) hh.row(i) = g.helper_axis.transpose();
+    helpers = std::make_unique<SensorArray>(hh, std::vector<SensorSpec>(static_cast<std::size_t>(nh), g.helper_spec), dt,
+                                            derive_seed(seed, 0xA0C5ULL));
+  }
+  strategy.reset();
+  FdiPipeline pipe(g, std::make_unique<BorrowedStrategy>(strategy));
+  IsolationOutcome out;
+  out.onset_k = onset_index(trial.fault.onset_s, dt);
+  std::vector<double> raw(static_cast<std::size_t>(g.h.rows()));
+  std::vector<double> hraw(static_cast<std::size_t>(nh));
+  const bool zero_truth = trial.trajectory.kind == Trajectory::Kind::zero;
+  for (long k = 0; k < epochs; ++k) {
+    const Eigen::Vector3d w = zero_truth ? Eigen::Vector3d::Zero() : trial.trajectory.at(static_cast<double>(k) * dt);
+    mains.sample(k, w, raw.data());
+    if (helpers) helpers->sample(k, w, hraw.data());
+    const PipelineOutput& o = pipe.step(k, raw.data(), hraw.data());
+    if (!o.ready) continue;
+    if (out.detect_k < 0 && o.alarm) out.detect_k = k;
+    if (o.strategy_disabled && o.isolated_now < 0) {
+      out.strategy_error = true;
+      out.error = o.strategy_error;
+      break;
+    }
+    if (o.isolated_now >= 0) {
+      out.isolate_k = k;
+      out.isolated = o.isolated_now;
+      break;
+    }
+  }
+  return out;
+}
+
+IsolationSummary summarize_isolation(const IsolationTrial& trial, const std::vector<IsolationOutcome>& outcomes) {
+  IsolationSummary s;
+  const double dt = trial.group.dt_s();
+  for (const auto& o : outcomes) {
+    ++s.runs;
+    if (o.strategy_error) ++s.strategy_errors;
+    if (o.isolated < 0) continue;
+    if (o.isolated == trial.fault.channel && o.isolate_k >= o.onset_k) {
+      ++s.correct;
+      const double d = detection_delay_s(o.isolate_k, o.onset_k, dt);
+      s.delay_s.add(d);
+      if (trial.fault.type == FaultType::ramp) s.magnitude_at_isolation_deg_s.add(trial.fault.slope_deg_s2 * d);
+    } else {
+      ++s.wrong;
+    }
+  }
+  if (s.runs > 0) {
+    s.cp_correct = clopper_pearson(s.correct, s.runs);
+    s.cp_wrong = clopper_pearson(s.wrong, s.runs);
+  }
+  return s;
 }
 
 DetectionSummary summarize_detection(const DetectionTrial& trial, const std::vector<TrialOutcome>& outcomes,

@@ -19,7 +19,7 @@ class TriadStrategy {
  public:
   std::string initialize(const fdi_group_info& g) {
     Params p(g);
-    std::set<std::string> allowed = {"kappa", "eps_deg_s", "phi_deg_s"};
+    std::set<std::string> allowed = {"kappa", "eps_deg_s", "phi_deg_s", "phi_pairs"};
     if (kind == Fifth::knn_cluster) allowed.insert({"k_neighbors", "rho_deg_s"});
     if (auto e = p.unknown_keys(allowed); !e.empty()) return e;
     double kappa = 10, eps = 0, phi = 0;
@@ -32,6 +32,12 @@ class TriadStrategy {
       if (auto e = p.number("rho_deg_s", rho, 1e-12, 1e6); !e.empty()) return e;
       k_neighbors_ = static_cast<int>(k);
       rho_ = rho;
+    }
+    fdi::PhiPairs pairs = fdi::PhiPairs::one_contains_k;
+    if (const char* v = p.find("phi_pairs")) {
+      const std::string s = v;
+      if (s == "both_contain_k") pairs = fdi::PhiPairs::both_contain_k;
+      else if (s != "one_contains_k") return "key 'phi_pairs': expected one_contains_k or both_contain_k, got '" + s + "'";
     }
     fdi::MatrixX3 h(5, 3);
     if (kind == Fifth::five_principal) {
@@ -53,7 +59,7 @@ class TriadStrategy {
       helper_index_ = 4;
     }
     n_helper_ = static_cast<int>(g.n_helper);
-    isolator_ = std::make_unique<fdi::TriadIsolator>(h, helper_index_, fdi::TriadRuleParams{static_cast<int>(kappa), eps, phi});
+    isolator_ = std::make_unique<fdi::TriadIsolator>(h, helper_index_, fdi::TriadRuleParams{static_cast<int>(kappa), eps, phi, pairs});
     return "";
   }
 

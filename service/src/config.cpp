@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "fdi/error.hpp"
+#include "fdi/plugin_host.hpp"
 #include "fdi/units.hpp"
 
 namespace fdi::config {
@@ -313,8 +314,23 @@ FilterSpec filters_from(const Cursor& c) {
   return f;
 }
 
+/// The isolation subtree minus 'plugin', as dotted key -> scalar text, for the plugin.
+void flatten_params(const YAML::Node& n, const std::string& prefix, std::vector<std::pair<std::string, std::string>>& out) {
+  if (n.IsMap()) {
+    for (auto it = n.begin(); it != n.end(); ++it) {
+      const std::string k = it->first.Scalar();
+      if (prefix.empty() && k == "plugin") continue;
+      flatten_params(it->second, join_key(prefix, k), out);
+    }
+  } else if (n.IsSequence()) {
+    for (std::size_t i = 0; i < n.size(); ++i) flatten_params(n[i], prefix + "[" + std::to_string(i) + "]", out);
+  } else if (n.IsScalar()) {
+    out.emplace_back(prefix, n.Scalar());
+  }
+}
+
 GroupModel group_from(const Cursor& c) {
-  c.allow_only({"name", "sample_rate_hz", "geometry", "sensors", "filters", "detection"});
+  c.allow_only({"name", "sample_rate_hz", "geometry", "sensors", "filters", "detection", "helper", "isolation"});
   GroupModel g;
   g.name = c.at("name").text();
   if (auto r = c.opt("sample_rate_hz")) g.sample_rate_hz = r->positive();
@@ -340,6 +356,30 @@ GroupModel group_from(const Cursor& c) {
     if (auto t = d->opt("tau_deg_s")) g.tau_deg_s = t->positive();
   }
   if (g.h.rows() < 4) c.at("geometry").fail("detection needs at least 4 channels");
+  if (auto hc = c.opt("helper")) {
+    hc->allow_only({"count", "axis", "model"});
+    g.helper_count = static_cast<int>(hc->at("count").integer(1, 63));
+    const Cursor ax = hc->at("axis");
+    if (ax.is_map()) {
+      ax.allow_only({"azimuth_deg", "elevation_deg"});
+      g.helper_axis = axis_from_az_el_deg(ax.at("azimuth_deg").number(), ax.at("elevation_deg").number());
+    } else {
+      const auto v = ax.items();
+      if (v.size() != 3) ax.fail("expected [x, y, z] or {azimuth_deg, elevation_deg}");
+      for (int i = 0; i < 3; ++i) g.helper_axis(i) = v[static_cast<std::size_t>(i)].number();
+      const double norm = g.helper_axis.norm();
+      if (std::abs(norm - 1.0) > 1e-6) ax.fail("the axis must be a unit vector (norm " + std::to_string(norm) + ")");
+    }
+    g.helper_spec = model_ref(hc->at("model"));
+    const auto problems = geometry_problems(g.h_with_helper());
+    if (!problems.empty()) ax.fail("with the helper as sensor " + std::to_string(g.h.rows() + 1) + ": " + problems.front().message);
+  }
+  if (auto iso = c.opt("isolation")) {
+    iso->require_map();
+    g.isolation.plugin = iso->at("plugin").text();
+    g.isolation.source = iso->source().file + ":" + std::to_string(iso->line());
+    flatten_params(iso->node(), "", g.isolation.params);
+  }
   return g;
 }
 
@@ -511,7 +551,15 @@ FileKind validate_file(const std::string& path) {
     return FileKind::sensor_model;
   }
   if (kind == "group") {
-    group_from(c);
+    const GroupModel g = group_from(c);
+    if (!g.isolation.plugin.empty()) {
+      try {
+        make_strategy_factory(g);
+      } catch (const PluginError& e) {
+        const Cursor iso = c.at("isolation");
+        throw ConfigError(path, iso.at("plugin").line(), "group.isolation.plugin", e.what());
+      }
+    }
     return FileKind::group;
   }
   if (kind == "experiment") {

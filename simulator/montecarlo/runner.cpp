@@ -18,10 +18,11 @@ double monotonic_seconds() {
   return std::chrono::duration<double>(clock::now().time_since_epoch()).count();
 }
 
-std::vector<std::vector<TrialOutcome>> run_trials(const std::vector<DetectionTrial>& trials, long runs,
-                                                  std::uint64_t seed, int threads, const ProgressFn& progress) {
-  std::vector<std::vector<TrialOutcome>> out(trials.size(), std::vector<TrialOutcome>(static_cast<std::size_t>(runs)));
-  const long total = static_cast<long>(trials.size()) * runs;
+namespace {
+/// Runs job(t, r) for every trial t and run r on a pool of threads; progress from this thread.
+template <class Job>
+void run_pool(std::size_t n_trials, long runs, int threads, const ProgressFn& progress, Job run_one) {
+  const long total = static_cast<long>(n_trials) * runs;
   std::atomic<long> next{0};
   std::atomic<long> done{0};
   std::mutex mu;
@@ -34,7 +35,7 @@ std::vector<std::vector<TrialOutcome>> run_trials(const std::vector<DetectionTri
       const auto t = static_cast<std::size_t>(job / runs);
       const long r = job % runs;
       try {
-        out[t][static_cast<std::size_t>(r)] = run_detection_trial(trials[t], run_seed(seed, static_cast<std::uint64_t>(r)));
+        run_one(t, r);
       } catch (...) {
         std::lock_guard<std::mutex> lock(mu);
         if (!error) error = std::current_exception();
@@ -63,6 +64,26 @@ std::vector<std::vector<TrialOutcome>> run_trials(const std::vector<DetectionTri
   for (auto& th : pool) th.join();
   if (error) std::rethrow_exception(error);
   if (progress) progress(total, total);
+}
+}  // namespace
+
+std::vector<std::vector<TrialOutcome>> run_trials(const std::vector<DetectionTrial>& trials, long runs,
+                                                  std::uint64_t seed, int threads, const ProgressFn& progress) {
+  std::vector<std::vector<TrialOutcome>> out(trials.size(), std::vector<TrialOutcome>(static_cast<std::size_t>(runs)));
+  run_pool(trials.size(), runs, threads, progress, [&](std::size_t t, long r) {
+    out[t][static_cast<std::size_t>(r)] = run_detection_trial(trials[t], run_seed(seed, static_cast<std::uint64_t>(r)));
+  });
+  return out;
+}
+
+std::vector<std::vector<IsolationOutcome>> run_isolation_trials(const std::vector<IsolationTrial>& trials,
+                                                                const std::vector<StrategyFactory>& factories, long runs,
+                                                                std::uint64_t seed, int threads, const ProgressFn& progress) {
+  std::vector<std::vector<IsolationOutcome>> out(trials.size(), std::vector<IsolationOutcome>(static_cast<std::size_t>(runs)));
+  run_pool(trials.size(), runs, threads, progress, [&](std::size_t t, long r) {
+    auto strategy = factories[t]();
+    out[t][static_cast<std::size_t>(r)] = run_isolation_trial(trials[t], *strategy, run_seed(seed, static_cast<std::uint64_t>(r)));
+  });
   return out;
 }
 

@@ -17,6 +17,12 @@ std::vector<std::vector<TrialOutcome>> run_trials(const std::vector<DetectionTri
                                                   std::uint64_t seed, int threads,
                                                   const ProgressFn& progress = {});
 
+/// Isolation runs: factories[j] makes the strategy for trials[j] (one instance per run).
+std::vector<std::vector<IsolationOutcome>> run_isolation_trials(const std::vector<IsolationTrial>& trials,
+                                                                const std::vector<StrategyFactory>& factories, long runs,
+                                                                std::uint64_t seed, int threads,
+                                                                const ProgressFn& progress = {});
+
 /// A progress bar on stderr when it is a terminal; silent otherwise.
 class ProgressBar {
  public:

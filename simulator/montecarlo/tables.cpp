@@ -11,6 +11,8 @@
 #include <map>
 #include <stdexcept>
 
+#include "fdi/plugin_host.hpp"
+
 namespace fdi::mc {
 
 // Generated at build time from tests/data/thesis/*.csv (cmake/FdiEmbed.cmake).
@@ -59,6 +61,34 @@ const std::vector<TableSpec>& table_specs() {
     for (int i = 0; i < 4; ++i) {
       s.push_back({"A." + std::to_string(40 + i), rd5[i], K::ramp_detection, "five_main", 120, 20, T::zero, 0.0});
     }
+    // Isolation tables: run length and onset are not stated by the thesis (docs/isolation.md).
+    const double si_run = 60, ri_run = 1820, onset = 20;
+    s.push_back({"4.3", "table_4_3_aux_wrong_isolation_eps_phi.csv", K::wrong_isolation, "aux_sensor", si_run, onset, T::zero, 0.0});
+    s.push_back({"4.4", "table_4_4_aux_wrong_isolation_matrix_long.csv", K::wrong_isolation, "aux_sensor", si_run, onset, T::zero, 0.0});
+    s.push_back({"4.5", "table_4_5_five_main_wrong_isolation_matrix_long.csv", K::wrong_isolation, "five_principal", si_run, onset, T::zero, 0.01});
+    s.push_back({"4.6", "table_4_6_five_main_step_isolation_eps_0.0005.csv", K::step_isolation, "five_principal", si_run, onset, T::zero, 0.01});
+    s.push_back({"4.7", "table_4_7_five_main_step_isolation_eps_0.0001.csv", K::step_isolation, "five_principal", si_run, onset, T::zero, 0.01});
+    s.push_back({"4.8", "table_4_8_five_main_ramp_isolation_eps_0.0005.csv", K::ramp_isolation, "five_principal", ri_run, onset, T::zero, 0.01});
+    s.push_back({"4.9", "table_4_9_five_main_ramp_isolation_eps_0.0001.csv", K::ramp_isolation, "five_principal", ri_run, onset, T::zero, 0.01});
+    const char* aux_si[] = {"0.0125", "0.0100", "0.0075", "0.0050", "0.0025"};
+    for (int i = 0; i < 5; ++i)
+      s.push_back({"A." + std::to_string(9 + i), std::string("table_a_") + (9 + i < 10 ? "0" : "") + std::to_string(9 + i) +
+                   "_aux_step_isolation_eps_" + aux_si[i] + ".csv", K::step_isolation, "aux_sensor", si_run, onset, T::zero, 0.0});
+    const char* aux_ri[] = {"0.0125", "0.0100", "0.0075", "0.0050", "0.0025", "0.0020"};
+    for (int i = 0; i < 6; ++i)
+      s.push_back({"A." + std::to_string(14 + i), "table_a_" + std::to_string(14 + i) + "_aux_ramp_isolation_eps_" + aux_ri[i] + ".csv",
+                   K::ramp_isolation, "aux_sensor", ri_run, onset, T::zero, 0.0});
+    const char* cl_wi[] = {"0.0025", "0.0050", "0.0075", "0.0100"};
+    for (int i = 0; i < 4; ++i)
+      s.push_back({"A." + std::to_string(20 + i), "table_a_" + std::to_string(20 + i) + "_cluster_wrong_isolation_eps_" + cl_wi[i] + ".csv",
+                   K::wrong_isolation, "knn_cluster", si_run, onset, T::zero, 0.0});
+    const char* cl_phi[] = {"0.0200", "0.0500", "0.1000", "0.1500", "0.2000", "0.2500"};
+    for (int i = 0; i < 6; ++i)
+      s.push_back({"A." + std::to_string(24 + i), "table_a_" + std::to_string(24 + i) + "_cluster_step_isolation_phi_" + cl_phi[i] + ".csv",
+                   K::step_isolation, "knn_cluster", si_run, onset, T::zero, 0.0});
+    for (int i = 0; i < 6; ++i)
+      s.push_back({"A." + std::to_string(30 + i), "table_a_" + std::to_string(30 + i) + "_cluster_ramp_isolation_phi_" + cl_phi[i] + ".csv",
+                   K::ramp_isolation, "knn_cluster", ri_run, onset, T::zero, 0.0});
     return s;
   }();
   return specs;
@@ -101,8 +131,138 @@ long Reproduction::unexplained_mismatches() const {
   return n;
 }
 
+namespace {
+
+void set_param(GroupModel& g, const std::string& key, const std::string& value) {
+  if (value.empty()) return;
+  for (auto& [k, v] : g.isolation.params)
+    if (k == key) {
+      v = value;
+      return;
+    }
+  g.isolation.params.emplace_back(key, value);
+}
+
+Reproduction reproduce_isolation(const TableSpec& spec, const GroupModel& base, long runs, std::uint64_t seed,
+                                 int threads, const ProgressFn& progress) {
+  Reproduction rep;
+  rep.spec = spec;
+  rep.runs = runs;
+  rep.seed = seed;
+  rep.thesis = thesis_table(spec);
+  const CsvTable& th = rep.thesis;
+  const bool wi = spec.kind == TableKind::wrong_isolation;
+  const bool ramp = spec.kind == TableKind::ramp_isolation;
+  const char* rate_col = wi ? "wrong_isolation_pct" : "correct_isolation_pct";
+  std::vector<IsolationTrial> trials;
+  std::vector<StrategyFactory> factories;
+  std::vector<bool> skip(th.rows.size(), false);
+  for (std::size_t r = 0; r < th.rows.size(); ++r) {
+    GroupModel g = base;
+    auto opt = [&](const char* col) { return th.col(col) >= 0 ? th.cell(r, col) : std::string(); };
+    set_param(g, "kappa", opt("kappa"));
+    set_param(g, "eps_deg_s", opt("eps_deg_s"));
+    set_param(g, "phi_deg_s", opt("phi_deg_s"));
+    set_param(g, "k_neighbors", opt("k_neighbors"));
+    set_param(g, "rho_deg_s", opt("rho_deg_s"));
+    if (!opt("tau_deg_s").empty()) g.tau_deg_s = parse_number(opt("tau_deg_s"));
+    // matrix tables print NA (empty) for the cells they did not run (eps > phi)
+    if (th.cell(r, rate_col).empty()) skip[r] = true;
+    IsolationTrial t;
+    t.group = g;
+    t.trajectory.kind = spec.trajectory;
+    t.duration_s = spec.duration_s;
+    t.fault.type = ramp ? FaultType::ramp : FaultType::step;
+    t.fault.channel = 0;
+    t.fault.onset_s = spec.onset_s;
+    // wrong-isolation tables use the smallest always-detected step, 4e-5 deg/s (sec. 4.3.1)
+    const std::string mag = opt("fault_magnitude_deg_s");
+    t.fault.magnitude_deg_s = mag.empty() ? 4e-5 : parse_number(mag);
+    if (ramp) t.fault.slope_deg_s2 = parse_number(th.cell(r, "ramp_slope_deg_s2"));
+    trials.push_back(t);
+  }
+  // Rows not run get one dummy run each; their outputs stay empty.
+  std::vector<IsolationTrial> run_trials_;
+  std::vector<std::size_t> index(trials.size(), 0);
+  for (std::size_t r = 0; r < trials.size(); ++r) {
+    if (skip[r]) continue;
+    index[r] = run_trials_.size();
+    run_trials_.push_back(trials[r]);
+    factories.push_back(make_strategy_factory(trials[r].group));
+  }
+  const auto outcomes = run_isolation_trials(run_trials_, factories, runs, seed, threads, progress);
+  rep.ours.header = th.header;
+  auto fmt_delay = [&](double v) { return fmt(ramp ? "%.3E" : "%.5f", v); };
+  for (std::size_t r = 0; r < th.rows.size(); ++r) {
+    std::vector<std::string> row = th.rows[r];
+    auto set = [&](const char* name, const std::string& v) {
+      const int c = th.col(name);
+      if (c >= 0) row[static_cast<std::size_t>(c)] = v;
+    };
+    RowComparison cmp;
+    const std::string key = ramp ? th.cell(r, "ramp_slope_deg_s2")
+                            : wi ? "eps=" + th.cell(r, "eps_deg_s") + ",phi=" + th.cell(r, "phi_deg_s")
+                                 : th.cell(r, "fault_magnitude_deg_s");
+    cmp.label = (ramp ? "slope=" : wi ? "" : "step=") + key;
+    IsolationSummary s;
+    if (!skip[r]) {
+      s = summarize_isolation(run_trials_[index[r]], outcomes[index[r]]);
+      set("n_runs", std::to_string(runs));
+      const double ours_pct = 100.0 * static_cast<double>(wi ? s.wrong : s.correct) / static_cast<double>(s.runs);
+      const Interval ci = wi ? s.cp_wrong : s.cp_correct;
+      set(rate_col, fmt("%.2f", ours_pct));
+      if (!wi) set("wrong_isolation_pct", fmt("%.2f", 100.0 * static_cast<double>(s.wrong) / static_cast<double>(s.runs)));
+      set("cp_low_pct", fmt("%.2f", 100.0 * ci.low));
+      set("cp_high_pct", fmt("%.2f", 100.0 * ci.high));
+      const bool any = s.correct > 0;
+      set("mean_delay_s", any ? fmt_delay(s.delay_s.mean()) : "");
+      set("std_delay_s", s.correct > 1 ? fmt_delay(s.delay_s.stddev()) : "");
+      set("magnitude_at_isolation_deg_s", ramp && any ? fmt("%.4f", s.magnitude_at_isolation_deg_s.mean()) : "");
+      cmp.has_rate = th.col("cp_low_pct") >= 0 && !th.cell(r, "cp_low_pct").empty();
+      cmp.ours_pct = ours_pct;
+      cmp.ours_lo = 100.0 * ci.low;
+      cmp.ours_hi = 100.0 * ci.high;
+      cmp.thesis_pct = parse_number(th.cell(r, rate_col));
+      if (cmp.has_rate) {
+        cmp.thesis_lo = parse_number(th.cell(r, "cp_low_pct"));
+        cmp.thesis_hi = parse_number(th.cell(r, "cp_high_pct"));
+        cmp.rate_ok = intervals_overlap(cmp.ours_lo, cmp.ours_hi, cmp.thesis_lo, cmp.thesis_hi);
+      } else {
+        // no printed interval (table 4.4): compare with the interval of the printed rate
+        const long x = std::lround(cmp.thesis_pct * 3.0);
+        const Interval t = clopper_pearson(x, 300);
+        cmp.thesis_lo = 100.0 * t.low;
+        cmp.thesis_hi = 100.0 * t.high;
+        cmp.has_rate = true;
+        cmp.rate_ok = intervals_overlap(cmp.ours_lo, cmp.ours_hi, cmp.thesis_lo, cmp.thesis_hi);
+      }
+      if (!wi && any && th.col("mean_delay_s") >= 0) {
+        const double td = parse_number(th.cell(r, "mean_delay_s"));
+        const double ts = parse_number(th.cell(r, "std_delay_s"));
+        const double tn = std::round(parse_number(th.cell(r, "correct_isolation_pct")) * 3.0);
+        if (std::isfinite(td) && tn >= 2 && std::isfinite(ts)) {
+          cmp.has_delay = true;
+          cmp.ours_delay_s = s.delay_s.mean() + spec.thesis_delay_offset_s;
+          cmp.thesis_delay_s = td;
+          cmp.delay_tol_s = delay_tolerance_s(td, ts, tn);
+          cmp.delay_ok = std::abs(cmp.ours_delay_s - td) <= cmp.delay_tol_s;
+        }
+      }
+    } else {
+      cmp.label += " (not run: NA in the thesis)";
+    }
+    rep.isolation_summaries.push_back(s);
+    rep.ours.rows.push_back(std::move(row));
+    rep.rows.push_back(cmp);
+  }
+  return rep;
+}
+
+}  // namespace
+
 Reproduction reproduce_table(const TableSpec& spec, const GroupModel& group, long runs, std::uint64_t seed,
                              int threads, const ProgressFn& progress) {
+  if (is_isolation(spec.kind)) return reproduce_isolation(spec, group, runs, seed, threads, progress);
   Reproduction rep;
   rep.spec = spec;
   rep.runs = runs;

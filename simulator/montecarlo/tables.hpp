@@ -11,13 +11,14 @@
 
 namespace fdi::mc {
 
-enum class TableKind { false_alarm, step_detection, ramp_detection };
+enum class TableKind { false_alarm, step_detection, ramp_detection, wrong_isolation, step_isolation, ramp_isolation };
+inline bool is_isolation(TableKind k) { return k == TableKind::wrong_isolation || k == TableKind::step_isolation || k == TableKind::ramp_isolation; }
 
 struct TableSpec {
   std::string id;        // "4.1", "A.36", ...
   std::string file;      // embedded CSV name
   TableKind kind;
-  std::string group;     // "four_main" or "five_main": configs/groups/<group>.yaml
+  std::string group;     // configs/groups/<group>.yaml: four_main, five_main, aux_sensor, knn_cluster, five_principal
   double duration_s;     // digest sec. 8: 600 s FA, 60 s SD, 120 s RD
   double onset_s;        // 20 s for SD/RD
   Trajectory::Kind trajectory;
@@ -59,7 +60,8 @@ struct Reproduction {
   CsvTable thesis;
   CsvTable ours;  // same columns as the thesis CSV
   std::vector<RowComparison> rows;
-  std::vector<DetectionSummary> summaries;  // one per row
+  std::vector<DetectionSummary> summaries;  // one per row (detection tables)
+  std::vector<IsolationSummary> isolation_summaries;  // one per row (isolation tables)
   long unexplained_mismatches() const;
 };
 

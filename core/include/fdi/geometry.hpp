@@ -31,6 +31,13 @@ double condition_number(const Eigen::MatrixXd& m);
 /// Absolute determinant below which three unit axes count as coplanar.
 inline constexpr double kCoplanarDetTolerance = 1e-6;
 
+/// Largest 2-norm condition number over every triad of h (rows taken 3 at a time).
+double worst_triad_condition(const MatrixX3& h);
+
+/// The 5th axis that minimises the worst triad condition number of [mains; axis]
+/// (deterministic search: a Fibonacci sphere, then local refinement). Returns a unit vector.
+Eigen::Vector3d suggest_helper_axis(const MatrixX3& mains, double* worst_condition = nullptr);
+
 struct GeometryProblem {
   std::vector<int> sensors;  // 1-based sensor numbers involved
   std::string message;

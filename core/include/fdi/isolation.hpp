@@ -44,10 +44,18 @@ class IsolationStrategy {
 };
 using StrategyFactory = std::function<std::unique_ptr<IsolationStrategy>()>;
 
+/// Which triad pairs eq. 3.7 takes its maximum over (docs/isolation.md).
+enum class PhiPairs {
+  both_contain_k,  // literal formula: k not in {i, j, m, n} for both triads
+  one_contains_k,  // the text's "differences that involve a measurement with sensor k":
+                   // one triad with k against one without; fits tables 4.6-4.7
+};
+
 struct TriadRuleParams {
   int kappa = 10;          // confirmations
   double eps_deg_s = 0.0;  // eq. 3.6: triads without k agree within eps
   double phi_deg_s = 0.0;  // eq. 3.7: triads with k disagree by more than phi
+  PhiPairs phi_pairs = PhiPairs::one_contains_k;
 };
 
 /// The triad rule over 5 channels (4 mains + helper, or 5 mains). For every candidate k:

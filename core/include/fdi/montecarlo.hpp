@@ -9,6 +9,7 @@
 #include "fdi/faults.hpp"
 #include "fdi/filters.hpp"
 #include "fdi/geometry.hpp"
+#include "fdi/isolation.hpp"
 #include "fdi/sensor_model.hpp"
 #include "fdi/statistics.hpp"
 #include "fdi/trajectory.hpp"
@@ -84,6 +85,38 @@ struct DetectionSummary {
   RunningStats magnitude_at_detection_deg_s;  // ramp: slope * delay (as the thesis reports)
   double rate() const { return runs ? static_cast<double>(detections) / static_cast<double>(runs) : 0.0; }
 };
+
+/// One isolation run (protocols WI / SI / RI): detection on the mains, then the strategy
+/// (only after detection), stopped at the first isolation.
+struct IsolationTrial {
+  GroupModel group;   // with helper and isolation settings
+  Trajectory trajectory;
+  double duration_s = 60.0;
+  FaultSpec fault;
+};
+
+struct IsolationOutcome {
+  long onset_k = 0;
+  long detect_k = -1;    // first alarm (any time)
+  long isolate_k = -1;   // first isolation (any time)
+  int isolated = -1;     // channel isolated (group.h.rows() = the helper)
+  bool strategy_error = false;
+  std::string error;
+};
+
+IsolationOutcome run_isolation_trial(const IsolationTrial& trial, IsolationStrategy& strategy, std::uint64_t seed);
+
+struct IsolationSummary {
+  long runs = 0;
+  long correct = 0;
+  long wrong = 0;            // a healthy main or the helper isolated
+  long strategy_errors = 0;
+  Interval cp_correct{0, 0};
+  Interval cp_wrong{0, 0};
+  RunningStats delay_s;      // over correct isolations
+  RunningStats magnitude_at_isolation_deg_s;  // ramp: slope * delay
+};
+IsolationSummary summarize_isolation(const IsolationTrial& trial, const std::vector<IsolationOutcome>& outcomes);
 
 /// Folds the outcomes for threshold index tau_index of a trial.
 DetectionSummary summarize_detection(const DetectionTrial& trial,

@@ -1,0 +1,18 @@
+# Five main gyros on the Class I cone: the costly baseline (thesis sec. 4.5). Detection uses
+# the 5 leave-one-out groups; isolation the same triad rule as aux_sensor, over 5 mains.
+group:
+  name: five_principal
+  sample_rate_hz: 100
+  geometry:
+    preset: class_i_cone
+    n: 5
+  sensors:
+    model: ../sensors/main_eg1300.yaml
+  filters: {median_window: 3, median_z_limit: 1.0, wma_half_width: 2}
+  detection:
+    tau_deg_s: 4.0e-5
+  isolation:
+    plugin: five_principal
+    kappa: 10
+    eps_deg_s: 0.0001     # table 4.7
+    phi_deg_s: 0.0005

@@ -1,0 +1,126 @@
+// fdi-geometry: geometry report of a sensor group (GDOP, triad conditioning, coplanarity,
+// isolability of each single-sensor fault), and a suggested 5th axis.
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <string>
+
+#include "fdi/config.hpp"
+#include "fdi/error.hpp"
+#include "fdi/geometry.hpp"
+#include "fdi/isolation.hpp"
+#include "fdi/units.hpp"
+
+using namespace fdi;
+
+namespace {
+const char* kHelp = R"(fdi-geometry - geometry report of a sensor group
+
+Usage: fdi-geometry --config GROUP.yaml [--suggest-axis]
+
+Prints H, GDOP (mains), WGDOP (mains + helper, weights 1/sigma^2), the condition number of
+every triad, any coplanarity problem, and, with 5 channels (4 mains + helper, or 5 mains),
+the isolability of each single-sensor fault under the triad rule (eq. 3.6-3.7): for a unit
+fault in sensor k, the largest spread between triads containing k (what phi is compared
+with), and for a fault in a main, the spread between the four main-only triads (what the
+helper's own eq. 3.6 test compares with eps: the helper-tie factor).
+
+--suggest-axis  proposes the 5th axis that minimises the worst triad condition number.
+Exit status: 0, or 2 on a bad config.
+)";
+
+void print_row(const char* label, const Eigen::RowVector3d& r) {
+  std::printf("  %-10s [% .6f, % .6f, % .6f]\n", label, r(0), r(1), r(2));
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string cfg;
+  bool suggest = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--help" || a == "-h") {
+      std::fputs(kHelp, stdout);
+      return 0;
+    } else if (a == "--config" && i + 1 < argc) {
+      cfg = argv[++i];
+    } else if (a == "--suggest-axis") {
+      suggest = true;
+    } else {
+      std::fprintf(stderr, "fdi-geometry: unknown argument '%s'\nTry 'fdi-geometry --help'.\n", a.c_str());
+      return 2;
+    }
+  }
+  if (cfg.empty()) {
+    std::fprintf(stderr, "fdi-geometry: --config GROUP.yaml is required\nTry 'fdi-geometry --help'.\n");
+    return 2;
+  }
+  try {
+    const GroupModel g = config::load_group(cfg);
+    const MatrixX3 all = g.h_with_helper();
+    const int n = static_cast<int>(all.rows());
+    std::printf("group %s: %ld mains%s\n", g.name.c_str(), static_cast<long>(g.h.rows()),
+                g.helper_count ? (", helper x" + std::to_string(g.helper_count) + " on one axis").c_str() : "");
+    for (int i = 0; i < n; ++i) {
+      const std::string label = i < g.h.rows() ? "sensor " + std::to_string(i + 1) : "helper (" + std::to_string(i + 1) + ")";
+      print_row(label.c_str(), all.row(i));
+    }
+    std::printf("GDOP (mains) = %.4f   (minimum for n = %ld: %.4f)\n", gdop(g.h), static_cast<long>(g.h.rows()),
+                3.0 / std::sqrt(static_cast<double>(g.h.rows())));
+    if (g.helper_count) {
+      Eigen::VectorXd w(n);
+      for (int i = 0; i < g.h.rows(); ++i) w(i) = 1.0 / std::pow(g.sensors[static_cast<std::size_t>(i)].noise_sigma_deg_s, 2);
+      w(n - 1) = static_cast<double>(g.helper_count) / std::pow(g.helper_spec.noise_sigma_deg_s, 2);
+      std::printf("WGDOP (mains + helper, W = Cov^-1) = %.4g deg/s; mains alone %.4g deg/s\n", wgdop(all, w),
+                  wgdop(g.h, w.head(g.h.rows())));
+    }
+    std::printf("triad condition numbers:\n");
+    for (int a = 0; a < n; ++a)
+      for (int b = a + 1; b < n; ++b)
+        for (int c = b + 1; c < n; ++c) {
+          Eigen::Matrix3d t;
+          t.row(0) = all.row(a);
+          t.row(1) = all.row(b);
+          t.row(2) = all.row(c);
+          std::printf("  {%d,%d,%d}  %8.3f\n", a + 1, b + 1, c + 1, condition_number(t));
+        }
+    const auto problems = geometry_problems(all);
+    if (problems.empty()) std::printf("coplanarity: none\n");
+    for (const auto& p : problems) std::printf("PROBLEM: %s\n", p.message.c_str());
+    if (n == 5 && problems.empty()) {
+      TriadIsolator iso(all, g.helper_count ? 4 : -1, {10, 1.0, 1.0});
+      std::printf("isolability (unit fault in sensor k):\n  %-8s %22s %28s\n", "sensor", "spread with k (vs phi)",
+                  "main-triad spread (vs eps)");
+      for (int k = 0; k < 5; ++k) {
+        double m[5] = {0, 0, 0, 0, 0};
+        m[k] = 1.0;
+        double without = 0, with = 0;
+        iso.candidate_spreads(m, k, without, with);
+        double main_spread = 0, dummy = 0;
+        if (g.helper_count) iso.candidate_spreads(m, 4, main_spread, dummy);
+        std::printf("  %-8d %22.4f %28s\n", k + 1, with,
+                    g.helper_count && k < 4 ? std::to_string(main_spread).c_str() : "-");
+      }
+    }
+    if (suggest) {
+      if (g.h.rows() != 4) {
+        std::printf("--suggest-axis: needs 4 mains\n");
+      } else {
+        double worst = 0;
+        const Eigen::Vector3d a = suggest_helper_axis(g.h, &worst);
+        const double el = units::rad_to_deg(std::asin(a(2)));
+        const double az = units::rad_to_deg(std::atan2(a(1), a(0)));
+        std::printf("suggested 5th axis: [%.6f, %.6f, %.6f] (azimuth %.3f deg, elevation %.3f deg), worst triad condition %.4f\n",
+                    a(0), a(1), a(2), az, el, worst);
+        if (g.helper_count) std::printf("current 5th axis: worst triad condition %.4f\n", worst_triad_condition(all));
+      }
+    }
+  } catch (const config::ConfigError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
+  }
+  return 0;
+}
