@@ -4,6 +4,8 @@
 #include <limits>
 #include <sstream>
 
+#include <array>
+
 #include "fdi/error.hpp"
 #include "fdi/units.hpp"
 
@@ -95,11 +97,42 @@ double worst_triad_condition(const MatrixX3& h) {
   return worst;
 }
 
-Eigen::Vector3d suggest_helper_axis(const MatrixX3& mains, double* worst_condition) {
+double helper_noise_gain(const MatrixX3& h5) {
+  if (h5.rows() != 5) throw ModelError("helper_noise_gain needs 4 mains + 1 helper");
+  std::vector<std::array<int, 3>> triads;
+  std::vector<Eigen::Vector3d> e;
+  for (int a = 0; a < 5; ++a)
+    for (int b = a + 1; b < 5; ++b)
+      for (int c = b + 1; c < 5; ++c) {
+        triads.push_back({a, b, c});
+        Eigen::Matrix3d t;
+        t.row(0) = h5.row(a);
+        t.row(1) = h5.row(b);
+        t.row(2) = h5.row(c);
+        const Eigen::Matrix3d inv = t.inverse();
+        e.push_back(c == 4 ? Eigen::Vector3d(inv.col(2)) : Eigen::Vector3d::Zero());
+        if (!std::isfinite(inv.norm())) return std::numeric_limits<double>::infinity();
+      }
+  double worst = 0.0;
+  for (int k = 0; k < 4; ++k)
+    for (std::size_t t = 0; t < triads.size(); ++t)
+      for (std::size_t u = t + 1; u < triads.size(); ++u) {
+        auto has = [&](std::size_t i) { return triads[i][0] == k || triads[i][1] == k || triads[i][2] == k; };
+        if (has(t) || has(u)) continue;
+        worst = std::max(worst, (e[t] - e[u]).norm());
+      }
+  return worst;
+}
+
+Eigen::Vector3d suggest_helper_axis(const MatrixX3& mains, double* worst_condition, AxisCriterion criterion) {
   MatrixX3 all(mains.rows() + 1, 3);
   all.topRows(mains.rows()) = mains;
   auto score = [&](const Eigen::Vector3d& a) {
     all.row(mains.rows()) = a.normalized().transpose();
+    if (criterion == AxisCriterion::helper_noise) {
+      const double c = worst_triad_condition(all);
+      return std::isfinite(c) && c < 1e6 ? helper_noise_gain(all) : std::numeric_limits<double>::infinity();
+    }
     return worst_triad_condition(all);
   };
   // Fibonacci points on the upper hemisphere (an axis and its opposite are equivalent)

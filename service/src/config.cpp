@@ -448,7 +448,10 @@ ExperimentConfig experiment_from(const Cursor& c) {
   const std::string p = proto.text();
   if (p == "false_alarm") e.protocol = Protocol::false_alarm;
   else if (p == "detection") e.protocol = Protocol::detection;
-  else proto.fail("unknown protocol '" + p + "' (expected false_alarm or detection)");
+  else if (p == "isolation") e.protocol = Protocol::isolation;
+  else proto.fail("unknown protocol '" + p + "' (expected false_alarm, detection or isolation)");
+  if (e.protocol == Protocol::isolation && e.group.isolation.plugin.empty())
+    gref.fail("an isolation experiment needs a group with an 'isolation: {plugin: ...}' section");
   if (auto r = c.opt("runs")) e.runs = r->integer(1, 10000000);
   if (auto s = c.opt("seed")) e.seed = static_cast<std::uint64_t>(s->integer(0, std::numeric_limits<long>::max()));
   e.duration_s = c.at("duration_s").positive();
@@ -475,7 +478,7 @@ ExperimentConfig experiment_from(const Cursor& c) {
   }
   const auto fault = c.opt("fault");
   if (e.protocol == Protocol::false_alarm && fault) fault->fail("a false_alarm experiment has no fault");
-  if (e.protocol == Protocol::detection) {
+  if (e.protocol != Protocol::false_alarm) {
     if (!fault) c.at("fault");  // throws "missing required key"
     const Cursor& f = *fault;
     f.require_map();

@@ -25,7 +25,9 @@ fault in sensor k, the largest spread between triads containing k (what phi is c
 with), and for a fault in a main, the spread between the four main-only triads (what the
 helper's own eq. 3.6 test compares with eps: the helper-tie factor).
 
---suggest-axis  proposes the 5th axis that minimises the worst triad condition number.
+--suggest-axis  proposes the 5th axis that minimises the worst triad condition number, and
+                the one that minimises the helper-noise gain of eq. 3.6 (what a noisy
+                helper such as a MEMS cluster needs; see docs/isolation.md).
 Exit status: 0, or 2 on a bad config.
 )";
 
@@ -110,9 +112,20 @@ int main(int argc, char** argv) {
         const Eigen::Vector3d a = suggest_helper_axis(g.h, &worst);
         const double el = units::rad_to_deg(std::asin(a(2)));
         const double az = units::rad_to_deg(std::atan2(a(1), a(0)));
-        std::printf("suggested 5th axis: [%.6f, %.6f, %.6f] (azimuth %.3f deg, elevation %.3f deg), worst triad condition %.4f\n",
-                    a(0), a(1), a(2), az, el, worst);
-        if (g.helper_count) std::printf("current 5th axis: worst triad condition %.4f\n", worst_triad_condition(all));
+        MatrixX3 h5(5, 3);
+        h5.topRows(4) = g.h;
+        h5.row(4) = a.transpose();
+        std::printf("suggested 5th axis (conditioning): [%.6f, %.6f, %.6f] (azimuth %.3f deg, elevation %.3f deg), worst triad condition %.4f, helper-noise gain %.4f\n",
+                    a(0), a(1), a(2), az, el, worst, helper_noise_gain(h5));
+        double gain = 0;
+        const Eigen::Vector3d b = suggest_helper_axis(g.h, &gain, AxisCriterion::helper_noise);
+        h5.row(4) = b.transpose();
+        std::printf("suggested 5th axis (helper noise): [%.6f, %.6f, %.6f] (azimuth %.3f deg, elevation %.3f deg), worst triad condition %.4f, helper-noise gain %.4f\n",
+                    b(0), b(1), b(2), units::rad_to_deg(std::atan2(b(1), b(0))), units::rad_to_deg(std::asin(b(2))),
+                    worst_triad_condition(h5), gain);
+        if (g.helper_count)
+          std::printf("current 5th axis: worst triad condition %.4f, helper-noise gain %.4f\n", worst_triad_condition(all),
+                      helper_noise_gain(all));
       }
     }
   } catch (const config::ConfigError& e) {

@@ -15,6 +15,7 @@
 
 #include "fdi/config.hpp"
 #include "fdi/error.hpp"
+#include "fdi/plugin_host.hpp"
 #include "runner.hpp"
 #include "tables.hpp"
 
@@ -45,7 +46,9 @@ Commands:
               overlap (NO-OVERLAP) or whose mean delay disagrees (DELAY) beyond
               max(0.01 s, 20 %, 3 standard errors of the thesis mean).
               Tables: 4.1 4.2 A.1-A.8 A.36-A.43 (see 'list').
-  run         Run an experiment described in a YAML file (see configs/experiments/).
+  run         Run an experiment described in a YAML file (see configs/experiments/):
+              protocol false_alarm, detection (any fault mode, one swept parameter) or
+              isolation (the group's isolation plugin; correct/wrong isolation rates).
               CSV to --out or stdout, a summary on stderr.
   validate    Check config files (sensor_model, group or experiment). Exit 0 when all
               are valid, 2 with 'file:line: key '...': message' on the first error.
@@ -242,6 +245,55 @@ int cmd_reproduce(const Options& o) {
   return (o.check && mismatches > 0) ? kExitFailure : kExitOk;
 }
 
+std::string num(const char* f, double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, f, v);
+  return std::string(b);
+}
+
+int run_isolation_experiment(const Options& o, const config::ExperimentConfig& e, const std::vector<DetectionTrial>& det,
+                             const std::vector<double>& values, long runs, std::uint64_t seed) {
+  std::vector<IsolationTrial> trials;
+  std::vector<StrategyFactory> factories;
+  const StrategyFactory factory = make_strategy_factory(e.group);
+  for (const auto& d : det) {
+    IsolationTrial t;
+    t.group = e.group;
+    t.trajectory = d.trajectory;
+    t.duration_s = d.duration_s;
+    t.fault = *d.fault;
+    trials.push_back(t);
+    factories.push_back(factory);
+  }
+  mc::ProgressBar bar("experiment " + e.name);
+  const auto outcomes = mc::run_isolation_trials(trials, factories, runs, seed, o.threads, std::ref(bar));
+  bar.finish();
+  mc::CsvTable out;
+  out.header = {"experiment", "strategy", "fault_type", "swept_parameter", "swept_value", "n_runs", "correct",
+                "correct_isolation_pct", "cp_low_pct", "cp_high_pct", "wrong", "wrong_isolation_pct", "wrong_cp_low_pct",
+                "wrong_cp_high_pct", "mean_delay_s", "std_delay_s", "mean_magnitude_at_isolation_deg_s", "strategy_errors"};
+  if (!o.quiet)
+    std::fprintf(stderr, "%-14s %8s %26s %26s %10s\n", "swept value", "runs", "correct % [95% CP]", "wrong % [95% CP]", "delay s");
+  for (std::size_t j = 0; j < trials.size(); ++j) {
+    const IsolationSummary s = summarize_isolation(trials[j], outcomes[j]);
+    const double n = static_cast<double>(s.runs);
+    const std::string sv = e.sweep_parameter.empty() ? "" : num("%g", values[j]);
+    out.rows.push_back({e.name, e.group.isolation.plugin, to_string(trials[j].fault.type), e.sweep_parameter, sv,
+                        std::to_string(s.runs), std::to_string(s.correct), num("%.2f", 100.0 * static_cast<double>(s.correct) / n),
+                        num("%.2f", 100.0 * s.cp_correct.low), num("%.2f", 100.0 * s.cp_correct.high), std::to_string(s.wrong),
+                        num("%.2f", 100.0 * static_cast<double>(s.wrong) / n), num("%.2f", 100.0 * s.cp_wrong.low), num("%.2f", 100.0 * s.cp_wrong.high),
+                        s.correct ? num("%.5f", s.delay_s.mean()) : "", s.correct > 1 ? num("%.5f", s.delay_s.stddev()) : "",
+                        s.magnitude_at_isolation_deg_s.count() ? num("%.5f", s.magnitude_at_isolation_deg_s.mean()) : "",
+                        std::to_string(s.strategy_errors)});
+    if (!o.quiet)
+      std::fprintf(stderr, "%-14s %8ld %8.2f [%6.2f, %6.2f] %8.2f [%6.2f, %6.2f] %10s\n", sv.empty() ? "-" : sv.c_str(), s.runs,
+                   100.0 * static_cast<double>(s.correct) / n, 100.0 * s.cp_correct.low, 100.0 * s.cp_correct.high, 100.0 * static_cast<double>(s.wrong) / n,
+                   100.0 * s.cp_wrong.low, 100.0 * s.cp_wrong.high, s.correct ? num("%.4f", s.delay_s.mean()).c_str() : "");
+  }
+  write_output(o.out, out.to_string());
+  return kExitOk;
+}
+
 int cmd_run(const Options& o) {
   if (o.config.empty()) usage_error("run needs --config FILE");
   config::ExperimentConfig e = config::load_experiment(o.config);
@@ -262,6 +314,7 @@ int cmd_run(const Options& o) {
     }
     trials.push_back(std::move(t));
   }
+  if (e.protocol == config::Protocol::isolation) return run_isolation_experiment(o, e, trials, values, runs, seed);
   mc::ProgressBar bar("experiment " + e.name);
   const auto outcomes = mc::run_trials(trials, runs, seed, o.threads, std::ref(bar));
   bar.finish();
@@ -269,11 +322,6 @@ int cmd_run(const Options& o) {
   out.header = {"experiment", "protocol", "fault_type", "swept_parameter", "swept_value", "tau_deg_s", "n_runs",
                 "detections", "rate_pct", "cp_low_pct", "cp_high_pct", "mean_delay_s", "std_delay_s",
                 "mean_magnitude_at_detection_deg_s", "pre_onset_alarm_runs"};
-  auto num = [](const char* f, double v) {
-    char b[64];
-    std::snprintf(b, sizeof b, f, v);
-    return std::string(b);
-  };
   if (!o.quiet) std::fprintf(stderr, "%-14s %-10s %8s %26s %10s\n", "swept value", "tau", "runs", "rate % [95% CP]", "delay s");
   for (std::size_t j = 0; j < trials.size(); ++j) {
     for (std::size_t k = 0; k < e.taus_deg_s.size(); ++k) {
@@ -317,6 +365,9 @@ int main(int argc, char** argv) {
     if (o.command == "list") return cmd_list();
     usage_error(o.command.empty() ? "no command given" : "unknown command '" + o.command + "'");
   } catch (const config::ConfigError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return kExitUsage;
+  } catch (const PluginError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return kExitUsage;
   } catch (const ModelError& e) {

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <cstdlib>
 #include <stdexcept>
 
 #include "fdi/plugin_host.hpp"

@@ -34,9 +34,21 @@ inline constexpr double kCoplanarDetTolerance = 1e-6;
 /// Largest 2-norm condition number over every triad of h (rows taken 3 at a time).
 double worst_triad_condition(const MatrixX3& h);
 
-/// The 5th axis that minimises the worst triad condition number of [mains; axis]
-/// (deterministic search: a Fibonacci sphere, then local refinement). Returns a unit vector.
-Eigen::Vector3d suggest_helper_axis(const MatrixX3& mains, double* worst_condition = nullptr);
+/// How much the helper's noise moves the triad-rule's agreement test (eq. 3.6): for h = [4
+/// mains; helper axis], the largest |e(T) - e(U)| over candidates k (mains) and pairs of
+/// triads T, U without k, where e(T) is the helper's column of H_T^-1 (0 if T has no helper).
+/// A helper noise n moves the eq. 3.6 spread by up to gain * |n|.
+double helper_noise_gain(const MatrixX3& h5);
+
+enum class AxisCriterion {
+  conditioning,  // minimise the worst triad condition number
+  helper_noise,  // minimise helper_noise_gain: what a noisy helper (cluster) needs
+};
+
+/// The 5th axis that minimises the criterion for [mains; axis] (deterministic search: a
+/// Fibonacci sphere, then local refinement). Returns a unit vector; *score = the criterion.
+Eigen::Vector3d suggest_helper_axis(const MatrixX3& mains, double* score = nullptr,
+                                    AxisCriterion criterion = AxisCriterion::conditioning);
 
 struct GeometryProblem {
   std::vector<int> sensors;  // 1-based sensor numbers involved

@@ -30,7 +30,7 @@ class ConfigError : public std::runtime_error {
 enum class FileKind { sensor_model, group, experiment };
 const char* to_string(FileKind kind);
 
-enum class Protocol { false_alarm, detection };
+enum class Protocol { false_alarm, detection, isolation };
 
 /// A Monte Carlo experiment: a group, a protocol and a sweep.
 struct ExperimentConfig {

@@ -1,0 +1,234 @@
+#include <catch2/catch.hpp>
+#include <cstdlib>
+#include <string>
+
+#include "fdi/config.hpp"
+#include "fdi/pipeline.hpp"
+#include "fdi/plugin_host.hpp"
+#include "fdi/sensor_model.hpp"
+
+using namespace fdi;
+using Catch::Matchers::Contains;
+
+namespace {
+const std::string kPluginDir = FDI_TEST_PLUGIN_DIR;
+std::string fixture(const std::string& name) { return kPluginDir + "/" + plugin_file_name(name); }
+GroupModel group(const std::string& name) {
+  return config::load_group(std::string(FDI_SOURCE_DIR) + "/configs/groups/" + name + ".yaml");
+}
+std::string plugin_error(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const PluginError& e) {
+    return e.what();
+  }
+  return "(no PluginError)";
+}
+}  // namespace
+
+TEST_CASE("plugin loading failures name the plugin and the path", "[plugins]") {
+  SECTION("file missing") {
+    const auto msg = plugin_error([] { load_plugin_file(kPluginDir + "/nope.so", "nope"); });
+    CHECK_THAT(msg, Contains("plugin 'nope'") && Contains("nope.so") && Contains("file not found"));
+    const auto by_name = plugin_error([] { load_plugin("no_such_strategy"); });
+    CHECK_THAT(by_name, Contains("fdi_strategy_no_such_strategy.so") && Contains("searched") && Contains("FDI_PLUGIN_PATH"));
+  }
+  SECTION("entry symbol missing") {
+    const auto msg = plugin_error([] { load_plugin_file(fixture("fixture_no_entry")); });
+    CHECK_THAT(msg, Contains("fixture_no_entry.so") && Contains("symbol 'fdi_plugin_entry' missing"));
+  }
+  SECTION("ABI mismatch") {
+    const auto msg = plugin_error([] { load_plugin_file(fixture("fixture_bad_abi")); });
+    CHECK_THAT(msg, Contains("fixture_bad_abi.so") && Contains("ABI mismatch") && Contains("ABI 99"));
+  }
+  SECTION("a file holding another strategy") {
+    const auto msg = plugin_error([] { load_plugin_file(fixture("fixture_wrong_name"), "fixture_wrong_name"); });
+    CHECK_THAT(msg, Contains("holds strategy 'something_else'"));
+  }
+  SECTION("initialize fails with the plugin's message") {
+    auto p = load_plugin_file(fixture("fixture_init_fails"), "fixture_init_fails");
+    GroupModel g = group("four_main");
+    g.isolation.plugin = "fixture_init_fails";
+    g.isolation.source = "four_main.yaml:17";
+    const auto msg = plugin_error([&] { PluginStrategy s(p, g); });
+    CHECK_THAT(msg, Contains("plugin 'fixture_init_fails'") && Contains("initialize failed") &&
+                        Contains("key 'threshold_deg_s'") && Contains("four_main.yaml:17"));
+  }
+  SECTION("the real strategies reject bad settings in initialize") {
+    GroupModel g = group("aux_sensor");
+    g.isolation.params.emplace_back("colour", "blue");
+    CHECK_THAT(plugin_error([&] { make_strategy_factory(g); }), Contains("unknown key 'colour'"));
+    g = group("aux_sensor");
+    for (auto& [k, v] : g.isolation.params)
+      if (k == "eps_deg_s") v = "-1";
+    CHECK_THAT(plugin_error([&] { make_strategy_factory(g); }), Contains("key 'eps_deg_s'"));
+    g = group("four_main");  // no helper
+    g.isolation.plugin = "aux_sensor";
+    g.isolation.params = {{"eps_deg_s", "0.002"}, {"phi_deg_s", "0.01"}};
+    CHECK_THAT(plugin_error([&] { make_strategy_factory(g); }), Contains("exactly one helper"));
+  }
+}
+
+TEST_CASE("plugins are found through FDI_PLUGIN_PATH and stay loaded while instances live", "[plugins]") {
+  ::setenv("FDI_PLUGIN_PATH", ("/nonexistent:" + kPluginDir).c_str(), 1);
+  GroupModel g = group("four_main");
+  g.isolation.plugin = "fixture_ok";
+  StrategyFactory make = make_strategy_factory(g);
+  auto s = make();
+  make = nullptr;  // drop every other reference to the library
+  IsolationOutput out;
+  std::string err;
+  double m[4] = {0, 0, 0, 0};
+  std::uint8_t act[4] = {1, 1, 1, 1};
+  IsolationEpoch e;
+  e.main = m;
+  e.active = act;
+  CHECK(s->evaluate(e, out, err));  // code still mapped: the instance keeps the library
+  CHECK(s->name() == "fixture_ok");
+  ::unsetenv("FDI_PLUGIN_PATH");
+}
+
+TEST_CASE("a strategy that throws is disabled and reported; detection and estimation go on", "[plugins]") {
+  GroupModel g = group("four_main");
+  g.isolation.plugin = "fixture_evaluate_throws";
+  auto p = load_plugin_file(fixture("fixture_evaluate_throws"), "fixture_evaluate_throws");
+  FdiPipeline pipe(g, std::make_unique<PluginStrategy>(p, g));
+  SensorArray sensors(g.h, g.sensors, g.dt_s(), 3);
+  FaultSpec f;
+  f.channel = 1;
+  f.onset_s = 1.0;
+  f.magnitude_deg_s = 0.1;
+  sensors.add_fault(f, 3);
+  double raw[4];
+  bool saw_disabled = false;
+  for (long k = 0; k < 300; ++k) {
+    sensors.sample(k, Eigen::Vector3d(0.5, 0, 0), raw);
+    const auto& o = pipe.step(k, raw, nullptr);
+    if (o.strategy_disabled) saw_disabled = true;
+  }
+  const auto& o = pipe.output();
+  CHECK(saw_disabled);
+  CHECK_THAT(o.strategy_error, Contains("fixture_evaluate_throws") && Contains("threw on purpose"));
+  CHECK(o.detected);                // detection still latched
+  CHECK(o.statistic_deg_s > 1e-3);  // still computed
+  CHECK(o.isolated.empty());
+  CHECK(o.estimate_deg_s.norm() > 0.4);  // estimation goes on (biased by the fault, as without FDI)
+}
+
+TEST_CASE("triad rule on hand-built epochs (eq. 3.6-3.7, kappa)", "[plugins][isolation]") {
+  const GroupModel g = group("aux_sensor");
+  const MatrixX3 h5 = g.h_with_helper();
+  const Eigen::Vector3d w(0.3, -0.2, 1.0);
+  auto epoch = [&](int faulty, double f) {
+    Eigen::VectorXd m = h5 * w;
+    if (faulty >= 0) m(faulty) += f;
+    return m;
+  };
+  TriadIsolator iso(h5, 4, {10, 0.0025, 0.0125});
+  SECTION("a large fault in main k: k alone is accused, isolated on the kappa-th epoch") {
+    for (int k = 0; k < 4; ++k) {
+      iso.reset();
+      const Eigen::VectorXd m = epoch(k, 0.05);
+      CHECK(iso.accusations(m.data()) == (1u << k));
+      IsolationOutput out;
+      for (int e = 1; e <= 10; ++e) {
+        iso.step(m.data(), out);
+        CHECK(out.accused == k);
+        CHECK(out.confirmations == static_cast<unsigned>(e));
+        CHECK(out.isolated == (e == 10 ? k : -1));
+      }
+    }
+  }
+  SECTION("a gap resets the count") {
+    IsolationOutput out;
+    const Eigen::VectorXd bad = epoch(2, 0.05);
+    const Eigen::VectorXd good = epoch(-1, 0.0);
+    for (int e = 0; e < 9; ++e) iso.step(bad.data(), out);
+    iso.step(good.data(), out);
+    CHECK(out.accused == -1);
+    CHECK(out.confirmations == 0);
+    for (int e = 0; e < 9; ++e) iso.step(bad.data(), out);
+    CHECK(out.isolated == -1);
+    iso.step(bad.data(), out);
+    CHECK(out.isolated == 2);
+  }
+  SECTION("consistent data accuse nobody") { CHECK(iso.accusations(epoch(-1, 0).data()) == 0u); }
+  SECTION("a fault in the helper accuses the helper") { CHECK(iso.sole_accused(iso.accusations(epoch(4, 0.5).data())) == 4); }
+  SECTION("helper tie: main k and the helper accused together count as main k") {
+    // eps above 1.22 |f|: the helper's own eq. 3.6 test passes on the main triads too
+    // (a fault of 0.01 in sensor 1 with eps = 0.013 = 1.3 |f|, phi = 0.01)
+    TriadIsolator wide(h5, 4, {10, 0.013, 0.01});
+    const Eigen::VectorXd m = epoch(0, 0.01);
+    const unsigned mask = wide.accusations(m.data());
+    CHECK(mask == ((1u << 0) | (1u << 4)));
+    CHECK(wide.sole_accused(mask) == 0);
+    double without = 0, with = 0;
+    wide.candidate_spreads(m.data(), 4, without, with);
+    CHECK(without == Approx(1.2247 * 0.01).epsilon(1e-3));  // the helper's eq. 3.6 spread: 1.22 |f|
+    CHECK(wide.sole_accused((1u << 1) | (1u << 2)) == -1);  // two mains: no decision
+  }
+}
+
+TEST_CASE("kNN validation of a cluster (sec. 2.5)", "[plugins][isolation]") {
+  const double x[] = {1.00, 1.02, 0.98, 1.01, 0.99, 1.03, 0.97, 5.0};
+  const KnnResult r = knn_validate(x, 8, 6, 0.1);
+  CHECK(r.good_count == 7);
+  CHECK((r.good_mask & (1u << 7)) == 0);  // the outlier is not validated
+  CHECK(r.value == Approx(1.0));           // mean of the good members
+  const double spread[] = {0.0, 1.0, 2.0, 3.0, 10.0};
+  const KnnResult none = knn_validate(spread, 5, 2, 0.5);
+  CHECK(none.good_count == 0);
+  CHECK(none.value == Approx(2.0));  // median when no member is good
+}
+
+// GIVEN each strategy's own config file, WHEN a 0.1 deg/s step hits each main sensor in turn,
+// THEN that sensor is isolated and the recovered estimate is back within 3 sigma of the truth.
+TEST_CASE("every strategy isolates a 0.1 deg/s step in each main and recovers", "[plugins][isolation][slow]") {
+  const std::string name = GENERATE(std::string("aux_sensor"), std::string("knn_cluster"), std::string("five_principal"));
+  const GroupModel g = group(name);
+  const StrategyFactory make = make_strategy_factory(g);
+  Trajectory truth;
+  truth.kind = Trajectory::Kind::thesis_eq_4_1;
+  for (int ch = 0; ch < g.h.rows(); ++ch) {
+    INFO(name << ", fault in sensor " << ch + 1);
+    const std::uint64_t seed = 100 + static_cast<std::uint64_t>(ch);
+    SensorArray mains(g.h, g.sensors, g.dt_s(), seed);
+    FaultSpec f;
+    f.channel = ch;
+    f.onset_s = 5.0;
+    f.magnitude_deg_s = 0.1;
+    mains.add_fault(f, seed);
+    MatrixX3 hh(std::max(1, g.helper_count), 3);
+    for (int i = 0; i < hh.rows(); ++i) hh.row(i) = g.helper_axis.transpose();
+    SensorArray helpers(hh, std::vector<SensorSpec>(static_cast<std::size_t>(hh.rows()), g.helper_count ? g.helper_spec : g.sensors[0]),
+                        g.dt_s(), seed + 77);
+    FdiPipeline pipe(g, make());
+    std::vector<double> raw(static_cast<std::size_t>(g.h.rows())), hraw(static_cast<std::size_t>(hh.rows()));
+    long isolated_at = -1;
+    for (long k = 0; k < 1500; ++k) {
+      const Eigen::Vector3d w = truth.at(static_cast<double>(k) * g.dt_s());
+      mains.sample(k, w, raw.data());
+      helpers.sample(k, w, hraw.data());
+      const auto& o = pipe.step(k, raw.data(), hraw.data());
+      if (o.isolated_now >= 0 && isolated_at < 0) isolated_at = k;
+    }
+    const auto& o = pipe.output();
+    REQUIRE(o.isolated.size() == 1);
+    CHECK(o.isolated[0] == ch);
+    CHECK(isolated_at > 500);              // not before the onset
+    CHECK(isolated_at < 500 + 200);        // within 2 s
+    CHECK_FALSE(o.strategy_disabled);
+    // 3 sigma of the least-squares estimate on the remaining mains: turn-on bias + filtered noise
+    MatrixX3 rest(g.h.rows() - 1, 3);
+    for (int i = 0, r = 0; i < g.h.rows(); ++i)
+      if (i != ch) rest.row(r++) = g.h.row(i);
+    const auto pinv = pseudo_inverse(rest);
+    const double s_b0 = g.sensors[0].bias_initial_sigma_deg_s;
+    const double s_nu = g.sensors[0].noise_sigma_deg_s * std::sqrt(19.0) / 9.0;  // after (1 2 3 2 1)/9
+    const Eigen::Vector3d sigma = ((pinv * pinv.transpose()).diagonal() * (s_b0 * s_b0 + s_nu * s_nu)).cwiseSqrt();
+    const Eigen::Vector3d err = o.estimate_deg_s - truth.at(static_cast<double>(o.filtered_k) * g.dt_s());
+    for (int a = 0; a < 3; ++a) CHECK(std::abs(err(a)) < 3.0 * sigma(a));
+    CHECK(o.gdop == Approx(gdop(rest)));
+    CHECK(o.can_detect == (g.h.rows() - 1 >= 4));  // 5 mains leave 4: detection goes on
+  }
+}
