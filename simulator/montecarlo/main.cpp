@@ -2,6 +2,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -16,6 +17,7 @@
 #include "fdi/config.hpp"
 #include "fdi/error.hpp"
 #include "fdi/plugin_host.hpp"
+#include "fdi/statistics.hpp"
 #include "runner.hpp"
 #include "tables.hpp"
 
@@ -35,6 +37,7 @@ Usage:
   fdi-montecarlo run --config FILE [options]
   fdi-montecarlo validate FILE [FILE...]
   fdi-montecarlo list
+  fdi-montecarlo reliability [--out FILE]
   fdi-montecarlo --help
 
 Commands:
@@ -45,7 +48,8 @@ Commands:
               the thesis with both intervals, flagging rows whose intervals do not
               overlap (NO-OVERLAP) or whose mean delay disagrees (DELAY) beyond
               max(0.01 s, 20 %, 3 standard errors of the thesis mean).
-              Tables: 4.1 4.2 A.1-A.8 A.36-A.43 (see 'list').
+              Detection tables 4.1 4.2 A.1-A.8 A.36-A.43; isolation tables 4.3-4.9
+              and A.9-A.35, run through the isolation plugins (see 'list').
   run         Run an experiment described in a YAML file (see configs/experiments/):
               protocol false_alarm, detection (any fault mode, one swept parameter) or
               isolation (the group's isolation plugin; correct/wrong isolation rates).
@@ -53,6 +57,8 @@ Commands:
   validate    Check config files (sensor_model, group or experiment). Exit 0 when all
               are valid, 2 with 'file:line: key '...': message' on the first error.
   list        List the reproducible tables and their protocols.
+  reliability Write the reliability curves of sec. 4.7 (R4, R5, R5aux, R5cl, eq. 4.4-4.8)
+              against lambda*t as CSV.
 
 Options:
   --runs N       Monte Carlo runs per row (default 300, as in the thesis)
@@ -201,7 +207,8 @@ std::string file_id(const std::string& id) {
 int cmd_list() {
   std::printf("%-6s %-16s %-10s %8s %8s  %s\n", "table", "protocol", "group", "run (s)", "onset", "thesis file");
   for (const auto& s : mc::table_specs()) {
-    const char* k = s.kind == mc::TableKind::false_alarm ? "false_alarm" : s.kind == mc::TableKind::step_detection ? "step_detection" : "ramp_detection";
+    const char* names[] = {"false_alarm", "step_detection", "ramp_detection", "wrong_isolation", "step_isolation", "ramp_isolation"};
+    const char* k = names[static_cast<int>(s.kind)];
     std::printf("%-6s %-16s %-10s %8.0f %8.0f  %s\n", s.id.c_str(), k, s.group.c_str(), s.duration_s, s.onset_s, s.file.c_str());
   }
   return kExitOk;
@@ -345,6 +352,24 @@ int cmd_run(const Options& o) {
   return kExitOk;
 }
 
+int cmd_reliability(const Options& o) {
+  // sec. 4.7: R = exp(-lambda t) per sensor; the cluster works while at most 4 of 12 failed
+  const int points = 201;
+  const double max_lt = 3.0;
+  mc::CsvTable t;
+  t.header = {"lambda_t", "r_sensor", "r4", "r5", "r5aux", "r_cluster", "r5cl"};
+  for (int i = 0; i < points; ++i) {
+    const double lt = max_lt * i / (points - 1);
+    const double r = std::exp(-lt);
+    t.rows.push_back({num("%.4f", lt), num("%.8f", r), num("%.8f", reliability_r4(r)), num("%.8f", reliability_r5(r)),
+                      num("%.8f", reliability_r5aux(r)), num("%.8f", reliability_cluster(r)), num("%.8f", reliability_r5cl(r))});
+  }
+  write_output(o.out, t.to_string());
+  if (!o.quiet)
+    std::fprintf(stderr, "reliability curves of sec. 4.7 (eq. 4.4-4.8) for lambda t in [0, %.1f], %d points; R5 = R5aux\n", max_lt, points);
+  return kExitOk;
+}
+
 int cmd_validate(const Options& o) {
   if (o.positional.empty()) usage_error("validate needs at least one FILE");
   for (const auto& f : o.positional) {
@@ -363,6 +388,7 @@ int main(int argc, char** argv) {
     if (o.command == "run") return cmd_run(o);
     if (o.command == "validate") return cmd_validate(o);
     if (o.command == "list") return cmd_list();
+    if (o.command == "reliability") return cmd_reliability(o);
     usage_error(o.command.empty() ? "no command given" : "unknown command '" + o.command + "'");
   } catch (const config::ConfigError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());

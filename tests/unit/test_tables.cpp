@@ -22,7 +22,16 @@ TEST_CASE("every listed table is embedded, with its thesis rows", "[tables]") {
     CHECK(t.rows.size() >= 11);
     CHECK(t.cell(0, "table_id") == id);
   }
-  CHECK(mc::find_table("4.3") == nullptr);  // isolation tables come with the plugins
+  // the isolation tables, run through the plugins
+  for (int i = 3; i <= 9; ++i) CHECK(mc::find_table("4." + std::to_string(i)) != nullptr);
+  for (int i = 9; i <= 35; ++i) {
+    const auto* spec = mc::find_table("A." + std::to_string(i));
+    REQUIRE(spec != nullptr);
+    CHECK(mc::is_isolation(spec->kind));
+    CHECK(mc::thesis_table(*spec).cell(0, "table_id") == "A." + std::to_string(i));
+  }
+  CHECK(mc::find_table("A.44") == nullptr);
+  CHECK(mc::table_specs().size() == 18 + 7 + 27);
 }
 
 TEST_CASE("interval overlap and delay tolerance", "[tables]") {
