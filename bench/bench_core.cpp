@@ -14,6 +14,9 @@
 #include "fdi/rng.hpp"
 #include "fdi/sensor_model.hpp"
 #include "fdi/units.hpp"
+#include "fdi/config.hpp"
+#include "fdi/pipeline.hpp"
+#include "fdi/plugin_host.hpp"
 #include "runner.hpp"
 
 using namespace fdi;
@@ -141,6 +144,39 @@ double mc_channel_samples_per_s(int n, int threads, long runs, double duration_s
   return samples / dt;
 }
 
+/// Per-epoch cost of the whole pipeline of a group config (filters on every main and helper
+/// channel, detection, and the strategy evaluating every epoch because a fault is detected
+/// but too small to isolate). strategy=false: the same pipeline without isolation (baseline).
+double ns_per_epoch_pipeline(const GroupModel& g, bool strategy, long epochs) {
+  const int n = static_cast<int>(g.h.rows());
+  const int nh = g.helper_count;
+  SensorArray mains(g.h, g.sensors, g.dt_s(), 5);
+  FaultSpec f;
+  f.channel = 0;
+  f.onset_s = 0.0;
+  f.magnitude_deg_s = 2e-4;  // detected at tau = 4e-5, below every strategy's phi
+  mains.add_fault(f, 5);
+  MatrixX3 hh(std::max(1, nh), 3);
+  for (int i = 0; i < hh.rows(); ++i) hh.row(i) = g.helper_axis.transpose();
+  SensorArray helpers(hh, std::vector<SensorSpec>(static_cast<std::size_t>(hh.rows()), nh ? g.helper_spec : g.sensors[0]), g.dt_s(), 6);
+  std::vector<double> raw(static_cast<std::size_t>(n * epochs)), hraw(static_cast<std::size_t>(hh.rows() * epochs));
+  for (long k = 0; k < epochs; ++k) {
+    mains.sample(k, Eigen::Vector3d::Zero(), &raw[static_cast<std::size_t>(k * n)]);
+    helpers.sample(k, Eigen::Vector3d::Zero(), &hraw[static_cast<std::size_t>(k * hh.rows())]);
+  }
+  FdiPipeline pipe(g, strategy ? make_strategy_factory(g)() : nullptr);
+  long isolations = 0;
+  const double t0 = now_s();
+  for (long k = 0; k < epochs; ++k) {
+    const auto& o = pipe.step(k, &raw[static_cast<std::size_t>(k * n)], &hraw[static_cast<std::size_t>(k * hh.rows())]);
+    isolations += o.isolated_now >= 0;
+  }
+  const double dt = now_s() - t0;
+  if (strategy && (!pipe.output().detected || isolations > 0)) std::fprintf(stderr, "warning: isolation was not active all the time\n");
+  g_sink = g_sink + static_cast<double>(isolations) + pipe.output().statistic_deg_s;
+  return dt / static_cast<double>(epochs) * 1e9;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -181,6 +217,19 @@ int main(int argc, char** argv) {
       b.push_back(mc_channel_samples_per_s(5, threads, 40, 100.0));
     }
     std::printf("%d thread%-36s %14.3e %14.3e\n", threads, threads == 1 ? "" : "s", median(a), median(b));
+  }
+
+  std::printf("\n%-44s %14s %14s %8s\n", "per-epoch cost with isolation active", "pipeline", "no strategy", "added");
+  for (const char* name : {"aux_sensor", "five_principal", "knn_cluster"}) {
+    const GroupModel g = config::load_group(std::string(FDI_SOURCE_CONFIG_DIR) + "/groups/" + name + ".yaml");
+    std::vector<double> with, without;
+    for (int r = 0; r < reps; ++r) {
+      with.push_back(ns_per_epoch_pipeline(g, true, 300000));
+      without.push_back(ns_per_epoch_pipeline(g, false, 300000));
+    }
+    std::printf("%-44s %11.1f ns %11.1f ns %5.1f ns\n", (std::string(name) + " (" + std::to_string(g.h.rows()) + " mains, " +
+                                                       std::to_string(g.helper_count) + " helpers)").c_str(),
+                median(with), median(without), median(with) - median(without));
   }
   return 0;
 }

@@ -566,7 +566,14 @@ FileKind validate_file(const std::string& path) {
     return FileKind::group;
   }
   if (kind == "experiment") {
-    experiment_from(c);
+    const ExperimentConfig e = experiment_from(c);
+    if (!e.group.isolation.plugin.empty()) {
+      try {
+        make_strategy_factory(e.group);
+      } catch (const PluginError& err) {
+        throw ConfigError(path, c.at("group").line(), "experiment.group", err.what());
+      }
+    }
     return FileKind::experiment;
   }
   throw ConfigError(path, root.begin()->first.Mark().line + 1, kind,

@@ -413,7 +413,10 @@ void plot_reproduction(const Reproduction& rep, const std::string& png_path) {
   const auto& spec = rep.spec;
   const bool fa = spec.kind == TableKind::false_alarm;
   const bool ramp = spec.kind == TableKind::ramp_detection;
-  const char* key_col = fa ? "tau_deg_s" : ramp ? "ramp_slope_deg_s2" : "fault_magnitude_deg_s";
+  const bool iso = is_isolation(spec.kind);
+  const bool wi = spec.kind == TableKind::wrong_isolation;
+  const char* key_col = fa || wi ? (wi ? "phi_deg_s" : "tau_deg_s")
+                        : (ramp || spec.kind == TableKind::ramp_isolation) ? "ramp_slope_deg_s2" : "fault_magnitude_deg_s";
   std::string group = spec.group;  // '_' would be a subscript in gnuplot's enhanced text
   std::replace(group.begin(), group.end(), '_', '-');
   {
@@ -426,6 +429,13 @@ void plot_reproduction(const Reproduction& rep, const std::string& png_path) {
     for (std::size_t i : idx) {
       double x = parse_number(rep.thesis.cell(i, key_col));
       if (fa) x *= 1e5;
+      if (iso) {
+        const auto& r = rep.rows[i];
+        if (rep.isolation_summaries[i].runs == 0) continue;  // NA cell, not run
+        o << x << ' ' << r.ours_pct << ' ' << r.ours_lo << ' ' << r.ours_hi << '\n';
+        t << x << ' ' << r.thesis_pct << ' ' << r.thesis_lo << ' ' << r.thesis_hi << '\n';
+        continue;
+      }
       const auto& s = rep.summaries[i];
       if (ramp) {
         if (s.detections == 0) continue;
@@ -446,7 +456,13 @@ void plot_reproduction(const Reproduction& rep, const std::string& png_path) {
     g << "set terminal pngcairo size 900,600 enhanced font 'sans,11'\n";
     g << "set output '" << png_path << "'\n";
     g << "set grid\nset key top left\n";
-    if (fa) {
+    if (iso) {
+      const char* what = wi ? "wrong isolations" : "correct isolations";
+      g << "set title 'Table " << spec.id << ": " << what << " (" << group << ", " << rep.runs << " runs)'\n";
+      if (wi) g << "set xlabel 'phi (deg/s)'\n";
+      else g << "set logscale x\nset format x '10^{%L}'\nset xlabel '" << (spec.kind == TableKind::ramp_isolation ? "ramp slope (deg/s^2)" : "step magnitude (deg/s)") << "'\n";
+      g << "set ylabel '" << what << " (%)'\nset yrange [-2:102]\nset key " << (wi ? "top right" : "bottom right") << "\n";
+    } else if (fa) {
       g << "set title 'Table " << spec.id << ": false-alarm rate vs tolerance (" << group << ", " << rep.runs << " runs)'\n";
       g << "set xlabel 'tau x 10^5 (deg/s)'\nset ylabel 'false alarms (%)'\nset yrange [-2:102]\nset key top right\n";
     } else if (ramp) {
@@ -457,10 +473,15 @@ void plot_reproduction(const Reproduction& rep, const std::string& png_path) {
       g << "set logscale x\nset format x '10^{%L}'\nset xlabel 'step magnitude (deg/s)'\nset ylabel 'detected (%)'\nset yrange [-2:102]\n";
     }
     const char* band = ramp ? "ours +- 1 std" : "ours 95% Clopper-Pearson";
+    const char* style = wi ? "points pt 7" : "linespoints lw 2 pt 7";
     const char* pts = ramp ? "thesis +- 1 std" : "thesis with its 95% interval";
-    g << "plot '" << ours.string() << "' using 1:3:4 with filledcurves lc rgb '#a0c8f0' fs transparent solid 0.5 title '" << band
-      << "', \\\n  '' using 1:2 with linespoints lw 2 lc rgb '#1060c0' pt 7 title 'ours', \\\n  '" << thesis.string()
-      << "' using 1:2:3:4 with yerrorbars lc rgb '#d04010' pt 5 title '" << pts << "'\n";
+    if (wi)  // a grid of (eps, phi): points with their intervals, no band
+      g << "plot '" << ours.string() << "' using 1:2:3:4 with yerrorbars lc rgb '#1060c0' pt 7 title 'ours with its 95% interval', \\\n  '"
+        << thesis.string();
+    else
+      g << "plot '" << ours.string() << "' using 1:3:4 with filledcurves lc rgb '#a0c8f0' fs transparent solid 0.5 title '" << band
+        << "', \\\n  '' using 1:2 with " << style << " lc rgb '#1060c0' title 'ours', \\\n  '" << thesis.string();
+    g << "' using 1:2:3:4 with yerrorbars lc rgb '#d04010' pt 5 title '" << pts << "'\n";
   }
   const std::string cmd = "gnuplot '" + script.string() + "' 2>&1";
   const int rc = std::system(cmd.c_str());
