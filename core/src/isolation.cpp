@@ -107,7 +107,11 @@ void TriadIsolator::step(const double* m, IsolationOutput& out) {
   out.accused = acc;
   out.confirmations = count_;
   out.confidence = std::min(1.0, static_cast<double>(count_) / params_.kappa);
-  out.isolated = (acc >= 0 && count_ >= static_cast<unsigned>(params_.kappa)) ? acc : -1;
+  const bool confirmed = acc >= 0 && count_ >= static_cast<unsigned>(params_.kappa);
+  // The helper confirmed as sole accused is reported, never committed: it is not a navigation
+  // sensor, and the thesis has no recovery for it (sec. 3.3). Isolation of the mains goes on.
+  out.helper_fault = confirmed && acc == helper_;
+  out.isolated = confirmed && acc != helper_ ? acc : -1;
 }
 
 void TriadIsolator::reset() {

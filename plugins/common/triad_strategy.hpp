@@ -90,7 +90,7 @@ class TriadStrategy {
     d.isolated = out.isolated;
     d.confirmations = out.confirmations;
     d.confidence = out.confidence;
-    d.flags = 0;
+    d.flags = out.helper_fault ? FDI_DECISION_HELPER_FAULT : 0u;
   }
 
   void reset() {

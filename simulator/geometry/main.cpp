@@ -2,6 +2,7 @@
 // isolability of each single-sensor fault), and a suggested 5th axis.
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <string>
 
@@ -30,6 +31,13 @@ helper's own eq. 3.6 test compares with eps: the helper-tie factor).
                 helper such as a MEMS cluster needs; see docs/isolation.md).
 Exit status: 0, or 2 on a bad config.
 )";
+
+std::string label(int accused, int faulty, bool has_helper) {
+  if (accused < 0) return "none";
+  if (accused == faulty) return "CORRECT";
+  if (has_helper && accused == 4) return "helper suspected";
+  return "WRONG " + std::to_string(accused + 1);
+}
 
 void print_row(const char* label, const Eigen::RowVector3d& r) {
   std::printf("  %-10s [% .6f, % .6f, % .6f]\n", label, r(0), r(1), r(2));
@@ -102,6 +110,39 @@ int main(int argc, char** argv) {
         if (g.helper_count) iso.candidate_spreads(m, 4, main_spread, dummy);
         std::printf("  %-8d %22.4f %28s\n", k + 1, with,
                     g.helper_count && k < 4 ? std::to_string(main_spread).c_str() : "-");
+      }
+    }
+    // Noise-free sweep of each single-sensor fault under the group's own eps/phi: which sensor
+    // the rule accuses as the fault grows. A healthy sensor accused alone is a wrong-isolation
+    // window that a slowly growing (ramp) fault crosses.
+    double eps = 0, phi = 0;
+    std::string pairs = "one_contains_k";
+    for (const auto& [k, v] : g.isolation.params) {
+      if (k == "eps_deg_s") eps = std::atof(v.c_str());
+      if (k == "phi_deg_s") phi = std::atof(v.c_str());
+      if (k == "phi_pairs") pairs = v;
+    }
+    if (n == 5 && problems.empty() && eps > 0 && phi > 0) {
+      TriadRuleParams p{10, eps, phi, pairs == "both_contain_k" ? PhiPairs::both_contain_k : PhiPairs::one_contains_k};
+      TriadIsolator iso(all, g.helper_count ? 4 : -1, p);
+      std::printf("accusations as a single fault grows (eps %g, phi %g, noise-free):\n", eps, phi);
+      for (int k = 0; k < (g.helper_count ? 4 : 5); ++k) {
+        std::printf("  fault in sensor %d:", k + 1);
+        int last = -2;
+        double from = 0;
+        const double f_max = 20.0 * phi;
+        for (double f = phi / 1000; f <= f_max; f *= 1.002) {
+          double m[5] = {0, 0, 0, 0, 0};
+          m[k] = f;
+          const int acc = iso.sole_accused(iso.accusations(m));
+          if (acc != last) {
+            if (last != -2) std::printf(" %s until %.4g;", label(last, k, g.helper_count > 0).c_str(), f);
+            last = acc;
+            from = f;
+          }
+        }
+        (void)from;
+        std::printf(" %s beyond\n", label(last, k, g.helper_count > 0).c_str());
       }
     }
     if (suggest) {

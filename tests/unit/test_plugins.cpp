@@ -153,7 +153,16 @@ TEST_CASE("triad rule on hand-built epochs (eq. 3.6-3.7, kappa)", "[plugins][iso
     CHECK(out.isolated == 2);
   }
   SECTION("consistent data accuse nobody") { CHECK(iso.accusations(epoch(-1, 0).data()) == 0u); }
-  SECTION("a fault in the helper accuses the helper") { CHECK(iso.sole_accused(iso.accusations(epoch(4, 0.5).data())) == 4); }
+  SECTION("a fault in the helper accuses the helper: reported, never committed") {
+    const Eigen::VectorXd m = epoch(4, 0.5);
+    CHECK(iso.sole_accused(iso.accusations(m.data())) == 4);
+    IsolationOutput out;
+    for (int e = 0; e < 30; ++e) {
+      iso.step(m.data(), out);
+      CHECK(out.isolated == -1);
+      CHECK(out.helper_fault == (e + 1 >= 10));
+    }
+  }
   SECTION("helper tie: main k and the helper accused together count as main k") {
     // eps above 1.22 |f|: the helper's own eq. 3.6 test passes on the main triads too
     // (a fault of 0.01 in sensor 1 with eps = 0.013 = 1.3 |f|, phi = 0.01)

@@ -62,7 +62,8 @@ struct TriadRuleParams {
 ///   eq. 3.6: max ||w_T - w_U|| < eps over the triads T, U that exclude k;
 ///   eq. 3.7: max ||w_T - w_U|| > phi over the triads T, U that both contain k;
 /// w_T = H_T^-1 m_T (eq. 3.5). k is isolated after kappa consecutive epochs as the sole
-/// accused; a gap or a change of accused resets the count.
+/// accused; a gap or a change of accused resets the count. The helper confirmed as sole
+/// accused sets helper_fault (a helper-suspect report) and is never committed.
 /// Helper tie (documented in docs/isolation.md): when exactly one main and the helper are
 /// accused together, the main is taken as the accused. Read literally, (3.6)-(3.7) accuse
 /// both whenever eps > ~1.22 |fault|, because the helper's own test compares only main
