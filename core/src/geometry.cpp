@@ -82,37 +82,35 @@ double condition_number(const Eigen::MatrixXd& m) {
   return s(0) / s(s.size() - 1);
 }
 
-double worst_triad_condition(const MatrixX3& h) {
-  double worst = 0.0;
-  const int n = static_cast<int>(h.rows());
+std::vector<std::array<int, 3>> triads_of(int n) {
+  std::vector<std::array<int, 3>> out;
   for (int a = 0; a < n; ++a)
     for (int b = a + 1; b < n; ++b)
-      for (int c = b + 1; c < n; ++c) {
-        Eigen::Matrix3d t;
-        t.row(0) = h.row(a);
-        t.row(1) = h.row(b);
-        t.row(2) = h.row(c);
-        worst = std::max(worst, condition_number(t));
-      }
+      for (int c = b + 1; c < n; ++c) out.push_back({a, b, c});
+  return out;
+}
+
+Eigen::Matrix3d triad_matrix(const MatrixX3& h, const std::array<int, 3>& t) {
+  Eigen::Matrix3d m;
+  for (int r = 0; r < 3; ++r) m.row(r) = h.row(t[static_cast<std::size_t>(r)]);
+  return m;
+}
+
+double worst_triad_condition(const MatrixX3& h) {
+  double worst = 0.0;
+  for (const auto& t : triads_of(static_cast<int>(h.rows()))) worst = std::max(worst, condition_number(triad_matrix(h, t)));
   return worst;
 }
 
 double helper_noise_gain(const MatrixX3& h5) {
   if (h5.rows() != 5) throw ModelError("helper_noise_gain needs 4 mains + 1 helper");
-  std::vector<std::array<int, 3>> triads;
+  const auto triads = triads_of(5);
   std::vector<Eigen::Vector3d> e;
-  for (int a = 0; a < 5; ++a)
-    for (int b = a + 1; b < 5; ++b)
-      for (int c = b + 1; c < 5; ++c) {
-        triads.push_back({a, b, c});
-        Eigen::Matrix3d t;
-        t.row(0) = h5.row(a);
-        t.row(1) = h5.row(b);
-        t.row(2) = h5.row(c);
-        const Eigen::Matrix3d inv = t.inverse();
-        e.push_back(c == 4 ? Eigen::Vector3d(inv.col(2)) : Eigen::Vector3d::Zero());
-        if (!std::isfinite(inv.norm())) return std::numeric_limits<double>::infinity();
-      }
+  for (const auto& t : triads) {
+    const Eigen::Matrix3d inv = triad_matrix(h5, t).inverse();
+    if (!std::isfinite(inv.norm())) return std::numeric_limits<double>::infinity();
+    e.push_back(t[2] == 4 ? Eigen::Vector3d(inv.col(2)) : Eigen::Vector3d::Zero());  // the helper's column
+  }
   double worst = 0.0;
   for (int k = 0; k < 4; ++k)
     for (std::size_t t = 0; t < triads.size(); ++t)
@@ -194,21 +192,15 @@ std::vector<GeometryProblem> geometry_problems(const MatrixX3& h) {
   if (svd.singularValues()(2) < 1e-9) {
     problems.push_back({{}, "H is rank-deficient (rank < 3): the axes do not span 3-D space"});
   }
-  for (int a = 0; a < n; ++a)
-    for (int b = a + 1; b < n; ++b)
-      for (int c = b + 1; c < n; ++c) {
-        Eigen::Matrix3d t;
-        t.row(0) = h.row(a);
-        t.row(1) = h.row(b);
-        t.row(2) = h.row(c);
-        const double det = std::abs(t.determinant());
-        if (det < kCoplanarDetTolerance) {
-          std::ostringstream os;
-          os << "sensors " << a + 1 << ", " << b + 1 << " and " << c + 1
-             << " are coplanar (|det| = " << det << "): that triad cannot estimate the vector";
-          problems.push_back({{a + 1, b + 1, c + 1}, os.str()});
-        }
-      }
+  for (const auto& t : triads_of(n)) {
+    const double det = std::abs(triad_matrix(h, t).determinant());
+    if (det < kCoplanarDetTolerance) {
+      std::ostringstream os;
+      os << "sensors " << t[0] + 1 << ", " << t[1] + 1 << " and " << t[2] + 1
+         << " are coplanar (|det| = " << det << "): that triad cannot estimate the vector";
+      problems.push_back({{t[0] + 1, t[1] + 1, t[2] + 1}, os.str()});
+    }
+  }
   return problems;
 }
 

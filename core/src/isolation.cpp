@@ -15,16 +15,8 @@ TriadIsolator::TriadIsolator(const MatrixX3& h, int helper_index, TriadRuleParam
   if (params.kappa < 1) throw ModelError("kappa must be >= 1");
   if (!(params.eps_deg_s > 0.0) || !(params.phi_deg_s > 0.0)) throw ModelError("eps and phi must be > 0");
   validate_geometry(h);
-  for (int a = 0; a < 5; ++a)
-    for (int b = a + 1; b < 5; ++b)
-      for (int c = b + 1; c < 5; ++c) {
-        triads_.push_back({a, b, c});
-        Eigen::Matrix3d t;
-        t.row(0) = h.row(a);
-        t.row(1) = h.row(b);
-        t.row(2) = h.row(c);
-        inverses_.push_back(t.inverse());  // eq. 3.5 with 3 rows: H_T^+ = H_T^-1
-      }
+  triads_ = triads_of(5);
+  for (const auto& t : triads_) inverses_.push_back(triad_matrix(h, t).inverse());  // eq. 3.5: H_T^+ = H_T^-1
   const int nt = static_cast<int>(triads_.size());
   auto contains = [&](int t, int k) {
     return triads_[t][0] == k || triads_[t][1] == k || triads_[t][2] == k;

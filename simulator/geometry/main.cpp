@@ -85,15 +85,8 @@ int main(int argc, char** argv) {
                   wgdop(g.h, w.head(g.h.rows())));
     }
     std::printf("triad condition numbers:\n");
-    for (int a = 0; a < n; ++a)
-      for (int b = a + 1; b < n; ++b)
-        for (int c = b + 1; c < n; ++c) {
-          Eigen::Matrix3d t;
-          t.row(0) = all.row(a);
-          t.row(1) = all.row(b);
-          t.row(2) = all.row(c);
-          std::printf("  {%d,%d,%d}  %8.3f\n", a + 1, b + 1, c + 1, condition_number(t));
-        }
+    for (const auto& t : triads_of(n))
+      std::printf("  {%d,%d,%d}  %8.3f\n", t[0] + 1, t[1] + 1, t[2] + 1, condition_number(triad_matrix(all, t)));
     const auto problems = geometry_problems(all);
     if (problems.empty()) std::printf("coplanarity: none\n");
     for (const auto& p : problems) std::printf("PROBLEM: %s\n", p.message.c_str());

@@ -1,6 +1,7 @@
 #pragma once
 // Sensor-block geometry (sec. 2.3.4-2.3.5): H holds one unit input axis per row.
 #include <Eigen/Dense>
+#include <array>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,11 @@ double condition_number(const Eigen::MatrixXd& m);
 
 /// Absolute determinant below which three unit axes count as coplanar.
 inline constexpr double kCoplanarDetTolerance = 1e-6;
+
+/// Every triad {a < b < c} of n channels (0-based), in lexicographic order.
+std::vector<std::array<int, 3>> triads_of(int n);
+/// The 3 x 3 matrix made of rows t[0], t[1], t[2] of h.
+Eigen::Matrix3d triad_matrix(const MatrixX3& h, const std::array<int, 3>& t);
 
 /// Largest 2-norm condition number over every triad of h (rows taken 3 at a time).
 double worst_triad_condition(const MatrixX3& h);
