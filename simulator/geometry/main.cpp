@@ -122,7 +122,6 @@ int main(int argc, char** argv) {
       for (int k = 0; k < (g.helper_count ? 4 : 5); ++k) {
         std::printf("  fault in sensor %d:", k + 1);
         int last = -2;
-        double from = 0;
         const double f_max = 20.0 * phi;
         for (double f = phi / 1000; f <= f_max; f *= 1.002) {
           double m[5] = {0, 0, 0, 0, 0};
@@ -131,10 +130,8 @@ int main(int argc, char** argv) {
           if (acc != last) {
             if (last != -2) std::printf(" %s until %.4g;", label(last, k, g.helper_count > 0).c_str(), f);
             last = acc;
-            from = f;
           }
         }
-        (void)from;
         std::printf(" %s beyond\n", label(last, k, g.helper_count > 0).c_str());
       }
     }

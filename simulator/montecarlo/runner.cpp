@@ -102,7 +102,6 @@ void ProgressBar::operator()(long done, long total) {
   std::fprintf(stderr, "\r%s [%s] %3d%% %ld/%ld runs  %.1f s elapsed, ~%.1f s left ", label_.c_str(), bar.c_str(),
                static_cast<int>(frac * 100.0), done, total, elapsed, eta);
   std::fflush(stderr);
-  last_width_ = filled;
 }
 
 void ProgressBar::finish() {

@@ -34,7 +34,6 @@ class ProgressBar {
   std::string label_;
   bool tty_;
   double start_s_;
-  int last_width_ = -1;
 };
 
 double monotonic_seconds();

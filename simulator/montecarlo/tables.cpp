@@ -183,15 +183,15 @@ Reproduction reproduce_isolation(const TableSpec& spec, const GroupModel& base, 
     trials.push_back(t);
   }
   // Rows not run get one dummy run each; their outputs stay empty.
-  std::vector<IsolationTrial> run_trials_;
+  std::vector<IsolationTrial> to_run;
   std::vector<std::size_t> index(trials.size(), 0);
   for (std::size_t r = 0; r < trials.size(); ++r) {
     if (skip[r]) continue;
-    index[r] = run_trials_.size();
-    run_trials_.push_back(trials[r]);
+    index[r] = to_run.size();
+    to_run.push_back(trials[r]);
     factories.push_back(make_strategy_factory(trials[r].group));
   }
-  const auto outcomes = run_isolation_trials(run_trials_, factories, runs, seed, threads, progress);
+  const auto outcomes = run_isolation_trials(to_run, factories, runs, seed, threads, progress);
   rep.ours.header = th.header;
   auto fmt_delay = [&](double v) { return fmt(ramp ? "%.3E" : "%.5f", v); };
   for (std::size_t r = 0; r < th.rows.size(); ++r) {
@@ -207,7 +207,7 @@ Reproduction reproduce_isolation(const TableSpec& spec, const GroupModel& base, 
     cmp.label = (ramp ? "slope=" : wi ? "" : "step=") + key;
     IsolationSummary s;
     if (!skip[r]) {
-      s = summarize_isolation(run_trials_[index[r]], outcomes[index[r]]);
+      s = summarize_isolation(to_run[index[r]], outcomes[index[r]]);
       set("n_runs", std::to_string(runs));
       const double ours_pct = 100.0 * static_cast<double>(wi ? s.wrong : s.correct) / static_cast<double>(s.runs);
       const Interval ci = wi ? s.cp_wrong : s.cp_correct;
