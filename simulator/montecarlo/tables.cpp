@@ -144,13 +144,20 @@ void set_param(GroupModel& g, const std::string& key, const std::string& value) 
   g.isolation.params.emplace_back(key, value);
 }
 
-Reproduction reproduce_isolation(const TableSpec& spec, const GroupModel& base, long runs, std::uint64_t seed,
-                                 int threads, const ProgressFn& progress) {
+/// A reproduction with the thesis table loaded and nothing run yet.
+Reproduction start_reproduction(const TableSpec& spec, long runs, std::uint64_t seed) {
   Reproduction rep;
   rep.spec = spec;
   rep.runs = runs;
   rep.seed = seed;
   rep.thesis = thesis_table(spec);
+  rep.ours.header = rep.thesis.header;
+  return rep;
+}
+
+Reproduction reproduce_isolation(const TableSpec& spec, const GroupModel& base, long runs, std::uint64_t seed,
+                                 int threads, const ProgressFn& progress) {
+  Reproduction rep = start_reproduction(spec, runs, seed);
   const CsvTable& th = rep.thesis;
   const bool wi = spec.kind == TableKind::wrong_isolation;
   const bool ramp = spec.kind == TableKind::ramp_isolation;
@@ -192,7 +199,6 @@ Reproduction reproduce_isolation(const TableSpec& spec, const GroupModel& base, 
     factories.push_back(make_strategy_factory(trials[r].group));
   }
   const auto outcomes = run_isolation_trials(to_run, factories, runs, seed, threads, progress);
-  rep.ours.header = th.header;
   auto fmt_delay = [&](double v) { return fmt(ramp ? "%.3E" : "%.5f", v); };
   for (std::size_t r = 0; r < th.rows.size(); ++r) {
     std::vector<std::string> row = th.rows[r];
@@ -264,11 +270,7 @@ Reproduction reproduce_isolation(const TableSpec& spec, const GroupModel& base, 
 Reproduction reproduce_table(const TableSpec& spec, const GroupModel& group, long runs, std::uint64_t seed,
                              int threads, const ProgressFn& progress) {
   if (is_isolation(spec.kind)) return reproduce_isolation(spec, group, runs, seed, threads, progress);
-  Reproduction rep;
-  rep.spec = spec;
-  rep.runs = runs;
-  rep.seed = seed;
-  rep.thesis = thesis_table(spec);
+  Reproduction rep = start_reproduction(spec, runs, seed);
   const CsvTable& th = rep.thesis;
   const std::size_t nrows = th.rows.size();
   const char* key_col = spec.kind == TableKind::false_alarm     ? "tau_deg_s"
@@ -307,7 +309,6 @@ Reproduction reproduce_table(const TableSpec& spec, const GroupModel& group, lon
 
   const auto outcomes = run_trials(trials, runs, seed, threads, progress);
 
-  rep.ours.header = th.header;
   for (std::size_t r = 0; r < nrows; ++r) {
     const auto [ti, ki] = where[r];
     const DetectionSummary s = summarize_detection(trials[ti], outcomes[ti], ki);
