@@ -5,6 +5,7 @@ set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 "$root/scripts/bootstrap.sh"
 build="$root/build/release"
+echo "run-main: configuring and building fdi-montecarlo in build/release (about a minute the first time)..." >&2
 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release -DFDI_BUILD_TESTS=OFF >/dev/null
 cmake --build "$build" -j"$(nproc)" --target fdi-montecarlo >/dev/null
 mkdir -p "$root/build/results"
