@@ -7,7 +7,7 @@ root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build="$root/build/release"
 echo "run-main: configuring and building fdi-montecarlo in build/release (about a minute the first time)..." >&2
 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release -DFDI_BUILD_TESTS=OFF >/dev/null
-cmake --build "$build" -j"$(nproc)" --target fdi-montecarlo >/dev/null
+cmake --build "$build" -j"$(nproc)" --target fdi-montecarlo fdi-geometry >/dev/null
 mkdir -p "$root/build/results"
 "$build/simulator/montecarlo/fdi-montecarlo" reproduce 4.1 \
   --out "$root/build/results/table_4_1.csv" --plot "$root/build/results/table_4_1.png" "$@"
