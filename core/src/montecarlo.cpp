@@ -46,8 +46,12 @@ TrialOutcome run_detection_trial(const DetectionTrial& trial, std::uint64_t seed
     sensors.add_fault(*trial.fault, seed);
     out.onset_k = onset_index(trial.fault->onset_s, dt);
   }
-  GroupDetector detector(g.h, 0.0);
-  std::vector<ChannelFilter> filters(n, ChannelFilter(g.filters));
+  // The same streaming chain the service runs, without isolation (and without helpers, which
+  // detection does not use).
+  GroupModel mains_only = g;
+  mains_only.helper_count = 0;
+  mains_only.isolation = IsolationConfig{};
+  FdiPipeline pipe(mains_only, nullptr);
 
   // Thresholds ascending, so that a new running maximum marks a prefix-free range.
   std::vector<std::size_t> order(trial.taus_deg_s.size());
@@ -60,17 +64,15 @@ TrialOutcome run_detection_trial(const DetectionTrial& trial, std::uint64_t seed
   double max_before = -1.0;
   double max_all = 0.0;
 
-  std::vector<double> raw(n);
-  std::vector<double> filt(n);
+  std::vector<double> raw(static_cast<std::size_t>(n));
   const bool zero_truth = trial.trajectory.kind == Trajectory::Kind::zero;
   const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
   for (long k = 0; k < epochs; ++k) {
     const double t = static_cast<double>(k) * dt;
     sensors.sample(k, zero_truth ? zero : trial.trajectory.at(t), raw.data());
-    bool ready = true;
-    for (int i = 0; i < n; ++i) ready = filters[i].push(raw[i], filt[i]) && ready;
-    if (!ready) continue;
-    const double stat = detector.statistic(filt.data());
+    const PipelineOutput& o = pipe.step(k, raw.data(), nullptr);
+    if (!o.ready) continue;
+    const double stat = o.statistic_deg_s;
     if (stat > max_all) max_all = stat;
     if (k < out.onset_k) {
       if (stat > max_before) max_before = stat;

@@ -553,27 +553,23 @@ FileKind validate_file(const std::string& path) {
     sensor_from(c);
     return FileKind::sensor_model;
   }
+  // Loads the plugin a group names and runs its initialize; failures point at `where`.
+  auto check_plugin = [&](const GroupModel& g, const Cursor& where) {
+    if (g.isolation.plugin.empty()) return;
+    try {
+      make_strategy_factory(g);
+    } catch (const PluginError& e) {
+      throw ConfigError(path, where.line(), where.key(), e.what());
+    }
+  };
   if (kind == "group") {
     const GroupModel g = group_from(c);
-    if (!g.isolation.plugin.empty()) {
-      try {
-        make_strategy_factory(g);
-      } catch (const PluginError& e) {
-        const Cursor iso = c.at("isolation");
-        throw ConfigError(path, iso.at("plugin").line(), "group.isolation.plugin", e.what());
-      }
-    }
+    if (!g.isolation.plugin.empty()) check_plugin(g, c.at("isolation").at("plugin"));
     return FileKind::group;
   }
   if (kind == "experiment") {
     const ExperimentConfig e = experiment_from(c);
-    if (!e.group.isolation.plugin.empty()) {
-      try {
-        make_strategy_factory(e.group);
-      } catch (const PluginError& err) {
-        throw ConfigError(path, c.at("group").line(), "experiment.group", err.what());
-      }
-    }
+    check_plugin(e.group, c.at("group"));
     return FileKind::experiment;
   }
   throw ConfigError(path, root.begin()->first.Mark().line + 1, kind,

@@ -71,6 +71,11 @@ TEST_CASE("plugin loading failures name the plugin and the path", "[plugins]") {
 
 TEST_CASE("plugins are found through FDI_PLUGIN_PATH and stay loaded while instances live", "[plugins]") {
   ::setenv("FDI_PLUGIN_PATH", ("/nonexistent:" + kPluginDir).c_str(), 1);
+  // the environment's directories come first, in order, before the built-in ones
+  const auto dirs = plugin_search_dirs();
+  REQUIRE(dirs.size() >= 3);
+  CHECK(dirs[0] == "/nonexistent");
+  CHECK(dirs[1] == kPluginDir);
   GroupModel g = group("four_main");
   g.isolation.plugin = "fixture_ok";
   StrategyFactory make = make_strategy_factory(g);
