@@ -1,5 +1,7 @@
 #include "fdi/pipeline.hpp"
 
+#include <algorithm>
+
 #include "fdi/error.hpp"
 
 namespace fdi {
@@ -13,6 +15,10 @@ FdiPipeline::FdiPipeline(const GroupModel& group, std::unique_ptr<IsolationStrat
   main_f_.assign(static_cast<std::size_t>(n_), 0.0);
   helper_f_.assign(static_cast<std::size_t>(group_.helper_count), 0.0);
   active_.assign(static_cast<std::size_t>(n_), 1);
+  usable_ = active_;
+  built_ = active_;
+  warm_.assign(static_cast<std::size_t>(n_ + group_.helper_count), 0);
+  restart_.assign(warm_.size(), 0);
   rebuild();
 }
 
@@ -20,23 +26,44 @@ void FdiPipeline::reset() {
   for (auto& f : main_filters_) f.reset();
   for (auto& f : helper_filters_) f.reset();
   active_.assign(static_cast<std::size_t>(n_), 1);
+  usable_ = active_;
+  built_ = active_;
+  std::fill(warm_.begin(), warm_.end(), 0);
+  std::fill(restart_.begin(), restart_.end(), 0);
   out_ = PipelineOutput{};
   if (strategy_) strategy_->reset();
   rebuild();
 }
 
+void FdiPipeline::restart_filters() {
+  std::fill(restart_.begin(), restart_.end(), 1);
+  std::fill(warm_.begin(), warm_.end(), 0);
+  out_.ready = false;
+}
+
 void FdiPipeline::rebuild() {
-  std::vector<bool> mask(active_.begin(), active_.end());
+  built_ = usable_;
+  std::vector<bool> mask(built_.begin(), built_.end());
   int on = 0;
-  for (auto a : active_) on += a;
+  for (auto a : built_) on += a;
+  out_.usable_mains = on;
+  out_.used_mask = 0;
+  if (on < 3) {  // nothing to estimate with (reported as not ready)
+    estimator_ = Eigen::Matrix<double, 3, Eigen::Dynamic>::Zero(3, n_);
+    out_.gdop = 0.0;
+    out_.can_detect = false;
+    detector_ = nullptr;
+    return;
+  }
   MatrixX3 sub(on, 3);
   std::vector<int> cols;
   for (int i = 0, r = 0; i < n_; ++i)
-    if (active_[static_cast<std::size_t>(i)]) {
+    if (built_[static_cast<std::size_t>(i)]) {
       sub.row(r++) = group_.h.row(i);
       cols.push_back(i);
+      out_.used_mask |= std::uint64_t{1} << i;
     }
-  // eq. 2.36 on what is left: w = H_active^+ m_active
+  // eq. 2.36 on what is left: w = H_used^+ m_used
   const auto pinv = pseudo_inverse(sub);
   estimator_ = Eigen::Matrix<double, 3, Eigen::Dynamic>::Zero(3, n_);
   for (int c = 0; c < on; ++c) estimator_.col(cols[static_cast<std::size_t>(c)]) = pinv.col(c);
@@ -45,12 +72,39 @@ void FdiPipeline::rebuild() {
   detector_ = out_.can_detect ? std::make_unique<GroupDetector>(group_.h, group_.tau_deg_s, mask) : nullptr;
 }
 
-const PipelineOutput& FdiPipeline::step(long k, const double* main_raw, const double* helper_raw) {
+const PipelineOutput& FdiPipeline::step(long k, const double* main_raw, const double* helper_raw,
+                                        const std::uint8_t* present) {
   out_.isolated_now = -1;
-  bool ready = true;
-  for (int i = 0; i < n_; ++i) ready = main_filters_[static_cast<std::size_t>(i)].push(main_raw[i], main_f_[static_cast<std::size_t>(i)]) && ready;
-  for (int i = 0; i < group_.helper_count; ++i)
-    ready = helper_filters_[static_cast<std::size_t>(i)].push(helper_raw[i], helper_f_[static_cast<std::size_t>(i)]) && ready;
+  const int total = n_ + group_.helper_count;
+  for (int i = 0; i < total; ++i) {
+    const auto u = static_cast<std::size_t>(i);
+    ChannelFilter& f = i < n_ ? main_filters_[u] : helper_filters_[u - static_cast<std::size_t>(n_)];
+    double& y = i < n_ ? main_f_[u] : helper_f_[u - static_cast<std::size_t>(n_)];
+    if (present && !present[i]) {  // a gap: this channel's filter restarts at its next sample
+      restart_[u] = 1;
+      warm_[u] = 0;
+      continue;
+    }
+    if (restart_[u]) {
+      f.reset();
+      restart_[u] = 0;
+    }
+    warm_[u] = f.push(i < n_ ? main_raw[i] : helper_raw[i - n_], y) ? 1 : 0;
+  }
+  int usable = 0;
+  int active = 0;
+  for (int i = 0; i < n_; ++i) {
+    const auto u = static_cast<std::size_t>(i);
+    usable_[u] = static_cast<std::uint8_t>(active_[u] && warm_[u]);
+    usable += usable_[u];
+    active += active_[u];
+  }
+  if (usable_ != built_) rebuild();
+  bool helpers_warm = true;
+  for (int i = n_; i < total; ++i) helpers_warm = helpers_warm && warm_[static_cast<std::size_t>(i)];
+  // The estimate needs 3 usable mains; at start-up (and after a restart) every filter of the
+  // channels still in use must be warm first, as in the thesis.
+  const bool ready = usable >= 3 && (out_.ready || (usable == active && helpers_warm));
   out_.ready = ready;
   if (!ready) return out_;
   out_.filtered_k = k - delay_;
@@ -63,12 +117,13 @@ const PipelineOutput& FdiPipeline::step(long k, const double* main_raw, const do
     out_.alarm = false;
     out_.statistic_deg_s = 0.0;
   }
-  // Isolation runs only after detection (sec. 3.3).
-  if (strategy_ && !out_.strategy_disabled && out_.detected) {
+  out_.isolation_paused = group_.helper_count > 0 && !helpers_warm;
+  // Isolation runs only after detection (sec. 3.3), and only with every helper channel present.
+  if (strategy_ && !out_.strategy_disabled && out_.detected && !out_.isolation_paused) {
     IsolationEpoch e;
     e.k = k;
     e.main = main_f_.data();
-    e.active = active_.data();
+    e.active = usable_.data();
     e.helper = group_.helper_count ? helper_f_.data() : nullptr;
     e.detected = true;
     e.statistic_deg_s = out_.statistic_deg_s;
@@ -86,8 +141,9 @@ const PipelineOutput& FdiPipeline::step(long k, const double* main_raw, const do
         out_.isolated.push_back(c);
         out_.strategy_disabled = true;
         out_.strategy_error = strategy_->name() + ": helper isolated as faulty; no isolation possible";
-      } else if (c >= 0 && c < n_ && active_[static_cast<std::size_t>(c)]) {
+      } else if (c >= 0 && c < n_ && usable_[static_cast<std::size_t>(c)]) {
         active_[static_cast<std::size_t>(c)] = 0;  // recovery: drop the channel (sec. 3.5)
+        usable_[static_cast<std::size_t>(c)] = 0;
         out_.isolated_now = c;
         out_.isolated.push_back(c);
         out_.detected = false;

@@ -1,6 +1,7 @@
 #pragma once
 // The streaming FDI chain for one group, as the service and the Monte Carlo runner drive it:
 // filters -> detection -> isolation (only after detection) -> recovery (sec. 3.5).
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -20,7 +21,10 @@ struct PipelineOutput {
   bool detected = false;            // latched since the last isolation
   int isolated_now = -1;            // channel isolated on this epoch
   std::vector<int> isolated;        // all channels isolated so far, in order
-  bool can_detect = true;           // >= 4 active mains remain
+  bool can_detect = true;           // >= 4 usable mains (active, present, filters warm)
+  int usable_mains = 0;             // mains in this epoch's estimate
+  std::uint64_t used_mask = 0;      // bit i: main i is in the estimate
+  bool isolation_paused = false;    // a helper channel was missing: isolation not evaluated
   Eigen::Vector3d estimate_deg_s = Eigen::Vector3d::Zero();  // least squares on the active mains
   double gdop = 0.0;                // of the active mains
   IsolationOutput isolation;        // the strategy's last answer
@@ -33,13 +37,20 @@ class FdiPipeline {
   /// strategy may be null (detection and estimation only).
   FdiPipeline(const GroupModel& group, std::unique_ptr<IsolationStrategy> strategy);
   /// One epoch: n_main raw main samples and helper_count raw helper samples.
-  const PipelineOutput& step(long k, const double* main_raw, const double* helper_raw);
+  /// present (optional, n_main + helper_count flags): a channel whose sample is missing or was
+  /// rejected this epoch. It leaves the estimate and detection until its filter, restarted,
+  /// is warm again; its value is not read.
+  const PipelineOutput& step(long k, const double* main_raw, const double* helper_raw,
+                             const std::uint8_t* present = nullptr);
+  /// Restarts every filter (a data gap, e.g. a publisher restart); isolations are kept.
+  void restart_filters();
+  int main_count() const { return n_; }
   const PipelineOutput& output() const { return out_; }
   int filter_delay_samples() const { return delay_; }
   void reset();
 
  private:
-  void rebuild();  // detector and estimator for the active set (sec. 3.5)
+  void rebuild();  // detector and estimator for the usable set (sec. 3.5)
   GroupModel group_;
   std::unique_ptr<IsolationStrategy> strategy_;
   int n_;
@@ -48,7 +59,11 @@ class FdiPipeline {
   std::vector<ChannelFilter> helper_filters_;
   std::vector<double> main_f_;
   std::vector<double> helper_f_;
-  std::vector<std::uint8_t> active_;
+  std::vector<std::uint8_t> active_;   // not isolated
+  std::vector<std::uint8_t> usable_;   // active and with a warm filter this epoch
+  std::vector<std::uint8_t> built_;    // the usable set the detector/estimator were built for
+  std::vector<std::uint8_t> warm_;     // per channel (mains, then helpers): filter output valid
+  std::vector<std::uint8_t> restart_;  // per channel: filter must restart at the next sample
   std::unique_ptr<GroupDetector> detector_;
   Eigen::Matrix<double, 3, Eigen::Dynamic> estimator_;
   PipelineOutput out_;

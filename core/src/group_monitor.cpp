@@ -1,0 +1,201 @@
+#include "fdi/group_monitor.hpp"
+
+namespace fdi {
+
+const char* to_string(GroupState s) {
+  switch (s) {
+    case GroupState::nominal: return "NOMINAL";
+    case GroupState::fault_detected: return "FAULT_DETECTED";
+    case GroupState::isolated: return "ISOLATED";
+    case GroupState::degraded: return "DEGRADED";
+    case GroupState::stale: return "STALE";
+  }
+  return "UNKNOWN";
+}
+
+const char* to_string(ChannelState s) {
+  switch (s) {
+    case ChannelState::ok: return "OK";
+    case ChannelState::suspect: return "SUSPECT";
+    case ChannelState::isolated: return "ISOLATED";
+    case ChannelState::stale: return "STALE";
+  }
+  return "UNKNOWN";
+}
+
+namespace {
+
+std::vector<double> ranges_of(const GroupModel& g) {
+  std::vector<double> r;
+  for (const auto& s : g.sensors) r.push_back(s.range_deg_s);
+  for (int i = 0; i < g.helper_count; ++i) r.push_back(g.helper_spec.range_deg_s);
+  return r;
+}
+
+std::uint32_t reason_of(SampleVerdict v) {
+  switch (v) {
+    case SampleVerdict::nan: return reason::nan;
+    case SampleVerdict::inf: return reason::inf;
+    case SampleVerdict::out_of_range: return reason::out_of_range;
+    case SampleVerdict::duplicate: return reason::duplicate;
+    case SampleVerdict::out_of_order: return reason::out_of_order;
+    default: return 0;
+  }
+}
+
+}  // namespace
+
+GroupMonitor::GroupMonitor(std::string id, const GroupModel& group, std::unique_ptr<IsolationStrategy> strategy,
+                           AlignerConfig aligner)
+    : id_(std::move(id)),
+      group_(group),
+      n_main_(static_cast<int>(group.h.rows())),
+      aligner_(ranges_of(group), aligner),
+      pipeline_(group, [&] {
+        strategy_name_ = strategy ? strategy->name() : std::string();
+        return std::move(strategy);
+      }()),
+      cfg_(aligner) {
+  const auto n = static_cast<std::size_t>(aligner_.channels());
+  health_.channels.assign(n, ChannelHealth{});
+  health_.threshold = group_.tau_deg_s;
+  health_.strategy = strategy_name_;
+  last_reject_reason_.assign(n, 0);
+  last_reject_ns_.assign(n, 0);
+  lost_reason_.assign(n, 0);
+  pub_channels_.assign(n, ChannelState::stale);
+  main_raw_.assign(static_cast<std::size_t>(n_main_), 0.0);
+  helper_raw_.assign(static_cast<std::size_t>(group_.helper_count), 0.0);
+}
+
+void GroupMonitor::count(int channel, SampleVerdict v, std::int64_t now_ns) {
+  RejectCounters& r = health_.rejected;
+  switch (v) {
+    case SampleVerdict::accepted: return;
+    case SampleVerdict::nan: ++r.nan; break;
+    case SampleVerdict::inf: ++r.inf; break;
+    case SampleVerdict::out_of_range: ++r.out_of_range; break;
+    case SampleVerdict::duplicate: ++r.duplicate; break;
+    case SampleVerdict::out_of_order: ++r.out_of_order; break;
+    case SampleVerdict::unknown_channel: ++r.unknown_channel; return;  // no channel to blame
+  }
+  const auto c = static_cast<std::size_t>(channel);
+  ++health_.channels[c].rejected;
+  last_reject_reason_[c] = reason_of(v);
+  last_reject_ns_[c] = now_ns;
+}
+
+SampleVerdict GroupMonitor::on_sample(int channel, std::uint64_t epoch, double value, std::int64_t timestamp_ns,
+                                      std::int64_t now_ns) {
+  const SampleVerdict v = aligner_.push(channel, epoch, value, timestamp_ns, now_ns);
+  count(channel, v, now_ns);
+  if (v == SampleVerdict::accepted) lost_reason_[static_cast<std::size_t>(channel)] = 0;
+  return v;
+}
+
+void GroupMonitor::on_channel_lost(int channel, std::uint32_t why, std::int64_t now_ns) {
+  if (channel < 0 || channel >= aligner_.channels()) return;
+  aligner_.mark_stale(channel, now_ns);
+  lost_reason_[static_cast<std::size_t>(channel)] |= why;
+}
+
+int GroupMonitor::process(std::int64_t now_ns, std::vector<RecoveredEstimate>& out) {
+  int produced = 0;
+  while (aligner_.pop(scratch_, now_ns)) {
+    if (scratch_.resynced) pipeline_.restart_filters();
+    if (!scratch_.complete) ++health_.rejected.incomplete_epochs;
+    for (int i = 0; i < n_main_; ++i) main_raw_[static_cast<std::size_t>(i)] = scratch_.values[static_cast<std::size_t>(i)];
+    for (int i = 0; i < group_.helper_count; ++i)
+      helper_raw_[static_cast<std::size_t>(i)] = scratch_.values[static_cast<std::size_t>(n_main_ + i)];
+    const long k = static_cast<long>(scratch_.epoch);
+    const PipelineOutput& o = pipeline_.step(k, main_raw_.data(), helper_raw_.data(), scratch_.present.data());
+    health_.last_epoch = scratch_.epoch;
+    if (!o.ready) continue;
+    if (o.detected && !detection_open_) {
+      detection_open_ = true;
+      detection_epoch_ = scratch_.epoch;
+      health_.detection_epoch = detection_epoch_;
+    }
+    if (o.isolated_now >= 0 && o.isolated_now < n_main_) {
+      health_.isolation_delay_s = static_cast<double>(scratch_.epoch - detection_epoch_) * group_.dt_s();
+      detection_open_ = false;
+    }
+    RecoveredEstimate e;
+    e.epoch = static_cast<std::uint64_t>(o.filtered_k < 0 ? 0 : o.filtered_k);
+    e.input_epoch = scratch_.epoch;
+    e.source_timestamp_ns = scratch_.newest_timestamp_ns;
+    e.estimate = o.estimate_deg_s;
+    e.used_mask = o.used_mask;
+    e.gdop = o.gdop;
+    out.push_back(e);
+    ++produced;
+  }
+  if (produced > 0) {
+    const GroupState s = health(now_ns).state;
+    for (int i = 0; i < produced; ++i) out[out.size() - 1 - static_cast<std::size_t>(i)].state = s;
+  }
+  return produced;
+}
+
+const GroupHealth& GroupMonitor::health(std::int64_t now_ns) {
+  const PipelineOutput& o = pipeline_.output();
+  GroupHealth& h = health_;
+  h.statistic = o.statistic_deg_s;
+  h.can_detect = o.ready && o.can_detect;
+  h.isolated_channels = o.isolated;
+  h.isolated_channel = o.isolated.empty() ? -1 : o.isolated.back();
+  h.strategy_disabled = o.strategy_disabled;
+  h.strategy_error = o.strategy_error;
+  h.gdop = o.gdop;
+  h.helper_fault = o.isolation.helper_fault || (!o.isolated.empty() && o.isolated.back() == n_main_);
+  int live_mains = 0;
+  bool any_stale = false;
+  for (int c = 0; c < aligner_.channels(); ++c) {
+    const auto u = static_cast<std::size_t>(c);
+    ChannelHealth& ch = h.channels[u];
+    ch.last_epoch = aligner_.last_epoch(c);
+    ch.reasons = 0;
+    const bool is_helper = c >= n_main_;
+    bool isolated = false;
+    for (int i : o.isolated) isolated = isolated || i == c || (is_helper && i == n_main_);
+    const bool stale = aligner_.stale(c, now_ns);
+    const bool recent_reject = last_reject_ns_[u] != 0 && now_ns - last_reject_ns_[u] <= cfg_.stale_ns;
+    if (recent_reject) ch.reasons |= last_reject_reason_[u];
+    if (stale) ch.reasons |= lost_reason_[u] ? lost_reason_[u] : reason::timeout;
+    if (isolated) ch.reasons |= is_helper ? reason::helper_fault : reason::isolated;
+    if (is_helper && h.helper_fault) ch.reasons |= reason::helper_fault;
+    const bool accused = o.detected && o.isolation.accused == c && !isolated;
+    if (accused) ch.reasons |= reason::accused;
+    const bool warming = !stale && !is_helper && o.ready && !isolated && !((o.used_mask >> c) & 1U);
+    if (warming) ch.reasons |= reason::warming_up;
+    if (isolated) ch.state = ChannelState::isolated;
+    else if (stale) ch.state = ChannelState::stale;
+    else if (accused || recent_reject || (is_helper && h.helper_fault)) ch.state = ChannelState::suspect;
+    else ch.state = ChannelState::ok;
+    if (!is_helper && !isolated && !stale) ++live_mains;
+    if (stale && !isolated) any_stale = true;
+  }
+  if (live_mains < 3 || !o.ready) h.state = GroupState::stale;
+  else if (o.detected) h.state = GroupState::fault_detected;
+  else if (any_stale || o.strategy_disabled || h.helper_fault || o.usable_mains < live_mains) h.state = GroupState::degraded;
+  else if (!o.isolated.empty()) h.state = GroupState::isolated;
+  else h.state = GroupState::nominal;
+  return h;
+}
+
+bool GroupMonitor::changed_since_published(std::int64_t now_ns) {
+  const GroupHealth& h = health(now_ns);
+  bool changed = !published_once_ || h.state != pub_state_ || h.isolated_channels.size() != pub_isolations_ ||
+                 h.strategy_disabled != pub_disabled_ || h.helper_fault != pub_helper_fault_;
+  for (std::size_t c = 0; c < h.channels.size() && !changed; ++c) changed = h.channels[c].state != pub_channels_[c];
+  if (!changed) return false;
+  published_once_ = true;
+  pub_state_ = h.state;
+  pub_isolations_ = h.isolated_channels.size();
+  pub_disabled_ = h.strategy_disabled;
+  pub_helper_fault_ = h.helper_fault;
+  for (std::size_t c = 0; c < h.channels.size(); ++c) pub_channels_[c] = h.channels[c].state;
+  return true;
+}
+
+}  // namespace fdi
