@@ -101,9 +101,9 @@ class GroupMonitor {
   std::string id_;
   GroupModel group_;
   int n_main_;
+  std::string strategy_name_;  // before pipeline_: its initializer sets it
   EpochAligner aligner_;
   FdiPipeline pipeline_;
-  std::string strategy_name_;
   AlignerConfig cfg_;
   GroupHealth health_;
   std::vector<std::uint32_t> last_reject_reason_;

@@ -1,0 +1,223 @@
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "fdi/config.hpp"
+#include "fdi/group_monitor.hpp"
+#include "fdi/plugin_host.hpp"
+#include "fdi/sensor_model.hpp"
+
+using namespace fdi;
+
+namespace {
+
+constexpr std::int64_t ms = 1'000'000;
+
+GroupModel group(const std::string& name) {
+  return config::load_group(std::string(FDI_SOURCE_DIR) + "/configs/groups/" + name + ".yaml");
+}
+
+/// The simulator's side: every channel of a group (mains then helpers) for epoch k.
+struct Source {
+  Source(const GroupModel& g, std::uint64_t seed)
+      : mains(g.h, g.sensors, g.dt_s(), seed),
+        helpers(helper_h(g), std::vector<SensorSpec>(static_cast<std::size_t>(std::max(1, g.helper_count)),
+                                                      g.helper_count ? g.helper_spec : g.sensors[0]),
+                g.dt_s(), seed + 1),
+        n_main(static_cast<int>(g.h.rows())),
+        n_helper(g.helper_count),
+        values(static_cast<std::size_t>(n_main + std::max(1, n_helper))) {}
+  static MatrixX3 helper_h(const GroupModel& g) {
+    MatrixX3 hh(std::max(1, g.helper_count), 3);
+    for (int i = 0; i < hh.rows(); ++i) hh.row(i) = g.helper_axis.transpose();
+    return hh;
+  }
+  const std::vector<double>& at(long k, const Eigen::Vector3d& w) {
+    mains.sample(k, w, values.data());
+    helpers.sample(k, w, values.data() + n_main);
+    return values;
+  }
+  SensorArray mains, helpers;
+  int n_main, n_helper;
+  std::vector<double> values;
+};
+
+AlignerConfig aligner() {
+  AlignerConfig a;
+  a.buffer_epochs = 16;
+  a.timeout_ns = 50 * ms;
+  a.stale_ns = 200 * ms;
+  return a;
+}
+
+const Eigen::Vector3d kTruth(0.5, -0.25, 1.0);  // deg/s
+
+/// Epochs a group's filters take before their first output.
+std::size_t warmup_epochs(const GroupModel& g) {
+  FdiPipeline p(g, nullptr);
+  std::vector<double> z(16, 0.0);
+  std::size_t n = 0;
+  while (!p.step(static_cast<long>(n), z.data(), z.data()).ready) ++n;
+  return n;
+}
+
+}  // namespace
+
+// GIVEN a healthy 4-main group fed at 100 Hz, THEN it is NOMINAL and the estimate tracks the truth.
+TEST_CASE("a healthy group is NOMINAL and its recovered estimate tracks the truth", "[monitor]") {
+  const GroupModel g = group("four_main");
+  GroupMonitor m("gyro", g, nullptr, aligner());
+  Source src(g, 11);
+  std::vector<RecoveredEstimate> out;
+  std::int64_t t = 1000 * ms;
+  CHECK(m.health(t).state == GroupState::stale);  // nothing heard yet
+  for (long k = 0; k < 300; ++k, t += 10 * ms) {
+    const auto& v = src.at(k, kTruth);
+    for (int c = 0; c < 4; ++c) REQUIRE(m.on_sample(c, static_cast<std::uint64_t>(k), v[static_cast<std::size_t>(c)], t, t) == SampleVerdict::accepted);
+    m.process(t, out);
+  }
+  REQUIRE(out.size() == 300 - warmup_epochs(g));
+  for (const auto& e : out) CHECK((e.estimate - kTruth).norm() < 1e-3);
+  CHECK(out.back().used_mask == 0xF);
+  CHECK(out.back().epoch == 299 - static_cast<std::uint64_t>(m.pipeline().filter_delay_samples()));
+  const GroupHealth& h = m.health(t);
+  CHECK(h.state == GroupState::nominal);
+  CHECK(h.can_detect);
+  CHECK(h.rejected.total() == 0);
+  for (const auto& c : h.channels) CHECK(c.state == ChannelState::ok);
+}
+
+// GIVEN a stream with every kind of bad sample mixed in, THEN each is counted under its reason,
+// the channel shows SUSPECT with the reason bit, and no estimate is ever corrupted.
+TEST_CASE("bad samples are counted and reported and never corrupt the estimate", "[monitor]") {
+  const GroupModel g = group("four_main");
+  GroupMonitor m("gyro", g, nullptr, aligner());
+  Source src(g, 12);
+  std::vector<RecoveredEstimate> out;
+  std::int64_t t = 1000 * ms;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  for (long k = 0; k < 400; ++k, t += 10 * ms) {
+    const auto& v = src.at(k, kTruth);
+    const auto e = static_cast<std::uint64_t>(k);
+    for (int c = 0; c < 4; ++c) {
+      double x = v[static_cast<std::size_t>(c)];
+      if (k == 100 && c == 1) x = nan;
+      if (k == 150 && c == 2) x = inf;
+      if (k == 160 && c == 2) x = -inf;
+      if (k == 200 && c == 0) x = 1000.0;  // beyond the 343 deg/s range
+      m.on_sample(c, e, x, t, t);
+    }
+    if (k == 250) m.on_sample(3, e, v[3], t, t);        // duplicate while buffered
+    m.process(t, out);
+    if (k == 260) m.on_sample(3, e, v[3], t, t);        // duplicate after processing
+    if (k == 300) m.on_sample(0, e - 50, v[0], t, t);   // out of order
+    if (k == 310) m.on_sample(7, e, 0.0, t, t);         // unknown channel
+    if (k == 100) CHECK((m.health(t).channels[1].reasons & reason::nan) != 0);
+    if (k == 100) CHECK(m.health(t).channels[1].state == ChannelState::suspect);
+  }
+  const GroupHealth& h = m.health(t);
+  CHECK(h.rejected.nan == 1);
+  CHECK(h.rejected.inf == 2);
+  CHECK(h.rejected.out_of_range == 1);
+  CHECK(h.rejected.duplicate == 2);
+  CHECK(h.rejected.out_of_order == 1);
+  CHECK(h.rejected.unknown_channel == 1);
+  CHECK(h.rejected.incomplete_epochs == 4);
+  CHECK(h.channels[2].rejected == 2);
+  CHECK(h.channels[3].rejected == 2);
+  CHECK(h.state == GroupState::nominal);  // long after the last bad sample
+  for (const auto& c : h.channels) CHECK(c.state == ChannelState::ok);
+  // one estimate per epoch, each finite and close to the truth (the channel with a bad sample
+  // sat out while its filter refilled)
+  CHECK(out.size() == 400 - warmup_epochs(g));
+  int with_three = 0;
+  for (const auto& e : out) {
+    REQUIRE(std::isfinite(e.estimate.norm()));
+    CHECK((e.estimate - kTruth).norm() < 1e-3);
+    with_three += e.used_mask != 0xF;
+  }
+  CHECK(with_three > 0);
+  CHECK(with_three < 40);
+}
+
+// GIVEN the aux_sensor plugin, WHEN sensor 2 steps by 0.1 deg/s, THEN the group goes
+// NOMINAL -> FAULT_DETECTED -> ISOLATED with channel 2 (index 1) isolated.
+TEST_CASE("a step is detected, isolated and recovered through the monitor", "[monitor][isolation]") {
+  const GroupModel g = group("aux_sensor");
+  GroupMonitor m("gyro", g, make_strategy_factory(g)(), aligner());
+  Source src(g, 13);
+  FaultSpec f;
+  f.channel = 1;
+  f.onset_s = 3.0;
+  f.magnitude_deg_s = 0.1;
+  src.mains.add_fault(f, 13);
+  std::vector<RecoveredEstimate> out;
+  std::vector<GroupState> seen;
+  std::int64_t t = 1000 * ms;
+  for (long k = 0; k < 600; ++k, t += 10 * ms) {
+    const auto& v = src.at(k, kTruth);
+    for (int c = 0; c < 5; ++c) m.on_sample(c, static_cast<std::uint64_t>(k), v[static_cast<std::size_t>(c)], t, t);
+    m.process(t, out);
+    if (m.changed_since_published(t) && (seen.empty() || seen.back() != m.health(t).state))
+      seen.push_back(m.health(t).state);
+  }
+  const GroupHealth& h = m.health(t);
+  CHECK(h.state == GroupState::isolated);
+  CHECK(h.isolated_channel == 1);
+  CHECK(h.channels[1].state == ChannelState::isolated);
+  CHECK((h.channels[1].reasons & reason::isolated) != 0);
+  CHECK(h.strategy == "aux_sensor");
+  CHECK(h.isolation_delay_s >= 0.0);
+  CHECK(h.isolation_delay_s < 2.0);
+  CHECK(h.detection_epoch >= 300);
+  CHECK_FALSE(h.can_detect);  // 3 mains left
+  REQUIRE(seen.size() >= 3);
+  CHECK(seen[seen.size() - 3] == GroupState::nominal);
+  CHECK(seen[seen.size() - 2] == GroupState::fault_detected);
+  CHECK(seen.back() == GroupState::isolated);
+  CHECK(out.back().used_mask == 0xD);
+  CHECK((out.back().estimate - kTruth).norm() < 1e-3);
+}
+
+// GIVEN a running group, WHEN one channel stops, THEN it turns STALE and the group DEGRADED
+// without waiting on it; WHEN every channel stops, THEN the group is STALE; WHEN the source
+// restarts from epoch 0, THEN the group is NOMINAL again.
+TEST_CASE("silent channels turn STALE, never block, and a restarted source brings the group back", "[monitor]") {
+  const GroupModel g = group("five_main");
+  GroupMonitor m("gyro", g, nullptr, aligner());
+  Source src(g, 14);
+  std::vector<RecoveredEstimate> out;
+  std::int64_t t = 1000 * ms;
+  long k = 0;
+  auto feed = [&](long epochs, int skip_channel) {
+    for (long i = 0; i < epochs; ++i, ++k, t += 10 * ms) {
+      const auto& v = src.at(k, kTruth);
+      for (int c = 0; c < 5; ++c)
+        if (c != skip_channel) m.on_sample(c, static_cast<std::uint64_t>(k), v[static_cast<std::size_t>(c)], t, t);
+      m.process(t, out);
+    }
+  };
+  feed(100, -1);
+  CHECK(m.health(t).state == GroupState::nominal);
+  const std::size_t before = out.size();
+  feed(100, 4);  // channel 5 silent for 1 s
+  CHECK(m.health(t).channels[4].state == ChannelState::stale);
+  CHECK((m.health(t).channels[4].reasons & reason::timeout) != 0);
+  CHECK(m.health(t).state == GroupState::degraded);
+  CHECK(m.health(t).can_detect);  // 4 mains still detect
+  CHECK(out.size() - before >= 95);  // the others were not held up
+  CHECK(out.back().used_mask == 0xF);
+  m.on_channel_lost(3, reason::deadline_missed, t);  // as the DDS deadline listener reports
+  CHECK(m.health(t).channels[3].state == ChannelState::stale);
+  CHECK((m.health(t).channels[3].reasons & reason::deadline_missed) != 0);
+  t += 500 * ms;  // everything silent
+  m.process(t, out);
+  CHECK(m.health(t).state == GroupState::stale);
+  k = 0;  // the source restarts
+  feed(100, -1);
+  CHECK(m.health(t).state == GroupState::nominal);
+  CHECK(out.back().input_epoch == 99);
+  CHECK(out.back().used_mask == 0x1F);
+}
