@@ -24,9 +24,11 @@ find_package(Boost 1.74 REQUIRED)   # header-only Boost.Math: Beta quantile for 
 find_package(Threads REQUIRED)
 
 add_subdirectory(core)
+add_subdirectory(idl)
 add_subdirectory(plugins)
 add_subdirectory(service)
 add_subdirectory(simulator)
+add_subdirectory(monitor)
 add_subdirectory(bench)
 
 if(FDI_BUILD_TESTS)

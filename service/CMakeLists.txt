@@ -7,3 +7,20 @@ target_compile_definitions(fdi_shell PRIVATE
   FDI_BUILD_PLUGIN_DIR="${FDI_PLUGIN_OUTPUT_DIR}"
   FDI_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/lib/fdi/plugins")
 fdi_set_warnings(fdi_shell)
+
+# The DDS side: shared wire helpers and the service executable.
+add_library(fdi_dds dds/dds_common.cpp)
+target_include_directories(fdi_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/dds)
+target_link_libraries(fdi_dds PUBLIC fdi::idl fdi::core fdi::shell)
+target_compile_definitions(fdi_dds PUBLIC
+  FDI_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/configs"
+  FDI_INSTALL_CONFIG_DIR="${CMAKE_INSTALL_PREFIX}/share/fdi/configs")
+fdi_set_warnings(fdi_dds)
+
+find_package(spdlog REQUIRED)
+add_executable(fdi-service dds/service_main.cpp)
+target_link_libraries(fdi-service PRIVATE fdi_dds spdlog::spdlog Threads::Threads)
+fdi_set_warnings(fdi-service)
+# the service loads these at run time
+add_dependencies(fdi-service fdi_strategy_aux_sensor fdi_strategy_knn_cluster fdi_strategy_five_principal)
+install(TARGETS fdi-service RUNTIME DESTINATION bin)

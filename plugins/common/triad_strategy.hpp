@@ -19,17 +19,26 @@ class TriadStrategy {
  public:
   std::string initialize(const fdi_group_info& g) {
     Params p(g);
-    std::set<std::string> allowed = {"kappa", "eps_deg_s", "phi_deg_s", "phi_pairs"};
-    if (kind == Fifth::knn_cluster) allowed.insert({"k_neighbors", "rho_deg_s"});
+    // Thresholds are in the group's unit: *_deg_s for gyros, *_m_s2 for accelerometers.
+    std::set<std::string> allowed = {"kappa", "eps_deg_s", "phi_deg_s", "eps_m_s2", "phi_m_s2", "phi_pairs"};
+    if (kind == Fifth::knn_cluster) allowed.insert({"k_neighbors", "rho_deg_s", "rho_m_s2"});
     if (auto e = p.unknown_keys(allowed); !e.empty()) return e;
+    auto unit_key = [&](const std::string& base, std::string& err) {
+      const bool a = p.find((base + "_m_s2").c_str()) != nullptr;
+      if (a && p.find((base + "_deg_s").c_str())) err = "give " + base + "_deg_s or " + base + "_m_s2, not both";
+      return base + (a ? "_m_s2" : "_deg_s");
+    };
+    std::string uerr;
+    const std::string eps_key = unit_key("eps", uerr), phi_key = unit_key("phi", uerr), rho_key = unit_key("rho", uerr);
+    if (!uerr.empty()) return uerr;
     double kappa = 10, eps = 0, phi = 0;
     if (auto e = p.number("kappa", kappa, 1, 100000, false); !e.empty()) return e;
-    if (auto e = p.number("eps_deg_s", eps, 1e-12, 1e6); !e.empty()) return e;
-    if (auto e = p.number("phi_deg_s", phi, 1e-12, 1e6); !e.empty()) return e;
+    if (auto e = p.number(eps_key.c_str(), eps, 1e-12, 1e6); !e.empty()) return e;
+    if (auto e = p.number(phi_key.c_str(), phi, 1e-12, 1e6); !e.empty()) return e;
     if (kind == Fifth::knn_cluster) {
       double k = 6, rho = 0;
       if (auto e = p.number("k_neighbors", k, 1, 62); !e.empty()) return e;
-      if (auto e = p.number("rho_deg_s", rho, 1e-12, 1e6); !e.empty()) return e;
+      if (auto e = p.number(rho_key.c_str(), rho, 1e-12, 1e6); !e.empty()) return e;
       k_neighbors_ = static_cast<int>(k);
       rho_ = rho;
     }

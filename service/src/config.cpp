@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -36,6 +37,8 @@ const char* to_string(FileKind kind) {
     case FileKind::sensor_model: return "sensor_model";
     case FileKind::group: return "group";
     case FileKind::experiment: return "experiment";
+    case FileKind::service: return "service";
+    case FileKind::scenario: return "scenario";
   }
   return "unknown";
 }
@@ -207,7 +210,7 @@ std::string dir_of(const std::string& path) {
 Cursor top(const YAML::Node& root, const Source& src, const std::string& expected) {
   Cursor c(root, "", &src, 1);
   if (!root.IsMap() || root.size() != 1) {
-    c.fail(expected.empty() ? "a config file holds exactly one top-level key: sensor_model, group or experiment"
+    c.fail(expected.empty() ? "a config file holds exactly one top-level key: sensor_model, group, experiment, service or scenario"
                             : "a " + expected + " file holds exactly one top-level key '" + expected + "'");
   }
   const std::string name = root.begin()->first.Scalar();
@@ -223,30 +226,45 @@ std::string resolve(const Source& src, const std::string& rel) {
   return p.is_absolute() ? rel : (fs::path(src.dir) / p).lexically_normal().string();
 }
 
-/// A sigma given with either unit suffix: `<base>_deg_h` or `<base>_deg_s`, exactly one.
+/// A sigma given with one unit suffix: `<base>_deg_h` or `<base>_deg_s` (gyros) or
+/// `<base>_m_s2` (accelerometers), exactly one.
 double sigma_deg_s(const Cursor& c, const std::string& base, bool required) {
   const bool h = c.has(base + "_deg_h");
   const bool s = c.has(base + "_deg_s");
-  if (h && s) c.at(base + "_deg_s").fail("give either " + base + "_deg_h or " + base + "_deg_s, not both");
+  const bool a = c.has(base + "_m_s2");
+  if (int(h) + int(s) + int(a) > 1)
+    c.at(base + (a ? "_m_s2" : "_deg_s")).fail("give one of " + base + "_deg_h, " + base + "_deg_s or " + base + "_m_s2");
   if (h) return units::deg_h_to_deg_s(c.at(base + "_deg_h").non_negative());
   if (s) return c.at(base + "_deg_s").non_negative();
+  if (a) return c.at(base + "_m_s2").non_negative();
   if (required)
     throw ConfigError(c.source().file, c.line(), join_key(c.key(), base + "_deg_h"),
-                      "missing required key (or " + base + "_deg_s)");
+                      "missing required key (or " + base + "_deg_s, or " + base + "_m_s2 for an accelerometer)");
   return 0.0;
 }
 
 SensorSpec sensor_from(const Cursor& c) {
   c.allow_only({"name", "price_usd", "bias_initial_sigma_deg_h", "bias_initial_sigma_deg_s", "noise_sigma_deg_h",
                 "noise_sigma_deg_s", "bias_rw_sigma_deg_h", "bias_rw_sigma_deg_s", "range_deg_s",
-                "misalignment_sigma_mrad"});
+                "misalignment_sigma_mrad", "bias_initial_sigma_m_s2", "noise_sigma_m_s2", "bias_rw_sigma_m_s2",
+                "range_m_s2"});
   SensorSpec s;
   s.name = c.at("name").text();
   if (auto p = c.opt("price_usd")) s.price_usd = p->non_negative();
   s.bias_initial_sigma_deg_s = sigma_deg_s(c, "bias_initial_sigma", true);
   s.noise_sigma_deg_s = sigma_deg_s(c, "noise_sigma", true);
   s.bias_rw_sigma_deg_s = sigma_deg_s(c, "bias_rw_sigma", true);
-  s.range_deg_s = c.at("range_deg_s").positive();
+  const bool accel = c.has("range_m_s2");
+  if (accel && c.has("range_deg_s")) c.at("range_m_s2").fail("give either range_deg_s (gyro) or range_m_s2 (accelerometer)");
+  s.range_deg_s = c.at(accel ? "range_m_s2" : "range_deg_s").positive();
+  s.unit = accel ? "m_s2" : "deg_s";
+  for (const char* base : {"bias_initial_sigma", "noise_sigma", "bias_rw_sigma"}) {
+    const bool is_accel_key = c.has(std::string(base) + "_m_s2");
+    const bool is_gyro_key = c.has(std::string(base) + "_deg_h") || c.has(std::string(base) + "_deg_s");
+    if ((accel && is_gyro_key) || (!accel && is_accel_key))
+      c.at(std::string(base) + (is_accel_key ? "_m_s2" : (c.has(std::string(base) + "_deg_h") ? "_deg_h" : "_deg_s")))
+          .fail(std::string("mixes units: an accelerometer (range_m_s2) takes *_m_s2 keys, a gyro (range_deg_s) *_deg_h/*_deg_s"));
+  }
   if (auto m = c.opt("misalignment_sigma_mrad")) s.misalignment_sigma_rad = m->non_negative() * 1e-3;
   return s;
 }
@@ -430,6 +448,35 @@ bool set_fault_parameter(FaultSpec& f, const std::string& key, double v) {
 
 namespace {
 
+Trajectory trajectory_from(const Cursor& t) {
+  Trajectory tr;
+  if (t.is_map()) {
+    t.allow_only({"constant_deg_s", "constant_m_s2"});
+    if (t.has("constant_deg_s") == t.has("constant_m_s2")) t.fail("give one of constant_deg_s or constant_m_s2");
+    const std::string key = t.has("constant_deg_s") ? "constant_deg_s" : "constant_m_s2";
+    const auto v = t.at(key).items();
+    if (v.size() != 3) t.at(key).fail("expected [x, y, z]");
+    tr.kind = Trajectory::Kind::constant;
+    for (int i = 0; i < 3; ++i) tr.constant_deg_s(i) = v[static_cast<std::size_t>(i)].number();
+  } else {
+    const std::string k = t.text();
+    if (k == "zero") tr.kind = Trajectory::Kind::zero;
+    else if (k == "thesis_eq_4_1") tr.kind = Trajectory::Kind::thesis_eq_4_1;
+    else t.fail("unknown trajectory '" + k + "' (expected zero, thesis_eq_4_1 or {constant_deg_s: [x, y, z]})");
+  }
+  return tr;
+}
+
+/// `group:` / `config:` is a path to a group file or an inline group mapping.
+GroupModel group_ref(const Cursor& gref) {
+  if (gref.is_map()) return group_from(gref);
+  const std::string rel = gref.text();
+  const std::string path = resolve(gref.source(), rel);
+  std::error_code ec;
+  if (!fs::exists(path, ec)) gref.fail("group file '" + rel + "' not found (looked for " + path + ")");
+  return group_from_file(path);
+}
+
 ExperimentConfig experiment_from(const Cursor& c) {
   c.allow_only({"name", "group", "protocol", "runs", "seed", "duration_s", "trajectory", "tau_deg_s", "fault"});
   ExperimentConfig e;
@@ -455,20 +502,7 @@ ExperimentConfig experiment_from(const Cursor& c) {
   if (auto r = c.opt("runs")) e.runs = r->integer(1, 10000000);
   if (auto s = c.opt("seed")) e.seed = static_cast<std::uint64_t>(s->integer(0, std::numeric_limits<long>::max()));
   e.duration_s = c.at("duration_s").positive();
-  if (auto t = c.opt("trajectory")) {
-    if (t->is_map()) {
-      t->allow_only({"constant_deg_s"});
-      const auto v = t->at("constant_deg_s").items();
-      if (v.size() != 3) t->at("constant_deg_s").fail("expected [x, y, z]");
-      e.trajectory.kind = Trajectory::Kind::constant;
-      for (int i = 0; i < 3; ++i) e.trajectory.constant_deg_s(i) = v[i].number();
-    } else {
-      const std::string k = t->text();
-      if (k == "zero") e.trajectory.kind = Trajectory::Kind::zero;
-      else if (k == "thesis_eq_4_1") e.trajectory.kind = Trajectory::Kind::thesis_eq_4_1;
-      else t->fail("unknown trajectory '" + k + "' (expected zero, thesis_eq_4_1 or {constant_deg_s: [x, y, z]})");
-    }
-  }
+  if (auto t = c.opt("trajectory")) e.trajectory = trajectory_from(*t);
   if (auto t = c.opt("tau_deg_s")) {
     e.taus_deg_s = t->numbers();
     for (double v : e.taus_deg_s)
@@ -522,7 +556,228 @@ ExperimentConfig experiment_from(const Cursor& c) {
   return e;
 }
 
+Quantity quantity_from(const Cursor& q) {
+  const std::string v = q.text();
+  if (v == "angular_rate") return Quantity::angular_rate;
+  if (v == "specific_force") return Quantity::specific_force;
+  q.fail("unknown quantity '" + v + "' (expected angular_rate or specific_force)");
+}
+
+/// The group's sensor files must be written in the unit of the quantity.
+void check_units(const GroupModel& g, Quantity q, const Cursor& where) {
+  const std::string want = q == Quantity::angular_rate ? "deg_s" : "m_s2";
+  auto bad = [&](const SensorSpec& s) { return s.unit != want; };
+  bool mismatch = false;
+  for (const auto& s : g.sensors) mismatch = mismatch || bad(s);
+  if (g.helper_count > 0) mismatch = mismatch || bad(g.helper_spec);
+  if (mismatch)
+    where.fail(std::string("the group's sensor models are not in ") + unit_of(q) + " (quantity " + to_string(q) +
+               "): a gyro model uses *_deg_h/*_deg_s keys, an accelerometer model *_m_s2 keys");
+}
+
+std::string group_id_from(const Cursor& c) {
+  const std::string id = c.text();
+  if (id.empty() || id.size() > 31) c.fail("a group id has 1 to 31 characters");
+  for (char ch : id)
+    if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-'))
+      c.fail("a group id uses letters, digits, '_' and '-' only");
+  return id;
+}
+
+ServiceConfig service_from(const Cursor& c) {
+  c.allow_only({"name", "domain_id", "log_level", "heartbeat_ms", "deadline_ms", "liveliness_lease_ms",
+                "alignment", "groups"});
+  ServiceConfig s;
+  if (auto n = c.opt("name")) s.name = n->text();
+  if (auto d = c.opt("domain_id")) s.domain_id = static_cast<int>(d->integer(0, 232));
+  if (auto l = c.opt("log_level")) {
+    s.log_level = l->text();
+    static const std::set<std::string> levels{"trace", "debug", "info", "warn", "error", "critical", "off"};
+    if (!levels.count(s.log_level)) l->fail("unknown level '" + s.log_level + "' (expected trace, debug, info, warn, error, critical or off)");
+  }
+  if (auto h = c.opt("heartbeat_ms")) s.heartbeat_ms = h->integer(10, 3600000);
+  if (auto d = c.opt("deadline_ms")) s.deadline_ms = d->integer(1, 3600000);
+  if (auto l = c.opt("liveliness_lease_ms")) s.liveliness_lease_ms = l->integer(10, 3600000);
+  if (auto a = c.opt("alignment")) {
+    a->allow_only({"buffer_epochs", "timeout_ms", "max_ahead_epochs"});
+    if (auto b = a->opt("buffer_epochs")) s.alignment.buffer_epochs = static_cast<int>(b->integer(1, 100000));
+    if (auto t = a->opt("timeout_ms")) s.alignment.timeout_ns = t->integer(0, 3600000) * 1'000'000;
+    if (auto m = a->opt("max_ahead_epochs")) s.alignment.max_ahead_epochs = m->integer(1, 1000000000);
+  }
+  s.alignment.stale_ns = s.deadline_ms * 1'000'000;
+  const Cursor groups = c.at("groups");
+  std::set<std::string> ids;
+  for (const auto& item : groups.items()) {
+    item.allow_only({"id", "quantity", "config"});
+    ServiceGroup g;
+    const Cursor idc = item.at("id");
+    g.id = group_id_from(idc);
+    if (!ids.insert(g.id).second) idc.fail("duplicate group id '" + g.id + "'");
+    if (auto q = item.opt("quantity")) g.quantity = quantity_from(*q);
+    const Cursor cfg = item.at("config");
+    g.group = group_ref(cfg);
+    check_units(g.group, g.quantity, cfg);
+    if (g.group.h.rows() + g.group.helper_count > 64) cfg.fail("a group has at most 64 channels on the wire");
+    g.source = item.source().file + ":" + std::to_string(item.line());
+    s.groups.push_back(std::move(g));
+  }
+  if (s.groups.empty()) groups.fail("the service needs at least one group");
+  return s;
+}
+
+BadSampleSpec::Kind bad_kind_from(const Cursor& k) {
+  const std::string v = k.text();
+  using K = BadSampleSpec::Kind;
+  static const std::vector<std::pair<std::string, K>> kinds{
+      {"nan", K::nan}, {"pos_inf", K::pos_inf}, {"neg_inf", K::neg_inf}, {"beyond_range", K::beyond_range},
+      {"duplicate_epoch", K::duplicate_epoch}, {"old_epoch", K::old_epoch}, {"unknown_channel", K::unknown_channel},
+      {"wrong_group", K::wrong_group}};
+  std::string list;
+  for (const auto& [name, kind] : kinds) {
+    if (name == v) return kind;
+    list += (list.empty() ? "" : ", ") + name;
+  }
+  k.fail("unknown bad-sample kind '" + v + "' (expected one of: " + list + ")");
+}
+
+/// Fault keys may be written with the accelerometer units (_m_s2, _m_s3) too.
+std::string canonical_fault_key(const std::string& key) {
+  auto ends = [&](const std::string& suf) { return key.size() > suf.size() && key.compare(key.size() - suf.size(), suf.size(), suf) == 0; };
+  if (ends("_m_s2")) return key.substr(0, key.size() - 5) + "_deg_s";
+  if (ends("_m_s3")) return key.substr(0, key.size() - 5) + "_deg_s2";
+  return key;
+}
+
+FaultSpec scenario_fault_from(const Cursor& f, int channels, double duration_s) {
+  f.require_map();
+  const Cursor type_c = f.at("type");
+  const auto type = fault_type_from_string(type_c.text());
+  if (!type) type_c.fail("unknown fault type '" + type_c.text() +
+                         "' (expected step, ramp, stuck, cyclic, erratic, spike, stuck_variance, saturation)");
+  std::set<std::string> allowed{"type", "channel", "onset_s", "duration_s"};
+  for (const auto& k : fault_keys_for(*type)) {
+    allowed.insert(k);
+    if (k.size() > 6 && k.compare(k.size() - 6, 6, "_deg_s") == 0) allowed.insert(k.substr(0, k.size() - 6) + "_m_s2");
+    if (k.size() > 7 && k.compare(k.size() - 7, 7, "_deg_s2") == 0) allowed.insert(k.substr(0, k.size() - 7) + "_m_s3");
+  }
+  f.allow_only(allowed);
+  FaultSpec spec;
+  spec.type = *type;
+  spec.channel = static_cast<int>(f.at("channel").integer(1, channels)) - 1;
+  spec.onset_s = f.at("onset_s").non_negative();
+  if (spec.onset_s >= duration_s) f.at("onset_s").fail("the onset must come before the end of the scenario (duration_s)");
+  if (auto d = f.opt("duration_s")) spec.duration_s = d->non_negative();
+  for (auto it = f.node().begin(); it != f.node().end(); ++it) {
+    const std::string key = it->first.Scalar();
+    if (key == "type" || key == "channel" || key == "onset_s" || key == "duration_s") continue;
+    set_fault_parameter(spec, canonical_fault_key(key), f.at(key).number());
+  }
+  try {
+    validate_fault_spec(spec);
+  } catch (const ModelError& err) {
+    f.fail(err.what());
+  }
+  return spec;
+}
+
+ScenarioConfig scenario_from(const Cursor& c) {
+  c.allow_only({"name", "duration_s", "real_time", "rate_hz", "start_delay_s", "seed", "trajectory", "groups"});
+  ScenarioConfig s;
+  s.name = c.at("name").text();
+  s.duration_s = c.at("duration_s").positive();
+  if (auto r = c.opt("real_time")) {
+    const std::string v = r->text();
+    if (v == "true" || v == "yes") s.real_time = true;
+    else if (v == "false" || v == "no") s.real_time = false;
+    else r->fail("expected true or false");
+  }
+  if (auto r = c.opt("rate_hz")) s.rate_hz = r->positive();
+  if (auto d = c.opt("start_delay_s")) s.start_delay_s = d->non_negative();
+  if (auto sd = c.opt("seed")) s.seed = static_cast<std::uint64_t>(sd->integer(0, std::numeric_limits<long>::max()));
+  if (auto t = c.opt("trajectory")) s.trajectory = trajectory_from(*t);
+  const Cursor groups = c.at("groups");
+  std::set<std::string> ids;
+  for (const auto& item : groups.items()) {
+    item.allow_only({"id", "quantity", "config", "trajectory", "faults", "bad_samples", "replay"});
+    ScenarioGroup g;
+    g.trajectory = s.trajectory;
+    if (auto t = item.opt("trajectory")) g.trajectory = trajectory_from(*t);
+    const Cursor idc = item.at("id");
+    g.id = group_id_from(idc);
+    if (!ids.insert(g.id).second) idc.fail("duplicate group id '" + g.id + "'");
+    if (auto q = item.opt("quantity")) g.quantity = quantity_from(*q);
+    const Cursor cfg = item.at("config");
+    g.group = group_ref(cfg);
+    check_units(g.group, g.quantity, cfg);
+    const int channels = static_cast<int>(g.group.h.rows()) + g.group.helper_count;
+    if (!s.groups.empty() && s.rate_hz == 0.0 && g.group.sample_rate_hz != s.groups.front().group.sample_rate_hz)
+      cfg.fail("all groups of a scenario share one sample rate (or set the scenario's rate_hz)");
+    if (auto fl = item.opt("faults"))
+      for (const auto& f : fl->items()) g.faults.push_back(scenario_fault_from(f, channels, s.duration_s));
+    if (auto bl = item.opt("bad_samples")) {
+      for (const auto& b : bl->items()) {
+        b.allow_only({"kind", "epoch", "channel"});
+        BadSampleSpec bs;
+        bs.kind = bad_kind_from(b.at("kind"));
+        bs.epoch = b.at("epoch").integer(0, std::numeric_limits<long>::max());
+        bs.channel = static_cast<int>(b.at("channel").integer(1, channels)) - 1;
+        if (bs.kind == BadSampleSpec::Kind::old_epoch && bs.epoch < 60)
+          b.at("epoch").fail("an old_epoch sample needs epoch >= 60 (it repeats epoch - 50 after it was processed)");
+        g.bad_samples.push_back(bs);
+      }
+    }
+    if (auto r = item.opt("replay")) {
+      r->allow_only({"file", "columns", "scale", "log_noise_sigma"});
+      ReplaySpec rs;
+      const Cursor fc = r->at("file");
+      rs.file = resolve(c.source(), fc.text());
+      std::error_code ec;
+      if (!fs::exists(rs.file, ec)) fc.fail("replay log '" + fc.text() + "' not found (looked for " + rs.file + ")");
+      if (auto col = r->opt("columns")) {
+        rs.columns.clear();
+        for (const auto& v : col->items()) rs.columns.push_back(static_cast<int>(v.integer(0, 1000)));
+        if (rs.columns.size() != 3) col->fail("expected the 0-based columns of x, y and z");
+      }
+      if (auto sc = r->opt("scale")) rs.scale = sc->number();
+      if (auto n = r->opt("log_noise_sigma")) rs.log_noise_sigma = n->non_negative();
+      g.replay = rs;
+    }
+    s.groups.push_back(std::move(g));
+  }
+  if (s.groups.empty()) groups.fail("a scenario needs at least one group");
+  return s;
+}
+
 }  // namespace
+
+const char* to_string(Quantity q) { return q == Quantity::angular_rate ? "angular_rate" : "specific_force"; }
+const char* unit_of(Quantity q) { return q == Quantity::angular_rate ? "deg/s" : "m/s^2"; }
+
+const char* to_string(BadSampleSpec::Kind k) {
+  using K = BadSampleSpec::Kind;
+  switch (k) {
+    case K::nan: return "nan";
+    case K::pos_inf: return "pos_inf";
+    case K::neg_inf: return "neg_inf";
+    case K::beyond_range: return "beyond_range";
+    case K::duplicate_epoch: return "duplicate_epoch";
+    case K::old_epoch: return "old_epoch";
+    case K::unknown_channel: return "unknown_channel";
+    case K::wrong_group: return "wrong_group";
+  }
+  return "unknown";
+}
+
+ServiceConfig parse_service(const std::string& yaml, const std::string& file, const std::string& base_dir) {
+  Source src{file, base_dir};
+  return service_from(top(load_text(yaml, file), src, "service"));
+}
+ServiceConfig load_service(const std::string& path) { return parse_service(read_file(path), path, dir_of(path)); }
+ScenarioConfig parse_scenario(const std::string& yaml, const std::string& file, const std::string& base_dir) {
+  Source src{file, base_dir};
+  return scenario_from(top(load_text(yaml, file), src, "scenario"));
+}
+ScenarioConfig load_scenario(const std::string& path) { return parse_scenario(read_file(path), path, dir_of(path)); }
 
 SensorSpec parse_sensor_model(const std::string& yaml, const std::string& file, const std::string& base_dir) {
   Source src{file, base_dir};
@@ -572,8 +827,18 @@ FileKind validate_file(const std::string& path) {
     check_plugin(e.group, c.at("group"));
     return FileKind::experiment;
   }
+  if (kind == "service") {
+    const ServiceConfig sc = service_from(c);
+    const auto items = c.at("groups").items();
+    for (std::size_t i = 0; i < sc.groups.size(); ++i) check_plugin(sc.groups[i].group, items[i].at("config"));
+    return FileKind::service;
+  }
+  if (kind == "scenario") {
+    scenario_from(c);
+    return FileKind::scenario;
+  }
   throw ConfigError(path, root.begin()->first.Mark().line + 1, kind,
-                    "unknown top-level key (expected sensor_model, group or experiment)");
+                    "unknown top-level key (expected sensor_model, group, experiment, service or scenario)");
 }
 
 }  // namespace fdi::config

@@ -15,6 +15,9 @@ namespace fdi {
 
 struct SensorSpec {
   std::string name;
+  // Values are in the group's unit: deg/s for gyros (the names below), m/s^2 for
+  // accelerometers (a sensor file written with *_m_s2 keys sets unit = "m_s2").
+  std::string unit = "deg_s";
   double bias_initial_sigma_deg_s = 0.0;  // sigma_B0, turn-on bias
   double noise_sigma_deg_s = 0.0;         // sigma_nu, white noise per sample
   double bias_rw_sigma_deg_s = 0.0;       // sigma_eta of eq. 2.34 (increment = eta * dt)

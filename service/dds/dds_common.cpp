@@ -1,0 +1,200 @@
+#include "dds_common.hpp"
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+
+#include <stdexcept>
+
+namespace fdi::dds {
+
+using namespace eprosima::fastdds::dds;
+using eprosima::fastrtps::Duration_t;
+
+namespace {
+Duration_t ms(long v) { return Duration_t(static_cast<double>(v) / 1000.0); }
+}  // namespace
+
+DataWriterQos sample_writer_qos(const SampleQos& q) {
+  DataWriterQos w = DATAWRITER_QOS_DEFAULT;
+  w.reliability().kind = RELIABLE_RELIABILITY_QOS;
+  w.durability().kind = VOLATILE_DURABILITY_QOS;
+  w.history().kind = KEEP_LAST_HISTORY_QOS;
+  w.history().depth = q.depth;
+  w.deadline().period = ms(q.deadline_ms);
+  w.liveliness().kind = AUTOMATIC_LIVELINESS_QOS;
+  w.liveliness().lease_duration = ms(q.liveliness_lease_ms);
+  w.liveliness().announcement_period = ms(q.liveliness_lease_ms / 4 > 0 ? q.liveliness_lease_ms / 4 : 1);
+  w.publish_mode().kind = SYNCHRONOUS_PUBLISH_MODE;
+  return w;
+}
+
+DataReaderQos sample_reader_qos(const SampleQos& q) {
+  DataReaderQos r = DATAREADER_QOS_DEFAULT;
+  r.reliability().kind = RELIABLE_RELIABILITY_QOS;
+  r.durability().kind = VOLATILE_DURABILITY_QOS;
+  r.history().kind = KEEP_LAST_HISTORY_QOS;
+  r.history().depth = q.depth;
+  r.deadline().period = ms(q.deadline_ms);
+  r.liveliness().kind = AUTOMATIC_LIVELINESS_QOS;
+  r.liveliness().lease_duration = ms(q.liveliness_lease_ms);
+  return r;
+}
+
+DataWriterQos health_writer_qos() {
+  DataWriterQos w = DATAWRITER_QOS_DEFAULT;
+  w.reliability().kind = RELIABLE_RELIABILITY_QOS;
+  w.durability().kind = TRANSIENT_LOCAL_DURABILITY_QOS;
+  w.history().kind = KEEP_LAST_HISTORY_QOS;
+  w.history().depth = 1;
+  return w;
+}
+
+DataReaderQos health_reader_qos() {
+  DataReaderQos r = DATAREADER_QOS_DEFAULT;
+  r.reliability().kind = RELIABLE_RELIABILITY_QOS;
+  r.durability().kind = TRANSIENT_LOCAL_DURABILITY_QOS;
+  r.history().kind = KEEP_LAST_HISTORY_QOS;
+  r.history().depth = 1;
+  return r;
+}
+
+DataWriterQos recovered_writer_qos() {
+  DataWriterQos w = DATAWRITER_QOS_DEFAULT;
+  w.reliability().kind = RELIABLE_RELIABILITY_QOS;
+  w.durability().kind = VOLATILE_DURABILITY_QOS;
+  w.history().kind = KEEP_LAST_HISTORY_QOS;
+  w.history().depth = 64;
+  return w;
+}
+
+DataReaderQos recovered_reader_qos() {
+  DataReaderQos r = DATAREADER_QOS_DEFAULT;
+  r.reliability().kind = RELIABLE_RELIABILITY_QOS;
+  r.durability().kind = VOLATILE_DURABILITY_QOS;
+  r.history().kind = KEEP_LAST_HISTORY_QOS;
+  r.history().depth = 64;
+  return r;
+}
+
+DomainParticipant* create_participant(int domain, const std::string& name) {
+  DomainParticipantQos qos = PARTICIPANT_QOS_DEFAULT;
+  qos.name(name);
+  DomainParticipant* p = DomainParticipantFactory::get_instance()->create_participant(domain, qos);
+  if (!p) throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(domain));
+  return p;
+}
+
+void destroy_participant(DomainParticipant* p) {
+  if (!p) return;
+  p->delete_contained_entities();
+  DomainParticipantFactory::get_instance()->delete_participant(p);
+}
+
+fdi::msg::Quantity to_msg(config::Quantity q) {
+  return q == config::Quantity::angular_rate ? fdi::msg::ANGULAR_RATE_DEG_S : fdi::msg::SPECIFIC_FORCE_M_S2;
+}
+
+fdi::msg::GroupState to_msg(GroupState s) {
+  switch (s) {
+    case GroupState::nominal: return fdi::msg::NOMINAL;
+    case GroupState::fault_detected: return fdi::msg::FAULT_DETECTED;
+    case GroupState::isolated: return fdi::msg::ISOLATED;
+    case GroupState::degraded: return fdi::msg::DEGRADED;
+    case GroupState::stale: return fdi::msg::STALE;
+  }
+  return fdi::msg::STALE;
+}
+
+fdi::msg::ChannelState to_msg(ChannelState s) {
+  switch (s) {
+    case ChannelState::ok: return fdi::msg::CHANNEL_OK;
+    case ChannelState::suspect: return fdi::msg::CHANNEL_SUSPECT;
+    case ChannelState::isolated: return fdi::msg::CHANNEL_ISOLATED;
+    case ChannelState::stale: return fdi::msg::CHANNEL_STALE;
+  }
+  return fdi::msg::CHANNEL_STALE;
+}
+
+const char* to_string(fdi::msg::GroupState s) {
+  switch (s) {
+    case fdi::msg::NOMINAL: return "NOMINAL";
+    case fdi::msg::FAULT_DETECTED: return "FAULT_DETECTED";
+    case fdi::msg::ISOLATED: return "ISOLATED";
+    case fdi::msg::DEGRADED: return "DEGRADED";
+    case fdi::msg::STALE: return "STALE";
+  }
+  return "UNKNOWN";
+}
+
+const char* to_string(fdi::msg::ChannelState s) {
+  switch (s) {
+    case fdi::msg::CHANNEL_OK: return "OK";
+    case fdi::msg::CHANNEL_SUSPECT: return "SUSPECT";
+    case fdi::msg::CHANNEL_ISOLATED: return "ISOLATED";
+    case fdi::msg::CHANNEL_STALE: return "STALE";
+  }
+  return "UNKNOWN";
+}
+
+const char* to_string(fdi::msg::Quantity q) {
+  return q == fdi::msg::ANGULAR_RATE_DEG_S ? "angular_rate_deg_s" : "specific_force_m_s2";
+}
+
+void fill_health(fdi::msg::Health& m, const std::string& group_id, config::Quantity q, const GroupHealth& h,
+                 std::uint64_t unknown_group, std::uint64_t seq) {
+  m.group_id(group_id);
+  m.message_seq(seq);
+  m.timestamp_ns(wall_ns());
+  m.state(to_msg(h.state));
+  m.quantity(to_msg(q));
+  m.statistic(h.statistic);
+  m.threshold(h.threshold);
+  m.can_detect(h.can_detect);
+  m.isolated_channel(static_cast<std::int16_t>(h.isolated_channel));
+  std::vector<std::uint16_t> iso;
+  for (int c : h.isolated_channels) iso.push_back(static_cast<std::uint16_t>(c));
+  m.isolated_channels(iso);
+  m.isolation_delay_s(h.isolation_delay_s);
+  m.detection_epoch(h.detection_epoch);
+  m.last_epoch(h.last_epoch);
+  m.strategy(h.strategy.substr(0, 31));
+  m.strategy_disabled(h.strategy_disabled);
+  m.strategy_error(h.strategy_error.substr(0, 127));
+  std::vector<fdi::msg::ChannelStatus> chans;
+  for (std::size_t c = 0; c < h.channels.size(); ++c) {
+    fdi::msg::ChannelStatus cs;
+    cs.channel_id(static_cast<std::uint16_t>(c));
+    cs.state(to_msg(h.channels[c].state));
+    cs.reason_mask(h.channels[c].reasons);
+    cs.rejected_samples(h.channels[c].rejected);
+    cs.last_epoch(h.channels[c].last_epoch);
+    chans.push_back(cs);
+  }
+  m.channels(chans);
+  fdi::msg::RejectCounts r;
+  r.nan(h.rejected.nan);
+  r.inf(h.rejected.inf);
+  r.out_of_range(h.rejected.out_of_range);
+  r.duplicate(h.rejected.duplicate);
+  r.out_of_order(h.rejected.out_of_order);
+  r.unknown_channel(h.rejected.unknown_channel);
+  r.unknown_group(unknown_group);
+  r.incomplete_epochs(h.rejected.incomplete_epochs);
+  m.rejected(r);
+  m.gdop(h.gdop);
+}
+
+int parse_domain(const std::string& text) {
+  std::size_t used = 0;
+  long v = -1;
+  try {
+    v = std::stol(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || v < 0 || v > 232)
+    throw std::invalid_argument("--domain: expected a DDS domain id from 0 to 232, got '" + text + "'");
+  return static_cast<int>(v);
+}
+
+}  // namespace fdi::dds

@@ -1,0 +1,68 @@
+#pragma once
+// What the service, the simulator and the monitor share on the wire: topic names, QoS, clocks
+// and conversions between the core's types and the IDL's (docs/wire-contract.md).
+#include <fastdds/dds/core/status/StatusMask.hpp>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+
+#include <chrono>
+#include <cstdint>
+#include <string>
+
+#include "fdi.h"
+#include "fdi/config.hpp"
+#include "fdi/group_monitor.hpp"
+
+namespace fdi::dds {
+
+inline constexpr const char* kSampleTopic = "fdi/sample";
+inline constexpr const char* kHealthTopic = "fdi/health";
+inline constexpr const char* kRecoveredTopic = "fdi/recovered";
+
+/// Wall clock [ns since the Unix epoch]: the timestamps on the wire (comparable across processes).
+inline std::int64_t wall_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+/// Monotonic clock [ns]: timeouts and staleness inside one process.
+inline std::int64_t steady_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+struct SampleQos {
+  long deadline_ms = 200;          // reader: requested; writer: offered (must be <= the reader's)
+  long liveliness_lease_ms = 1000;
+  int depth = 64;                  // KEEP_LAST per channel instance
+};
+
+/// Samples: RELIABLE (a lost epoch costs a filter restart), KEEP_LAST per instance, VOLATILE,
+/// with a deadline and an automatic liveliness lease so a dead publisher is noticed.
+eprosima::fastdds::dds::DataWriterQos sample_writer_qos(const SampleQos& q);
+eprosima::fastdds::dds::DataReaderQos sample_reader_qos(const SampleQos& q);
+/// Health: RELIABLE + TRANSIENT_LOCAL + KEEP_LAST 1 per group: a late joiner gets the state at once.
+eprosima::fastdds::dds::DataWriterQos health_writer_qos();
+eprosima::fastdds::dds::DataReaderQos health_reader_qos();
+/// Recovered: RELIABLE, VOLATILE, KEEP_LAST 64 per group.
+eprosima::fastdds::dds::DataWriterQos recovered_writer_qos();
+eprosima::fastdds::dds::DataReaderQos recovered_reader_qos();
+
+/// A participant on `domain`; throws std::runtime_error naming the domain on failure.
+eprosima::fastdds::dds::DomainParticipant* create_participant(int domain, const std::string& name);
+/// Deletes everything the participant contains, then the participant (safe on nullptr).
+void destroy_participant(eprosima::fastdds::dds::DomainParticipant* p);
+
+fdi::msg::Quantity to_msg(config::Quantity q);
+fdi::msg::GroupState to_msg(GroupState s);
+fdi::msg::ChannelState to_msg(ChannelState s);
+const char* to_string(fdi::msg::GroupState s);
+const char* to_string(fdi::msg::ChannelState s);
+const char* to_string(fdi::msg::Quantity q);
+
+/// Fills a Health message from the core's report.
+void fill_health(fdi::msg::Health& m, const std::string& group_id, config::Quantity q, const GroupHealth& h,
+                 std::uint64_t unknown_group, std::uint64_t seq);
+
+/// Parses a domain id argument (0..232); throws std::invalid_argument with a clear message.
+int parse_domain(const std::string& text);
+
+}  // namespace fdi::dds
