@@ -35,3 +35,30 @@ add_test(NAME cli.reproduce_4_1_csv_and_plot
 set_tests_properties(cli.reproduce_4_1_csv_and_plot PROPERTIES TIMEOUT 600)
 add_test(NAME cli.switch_strategies_by_config
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/switch_strategies.sh $<TARGET_FILE:fdi-montecarlo> ${PROJECT_SOURCE_DIR}/configs)
+
+# DDS tools: arguments and config errors (no network traffic).
+add_test(NAME cli.dds_tools
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/dds_tools_cli.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/configs)
+
+# End to end over Fast DDS: service + simulator + monitor as separate processes. Each test has
+# its own domain id; they share the RESOURCE_LOCK so that they do not run concurrently (CPU
+# timing on 2 cores, and the shared-memory leftover check).
+set(FDI_IT ${CMAKE_CURRENT_SOURCE_DIR}/integration)
+set(fdi_domain 151)
+foreach(strategy aux_sensor knn_cluster five_principal)
+  add_test(NAME dds.step_isolated_by_${strategy}
+    COMMAND bash ${FDI_IT}/e2e_strategy.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/configs ${fdi_domain} ${strategy})
+  math(EXPR fdi_domain "${fdi_domain} + 1")
+endforeach()
+add_test(NAME dds.late_joiner_gets_current_health
+  COMMAND bash ${FDI_IT}/late_joiner.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/configs 161)
+add_test(NAME dds.killed_simulator_goes_stale_and_recovers
+  COMMAND bash ${FDI_IT}/stale_restart.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/configs 162)
+add_test(NAME dds.bad_samples_counted_never_corrupt
+  COMMAND bash ${FDI_IT}/bad_samples.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/configs 163)
+set_tests_properties(dds.step_isolated_by_aux_sensor dds.step_isolated_by_knn_cluster
+  dds.step_isolated_by_five_principal dds.late_joiner_gets_current_health
+  dds.killed_simulator_goes_stale_and_recovers dds.bad_samples_counted_never_corrupt
+  PROPERTIES RESOURCE_LOCK fdi_dds TIMEOUT 120)
+# the tools these tests run
+add_custom_target(fdi_dds_tools ALL DEPENDS fdi-service fdi-sim fdi-monitor)

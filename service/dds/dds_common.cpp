@@ -12,6 +12,17 @@ using eprosima::fastrtps::Duration_t;
 
 namespace {
 Duration_t ms(long v) { return Duration_t(static_cast<double>(v) / 1000.0); }
+
+// Fast DDS defaults to 10 instances per reader/writer; every channel of every group is an
+// instance of fdi/sample (and every group one of fdi/health and fdi/recovered).
+constexpr int kMaxInstances = 1024;
+template <class Qos>
+void limits(Qos& q, int depth) {
+  q.resource_limits().max_instances = kMaxInstances;
+  q.resource_limits().max_samples_per_instance = depth;
+  q.resource_limits().max_samples = kMaxInstances * depth;
+  q.resource_limits().allocated_samples = 64;
+}
 }  // namespace
 
 DataWriterQos sample_writer_qos(const SampleQos& q) {
@@ -25,6 +36,7 @@ DataWriterQos sample_writer_qos(const SampleQos& q) {
   w.liveliness().lease_duration = ms(q.liveliness_lease_ms);
   w.liveliness().announcement_period = ms(q.liveliness_lease_ms / 4 > 0 ? q.liveliness_lease_ms / 4 : 1);
   w.publish_mode().kind = SYNCHRONOUS_PUBLISH_MODE;
+  limits(w, q.depth);
   return w;
 }
 
@@ -37,6 +49,7 @@ DataReaderQos sample_reader_qos(const SampleQos& q) {
   r.deadline().period = ms(q.deadline_ms);
   r.liveliness().kind = AUTOMATIC_LIVELINESS_QOS;
   r.liveliness().lease_duration = ms(q.liveliness_lease_ms);
+  limits(r, q.depth);
   return r;
 }
 
@@ -46,6 +59,7 @@ DataWriterQos health_writer_qos() {
   w.durability().kind = TRANSIENT_LOCAL_DURABILITY_QOS;
   w.history().kind = KEEP_LAST_HISTORY_QOS;
   w.history().depth = 1;
+  limits(w, 1);
   return w;
 }
 
@@ -55,6 +69,7 @@ DataReaderQos health_reader_qos() {
   r.durability().kind = TRANSIENT_LOCAL_DURABILITY_QOS;
   r.history().kind = KEEP_LAST_HISTORY_QOS;
   r.history().depth = 1;
+  limits(r, 1);
   return r;
 }
 
@@ -64,6 +79,7 @@ DataWriterQos recovered_writer_qos() {
   w.durability().kind = VOLATILE_DURABILITY_QOS;
   w.history().kind = KEEP_LAST_HISTORY_QOS;
   w.history().depth = 64;
+  limits(w, 64);
   return w;
 }
 
@@ -73,6 +89,7 @@ DataReaderQos recovered_reader_qos() {
   r.durability().kind = VOLATILE_DURABILITY_QOS;
   r.history().kind = KEEP_LAST_HISTORY_QOS;
   r.history().depth = 64;
+  limits(r, 64);
   return r;
 }
 

@@ -7,6 +7,7 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
 #include <atomic>
@@ -191,6 +192,7 @@ class ServiceApp : public DataReaderListener {
       if (it == instances_.end()) return;
       key = it->second;
     }
+    spdlog::debug("deadline missed: group {} channel_id {} (total {})", key.first, key.second, status.total_count);
     push_lost(key.first, key.second, fdi::reason::deadline_missed);
   }
 
@@ -286,7 +288,9 @@ class ServiceApp : public DataReaderListener {
 
   void log_changes(Group& g, std::int64_t now) {
     const fdi::GroupHealth& h = g.mon->health(now);
-    if (!g.logged_once || h.state != g.last_state) {
+    if (!g.logged_once) {
+      spdlog::info("group {}: {} (waiting for samples)", g.cfg.id, fdi::to_string(h.state));
+    } else if (h.state != g.last_state) {
       if (h.state == fdi::GroupState::fault_detected)
         spdlog::warn("group {}: {} -> {} (statistic {:.3g} > threshold {:.3g} {}, epoch {})", g.cfg.id,
                      fdi::to_string(g.last_state), fdi::to_string(h.state), h.statistic, h.threshold,
@@ -376,6 +380,7 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  spdlog::set_default_logger(spdlog::stderr_color_mt("fdi-service"));  // logs on stderr, like any daemon
   spdlog::set_pattern("[%Y-%m-%d %H:%M:%S.%e] [fdi-service] [%^%l%$] %v");
   fdi::config::ServiceConfig cfg;
   int domain = 0;

@@ -209,6 +209,10 @@ TEST_CASE("silent channels turn STALE, never block, and a restarted source bring
   CHECK(m.health(t).can_detect);  // 4 mains still detect
   CHECK(out.size() - before >= 95);  // the others were not held up
   CHECK(out.back().used_mask == 0xF);
+  m.on_channel_lost(2, reason::deadline_missed, t);  // channel 3 spoke 10 ms ago: not believed
+  CHECK(m.health(t).channels[2].state == ChannelState::ok);
+  CHECK(m.spurious_deadlines() == 1);
+  t += 150 * ms;  // later than half the deadline: believed
   m.on_channel_lost(3, reason::deadline_missed, t);  // as the DDS deadline listener reports
   CHECK(m.health(t).channels[3].state == ChannelState::stale);
   CHECK((m.health(t).channels[3].reasons & reason::deadline_missed) != 0);

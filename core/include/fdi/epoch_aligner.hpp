@@ -53,6 +53,8 @@ class EpochAligner {
   bool stale(int channel, std::int64_t now_ns) const;
   bool all_stale(std::int64_t now_ns) const;
   std::uint64_t last_epoch(int channel) const { return chan_[static_cast<std::size_t>(channel)].last_epoch; }
+  std::int64_t last_arrival_ns(int channel) const { return chan_[static_cast<std::size_t>(channel)].last_arrival_ns; }
+  const AlignerConfig& config() const { return cfg_; }
   bool has_data(int channel) const { return chan_[static_cast<std::size_t>(channel)].seen; }
   std::uint64_t next_epoch() const { return next_epoch_; }
   std::size_t buffered() const { return slots_.size(); }

@@ -95,6 +95,8 @@ class GroupMonitor {
   /// that returned true (the service publishes health then).
   bool changed_since_published(std::int64_t now_ns);
   const FdiPipeline& pipeline() const { return pipeline_; }
+  /// Deadline misses ignored because the channel was heard from within half the deadline.
+  std::uint64_t spurious_deadlines() const { return spurious_deadlines_; }
 
  private:
   void count(int channel, SampleVerdict v, std::int64_t now_ns);
@@ -110,6 +112,7 @@ class GroupMonitor {
   std::vector<std::int64_t> last_reject_ns_;
   std::vector<std::uint32_t> lost_reason_;
   bool detection_open_ = false;
+  std::uint64_t spurious_deadlines_ = 0;
   std::uint64_t detection_epoch_ = 0;
   AlignedEpoch scratch_;
   std::vector<double> main_raw_, helper_raw_;

@@ -1,0 +1,54 @@
+#!/usr/bin/env bash
+# GIVEN the service configured with one strategy's group file (config only, no rebuild),
+# WHEN the simulator steps gyro sensor 3 by 0.1 deg/s,
+# THEN health goes FAULT_DETECTED -> ISOLATED with sensor 3 (channel_id 2), the recovered
+# output continues without it, and everything shuts down cleanly leaving no shared memory.
+# usage: e2e_strategy.sh BUILD_DIR CONFIG_DIR DOMAIN STRATEGY
+source "$(dirname "$0")/lib.sh" "$1" "$2" "$3"
+STRATEGY=$4
+GROUP="$CONFIGS/groups/$STRATEGY.yaml"
+[ -f "$GROUP" ] || fail "no group file $GROUP"
+service_config "$WORK/service.yaml" "$GROUP"
+cat >"$WORK/scenario.yaml" <<YAML
+scenario:
+  name: e2e-$STRATEGY
+  duration_s: 6
+  real_time: true
+  start_delay_s: 0
+  seed: 5
+  trajectory: thesis_eq_4_1
+  groups:
+    - id: gyro
+      config: $GROUP
+      faults: [{type: step, channel: 3, onset_s: 3.0, magnitude_deg_s: 0.1}]
+YAML
+start service "$SERVICE" --config "$WORK/service.yaml" --domain "$DOMAIN"
+start monitor "$MONITOR" --domain "$DOMAIN" --json
+wait_for "$WORK/monitor.out" '"type":"health","group":"gyro"' 15   # discovery done both ways
+start sim "$SIM" --scenario "$WORK/scenario.yaml" --domain "$DOMAIN" --wait-readers 1 --quiet
+wait_exit sim 30
+[ "$STOP_STATUS" = 0 ] || fail "fdi-sim exited with $STOP_STATUS"
+wait_for "$WORK/monitor.out" '"type":"health","group":"gyro","state":"ISOLATED"' 5
+sleep 0.5
+stop monitor
+stop service
+[ "$STOP_STATUS" = 0 ] || fail "fdi-service exited with $STOP_STATUS on SIGINT"
+grep -q "stopped cleanly" "$WORK/service.err" || fail "no clean-stop line in the service log"
+
+grep -q '"state":"FAULT_DETECTED"' "$WORK/monitor.out" || fail "no FAULT_DETECTED health seen"
+iso=$(grep '"type":"health","group":"gyro","state":"ISOLATED"' "$WORK/monitor.out" | head -n 1)
+[ "$(field "$iso" isolated_channel)" = 2 ] || fail "isolated channel $(field "$iso" isolated_channel), expected 2: $iso"
+[ "$(field "$iso" strategy)" = "$STRATEGY" ] || fail "strategy $(field "$iso" strategy) in health"
+grep -q '{"id":2,"state":"ISOLATED"' <<<"$iso" || fail "channel 2 not ISOLATED in health: $iso"
+delay=$(field "$iso" isolation_delay_s)
+awk -v d="$delay" 'BEGIN { exit !(d >= 0 && d < 2.0) }' || fail "isolation delay $delay s"
+# recovered output after the isolation: no channel 2, finite, still published
+after=$(grep '"type":"recovered","group":"gyro"' "$WORK/monitor.out" | grep -c '"state":"ISOLATED"' || true)
+[ "$after" -ge 100 ] || fail "only $after recovered estimates after the isolation"
+last=$(grep '"type":"recovered","group":"gyro"' "$WORK/monitor.out" | tail -n 1)
+mask=$(field "$last" channels_used_mask)
+(( (mask & 4) == 0 )) || fail "channel 2 still used after isolation (mask $mask)"
+grep -q '"estimate":\[[^]]*null' "$WORK/monitor.out" && fail "a non-finite estimate was published"
+leftover=$(new_shm_files)
+[ -z "$leftover" ] || fail "shared-memory files left after a clean shutdown: $leftover"
+log "PASS $STRATEGY: sensor 3 isolated $delay s after detection; $after estimates after; mask $mask"

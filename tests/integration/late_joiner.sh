@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# GIVEN a service that has isolated a sensor and publishes health only on change (heartbeat
+# set to 10 min, so nothing is re-sent), WHEN a monitor joins late, THEN it receives the
+# current health (ISOLATED, sensor 2) at once: TRANSIENT_LOCAL + KEEP_LAST 1 per group.
+# usage: late_joiner.sh BUILD_DIR CONFIG_DIR DOMAIN
+source "$(dirname "$0")/lib.sh" "$1" "$2" "$3"
+GROUP="$CONFIGS/groups/aux_sensor.yaml"
+service_config "$WORK/service.yaml" "$GROUP" 600000 400
+cat >"$WORK/scenario.yaml" <<YAML
+scenario:
+  name: late-joiner
+  duration_s: 30
+  real_time: true
+  start_delay_s: 0
+  seed: 6
+  trajectory: thesis_eq_4_1
+  groups:
+    - id: gyro
+      config: $GROUP
+      faults: [{type: step, channel: 2, onset_s: 1.5, magnitude_deg_s: 0.1}]
+YAML
+start service "$SERVICE" --config "$WORK/service.yaml" --domain "$DOMAIN"
+start sim "$SIM" --scenario "$WORK/scenario.yaml" --domain "$DOMAIN" --wait-readers 1 --quiet
+wait_for "$WORK/service.err" "isolated sensor 2" 20
+sleep 1   # the state is settled; with a 10 min heartbeat nothing is published any more
+t0=$(date +%s%N)
+start monitor "$MONITOR" --domain "$DOMAIN" --json --group gyro
+wait_for "$WORK/monitor.out" '"type":"health"' 10
+first=$(grep -m1 '"type":"health"' "$WORK/monitor.out")
+rx=$(field "$first" received_ns)
+wait_ms=$(( (rx - t0) / 1000000 ))
+[ "$(field "$first" state)" = ISOLATED ] || fail "late joiner got state $(field "$first" state): $first"
+[ "$(field "$first" isolated_channel)" = 1 ] || fail "late joiner got isolated channel $(field "$first" isolated_channel)"
+sent=$(field "$first" timestamp_ns)
+(( sent < t0 )) || fail "the health the late joiner got was written after it started (not the stored state)"
+stop monitor
+stop sim
+stop service
+[ "$STOP_STATUS" = 0 ] || fail "fdi-service exited with $STOP_STATUS"
+log "PASS: late joiner got ISOLATED/sensor 2 written $(( (t0 - sent) / 1000000 )) ms before it started, $wait_ms ms after start"

@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# GIVEN a running simulator and service (deadline 200 ms), WHEN the simulator is killed with
+# SIGKILL, THEN the group turns STALE within the deadline (plus processing slack); WHEN it is
+# restarted (epochs from 0 again), THEN the group is NOMINAL again.
+# usage: stale_restart.sh BUILD_DIR CONFIG_DIR DOMAIN
+source "$(dirname "$0")/lib.sh" "$1" "$2" "$3"
+GROUP="$CONFIGS/groups/five_main.yaml"
+DEADLINE_MS=200
+service_config "$WORK/service.yaml" "$GROUP" 1000 "$DEADLINE_MS"
+cat >"$WORK/scenario.yaml" <<YAML
+scenario:
+  name: stale-restart
+  duration_s: 60
+  real_time: true
+  start_delay_s: 0
+  seed: 7
+  trajectory: {constant_deg_s: [0.1, 0.2, 0.3]}
+  groups:
+    - {id: gyro, config: $GROUP}
+YAML
+start service "$SERVICE" --config "$WORK/service.yaml" --domain "$DOMAIN"
+start monitor "$MONITOR" --domain "$DOMAIN" --json --recovered-every 1000
+wait_for "$WORK/monitor.out" '"type":"health","group":"gyro"' 15
+start sim "$SIM" --scenario "$WORK/scenario.yaml" --domain "$DOMAIN" --wait-readers 1 --quiet
+wait_for "$WORK/monitor.out" '"group":"gyro","state":"NOMINAL"' 15
+sleep 1
+lines_before=$(wc -l <"$WORK/monitor.out")
+t_kill=$(date +%s%N)
+stop sim KILL
+stale=$(wait_for_after "$WORK/monitor.out" "$lines_before" '"group":"gyro","state":"STALE"' 5)
+rx=$(field "$stale" received_ns)
+ms=$(( (rx - t_kill) / 1000000 ))
+(( ms <= DEADLINE_MS + 300 )) || fail "STALE seen $ms ms after the kill (deadline $DEADLINE_MS ms)"
+grep -q '"reasons":2,' <<<"$stale" || fail "STALE health without the deadline-missed reason: $stale"
+lines_before=$(wc -l <"$WORK/monitor.out")
+start sim "$SIM" --scenario "$WORK/scenario.yaml" --domain "$DOMAIN" --wait-readers 1 --quiet
+back=$(wait_for_after "$WORK/monitor.out" "$lines_before" '"group":"gyro","state":"NOMINAL"' 15)
+stop sim
+stop monitor
+stop service
+[ "$STOP_STATUS" = 0 ] || fail "fdi-service exited with $STOP_STATUS"
+clean_domain_shm
+log "PASS: STALE $ms ms after SIGKILL (deadline $DEADLINE_MS ms); NOMINAL again after the restart"
