@@ -1,14 +1,78 @@
 #!/usr/bin/env bash
-# The main job: install what is missing, build, and reproduce thesis table 4.1
-# (300 runs x 600 s x 11 tolerances) with a progress bar, then the comparison table.
+# The main job, the live demo: install what is missing, build, then start the FDI service
+# (configs/service.yaml), a monitor, and the simulator with the step-fault scenario
+# (configs/scenarios/step_fault_demo.yaml) on a private DDS domain. Gyro sensor 2 steps by
+# 0.1 deg/s at t = 8 s: the monitor shows the fault detected, sensor 2 isolated and the
+# recovered estimate continuing; then everything stops cleanly and the demo checks itself.
+#   FDI_DEMO_DOMAIN=N  DDS domain id (default 42)
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 "$root/scripts/bootstrap.sh"
 build="$root/build/release"
-echo "run-main: configuring and building fdi-montecarlo in build/release (about a minute the first time)..." >&2
+echo "run-main: configuring and building the service, simulator and monitor in build/release (a few minutes the first time)..." >&2
 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release -DFDI_BUILD_TESTS=OFF >/dev/null
-cmake --build "$build" -j"$(nproc)" --target fdi-montecarlo fdi-geometry >/dev/null
-mkdir -p "$root/build/results"
-"$build/simulator/montecarlo/fdi-montecarlo" reproduce 4.1 \
-  --out "$root/build/results/table_4_1.csv" --plot "$root/build/results/table_4_1.png" "$@"
-echo "CSV: build/results/table_4_1.csv   plot: build/results/table_4_1.png" >&2
+cmake --build "$build" -j"$(nproc)" --target fdi-service fdi-sim fdi-monitor >/dev/null
+domain=${FDI_DEMO_DOMAIN:-42}
+out="$root/build/demo"
+mkdir -p "$out"
+rm -f "$out"/*.log "$out"/*.jsonl
+declare -a pids=()
+cleanup() {
+  local p
+  for p in "${pids[@]}"; do kill -INT "$p" 2>/dev/null || true; done
+  sleep 0.3
+  for p in "${pids[@]}"; do kill -9 "$p" 2>/dev/null || true; wait "$p" 2>/dev/null || true; done
+}
+trap cleanup EXIT
+stop() {  # stop PID: SIGINT, wait; the exit status goes to $status
+  status=0
+  kill -INT "$1" 2>/dev/null || true
+  wait "$1" 2>/dev/null || status=$?
+}
+
+echo "run-main: domain $domain; logs in build/demo/" >&2
+"$build/service/fdi-service" --domain "$domain" 2>"$out/service.log" &
+svc=$!
+pids+=("$svc")
+"$build/monitor/fdi-monitor" --domain "$domain" --json >"$out/monitor.jsonl" 2>&1 &
+json=$!
+pids+=("$json")
+"$build/monitor/fdi-monitor" --domain "$domain" &
+mon=$!
+pids+=("$mon")
+"$build/simulator/fdi-sim" --domain "$domain" --wait-readers 1 --quiet 2>"$out/sim.log" || {
+  echo "run-main: the simulator failed:" >&2
+  cat "$out/sim.log" >&2
+  exit 1
+}
+sleep 1
+stop "$mon"
+mon_status=$status
+stop "$json"
+json_status=$status
+stop "$svc"
+svc_status=$status
+pids=()
+
+echo
+echo "== service log: state changes"
+grep -E "NOMINAL|FAULT_DETECTED|ISOLATED|isolated sensor|stopped" "$out/service.log" | grep -v ": channel_id" || true
+detected=$(grep -c '"type":"health","group":"gyro","state":"FAULT_DETECTED"' "$out/monitor.jsonl" || true)
+iso=$(grep -m1 '"type":"health","group":"gyro","state":"ISOLATED"' "$out/monitor.jsonl" || true)
+after=$(grep '"type":"recovered","group":"gyro"' "$out/monitor.jsonl" | grep '"state":"ISOLATED"' | grep -c '"channels_used_mask":13,' || true)
+accel=$(grep '"type":"recovered","group":"accel"' "$out/monitor.jsonl" | grep -c '"state":"NOMINAL"' || true)
+ok=1
+[ "$detected" -ge 1 ] || { echo "demo: the fault was not detected" >&2; ok=0; }
+grep -q '"isolated_channel":1,' <<<"$iso" || { echo "demo: sensor 2 was not isolated" >&2; ok=0; }
+[ "$after" -ge 100 ] || { echo "demo: only $after recovered gyro estimates after the isolation" >&2; ok=0; }
+[ "$svc_status" = 0 ] && [ "$mon_status" = 0 ] && [ "$json_status" = 0 ] ||
+  { echo "demo: unclean exit (service $svc_status, monitors $mon_status/$json_status)" >&2; ok=0; }
+if [ "$ok" = 1 ]; then
+  delay=$(sed -n 's/.*"isolation_delay_s":\([^,]*\),.*/\1/p' <<<"$iso")
+  echo "demo: PASS - fault detected, gyro sensor 2 isolated ${delay} s after detection, $after recovered gyro"
+  echo "      estimates published after it from sensors 1, 3, 4; $accel accelerometer estimates NOMINAL;"
+  echo "      service, monitor and simulator stopped cleanly."
+else
+  echo "demo: FAIL (logs in build/demo/)" >&2
+  exit 1
+fi
