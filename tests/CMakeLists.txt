@@ -56,9 +56,12 @@ add_test(NAME dds.killed_simulator_goes_stale_and_recovers
   COMMAND bash ${FDI_IT}/stale_restart.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/configs 162)
 add_test(NAME dds.bad_samples_counted_never_corrupt
   COMMAND bash ${FDI_IT}/bad_samples.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/configs 163)
+add_test(NAME dds.replayed_imu_log_isolated
+  COMMAND bash ${FDI_IT}/replay_log.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/configs 164)
 set_tests_properties(dds.step_isolated_by_aux_sensor dds.step_isolated_by_knn_cluster
   dds.step_isolated_by_five_principal dds.late_joiner_gets_current_health
   dds.killed_simulator_goes_stale_and_recovers dds.bad_samples_counted_never_corrupt
+  dds.replayed_imu_log_isolated
   PROPERTIES RESOURCE_LOCK fdi_dds TIMEOUT 120)
 # the tools these tests run
 add_custom_target(fdi_dds_tools ALL DEPENDS fdi-service fdi-sim fdi-monitor)

@@ -6,6 +6,13 @@ set -euo pipefail
 BUILD=$(cd "$1" && pwd)
 CONFIGS=$(cd "$2" && pwd)
 DOMAIN=$3
+# Under ASan: Fast DDS 2.9.1 itself frees a statistics writer with the wrong delete size
+# (new-delete-type-mismatch inside libfastrtps, not in our code), so that one check is off for
+# these processes; leaks inside libfastrtps/libfastcdr are suppressed, ours are still reported.
+if [ -n "${ASAN_OPTIONS:-}" ]; then
+  export ASAN_OPTIONS="$ASAN_OPTIONS:new_delete_type_mismatch=0"
+  export LSAN_OPTIONS="${LSAN_OPTIONS:+$LSAN_OPTIONS:}suppressions=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)/lsan_fastdds.supp"
+fi
 SERVICE="$BUILD/service/fdi-service"
 SIM="$BUILD/simulator/fdi-sim"
 MONITOR="$BUILD/monitor/fdi-monitor"
