@@ -161,7 +161,7 @@ class Driver : public DataReaderListener {
       for (int c = 0; c < channels; ++c) {
         s.channel_id(static_cast<std::uint16_t>(c));
         s.epoch(k);
-        s.value(0.1 + 1e-5 * rng.normal());
+        s.value(0.1 + 2.8e-6 * rng.normal());  // the EG-1300's noise: no false alarms at tau 4e-5
         s.timestamp_ns(fd::wall_ns());
         writer_->write(&s);
       }

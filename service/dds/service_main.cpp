@@ -64,6 +64,7 @@ class ServiceApp : public DataReaderListener {
       groups_.push_back(std::move(grp));
       ids_.push_back(g.id);
     }
+    known_.resize(groups_.size() * kMaxChannels);
     participant_ = fd::create_participant(domain, cfg_.name);
     try {
       sample_type_ = TypeSupport(new fdi::msg::SamplePubSubType());
@@ -242,7 +243,14 @@ class ServiceApp : public DataReaderListener {
     return last_unknown_;
   }
 
+  /// Maps instance and writer handles to channels for the deadline/liveliness callbacks. Per
+  /// sample this costs one 16-byte compare; the maps are touched only when something is new.
   void remember(const InstanceHandle_t& inst, const InstanceHandle_t& writer, int g, int c) {
+    if (c < 0 || c >= kMaxChannels) return;
+    Known& k = known_[static_cast<std::size_t>(g) * kMaxChannels + static_cast<std::size_t>(c)];
+    if (k.seen && std::memcmp(k.writer.value, writer.value, sizeof(writer.value)) == 0) return;
+    k.seen = true;
+    k.writer = writer;
     std::lock_guard<std::mutex> lock(handle_mu_);
     if (instances_.size() < 4096) instances_.emplace(inst, std::make_pair(g, c));
     auto& set = writers_[writer];
@@ -331,6 +339,12 @@ class ServiceApp : public DataReaderListener {
   std::mutex mu_;
   std::condition_variable cv_;
   std::deque<Event> queue_;
+  static constexpr int kMaxChannels = 64;
+  struct Known {
+    bool seen = false;
+    InstanceHandle_t writer;
+  };
+  std::vector<Known> known_;  // per (group, channel), listener thread only
   std::mutex handle_mu_;
   std::map<InstanceHandle_t, std::pair<int, int>, HandleLess> instances_;
   std::map<InstanceHandle_t, std::set<std::pair<int, int>>, HandleLess> writers_;
