@@ -200,3 +200,69 @@ TEST_CASE("malformed configs give one clear error naming file, line and key", "[
     CHECK_THAT(e.what(), Contains("must be a 'group' file"));
   }
 }
+
+TEST_CASE("the default service config runs gyros and accelerometers as two groups", "[config][service]") {
+  const ServiceConfig s = load_service(std::string(FDI_SOURCE_DIR) + "/configs/service.yaml");
+  REQUIRE(s.groups.size() == 2);
+  CHECK(s.groups[0].id == "gyro");
+  CHECK(s.groups[0].quantity == Quantity::angular_rate);
+  CHECK(s.groups[0].group.isolation.plugin == "aux_sensor");
+  CHECK(s.groups[1].id == "accel");
+  CHECK(s.groups[1].quantity == Quantity::specific_force);
+  CHECK(s.groups[1].group.sensors[0].unit == "m_s2");
+  CHECK(s.groups[1].group.tau_deg_s == Approx(7.2e-3));
+  CHECK(s.deadline_ms == 200);
+  CHECK(s.alignment.stale_ns == 200'000'000);  // staleness follows the DDS deadline
+  CHECK(s.alignment.timeout_ns == 50'000'000);
+  CHECK(s.alignment.buffer_epochs == 64);
+  CHECK(s.heartbeat_ms == 1000);
+}
+
+TEST_CASE("the demo scenario has the step in gyro sensor 2 and gravity on the accelerometers", "[config][service]") {
+  const ScenarioConfig s = load_scenario(std::string(FDI_SOURCE_DIR) + "/configs/scenarios/step_fault_demo.yaml");
+  REQUIRE(s.groups.size() == 2);
+  REQUIRE(s.groups[0].faults.size() == 1);
+  CHECK(s.groups[0].faults[0].channel == 1);  // sensor 2, 0-based
+  CHECK(s.groups[0].faults[0].magnitude_deg_s == Approx(0.1));
+  CHECK(s.groups[0].faults[0].onset_s == Approx(8.0));
+  CHECK(s.groups[0].trajectory.kind == Trajectory::Kind::thesis_eq_4_1);
+  CHECK(s.groups[1].trajectory.kind == Trajectory::Kind::constant);
+  CHECK(s.groups[1].trajectory.constant_deg_s(2) == Approx(-9.80665));
+  CHECK(s.effective_rate_hz() == Approx(100.0));
+  CHECK(s.real_time);
+}
+
+TEST_CASE("scenario faults and bad samples parse, with accelerometer units accepted", "[config][service]") {
+  const std::string dir = std::string(FDI_SOURCE_DIR) + "/configs/scenarios";
+  const ScenarioConfig s = parse_scenario(R"(scenario:
+  name: t
+  duration_s: 10
+  real_time: false
+  groups:
+    - id: accel
+      quantity: specific_force
+      config: ../groups/accel_aux_sensor.yaml
+      faults:
+        - {type: step, channel: 5, onset_s: 2, magnitude_m_s2: 0.5}
+        - {type: ramp, channel: 1, onset_s: 3, slope_m_s3: 0.01}
+      bad_samples:
+        - {kind: old_epoch, epoch: 100, channel: 2}
+)", "t.yaml", dir);
+  const auto& g = s.groups[0];
+  CHECK_FALSE(s.real_time);
+  REQUIRE(g.faults.size() == 2);
+  CHECK(g.faults[0].channel == 4);  // the aux accelerometer
+  CHECK(g.faults[0].magnitude_deg_s == Approx(0.5));
+  CHECK(g.faults[1].slope_deg_s2 == Approx(0.01));
+  REQUIRE(g.bad_samples.size() == 1);
+  CHECK(g.bad_samples[0].kind == BadSampleSpec::Kind::old_epoch);
+  CHECK(g.bad_samples[0].channel == 1);
+  CHECK_THROWS_WITH(parse_scenario(R"(scenario:
+  name: t
+  duration_s: 10
+  groups:
+    - id: gyro
+      quantity: specific_force
+      config: ../groups/four_main.yaml
+)", "u.yaml", dir), Catch::Contains("u.yaml:7: key 'scenario.groups[0].config'") && Catch::Contains("not in m/s^2"));
+}
