@@ -25,73 +25,41 @@ void limits(Qos& q, int depth) {
 }
 }  // namespace
 
+/// RELIABLE, KEEP_LAST depth per instance, the given durability: what every topic shares.
+template <class Qos>
+Qos reliable_keep_last(Qos q, DurabilityQosPolicyKind durability, int depth) {
+  q.reliability().kind = RELIABLE_RELIABILITY_QOS;
+  q.durability().kind = durability;
+  q.history().kind = KEEP_LAST_HISTORY_QOS;
+  q.history().depth = depth;
+  limits(q, depth);
+  return q;
+}
+
+/// Samples: a deadline and an automatic liveliness lease on top.
+template <class Qos>
+Qos with_deadline_and_lease(Qos q, const SampleQos& s) {
+  q.deadline().period = ms(s.deadline_ms);
+  q.liveliness().kind = AUTOMATIC_LIVELINESS_QOS;
+  q.liveliness().lease_duration = ms(s.liveliness_lease_ms);
+  return q;
+}
+
 DataWriterQos sample_writer_qos(const SampleQos& q) {
-  DataWriterQos w = DATAWRITER_QOS_DEFAULT;
-  w.reliability().kind = RELIABLE_RELIABILITY_QOS;
-  w.durability().kind = VOLATILE_DURABILITY_QOS;
-  w.history().kind = KEEP_LAST_HISTORY_QOS;
-  w.history().depth = q.depth;
-  w.deadline().period = ms(q.deadline_ms);
-  w.liveliness().kind = AUTOMATIC_LIVELINESS_QOS;
-  w.liveliness().lease_duration = ms(q.liveliness_lease_ms);
+  DataWriterQos w = with_deadline_and_lease(reliable_keep_last(DATAWRITER_QOS_DEFAULT, VOLATILE_DURABILITY_QOS, q.depth), q);
   w.liveliness().announcement_period = ms(q.liveliness_lease_ms / 4 > 0 ? q.liveliness_lease_ms / 4 : 1);
   w.publish_mode().kind = SYNCHRONOUS_PUBLISH_MODE;
-  limits(w, q.depth);
   return w;
 }
 
 DataReaderQos sample_reader_qos(const SampleQos& q) {
-  DataReaderQos r = DATAREADER_QOS_DEFAULT;
-  r.reliability().kind = RELIABLE_RELIABILITY_QOS;
-  r.durability().kind = VOLATILE_DURABILITY_QOS;
-  r.history().kind = KEEP_LAST_HISTORY_QOS;
-  r.history().depth = q.depth;
-  r.deadline().period = ms(q.deadline_ms);
-  r.liveliness().kind = AUTOMATIC_LIVELINESS_QOS;
-  r.liveliness().lease_duration = ms(q.liveliness_lease_ms);
-  limits(r, q.depth);
-  return r;
+  return with_deadline_and_lease(reliable_keep_last(DATAREADER_QOS_DEFAULT, VOLATILE_DURABILITY_QOS, q.depth), q);
 }
 
-DataWriterQos health_writer_qos() {
-  DataWriterQos w = DATAWRITER_QOS_DEFAULT;
-  w.reliability().kind = RELIABLE_RELIABILITY_QOS;
-  w.durability().kind = TRANSIENT_LOCAL_DURABILITY_QOS;
-  w.history().kind = KEEP_LAST_HISTORY_QOS;
-  w.history().depth = 1;
-  limits(w, 1);
-  return w;
-}
-
-DataReaderQos health_reader_qos() {
-  DataReaderQos r = DATAREADER_QOS_DEFAULT;
-  r.reliability().kind = RELIABLE_RELIABILITY_QOS;
-  r.durability().kind = TRANSIENT_LOCAL_DURABILITY_QOS;
-  r.history().kind = KEEP_LAST_HISTORY_QOS;
-  r.history().depth = 1;
-  limits(r, 1);
-  return r;
-}
-
-DataWriterQos recovered_writer_qos() {
-  DataWriterQos w = DATAWRITER_QOS_DEFAULT;
-  w.reliability().kind = RELIABLE_RELIABILITY_QOS;
-  w.durability().kind = VOLATILE_DURABILITY_QOS;
-  w.history().kind = KEEP_LAST_HISTORY_QOS;
-  w.history().depth = 64;
-  limits(w, 64);
-  return w;
-}
-
-DataReaderQos recovered_reader_qos() {
-  DataReaderQos r = DATAREADER_QOS_DEFAULT;
-  r.reliability().kind = RELIABLE_RELIABILITY_QOS;
-  r.durability().kind = VOLATILE_DURABILITY_QOS;
-  r.history().kind = KEEP_LAST_HISTORY_QOS;
-  r.history().depth = 64;
-  limits(r, 64);
-  return r;
-}
+DataWriterQos health_writer_qos() { return reliable_keep_last(DATAWRITER_QOS_DEFAULT, TRANSIENT_LOCAL_DURABILITY_QOS, 1); }
+DataReaderQos health_reader_qos() { return reliable_keep_last(DATAREADER_QOS_DEFAULT, TRANSIENT_LOCAL_DURABILITY_QOS, 1); }
+DataWriterQos recovered_writer_qos() { return reliable_keep_last(DATAWRITER_QOS_DEFAULT, VOLATILE_DURABILITY_QOS, 64); }
+DataReaderQos recovered_reader_qos() { return reliable_keep_last(DATAREADER_QOS_DEFAULT, VOLATILE_DURABILITY_QOS, 64); }
 
 DomainParticipant* create_participant(int domain, const std::string& name) {
   DomainParticipantQos qos = PARTICIPANT_QOS_DEFAULT;

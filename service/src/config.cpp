@@ -276,15 +276,19 @@ SensorSpec sensor_model_from_file(const std::string& path) {
   return sensor_from(top(root, src, "sensor_model"));
 }
 
-/// `model:` is either a path to a sensor-model file or an inline sensor_model mapping.
-SensorSpec model_ref(const Cursor& c) {
-  if (c.is_map()) return sensor_from(c);
+/// A key that is either a path to a file of `kind` or the same mapping inline.
+template <class T>
+T file_or_inline(const Cursor& c, const char* kind, T (*from_map)(const Cursor&), T (*from_file)(const std::string&)) {
+  if (c.is_map()) return from_map(c);
   const std::string rel = c.text();
   const std::string path = resolve(c.source(), rel);
   std::error_code ec;
-  if (!fs::exists(path, ec)) c.fail("sensor model file '" + rel + "' not found (looked for " + path + ")");
-  return sensor_model_from_file(path);
+  if (!fs::exists(path, ec)) c.fail(std::string(kind) + " file '" + rel + "' not found (looked for " + path + ")");
+  return from_file(path);
 }
+
+/// `model:` is either a path to a sensor-model file or an inline sensor_model mapping.
+SensorSpec model_ref(const Cursor& c) { return file_or_inline(c, "sensor model", sensor_from, sensor_model_from_file); }
 
 MatrixX3 geometry_from(const Cursor& c) {
   c.allow_only({"preset", "n", "rows"});
@@ -468,29 +472,14 @@ Trajectory trajectory_from(const Cursor& t) {
 }
 
 /// `group:` / `config:` is a path to a group file or an inline group mapping.
-GroupModel group_ref(const Cursor& gref) {
-  if (gref.is_map()) return group_from(gref);
-  const std::string rel = gref.text();
-  const std::string path = resolve(gref.source(), rel);
-  std::error_code ec;
-  if (!fs::exists(path, ec)) gref.fail("group file '" + rel + "' not found (looked for " + path + ")");
-  return group_from_file(path);
-}
+GroupModel group_ref(const Cursor& gref) { return file_or_inline(gref, "group", group_from, group_from_file); }
 
 ExperimentConfig experiment_from(const Cursor& c) {
   c.allow_only({"name", "group", "protocol", "runs", "seed", "duration_s", "trajectory", "tau_deg_s", "fault"});
   ExperimentConfig e;
   e.name = c.at("name").text();
   const Cursor gref = c.at("group");
-  if (gref.is_map()) {
-    e.group = group_from(gref);
-  } else {
-    const std::string rel = gref.text();
-    const std::string path = resolve(c.source(), rel);
-    std::error_code ec;
-    if (!fs::exists(path, ec)) gref.fail("group file '" + rel + "' not found (looked for " + path + ")");
-    e.group = group_from_file(path);
-  }
+  e.group = group_ref(gref);
   const Cursor proto = c.at("protocol");
   const std::string p = proto.text();
   if (p == "false_alarm") e.protocol = Protocol::false_alarm;

@@ -140,7 +140,7 @@ TEST_CASE("malformed configs give one clear error naming file, line and key", "[
                          "  noise_sigma_deg_s: 0.01\n  bias_rw_sigma_deg_h: 0\n  range_deg_s: 100\n",
                          "s.yaml");
     });
-    CHECK_THAT(e.what(), Contains("not both"));
+    CHECK_THAT(e.what(), Contains("give one of noise_sigma_deg_h, noise_sigma_deg_s or noise_sigma_m_s2"));
     CHECK(e.line() == 5);
   }
   SECTION("even median window") {
