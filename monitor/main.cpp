@@ -74,7 +74,7 @@ std::string health_json(const fdi::msg::Health& h, std::int64_t rx_ns) {
   const auto& r = h.rejected();
   o << "],\"rejected\":{\"nan\":" << r.nan() << ",\"inf\":" << r.inf() << ",\"out_of_range\":" << r.out_of_range()
     << ",\"duplicate\":" << r.duplicate() << ",\"out_of_order\":" << r.out_of_order() << ",\"unknown_channel\":"
-    << r.unknown_channel() << ",\"unknown_group\":" << r.unknown_group() << ",\"incomplete_epochs\":" << r.incomplete_epochs() << "}}";
+    << r.unknown_channel() << ",\"unknown_group\":" << r.unknown_group() << ",\"incomplete_epochs\":" << r.incomplete_epochs() << ",\"queue_overrun\":" << r.queue_overrun() << "}}";
   return o.str();
 }
 

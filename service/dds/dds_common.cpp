@@ -49,6 +49,12 @@ DataWriterQos sample_writer_qos(const SampleQos& q) {
   DataWriterQos w = with_deadline_and_lease(reliable_keep_last(DATAWRITER_QOS_DEFAULT, VOLATILE_DURABILITY_QOS, q.depth), q);
   w.liveliness().announcement_period = ms(q.liveliness_lease_ms / 4 > 0 ? q.liveliness_lease_ms / 4 : 1);
   w.publish_mode().kind = SYNCHRONOUS_PUBLISH_MODE;
+  if (q.keep_all) {
+    w.history().kind = KEEP_ALL_HISTORY_QOS;  // at most `depth` unacknowledged samples per channel
+    w.reliability().max_blocking_time = ms(2000);
+    // ask for acks often, so that a full history frees up at once (the default period is 3 s)
+    w.reliable_writer_qos().times.heartbeatPeriod = ms(10);
+  }
   return w;
 }
 

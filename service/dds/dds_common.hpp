@@ -33,6 +33,8 @@ struct SampleQos {
   long deadline_ms = 200;          // reader: requested; writer: offered (must be <= the reader's)
   long liveliness_lease_ms = 1000;
   int depth = 64;                  // KEEP_LAST per channel instance
+  bool keep_all = false;           // writer only: KEEP_ALL, write() waits for the readers' acks
+                                   // (lossless bursts; a real-time source never blocks: false)
 };
 
 /// Samples: RELIABLE (a lost epoch costs a filter restart), KEEP_LAST per instance, VOLATILE,

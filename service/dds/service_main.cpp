@@ -143,6 +143,11 @@ class ServiceApp : public DataReaderListener {
           g.last_reject_log_ns = now;
         }
       }
+      const auto overrun = overrun_.load();
+      if (overrun != overrun_logged_) {
+        spdlog::error("the processing thread fell {} sample(s) behind its bounded queue; the oldest were dropped", overrun - overrun_logged_);
+        overrun_logged_ = overrun;
+      }
       const auto unknown = unknown_group_.load();
       if (unknown != unknown_logged_ && now - last_unknown_log_ns_ >= 1'000'000'000) {
         spdlog::warn("{} sample(s) for group ids this service does not run (last: '{}')", unknown - unknown_logged_, last_unknown_id());
@@ -180,6 +185,13 @@ class ServiceApp : public DataReaderListener {
     if (got.empty()) return;
     {
       std::lock_guard<std::mutex> lock(mu_);
+      // bounded: if the worker falls this far behind, the oldest samples go (counted)
+      const std::size_t room = kMaxQueue > queue_.size() ? kMaxQueue - queue_.size() : 0;
+      if (got.size() > room) {
+        const std::size_t drop = std::min(queue_.size(), got.size() - room);
+        queue_.erase(queue_.begin(), queue_.begin() + static_cast<std::ptrdiff_t>(drop));
+        overrun_.fetch_add(drop);
+      }
       queue_.insert(queue_.end(), got.begin(), got.end());
     }
     cv_.notify_one();
@@ -290,6 +302,7 @@ class ServiceApp : public DataReaderListener {
   void publish_health(Group& g, std::int64_t now) {
     fdi::msg::Health m;
     fd::fill_health(m, g.cfg.id, g.cfg.quantity, g.mon->health(now), unknown_group_.load(), ++g.health_seq);
+    m.rejected().queue_overrun(overrun_.load());
     health_writer_->write(&m);
     g.last_health_ns = now;
   }
@@ -348,7 +361,10 @@ class ServiceApp : public DataReaderListener {
   std::mutex handle_mu_;
   std::map<InstanceHandle_t, std::pair<int, int>, HandleLess> instances_;
   std::map<InstanceHandle_t, std::set<std::pair<int, int>>, HandleLess> writers_;
+  static constexpr std::size_t kMaxQueue = 1 << 18;  // samples between listener and worker
   std::atomic<std::uint64_t> unknown_group_{0};
+  std::atomic<std::uint64_t> overrun_{0};
+  std::uint64_t overrun_logged_ = 0;
   std::uint64_t unknown_logged_ = 0;
   std::int64_t last_unknown_log_ns_ = 0;
   std::mutex name_mu_;

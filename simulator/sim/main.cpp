@@ -171,6 +171,7 @@ class SimApp : public DataWriterListener {
       q.deadline_ms = opt_.deadline_ms;
       q.liveliness_lease_ms = opt_.lease_ms;
       q.depth = 256;
+      q.keep_all = opt_.fast || !sc_.real_time;  // as fast as possible, but never faster than the readers
       writer_ = t && pub ? pub->create_datawriter(t, fd::sample_writer_qos(q), this, StatusMask::publication_matched()) : nullptr;
       if (!writer_) throw std::runtime_error("cannot create the sample writer");
     } catch (...) {
@@ -250,6 +251,7 @@ class SimApp : public DataWriterListener {
     if (!opt_.quiet)
       spdlog::info("published {} epochs x {} channel(s) in {:.2f} s ({:.0f} epochs/s){}", k, total_channels(sources), elapsed,
                    static_cast<double>(k) / std::max(elapsed, 1e-9), g_stop.load() ? " (interrupted)" : "");
+    if (write_failures_ > 0) spdlog::warn("{} sample(s) could not be written (a reader stopped acknowledging)", write_failures_);
     // let reliable traffic drain before the participant goes
     writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2.0));
     return 0;
@@ -268,7 +270,7 @@ class SimApp : public DataWriterListener {
     m.quantity(q);
     m.value(value);
     m.timestamp_ns(fd::wall_ns());
-    writer_->write(&m);
+    if (!writer_->write(&m)) ++write_failures_;  // KEEP_ALL: a reader that stopped acking for 2 s
   }
 
   fdi::config::ScenarioConfig sc_;
@@ -277,6 +279,7 @@ class SimApp : public DataWriterListener {
   TypeSupport type_;
   DataWriter* writer_ = nullptr;
   std::atomic<int> matched_{0};
+  std::uint64_t write_failures_ = 0;
 };
 
 const char* kUsage =
