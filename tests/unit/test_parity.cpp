@@ -1,0 +1,116 @@
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "fdi/parity.hpp"
+#include "fdi/rng.hpp"
+#include "fdi/statistics.hpp"
+
+using namespace fdi;
+
+namespace {
+// 4 tetrahedral mains (EG-1300 noise) + the aux axis of configs/groups/aux_sensor.yaml (EG-120)
+MatrixX3 aux_geometry() {
+  MatrixX3 h(5, 3);
+  h.topRows(4) = tetrahedral();
+  h.row(4) << 0.542227, -0.320965, 0.776512;
+  return h;
+}
+const std::vector<double> kSigma{2.78e-6, 2.78e-6, 2.78e-6, 2.78e-6, 2.78e-4};
+}  // namespace
+
+TEST_CASE("the whitened parity basis annihilates H and is orthonormal", "[parity]") {
+  const MatrixX3 h = aux_geometry();
+  const ParitySpace ps(h, kSigma);
+  REQUIRE(ps.dof() == 2);
+  Eigen::MatrixXd hw(5, 3);
+  for (int i = 0; i < 5; ++i) hw.row(i) = h.row(i) / kSigma[static_cast<std::size_t>(i)];
+  CHECK((ps.basis() * hw).norm() < 1e-9 * hw.norm());
+  CHECK((ps.basis() * ps.basis().transpose() - Eigen::MatrixXd::Identity(2, 2)).norm() < 1e-12);
+  // a true rate leaves no parity, whatever it is
+  const Eigen::Vector3d w(0.3, -1.2, 2.5);
+  const Eigen::VectorXd m = h * w;
+  CHECK(ps.parity(m.data()).norm() < 1e-6);
+}
+
+TEST_CASE("four sensors detect but cannot isolate; the fifth makes every pair distinguishable", "[parity]") {
+  const ParitySpace four(tetrahedral(), {1.0, 1.0, 1.0, 1.0});
+  CHECK(four.dof() == 1);
+  CHECK(four.ambiguous_pairs().size() == 6);  // the thesis's starting point (sec. 1)
+  const ParitySpace five(aux_geometry(), kSigma);
+  CHECK(five.ambiguous_pairs().empty());
+}
+
+// GIVEN a noise-free epoch with a fault of size b in channel j, THEN the GLR picks j and
+// estimates b exactly, for every channel including the noisy aux.
+TEST_CASE("GLR isolation on hand-built parity vectors", "[parity]") {
+  const MatrixX3 h = aux_geometry();
+  const ParitySpace ps(h, kSigma);
+  const double b = GENERATE(3e-5, -1e-3, 0.05);
+  for (int j = 0; j < 5; ++j) {
+    INFO("fault " << b << " in channel " << j);
+    Eigen::VectorXd m = h * Eigen::Vector3d(0.1, 0.2, -0.3);
+    m(j) += b;
+    Eigen::VectorXd stat, mag;
+    ps.glr(ps.parity(m.data()), stat, mag);
+    Eigen::Index best = 0;
+    stat.maxCoeff(&best);
+    CHECK(best == j);
+    CHECK(mag(j) == Approx(b).epsilon(1e-6));
+    // the statistic of the true hypothesis is the whole parity energy
+    CHECK(stat(j) == Approx(ps.parity(m.data()).squaredNorm()).epsilon(1e-9));
+  }
+}
+
+TEST_CASE("chi-square thresholds match the closed form and the configured false-alarm rate", "[parity]") {
+  // dof 2: P(chi2 > T) = exp(-T / 2)
+  CHECK(chi_square_threshold(2, 0.01) == Approx(-2.0 * std::log(0.01)).epsilon(1e-10));
+  CHECK(chi_square_threshold(1, 0.05) == Approx(1.959963985 * 1.959963985).epsilon(1e-8));
+  CHECK(per_test_probability(1.0, 100.0) == Approx(1.0 / 360000.0));
+  CHECK_THROWS(chi_square_threshold(2, 0.0));
+  // GIVEN healthy white noise with heterogeneous sigmas (100x on the aux), THEN the per-epoch
+  // chi-square test fires at the configured rate: the 95 % interval of the observed rate
+  // contains it. Without whitening the aux's noise alone would fire almost every epoch.
+  const MatrixX3 h = aux_geometry();
+  const ParitySpace ps(h, kSigma);
+  const double pfa = 0.01;
+  ParityDetector det(ps.dof(), 1, chi_square_threshold(ps.dof(), pfa));
+  Rng rng(42);
+  const long n = 40000;
+  long alarms = 0;
+  double m[5];
+  for (long k = 0; k < n; ++k) {
+    const Eigen::Vector3d w(0.5 * std::sin(0.001 * static_cast<double>(k)), 0.2, -0.1);
+    for (int i = 0; i < 5; ++i) m[i] = h.row(i).dot(w) + kSigma[static_cast<std::size_t>(i)] * rng.normal();
+    alarms += det.update(ps.parity(m));
+  }
+  const Interval ci = clopper_pearson(alarms, n);
+  INFO(alarms << " alarms in " << n << ": [" << ci.low << ", " << ci.high << "]");
+  CHECK(ci.low <= pfa);
+  CHECK(ci.high >= pfa);
+}
+
+TEST_CASE("the time-averaged statistic is chi-square with dof degrees of freedom when healthy", "[parity]") {
+  const MatrixX3 h = aux_geometry();
+  const ParitySpace ps(h, kSigma);
+  ParityDetector det(ps.dof(), 200, 1e9);
+  Rng rng(7);
+  double m[5];
+  RunningStats st;
+  for (long k = 0; k < 200000; ++k) {
+    for (int i = 0; i < 5; ++i) m[i] = h.row(i).dot(Eigen::Vector3d(1, 2, 3)) + kSigma[static_cast<std::size_t>(i)] * rng.normal();
+    det.update(ps.parity(m));
+    if (det.full() && k % 200 == 0) st.add(det.statistic());  // independent windows
+  }
+  CHECK(st.mean() == Approx(2.0).epsilon(0.1));      // E[chi2_2] = 2
+  CHECK(st.stddev() * st.stddev() == Approx(4.0).epsilon(0.25));  // Var[chi2_2] = 4
+  // a 3e-6 deg/s step in a main (about one sample's noise, 2.5 % of the thesis's tau) is
+  // found by the average within a few windows
+  ParityDetector avg(ps.dof(), 200, chi_square_threshold(ps.dof(), 1e-6));
+  bool fired = false;
+  for (long k = 0; k < 2000 && !fired; ++k) {
+    for (int i = 0; i < 5; ++i) m[i] = h.row(i).dot(Eigen::Vector3d(1, 2, 3)) + kSigma[static_cast<std::size_t>(i)] * rng.normal();
+    m[2] += 3e-6;
+    fired = avg.update(ps.parity(m));
+  }
+  CHECK(fired);
+}
