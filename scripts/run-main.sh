@@ -57,7 +57,9 @@ pids=()
 echo
 echo "== service log: state changes"
 grep -E "NOMINAL|FAULT_DETECTED|ISOLATED|isolated sensor|stopped" "$out/service.log" | grep -v ": channel_id" || true
-detected=$(grep -c '"type":"health","group":"gyro","state":"FAULT_DETECTED"' "$out/monitor.jsonl" || true)
+# (FAULT_DETECTED lasts a few epochs; the health topic keeps the current state, so the service
+# log, one line per change, is where it is certain to be)
+detected=$(grep -c 'group gyro: NOMINAL -> FAULT_DETECTED' "$out/service.log" || true)
 iso=$(grep -m1 '"type":"health","group":"gyro","state":"ISOLATED"' "$out/monitor.jsonl" || true)
 after=$(grep '"type":"recovered","group":"gyro"' "$out/monitor.jsonl" | grep '"state":"ISOLATED"' | grep -c '"channels_used_mask":13,' || true)
 accel=$(grep '"type":"recovered","group":"accel"' "$out/monitor.jsonl" | grep -c '"state":"NOMINAL"' || true)

@@ -22,5 +22,5 @@ add_executable(fdi-service dds/service_main.cpp)
 target_link_libraries(fdi-service PRIVATE fdi_dds spdlog::spdlog Threads::Threads)
 fdi_set_warnings(fdi-service)
 # the service loads these at run time
-add_dependencies(fdi-service fdi_strategy_aux_sensor fdi_strategy_knn_cluster fdi_strategy_five_principal)
+add_dependencies(fdi-service fdi_strategy_aux_sensor fdi_strategy_knn_cluster fdi_strategy_five_principal fdi_strategy_parity_glr)
 install(TARGETS fdi-service RUNTIME DESTINATION bin)

@@ -7,7 +7,7 @@ target_link_libraries(fdi_test_main PUBLIC Catch2::Catch2)
 add_executable(fdi-unit-tests
   unit/test_geometry.cpp unit/test_sensor_model.cpp unit/test_faults.cpp unit/test_filters.cpp
   unit/test_detection.cpp unit/test_statistics.cpp unit/test_config.cpp unit/test_montecarlo.cpp
-  unit/test_tables.cpp unit/test_plugins.cpp unit/test_epoch_aligner.cpp unit/test_group_monitor.cpp unit/test_parity.cpp)
+  unit/test_tables.cpp unit/test_plugins.cpp unit/test_epoch_aligner.cpp unit/test_group_monitor.cpp unit/test_parity.cpp unit/test_parity_glr.cpp)
 target_link_libraries(fdi-unit-tests PRIVATE fdi_test_main fdi::core fdi::shell fdi_montecarlo Catch2::Catch2)
 target_compile_definitions(fdi-unit-tests PRIVATE
   FDI_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FDI_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
@@ -15,7 +15,7 @@ target_compile_definitions(fdi-unit-tests PRIVATE
 # the tests load these plugins at run time
 add_dependencies(fdi-unit-tests fdi_strategy_aux_sensor fdi_strategy_knn_cluster fdi_strategy_five_principal
   fdi_strategy_fixture_ok fdi_strategy_fixture_bad_abi fdi_strategy_fixture_no_entry fdi_strategy_fixture_init_fails
-  fdi_strategy_fixture_evaluate_throws fdi_strategy_fixture_wrong_name)
+  fdi_strategy_fixture_evaluate_throws fdi_strategy_fixture_wrong_name fdi_strategy_parity_glr)
 fdi_set_warnings(fdi-unit-tests)
 # Each TEST_CASE becomes one CTest test; the slow reproduction tests carry the [slow] tag.
 catch_discover_tests(fdi-unit-tests PROPERTIES TIMEOUT 900)
@@ -45,7 +45,7 @@ add_test(NAME cli.dds_tools
 # timing on 2 cores, and the shared-memory leftover check).
 set(FDI_IT ${CMAKE_CURRENT_SOURCE_DIR}/integration)
 set(fdi_domain 151)
-foreach(strategy aux_sensor knn_cluster five_principal)
+foreach(strategy aux_sensor knn_cluster five_principal parity_glr)
   add_test(NAME dds.step_isolated_by_${strategy}
     COMMAND bash ${FDI_IT}/e2e_strategy.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/configs ${fdi_domain} ${strategy})
   math(EXPR fdi_domain "${fdi_domain} + 1")
@@ -63,7 +63,7 @@ add_test(NAME dds.health_readable_by_a_generated_app
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/interop/generated_reader.sh ${PROJECT_BINARY_DIR}
           ${PROJECT_SOURCE_DIR}/configs 165 ${PROJECT_SOURCE_DIR}/idl/fdi.idl)
 set_tests_properties(dds.step_isolated_by_aux_sensor dds.step_isolated_by_knn_cluster
-  dds.step_isolated_by_five_principal dds.late_joiner_gets_current_health
+  dds.step_isolated_by_five_principal dds.step_isolated_by_parity_glr dds.late_joiner_gets_current_health
   dds.killed_simulator_goes_stale_and_recovers dds.bad_samples_counted_never_corrupt
   dds.replayed_imu_log_isolated dds.health_readable_by_a_generated_app
   PROPERTIES RESOURCE_LOCK fdi_dds TIMEOUT 240)

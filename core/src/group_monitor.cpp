@@ -148,6 +148,7 @@ const GroupHealth& GroupMonitor::health(std::int64_t now_ns) {
   const PipelineOutput& o = pipeline_.output();
   GroupHealth& h = health_;
   h.statistic = o.statistic_deg_s;
+  if (o.ready) h.threshold = o.threshold;
   h.can_detect = o.ready && o.can_detect;
   h.isolated_channels = o.isolated;
   h.isolated_channel = o.isolated.empty() ? -1 : o.isolated.back();

@@ -98,6 +98,7 @@ class BorrowedStrategy final : public IsolationStrategy {
   bool evaluate(const IsolationEpoch& e, IsolationOutput& o, std::string& err) override { return s_.evaluate(e, o, err); }
   void reset() override { s_.reset(); }
   const std::string& name() const override { return s_.name(); }
+  bool owns_detection() const override { return s_.owns_detection(); }
 
  private:
   IsolationStrategy& s_;

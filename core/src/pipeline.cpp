@@ -30,6 +30,7 @@ void FdiPipeline::reset() {
   built_ = active_;
   std::fill(warm_.begin(), warm_.end(), 0);
   std::fill(restart_.begin(), restart_.end(), 0);
+  helper_isolated_ = false;
   out_ = PipelineOutput{};
   if (strategy_) strategy_->reset();
   rebuild();
@@ -109,24 +110,30 @@ const PipelineOutput& FdiPipeline::step(long k, const double* main_raw, const do
   if (!ready) return out_;
   out_.filtered_k = k - delay_;
   out_.estimate_deg_s = estimator_ * Eigen::Map<const Eigen::VectorXd>(main_f_.data(), n_);
-  if (detector_) {
+  const bool owned = strategy_ && !out_.strategy_disabled && strategy_->owns_detection();
+  if (detector_ && !owned) {
     out_.alarm = detector_->update(main_f_.data());
     out_.statistic_deg_s = detector_->last_statistic();
+    out_.threshold = group_.tau_deg_s;
     if (out_.alarm) out_.detected = true;  // latched until an isolation
-  } else {
+  } else if (!owned) {
     out_.alarm = false;
     out_.statistic_deg_s = 0.0;
+    out_.threshold = group_.tau_deg_s;
   }
   out_.isolation_paused = group_.helper_count > 0 && !helpers_warm;
-  // Isolation runs only after detection (sec. 3.3), and only with every helper channel present.
-  if (strategy_ && !out_.strategy_disabled && out_.detected && !out_.isolation_paused) {
+  // Isolation runs only after detection (sec. 3.3), and only with every helper channel present;
+  // a strategy that owns detection runs on every epoch and decides detection itself.
+  if (strategy_ && !out_.strategy_disabled && (out_.detected || owned) && !out_.isolation_paused) {
     IsolationEpoch e;
     e.k = k;
     e.main = main_f_.data();
     e.active = usable_.data();
-    e.helper = group_.helper_count ? helper_f_.data() : nullptr;
-    e.detected = true;
+    e.helper = group_.helper_count && !helper_isolated_ ? helper_f_.data() : nullptr;
+    e.detected = out_.detected;
     e.statistic_deg_s = out_.statistic_deg_s;
+    e.main_raw = main_raw;
+    e.helper_raw = e.helper ? helper_raw : nullptr;
     std::string err;
     IsolationOutput iso;
     if (!strategy_->evaluate(e, iso, err)) {
@@ -134,8 +141,23 @@ const PipelineOutput& FdiPipeline::step(long k, const double* main_raw, const do
       out_.strategy_error = strategy_->name() + ": " + err;
     } else {
       out_.isolation = iso;
+      if (owned) {
+        out_.alarm = iso.fault_detected;
+        out_.statistic_deg_s = iso.statistic;
+        out_.threshold = iso.threshold;
+        out_.detected = iso.fault_detected;  // the strategy owns the fault state too
+      }
       const int c = iso.isolated;
-      if (c == n_) {
+      if (c == n_ && owned) {
+        // a strategy that owns detection goes on without the helper (detection on the mains)
+        if (!helper_isolated_) {
+          helper_isolated_ = true;
+          out_.isolated_now = c;
+          out_.isolated.push_back(c);
+          out_.detected = false;
+          strategy_->reset();
+        }
+      } else if (c == n_) {
         // the helper itself was isolated: no main is dropped, isolation is over
         out_.isolated_now = c;
         out_.isolated.push_back(c);

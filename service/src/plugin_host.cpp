@@ -150,6 +150,8 @@ bool PluginStrategy::evaluate(const IsolationEpoch& e, IsolationOutput& out, std
   ep.helper_deg_s = e.helper;
   ep.fault_detected = e.detected ? 1 : 0;
   ep.detection_statistic_deg_s = e.statistic_deg_s;
+  ep.main_raw_deg_s = e.main_raw;
+  ep.helper_raw_deg_s = e.helper_raw;
   fdi_decision d{};
   d.accused = -1;
   d.isolated = -1;
@@ -170,8 +172,14 @@ bool PluginStrategy::evaluate(const IsolationEpoch& e, IsolationOutput& out, std
   out.helper_good_mask = d.helper_good_mask;
   out.helper_value_deg_s = d.helper_value_deg_s;
   out.helper_fault = (d.flags & FDI_DECISION_HELPER_FAULT) != 0;
+  out.fault_detected = d.fault_detected != 0;
+  out.statistic = d.detection_statistic;
+  out.threshold = d.detection_threshold;
+  out.magnitude_deg_s = d.fault_magnitude_deg_s;
   return true;
 }
+
+bool PluginStrategy::owns_detection() const { return (plugin_->descriptor().capabilities & FDI_CAP_OWNS_DETECTION) != 0; }
 
 void PluginStrategy::reset() { plugin_->descriptor().reset(instance_); }
 

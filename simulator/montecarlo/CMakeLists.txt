@@ -15,4 +15,4 @@ fdi_set_warnings(fdi-montecarlo)
 install(TARGETS fdi-montecarlo RUNTIME DESTINATION bin)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/configs/ DESTINATION share/fdi/configs)
 # the strategies it loads at run time are built with it
-add_dependencies(fdi-montecarlo fdi_strategy_aux_sensor fdi_strategy_knn_cluster fdi_strategy_five_principal)
+add_dependencies(fdi-montecarlo fdi_strategy_aux_sensor fdi_strategy_knn_cluster fdi_strategy_five_principal fdi_strategy_parity_glr)

@@ -49,8 +49,8 @@ expect out_of_order 1
 expect unknown_channel 1
 expect unknown_group 1
 [ "$(field "$h" isolated_channel)" = -1 ] || fail "a channel was isolated: $h"
-grep -q '"state":"FAULT_DETECTED"' "$WORK/monitor.out" && fail "a bad sample raised a detection"
-grep -q '"state":"SUSPECT"' "$WORK/monitor.out" || fail "no channel was reported SUSPECT after its bad sample"
+grep -q 'FAULT_DETECTED' "$WORK/service.err" && fail "a bad sample raised a detection"
+grep -q "OK -> SUSPECT (reasons 0x8)" "$WORK/service.err" || fail "no channel went SUSPECT with the NaN reason bit"
 n=$(grep -c '"type":"recovered","group":"gyro"' "$WORK/monitor.out")
 (( n >= 390 )) || fail "only $n recovered estimates for 400 epochs"
 bad=$(grep '"type":"recovered","group":"gyro"' "$WORK/monitor.out" |

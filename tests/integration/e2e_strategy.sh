@@ -12,7 +12,7 @@ service_config "$WORK/service.yaml" "$GROUP"
 cat >"$WORK/scenario.yaml" <<YAML
 scenario:
   name: e2e-$STRATEGY
-  duration_s: 6
+  duration_s: 9
   real_time: true
   start_delay_s: 0
   seed: 5
@@ -20,7 +20,7 @@ scenario:
   groups:
     - id: gyro
       config: $GROUP
-      faults: [{type: step, channel: 3, onset_s: 3.0, magnitude_deg_s: 0.1}]
+      faults: [{type: step, channel: 3, onset_s: 6.0, magnitude_deg_s: 0.1}]   # after parity_glr's 5 s calibration
 YAML
 start service "$SERVICE" --config "$WORK/service.yaml" --domain "$DOMAIN"
 start monitor "$MONITOR" --domain "$DOMAIN" --json
@@ -35,7 +35,9 @@ stop service
 [ "$STOP_STATUS" = 0 ] || fail "fdi-service exited with $STOP_STATUS on SIGINT"
 grep -q "stopped cleanly" "$WORK/service.err" || fail "no clean-stop line in the service log"
 
-grep -q '"state":"FAULT_DETECTED"' "$WORK/monitor.out" || fail "no FAULT_DETECTED health seen"
+# FAULT_DETECTED lasts a few epochs; health is KEEP_LAST 1 per group (the current state), so a
+# subscriber may not see that transient state on a loaded machine: the service's log has it.
+grep -q "NOMINAL -> FAULT_DETECTED" "$WORK/service.err" || fail "no NOMINAL -> FAULT_DETECTED in the service log"
 iso=$(grep '"type":"health","group":"gyro","state":"ISOLATED"' "$WORK/monitor.out" | head -n 1)
 [ "$(field "$iso" isolated_channel)" = 2 ] || fail "isolated channel $(field "$iso" isolated_channel), expected 2: $iso"
 [ "$(field "$iso" strategy)" = "$STRATEGY" ] || fail "strategy $(field "$iso" strategy) in health"

@@ -21,6 +21,8 @@ struct IsolationEpoch {
   const double* helper = nullptr;    // n_helper values, or nullptr
   bool detected = false;             // detection latched
   double statistic_deg_s = 0.0;
+  const double* main_raw = nullptr;    // the same epoch unfiltered (n_main), or nullptr
+  const double* helper_raw = nullptr;  // (n_helper), or nullptr
 };
 
 struct IsolationOutput {
@@ -31,6 +33,11 @@ struct IsolationOutput {
   std::uint64_t helper_good_mask = 0;
   double helper_value_deg_s = 0.0;
   bool helper_fault = false;
+  // Strategies that own detection (owns_detection()) report it here every epoch.
+  bool fault_detected = false;
+  double statistic = 0.0;   // the strategy's own test statistic (e.g. chi-square)
+  double threshold = 0.0;
+  double magnitude_deg_s = 0.0;  // estimated fault size of the accused channel
 };
 
 /// What the core needs from a strategy. Implemented over the plugin C ABI by the shell.
@@ -41,6 +48,9 @@ class IsolationStrategy {
   virtual bool evaluate(const IsolationEpoch& epoch, IsolationOutput& out, std::string& error) = 0;
   virtual void reset() = 0;
   virtual const std::string& name() const = 0;
+  /// true: evaluate() runs on every epoch and its fault_detected replaces the group's
+  /// detection test (the thesis's tau); false: it runs only after that test fired.
+  virtual bool owns_detection() const { return false; }
 };
 using StrategyFactory = std::function<std::unique_ptr<IsolationStrategy>()>;
 

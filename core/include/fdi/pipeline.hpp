@@ -16,7 +16,8 @@ namespace fdi {
 struct PipelineOutput {
   bool ready = false;               // filters warmed up: the fields below are valid
   long filtered_k = -1;             // epoch the filtered values belong to (k - delay)
-  double statistic_deg_s = 0.0;     // detection statistic on the active mains
+  double statistic_deg_s = 0.0;     // detection statistic (the strategy's own if it owns detection)
+  double threshold = 0.0;           // what the statistic is compared with (tau, or the strategy's)
   bool alarm = false;               // statistic > tau this epoch
   bool detected = false;            // latched since the last isolation
   int isolated_now = -1;            // channel isolated on this epoch
@@ -63,7 +64,8 @@ class FdiPipeline {
   std::vector<std::uint8_t> usable_;   // active and with a warm filter this epoch
   std::vector<std::uint8_t> built_;    // the usable set the detector/estimator were built for
   std::vector<std::uint8_t> warm_;     // per channel (mains, then helpers): filter output valid
-  std::vector<std::uint8_t> restart_;  // per channel: filter must restart at the next sample
+  std::vector<std::uint8_t> restart_;
+  bool helper_isolated_ = false;       // by a strategy that owns detection: it goes on without  // per channel: filter must restart at the next sample
   std::unique_ptr<GroupDetector> detector_;
   Eigen::Matrix<double, 3, Eigen::Dynamic> estimator_;
   PipelineOutput out_;

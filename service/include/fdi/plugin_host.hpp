@@ -58,6 +58,7 @@ class PluginStrategy final : public IsolationStrategy {
   bool evaluate(const IsolationEpoch& epoch, IsolationOutput& out, std::string& error) override;
   void reset() override;
   const std::string& name() const override { return plugin_->name(); }
+  bool owns_detection() const override;
 
  private:
   std::shared_ptr<LoadedPlugin> plugin_;

@@ -20,7 +20,8 @@
 extern "C" {
 #endif
 
-#define FDI_PLUGIN_ABI_MAJOR 1u
+/* 2: the descriptor gained `capabilities`, the decision the detection fields. */
+#define FDI_PLUGIN_ABI_MAJOR 2u
 #define FDI_PLUGIN_ENTRY_SYMBOL "fdi_plugin_entry"
 #if defined(__GNUC__)
 #define FDI_PLUGIN_EXPORT __attribute__((visibility("default")))
@@ -58,6 +59,10 @@ typedef struct fdi_epoch {
   const double* helper_deg_s;      /* n_helper filtered helper measurements (NULL if none) */
   uint8_t fault_detected;          /* detection has fired (latched until reset) */
   double detection_statistic_deg_s;
+  /* The same epoch before filtering (white noise as the sensor specs state it), for
+   * strategies whose statistics assume it; same flags as above. NULL if unavailable. */
+  const double* main_raw_deg_s;
+  const double* helper_raw_deg_s;
 } fdi_epoch;
 
 #define FDI_DECISION_HELPER_FAULT 0x1u /* the strategy believes the helper itself is faulty */
@@ -72,7 +77,17 @@ typedef struct fdi_decision {
   uint64_t helper_good_mask;   /* cluster: bit i set = member i validated this epoch */
   double helper_value_deg_s;   /* the 5th measurement the strategy used */
   uint32_t flags;              /* FDI_DECISION_* */
+  /* Only strategies with FDI_CAP_OWNS_DETECTION fill these; the host then uses them instead
+   * of its own detection test. Units: the statistic and threshold are the strategy's own
+   * (e.g. a chi-square value); the magnitude is in the accused channel's unit. */
+  uint8_t fault_detected;      /* the strategy's detection test fires this epoch */
+  double detection_statistic;
+  double detection_threshold;
+  double fault_magnitude_deg_s; /* estimated size of the accused channel's fault */
 } fdi_decision;
+
+/* fdi_plugin_descriptor.capabilities bits */
+#define FDI_CAP_OWNS_DETECTION 0x1u /* evaluate() runs every epoch and decides detection too */
 
 typedef struct fdi_strategy fdi_strategy; /* opaque, owned by the plugin */
 
@@ -87,6 +102,7 @@ typedef struct fdi_plugin_descriptor {
   /* 0 on success; otherwise the host disables the strategy and reports err. */
   int (*evaluate)(fdi_strategy*, const fdi_epoch* epoch, fdi_decision* out, char* err, size_t err_size);
   void (*reset)(fdi_strategy*);        /* forget all history (new run) */
+  uint32_t capabilities;               /* FDI_CAP_* */
 } fdi_plugin_descriptor;
 
 /* The single exported symbol of a plugin. */
@@ -111,7 +127,8 @@ inline void write_error(char* err, size_t size, const char* msg) {
 }
 }  // namespace fdi_sdk_detail
 
-#define FDI_DEFINE_PLUGIN(Class, NameLiteral)                                                        \
+#define FDI_DEFINE_PLUGIN(Class, NameLiteral) FDI_DEFINE_PLUGIN_WITH_CAPS(Class, NameLiteral, 0u)
+#define FDI_DEFINE_PLUGIN_WITH_CAPS(Class, NameLiteral, Caps)                                        \
   extern "C" {                                                                                       \
   static fdi_strategy* fdi_create_(void) {                                                          \
     try {                                                                                            \
@@ -152,7 +169,8 @@ inline void write_error(char* err, size_t size, const char* msg) {
   }                                                                                                  \
   FDI_PLUGIN_EXPORT const fdi_plugin_descriptor* fdi_plugin_entry(void) {                          \
     static const fdi_plugin_descriptor d = {FDI_PLUGIN_ABI_MAJOR, sizeof(fdi_plugin_descriptor), NameLiteral, \
-                                            fdi_create_, fdi_destroy_, fdi_initialize_, fdi_evaluate_, fdi_reset_}; \
+                                            fdi_create_, fdi_destroy_, fdi_initialize_, fdi_evaluate_, fdi_reset_, \
+                                            (Caps)};                                                 \
     return &d;                                                                                       \
   }                                                                                                  \
   }

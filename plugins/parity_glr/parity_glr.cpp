@@ -1,0 +1,228 @@
+// Strategy 'parity_glr' (beyond the thesis; issue 5, docs/parity.md). It owns detection:
+//   - the 5th measurement (aux sensor, or the mean of the cluster members) and the active
+//     mains, unfiltered, are whitened by their noise sigmas from the sensor specs;
+//   - calibration: for the first calibration_s of healthy data the mean parity vector is
+//     estimated (it holds every channel's turn-on bias, the aux's 100x larger one included)
+//     and subtracted from then on; while healthy it follows the bias random walks slowly
+//     (time constant tracking_s);
+//   - detection: window * |mean parity|^2 over window_s, against the chi-square threshold of
+//     the false-alarm budget (false_alarms_per_hour, at one test per epoch);
+//   - isolation: GLR over single-channel hypotheses on the parity mean accumulated since the
+//     detecting window (evidence grows while the fault lasts); the best must beat
+//     the second by margin (a log-likelihood-ratio gap) for confirm_epochs in a row; a helper
+//     found faulty is reported (FDI_DECISION_HELPER_FAULT and isolated = n_main), never a main.
+#include <memory>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "fdi/parity.hpp"
+#include "fdi/plugin_sdk.h"
+#include "strategy_params.hpp"
+
+namespace {
+
+class ParityGlr {
+ public:
+  std::string initialize(const fdi_group_info& g) {
+    fdi_plugins::Params p(g);
+    if (auto e = p.unknown_keys({"false_alarms_per_hour", "window_s", "calibration_s", "tracking_s", "margin", "confirm_epochs"});
+        !e.empty())
+      return e;
+    if (auto e = p.number("tracking_s", tracking_s_, 1, 1e6, false); !e.empty()) return e;
+    double confirm = 10;
+    if (auto e = p.number("false_alarms_per_hour", fa_per_hour_, 1e-9, 1e6, false); !e.empty()) return e;
+    if (auto e = p.number("window_s", window_s_, 1e-3, 3600, false); !e.empty()) return e;
+    if (auto e = p.number("calibration_s", calibration_s_, 0.1, 3600, false); !e.empty()) return e;
+    if (auto e = p.number("margin", margin_, 0, 1e6, false); !e.empty()) return e;
+    if (auto e = p.number("confirm_epochs", confirm, 1, 100000, false); !e.empty()) return e;
+    confirm_ = static_cast<unsigned>(confirm);
+    n_main_ = static_cast<int>(g.n_main);
+    n_helper_ = static_cast<int>(g.n_helper);
+    if (n_main_ < 4 && n_helper_ == 0) return "needs at least 4 channels (mains + helper)";
+    if (n_helper_ > 0 && !g.helper_axis) return "no helper axis given";
+    h_main_.resize(n_main_, 3);
+    for (int i = 0; i < n_main_; ++i)
+      for (int j = 0; j < 3; ++j) h_main_(i, j) = g.h_main[3 * i + j];
+    sigma_main_.assign(g.main_noise_sigma_deg_s, g.main_noise_sigma_deg_s + n_main_);
+    for (double s : sigma_main_)
+      if (!(s > 0)) return "every main sensor needs a noise sigma > 0 (the whitening divides by it)";
+    if (n_helper_ > 0) {
+      axis_ = Eigen::Vector3d(g.helper_axis[0], g.helper_axis[1], g.helper_axis[2]);
+      sigma_helper_ = g.helper_noise_sigma_deg_s / std::sqrt(static_cast<double>(n_helper_));  // mean of members
+      if (!(sigma_helper_ > 0)) return "the helper needs a noise sigma > 0";
+    }
+    rate_hz_ = g.sample_rate_hz;
+    window_ = std::max(1, static_cast<int>(std::lround(window_s_ * rate_hz_)));
+    calib_n_ = std::max(1L, std::lround(calibration_s_ * rate_hz_));
+    track_gain_ = 1.0 / (tracking_s_ * rate_hz_);
+    per_test_ = fdi::per_test_probability(fa_per_hour_, rate_hz_);
+    if (!(per_test_ < 0.5)) return "key 'false_alarms_per_hour': the budget is larger than one alarm every two epochs";
+    reset();
+    return "";
+  }
+
+  void reset() {
+    ps_.reset();
+    det_.reset();
+    built_.clear();
+    current_ = -1;
+    count_ = 0;
+  }
+
+  void evaluate(const fdi_epoch& e, fdi_decision& d) {
+    const bool helper = n_helper_ > 0 && e.helper_deg_s != nullptr;
+    std::vector<std::uint8_t> key(e.main_active, e.main_active + n_main_);
+    key.push_back(helper ? 1 : 0);
+    if (key != built_) build(key);
+    d.detection_threshold = threshold_;
+    if (!ps_) return;  // fewer than 4 channels left: nothing to test
+    // Raw samples: the chi-square statistics assume the white noise of the specs; the
+    // thesis's filters (recursive median, WMA) correlate it in time.
+    const bool raw = e.main_raw_deg_s != nullptr && (!helper || e.helper_raw_deg_s != nullptr);
+    const double* mains = raw ? e.main_raw_deg_s : e.main_deg_s;
+    const double* helpers = raw ? e.helper_raw_deg_s : e.helper_deg_s;
+    std::vector<double> m;
+    for (int i = 0; i < n_main_; ++i)
+      if (e.main_active[i]) m.push_back(mains[i]);
+    if (helper) {
+      double sum = 0;
+      for (int i = 0; i < n_helper_; ++i) sum += helpers[i];
+      m.push_back(sum / n_helper_);
+      d.helper_value_deg_s = m.back();
+    }
+    const Eigen::VectorXd p = ps_->parity(m.data());
+    if (calib_count_ < calib_n_) {  // healthy calibration of the parity offset (all turn-on biases)
+      calib_sum_ += p;
+      if (++calib_count_ == calib_n_) offset_ = calib_sum_ / static_cast<double>(calib_n_);
+      return;
+    }
+    const bool fired = det_->update(p - offset_);
+    d.detection_statistic = det_->statistic();
+    // The fault state is the strategy's own: set when the test fires, released when the
+    // statistic has stayed below half the threshold for two windows (a transient, or a false
+    // alarm: the accumulated evidence is then dropped rather than allowed to pick a culprit).
+    if (fired) {
+      quiet_ = 0;
+      in_fault_ = true;
+    } else if (in_fault_ && det_->statistic() < 0.5 * threshold_ && ++quiet_ >= 2 * window_) {
+      in_fault_ = false;
+    }
+    d.fault_detected = in_fault_ ? 1 : 0;
+    if (!in_fault_) {
+      // healthy: the offset follows the slow bias random walks (time constant tracking_s)
+      offset_ += (p - offset_) * track_gain_;
+      acc_n_ = 0;
+      current_ = -1;
+      count_ = 0;
+      return;
+    }
+    // Evidence for isolation accumulates from the detecting window on: a persistent fault's
+    // GLR gap grows with time, so mains that differ only through the noisy aux get separated.
+    if (acc_n_ == 0) {
+      acc_sum_ = det_->mean() * static_cast<double>(window_);
+      acc_n_ = window_;
+    } else {
+      acc_sum_ += p - offset_;
+      ++acc_n_;
+    }
+    if (ps_->dof() < 2) return;  // one dof detects, cannot isolate
+    Eigen::VectorXd stat, mag;
+    const Eigen::VectorXd mean = acc_sum_ / static_cast<double>(acc_n_);
+    ps_->glr(mean, stat, mag);
+    stat *= static_cast<double>(acc_n_);
+    int best = -1, second = -1;
+    for (int j = 0; j < stat.size(); ++j) {
+      if (best < 0 || stat(j) > stat(best)) {
+        second = best;
+        best = j;
+      } else if (second < 0 || stat(j) > stat(second)) {
+        second = j;
+      }
+    }
+    const bool clear = best >= 0 && (second < 0 || stat(best) - stat(second) >= margin_);
+    const int acc = clear ? chan_[static_cast<std::size_t>(best)] : -1;
+    if (acc < 0 || acc != current_) count_ = 0;
+    current_ = acc;
+    if (acc >= 0) ++count_;
+    d.accused = acc;
+    d.confirmations = count_;
+    d.confidence = std::min(1.0, static_cast<double>(count_) / confirm_);
+    d.fault_magnitude_deg_s = best >= 0 ? mag(best) : 0.0;
+    if (acc >= 0 && count_ >= confirm_) {
+      d.isolated = acc;
+      if (acc == n_main_) d.flags |= FDI_DECISION_HELPER_FAULT;
+    }
+  }
+
+ private:
+  void build(const std::vector<std::uint8_t>& key) {
+    built_ = key;
+    ps_.reset();
+    chan_.clear();
+    std::vector<double> sig;
+    std::vector<Eigen::RowVector3d> rows;
+    for (int i = 0; i < n_main_; ++i)
+      if (key[static_cast<std::size_t>(i)]) {
+        rows.push_back(h_main_.row(i));
+        sig.push_back(sigma_main_[static_cast<std::size_t>(i)]);
+        chan_.push_back(i);
+      }
+    if (key.back()) {
+      rows.push_back(axis_.transpose());
+      sig.push_back(sigma_helper_);
+      chan_.push_back(n_main_);
+    }
+    if (rows.size() < 4) return;
+    fdi::MatrixX3 h(static_cast<Eigen::Index>(rows.size()), 3);
+    for (std::size_t r = 0; r < rows.size(); ++r) h.row(static_cast<Eigen::Index>(r)) = rows[r];
+    ps_ = std::make_unique<fdi::ParitySpace>(h, sig);
+    threshold_ = fdi::chi_square_threshold(ps_->dof(), per_test_);
+    det_ = std::make_unique<fdi::ParityDetector>(ps_->dof(), window_, threshold_);
+    offset_ = Eigen::VectorXd::Zero(ps_->dof());
+    calib_sum_ = Eigen::VectorXd::Zero(ps_->dof());
+    calib_count_ = 0;
+    acc_n_ = 0;
+    in_fault_ = false;
+    quiet_ = 0;
+    current_ = -1;
+    count_ = 0;
+  }
+
+  // settings
+  double fa_per_hour_ = 0.01;  // 0/300 false alarms in 600 s runs needs far less than 1 per hour
+  double window_s_ = 0.5;
+  double calibration_s_ = 5.0;
+  double tracking_s_ = 30.0;   // healthy offset tracking time constant
+  double track_gain_ = 1e-3;
+  double margin_ = 13.8;       // 2 ln(1000): the best hypothesis 1000x more likely than the next
+  unsigned confirm_ = 10;
+  // group
+  int n_main_ = 0, n_helper_ = 0;
+  fdi::MatrixX3 h_main_;
+  Eigen::Vector3d axis_ = Eigen::Vector3d::Zero();
+  std::vector<double> sigma_main_;
+  double sigma_helper_ = 0.0;
+  double rate_hz_ = 100.0;
+  int window_ = 50;
+  long calib_n_ = 500;
+  double per_test_ = 0.0;
+  // state
+  std::vector<std::uint8_t> built_;
+  std::vector<int> chan_;  // parity channel -> decision channel (main index, or n_main = helper)
+  std::unique_ptr<fdi::ParitySpace> ps_;
+  std::unique_ptr<fdi::ParityDetector> det_;
+  double threshold_ = 0.0;
+  Eigen::VectorXd offset_, calib_sum_;
+  long calib_count_ = 0;
+  Eigen::VectorXd acc_sum_;  // parity sum since detection
+  long acc_n_ = 0;
+  bool in_fault_ = false;
+  long quiet_ = 0;
+  int current_ = -1;
+  unsigned count_ = 0;
+};
+
+}  // namespace
+
+FDI_DEFINE_PLUGIN_WITH_CAPS(ParityGlr, "parity_glr", FDI_CAP_OWNS_DETECTION)

@@ -1,0 +1,97 @@
+#include <catch2/catch.hpp>
+#include <string>
+
+#include "fdi/config.hpp"
+#include "fdi/pipeline.hpp"
+#include "fdi/plugin_host.hpp"
+#include "fdi/sensor_model.hpp"
+
+using namespace fdi;
+
+namespace {
+GroupModel glr_group() { return config::load_group(std::string(FDI_SOURCE_DIR) + "/configs/groups/parity_glr.yaml"); }
+
+struct Run {
+  long isolated_at = -1;
+  int isolated = -1;
+  long detected_at = -1;
+  bool helper_fault = false;
+  std::vector<int> all;
+};
+
+/// 40 s at 100 Hz, w = 0; a step of `magnitude` in `channel` (0..3 mains, 4 = the aux) at 20 s.
+Run run(const GroupModel& g, int channel, double magnitude, std::uint64_t seed) {
+  SensorArray mains(g.h, g.sensors, g.dt_s(), seed);
+  MatrixX3 hh(1, 3);
+  hh.row(0) = g.helper_axis.transpose();
+  SensorArray aux(hh, {g.helper_spec}, g.dt_s(), seed + 1000);
+  FaultSpec f;
+  f.onset_s = 20.0;
+  f.magnitude_deg_s = magnitude;
+  if (channel < 4) {
+    f.channel = channel;
+    mains.add_fault(f, seed);
+  } else {
+    f.channel = 0;
+    aux.add_fault(f, seed);
+  }
+  FdiPipeline pipe(g, make_strategy_factory(g)());
+  Run r;
+  double m[4], a[1];
+  for (long k = 0; k < 4000; ++k) {
+    mains.sample(k, Eigen::Vector3d::Zero(), m);
+    aux.sample(k, Eigen::Vector3d::Zero(), a);
+    const auto& o = pipe.step(k, m, a);
+    if (o.alarm && r.detected_at < 0) r.detected_at = k;
+    if (o.isolated_now >= 0) {
+      r.all.push_back(o.isolated_now);
+      if (r.isolated_at < 0) {
+        r.isolated_at = k;
+        r.isolated = o.isolated_now;
+      }
+    }
+    r.helper_fault = r.helper_fault || o.isolation.helper_fault;
+  }
+  return r;
+}
+}  // namespace
+
+TEST_CASE("parity_glr loads through the host by config and owns detection", "[parity][plugins]") {
+  const GroupModel g = glr_group();
+  auto s = make_strategy_factory(g)();
+  CHECK(s->name() == "parity_glr");
+  CHECK(s->owns_detection());
+  GroupModel bad = g;
+  for (auto& [k, v] : bad.isolation.params)
+    if (k == "window_s") v = "-1";
+  CHECK_THROWS_WITH(make_strategy_factory(bad), Catch::Contains("window_s") && Catch::Contains("must be between"));
+}
+
+// GIVEN the 4 mains + aux group with the parity strategy, WHEN a 2.8e-4 deg/s step (what the
+// thesis reaches only with a 5th main sensor) hits each main in turn, THEN that main is
+// isolated, after the onset, and nothing else.
+TEST_CASE("parity_glr isolates a 2.8e-4 deg/s step in each main with the aux sensor", "[parity][plugins][isolation]") {
+  const GroupModel g = glr_group();
+  for (int ch = 0; ch < 4; ++ch) {
+    INFO("step in sensor " << ch + 1);
+    const Run r = run(g, ch, 2.8e-4, 300 + static_cast<std::uint64_t>(ch));
+    CHECK(r.detected_at >= 2000);
+    CHECK(r.isolated == ch);
+    CHECK(r.isolated_at >= 2000);
+    CHECK(r.isolated_at < 2000 + 1500);  // within 15 s (sensor 1: 2.5 s on average; docs/parity.md)
+    CHECK(r.all.size() == 1);
+  }
+}
+
+// GIVEN a 0.01 deg/s step in the aux sensor itself, THEN it is reported as a helper fault and
+// no main is isolated; WHEN there is no fault, THEN nothing is detected in 40 s.
+TEST_CASE("parity_glr reports an aux fault as an aux fault and raises nothing when healthy", "[parity][plugins]") {
+  const GroupModel g = glr_group();
+  const Run aux = run(g, 4, 0.01, 77);
+  CHECK(aux.helper_fault);
+  CHECK(aux.isolated == 4);  // n_main: the helper
+  for (int c : aux.all) CHECK(c == 4);
+  const Run healthy = run(g, 0, 0.0, 78);
+  CHECK(healthy.detected_at < 0);
+  CHECK(healthy.all.empty());
+}
