@@ -164,7 +164,9 @@ double ns_per_epoch_pipeline(const GroupModel& g, bool strategy, long epochs) {
     mains.sample(k, Eigen::Vector3d::Zero(), &raw[static_cast<std::size_t>(k * n)]);
     helpers.sample(k, Eigen::Vector3d::Zero(), &hraw[static_cast<std::size_t>(k * hh.rows())]);
   }
-  FdiPipeline pipe(g, strategy ? make_strategy_factory(g)() : nullptr);
+  auto strat = strategy ? make_strategy_factory(g)() : nullptr;
+  const bool owns = strat && strat->owns_detection();  // runs every epoch, healthy or not
+  FdiPipeline pipe(g, std::move(strat));
   long isolations = 0;
   const double t0 = now_s();
   for (long k = 0; k < epochs; ++k) {
@@ -172,7 +174,7 @@ double ns_per_epoch_pipeline(const GroupModel& g, bool strategy, long epochs) {
     isolations += o.isolated_now >= 0;
   }
   const double dt = now_s() - t0;
-  if (strategy && (!pipe.output().detected || isolations > 0)) std::fprintf(stderr, "warning: isolation was not active all the time\n");
+  if (strategy && !owns && (!pipe.output().detected || isolations > 0)) std::fprintf(stderr, "warning: isolation was not active all the time\n");
   g_sink = g_sink + static_cast<double>(isolations) + pipe.output().statistic_deg_s;
   return dt / static_cast<double>(epochs) * 1e9;
 }
@@ -220,7 +222,7 @@ int main(int argc, char** argv) {
   }
 
   std::printf("\n%-44s %14s %14s %8s\n", "per-epoch cost with isolation active", "pipeline", "no strategy", "added");
-  for (const char* name : {"aux_sensor", "five_principal", "knn_cluster"}) {
+  for (const char* name : {"aux_sensor", "five_principal", "knn_cluster", "parity_glr"}) {
     const GroupModel g = config::load_group(std::string(FDI_SOURCE_CONFIG_DIR) + "/groups/" + name + ".yaml");
     std::vector<double> with, without;
     for (int r = 0; r < reps; ++r) {

@@ -56,7 +56,7 @@ n=$(grep -c '"type":"recovered","group":"gyro"' "$WORK/monitor.out")
 bad=$(grep '"type":"recovered","group":"gyro"' "$WORK/monitor.out" |
   sed -n 's/.*"estimate":\[\([^]]*\)\].*/\1/p' |
   awk -F, '{ if ($1 == "null" || $2 == "null" || $3 == "null") { print; next }
-             d = ($1 - 1) ^ 2 + ($2 - 2) ^ 2 + ($3 - 3) ^ 2; if (d > 1e-6) print }' | head -n 3)
+             d = ($1 - 1) ^ 2 + ($2 - 2) ^ 2 + ($3 - 3) ^ 2; if (d > 1e-6 && ++n <= 3) print }')
 [ -z "$bad" ] || fail "corrupted estimates: $bad"
 stop monitor
 stop service

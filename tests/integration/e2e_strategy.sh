@@ -38,7 +38,7 @@ grep -q "stopped cleanly" "$WORK/service.err" || fail "no clean-stop line in the
 # FAULT_DETECTED lasts a few epochs; health is KEEP_LAST 1 per group (the current state), so a
 # subscriber may not see that transient state on a loaded machine: the service's log has it.
 grep -q "NOMINAL -> FAULT_DETECTED" "$WORK/service.err" || fail "no NOMINAL -> FAULT_DETECTED in the service log"
-iso=$(grep '"type":"health","group":"gyro","state":"ISOLATED"' "$WORK/monitor.out" | head -n 1)
+iso=$(grep -m1 '"type":"health","group":"gyro","state":"ISOLATED"' "$WORK/monitor.out")
 [ "$(field "$iso" isolated_channel)" = 2 ] || fail "isolated channel $(field "$iso" isolated_channel), expected 2: $iso"
 [ "$(field "$iso" strategy)" = "$STRATEGY" ] || fail "strategy $(field "$iso" strategy) in health"
 grep -q '{"id":2,"state":"ISOLATED"' <<<"$iso" || fail "channel 2 not ISOLATED in health: $iso"

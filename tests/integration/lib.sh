@@ -2,7 +2,9 @@
 #   source lib.sh BUILD_DIR CONFIG_DIR DOMAIN
 # Every process is started through `start`, so it is reaped (SIGINT, then SIGKILL) on exit;
 # only processes this script started are ever signalled, by PID.
-set -euo pipefail
+set -Eeuo pipefail
+# Any command that fails unexpectedly says where, and the logs are kept.
+trap 'echo "FAIL: line $LINENO: \"$BASH_COMMAND\" exited with status $?"; dump; KEEP_WORK=1' ERR
 BUILD=$(cd "$1" && pwd)
 CONFIGS=$(cd "$2" && pwd)
 DOMAIN=$3
@@ -107,7 +109,13 @@ wait_for_after() {
 }
 
 # field JSON_LINE KEY: the first scalar field KEY of one of the monitor's JSON lines
-field() { grep -o "\"$2\":\"\{0,1\}[^,\"}]*" <<<"$1" | head -n 1 | sed 's/^"[^"]*":"\{0,1\}//'; }
+# (no `| head` anywhere: under pipefail, a writer cut off by head's early exit fails the line)
+field() {
+  local all
+  all=$(grep -o "\"$2\":\"\{0,1\}[^,\"}]*" <<<"$1") || true
+  all=${all%%$'\n'*}
+  sed 's/^"[^"]*":"\{0,1\}//' <<<"$all"
+}
 
 # last_health GROUP: the last health line of a group the monitor printed
 last_health() { grep "\"type\":\"health\",\"group\":\"$1\"" "$WORK/monitor.out" | tail -n 1; }

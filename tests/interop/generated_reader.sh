@@ -15,7 +15,7 @@ sed -i 's|std::cout << "Sample received, count=" << samples << std::endl;|std::c
 grep -q 'fdi::msg::Health st;' "$WORK/app/fdiSubscriber.cxx" || fail "the generated example does not read Health"
 cmake -S "$WORK/app" -B "$WORK/app/build" -DCMAKE_BUILD_TYPE=Release >"$WORK/cmake.log" 2>&1 || fail "cmake of the generated app failed: $(tail -5 "$WORK/cmake.log")"
 cmake --build "$WORK/app/build" -j2 >"$WORK/build.log" 2>&1 || fail "build of the generated app failed: $(tail -5 "$WORK/build.log")"
-app=$(find "$WORK/app/build" -maxdepth 1 -type f -name fdi -perm -u+x | head -n 1)
+app=$(find "$WORK/app/build" -maxdepth 1 -type f -name fdi -perm -u+x -print -quit)
 [ -n "$app" ] || fail "no executable built: $(ls "$WORK/app/build")"
 
 GROUP="$CONFIGS/groups/aux_sensor.yaml"
