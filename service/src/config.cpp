@@ -573,6 +573,21 @@ std::string group_id_from(const Cursor& c) {
   return id;
 }
 
+/// The part of a service or scenario group entry both share: a unique wire id, the quantity,
+/// the group model in that quantity's unit. Returns the `config` cursor.
+template <class WireGroup>
+Cursor wire_group_from(const Cursor& item, std::set<std::string>& ids, WireGroup& g) {
+  const Cursor idc = item.at("id");
+  g.id = group_id_from(idc);
+  if (!ids.insert(g.id).second) idc.fail("duplicate group id '" + g.id + "'");
+  if (auto q = item.opt("quantity")) g.quantity = quantity_from(*q);
+  const Cursor cfg = item.at("config");
+  g.group = group_ref(cfg);
+  check_units(g.group, g.quantity, cfg);
+  if (g.group.h.rows() + g.group.helper_count > 64) cfg.fail("a group has at most 64 channels on the wire");
+  return cfg;
+}
+
 ServiceConfig service_from(const Cursor& c) {
   c.allow_only({"name", "domain_id", "log_level", "heartbeat_ms", "deadline_ms", "liveliness_lease_ms",
                 "alignment", "groups"});
@@ -599,14 +614,7 @@ ServiceConfig service_from(const Cursor& c) {
   for (const auto& item : groups.items()) {
     item.allow_only({"id", "quantity", "config"});
     ServiceGroup g;
-    const Cursor idc = item.at("id");
-    g.id = group_id_from(idc);
-    if (!ids.insert(g.id).second) idc.fail("duplicate group id '" + g.id + "'");
-    if (auto q = item.opt("quantity")) g.quantity = quantity_from(*q);
-    const Cursor cfg = item.at("config");
-    g.group = group_ref(cfg);
-    check_units(g.group, g.quantity, cfg);
-    if (g.group.h.rows() + g.group.helper_count > 64) cfg.fail("a group has at most 64 channels on the wire");
+    wire_group_from(item, ids, g);
     g.source = item.source().file + ":" + std::to_string(item.line());
     s.groups.push_back(std::move(g));
   }
@@ -691,13 +699,7 @@ ScenarioConfig scenario_from(const Cursor& c) {
     ScenarioGroup g;
     g.trajectory = s.trajectory;
     if (auto t = item.opt("trajectory")) g.trajectory = trajectory_from(*t);
-    const Cursor idc = item.at("id");
-    g.id = group_id_from(idc);
-    if (!ids.insert(g.id).second) idc.fail("duplicate group id '" + g.id + "'");
-    if (auto q = item.opt("quantity")) g.quantity = quantity_from(*q);
-    const Cursor cfg = item.at("config");
-    g.group = group_ref(cfg);
-    check_units(g.group, g.quantity, cfg);
+    const Cursor cfg = wire_group_from(item, ids, g);
     const int channels = static_cast<int>(g.group.h.rows()) + g.group.helper_count;
     if (!s.groups.empty() && s.rate_hz == 0.0 && g.group.sample_rate_hz != s.groups.front().group.sample_rate_hz)
       cfg.fail("all groups of a scenario share one sample rate (or set the scenario's rate_hz)");
