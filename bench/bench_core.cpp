@@ -156,13 +156,11 @@ double ns_per_epoch_pipeline(const GroupModel& g, bool strategy, long epochs) {
   f.onset_s = 0.0;
   f.magnitude_deg_s = 2e-4;  // detected at tau = 4e-5, below every strategy's phi
   mains.add_fault(f, 5);
-  MatrixX3 hh(std::max(1, nh), 3);
-  for (int i = 0; i < hh.rows(); ++i) hh.row(i) = g.helper_axis.transpose();
-  SensorArray helpers(hh, std::vector<SensorSpec>(static_cast<std::size_t>(hh.rows()), nh ? g.helper_spec : g.sensors[0]), g.dt_s(), 6);
-  std::vector<double> raw(static_cast<std::size_t>(n * epochs)), hraw(static_cast<std::size_t>(hh.rows() * epochs));
+  SensorArray helpers = make_helper_array(g, g.dt_s(), 6);
+  std::vector<double> raw(static_cast<std::size_t>(n * epochs)), hraw(static_cast<std::size_t>(nh * epochs));
   for (long k = 0; k < epochs; ++k) {
     mains.sample(k, Eigen::Vector3d::Zero(), &raw[static_cast<std::size_t>(k * n)]);
-    helpers.sample(k, Eigen::Vector3d::Zero(), &hraw[static_cast<std::size_t>(k * hh.rows())]);
+    helpers.sample(k, Eigen::Vector3d::Zero(), hraw.data() + k * nh);
   }
   auto strat = strategy ? make_strategy_factory(g)() : nullptr;
   const bool owns = strat && strat->owns_detection();  // runs every epoch, healthy or not
@@ -170,7 +168,7 @@ double ns_per_epoch_pipeline(const GroupModel& g, bool strategy, long epochs) {
   long isolations = 0;
   const double t0 = now_s();
   for (long k = 0; k < epochs; ++k) {
-    const auto& o = pipe.step(k, &raw[static_cast<std::size_t>(k * n)], &hraw[static_cast<std::size_t>(k * hh.rows())]);
+    const auto& o = pipe.step(k, &raw[static_cast<std::size_t>(k * n)], hraw.data() + k * nh);
     isolations += o.isolated_now >= 0;
   }
   const double dt = now_s() - t0;

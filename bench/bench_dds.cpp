@@ -224,8 +224,8 @@ int main(int argc, char** argv) {
       if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
       const std::string v = argv[++i];
       if (a == "--domain") domain = fd::parse_domain(v);
-      else if (a == "--rate") rate = std::stod(v);
-      else if (a == "--duration") duration = std::stod(v);
+      else if (a == "--rate") rate = fd::parse_positive(a, v);
+      else if (a == "--duration") duration = fd::parse_positive(a, v);
       else if (a == "--channels") channels = std::stoi(v);
       else if (a == "--group") group = v;
       else throw std::invalid_argument("unknown argument '" + a + "'");

@@ -280,12 +280,8 @@ int main(int argc, char** argv) {
         return 0;
       } else if (a == "--domain") opt.domain = fd::parse_domain(value());
       else if (a == "--json") opt.json = true;
-      else if (a == "--duration") {
-        const std::string v = value();
-        char* end = nullptr;
-        opt.duration_s = std::strtod(v.c_str(), &end);
-        if (end == v.c_str() || *end || !(opt.duration_s > 0)) throw std::invalid_argument("--duration: expected seconds > 0, got '" + v + "'");
-      } else if (a == "--group") opt.group = value();
+      else if (a == "--duration") opt.duration_s = fd::parse_positive(a, value(), "seconds > 0");
+      else if (a == "--group") opt.group = value();
       else if (a == "--recovered-every") {
         const std::string v = value();
         opt.recovered_every = std::atol(v.c_str());

@@ -113,17 +113,17 @@ bool EpochAligner::complete(const Slot& s, std::int64_t now_ns) const {
 bool EpochAligner::pop(AlignedEpoch& out, std::int64_t now_ns) {
   if (slots_.empty()) return false;
   auto it = slots_.begin();
-  const Slot& s = it->second;
+  Slot& s = it->second;
   const bool done = complete(s, now_ns);
   const bool timed_out = now_ns - s.first_arrival_ns >= cfg_.timeout_ns;
   const bool overflow = slots_.size() > static_cast<std::size_t>(cfg_.buffer_epochs);
   if (!done && !timed_out && !overflow) return false;
   out.epoch = it->first;
-  out.values = s.values;
-  out.present = s.present;
+  out.values = std::move(s.values);  // the slot is erased below
+  out.present = std::move(s.present);
   out.newest_timestamp_ns = s.newest_timestamp_ns;
   out.complete = true;
-  for (auto p : s.present) out.complete = out.complete && p;
+  for (auto p : out.present) out.complete = out.complete && p;
   out.resynced = resync_pending_;
   resync_pending_ = false;
   started_ = true;

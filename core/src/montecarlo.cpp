@@ -17,6 +17,12 @@ MatrixX3 GroupModel::h_with_helper() const {
   return all;
 }
 
+SensorArray make_helper_array(const GroupModel& g, double dt_s, std::uint64_t seed) {
+  MatrixX3 hh(g.helper_count, 3);
+  for (int i = 0; i < g.helper_count; ++i) hh.row(i) = g.helper_axis.transpose();
+  return SensorArray(hh, std::vector<SensorSpec>(static_cast<std::size_t>(g.helper_count), g.helper_spec), dt_s, seed);
+}
+
 void validate_group(const GroupModel& g) {
   validate_geometry(g.h);
   if (g.helper_count > 0) {
@@ -112,13 +118,7 @@ IsolationOutcome run_isolation_trial(const IsolationTrial& trial, IsolationStrat
   SensorArray mains(g.h, g.sensors, dt, seed);
   mains.add_fault(trial.fault, seed);
   const int nh = g.helper_count;
-  std::unique_ptr<SensorArray> helpers;
-  if (nh > 0) {
-    MatrixX3 hh(nh, 3);
-    for (int i = 0; i < nh; ++i) hh.row(i) = g.helper_axis.transpose();
-    helpers = std::make_unique<SensorArray>(hh, std::vector<SensorSpec>(static_cast<std::size_t>(nh), g.helper_spec), dt,
-                                            derive_seed(seed, 0xA0C5ULL));
-  }
+  SensorArray helpers = make_helper_array(g, dt, derive_seed(seed, 0xA0C5ULL));
   strategy.reset();
   FdiPipeline pipe(g, std::make_unique<BorrowedStrategy>(strategy));
   IsolationOutcome out;
@@ -129,7 +129,7 @@ IsolationOutcome run_isolation_trial(const IsolationTrial& trial, IsolationStrat
   for (long k = 0; k < epochs; ++k) {
     const Eigen::Vector3d w = zero_truth ? Eigen::Vector3d::Zero() : trial.trajectory.at(static_cast<double>(k) * dt);
     mains.sample(k, w, raw.data());
-    if (helpers) helpers->sample(k, w, hraw.data());
+    helpers.sample(k, w, hraw.data());
     const PipelineOutput& o = pipe.step(k, raw.data(), hraw.data());
     if (!o.ready) continue;
     if (out.detect_k < 0 && o.alarm) out.detect_k = k;

@@ -72,9 +72,9 @@ class ParityGlr {
 
   void evaluate(const fdi_epoch& e, fdi_decision& d) {
     const bool helper = n_helper_ > 0 && e.helper_deg_s != nullptr;
-    std::vector<std::uint8_t> key(e.main_active, e.main_active + n_main_);
-    key.push_back(helper ? 1 : 0);
-    if (key != built_) build(key);
+    key_.assign(e.main_active, e.main_active + n_main_);  // members: no allocation per epoch
+    key_.push_back(helper ? 1 : 0);
+    if (key_ != built_) build(key_);
     d.detection_threshold = threshold_;
     if (!ps_) return;  // fewer than 4 channels left: nothing to test
     // Raw samples: the chi-square statistics assume the white noise of the specs; the
@@ -82,7 +82,8 @@ class ParityGlr {
     const bool raw = e.main_raw_deg_s != nullptr && (!helper || e.helper_raw_deg_s != nullptr);
     const double* mains = raw ? e.main_raw_deg_s : e.main_deg_s;
     const double* helpers = raw ? e.helper_raw_deg_s : e.helper_deg_s;
-    std::vector<double> m;
+    std::vector<double>& m = m_;
+    m.clear();
     for (int i = 0; i < n_main_; ++i)
       if (e.main_active[i]) m.push_back(mains[i]);
     if (helper) {
@@ -209,6 +210,8 @@ class ParityGlr {
   double per_test_ = 0.0;
   // state
   std::vector<std::uint8_t> built_;
+  std::vector<std::uint8_t> key_;  // this epoch's channel set
+  std::vector<double> m_;          // this epoch's measurements, in parity-space order
   std::vector<int> chan_;  // parity channel -> decision channel (main index, or n_main = helper)
   std::unique_ptr<fdi::ParitySpace> ps_;
   std::unique_ptr<fdi::ParityDetector> det_;

@@ -3,6 +3,8 @@
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 
+#include <cmath>
+#include <cstdlib>
 #include <stdexcept>
 
 namespace fdi::dds {
@@ -85,47 +87,22 @@ fdi::msg::Quantity to_msg(config::Quantity q) {
   return q == config::Quantity::angular_rate ? fdi::msg::ANGULAR_RATE_DEG_S : fdi::msg::SPECIFIC_FORCE_M_S2;
 }
 
-fdi::msg::GroupState to_msg(GroupState s) {
-  switch (s) {
-    case GroupState::nominal: return fdi::msg::NOMINAL;
-    case GroupState::fault_detected: return fdi::msg::FAULT_DETECTED;
-    case GroupState::isolated: return fdi::msg::ISOLATED;
-    case GroupState::degraded: return fdi::msg::DEGRADED;
-    case GroupState::stale: return fdi::msg::STALE;
-  }
-  return fdi::msg::STALE;
-}
+fdi::msg::GroupState to_msg(GroupState s) { return static_cast<fdi::msg::GroupState>(s); }
+fdi::msg::ChannelState to_msg(ChannelState s) { return static_cast<fdi::msg::ChannelState>(s); }
 
-fdi::msg::ChannelState to_msg(ChannelState s) {
-  switch (s) {
-    case ChannelState::ok: return fdi::msg::CHANNEL_OK;
-    case ChannelState::suspect: return fdi::msg::CHANNEL_SUSPECT;
-    case ChannelState::isolated: return fdi::msg::CHANNEL_ISOLATED;
-    case ChannelState::stale: return fdi::msg::CHANNEL_STALE;
-  }
-  return fdi::msg::CHANNEL_STALE;
-}
-
-const char* to_string(fdi::msg::GroupState s) {
-  switch (s) {
-    case fdi::msg::NOMINAL: return "NOMINAL";
-    case fdi::msg::FAULT_DETECTED: return "FAULT_DETECTED";
-    case fdi::msg::ISOLATED: return "ISOLATED";
-    case fdi::msg::DEGRADED: return "DEGRADED";
-    case fdi::msg::STALE: return "STALE";
-  }
-  return "UNKNOWN";
-}
-
-const char* to_string(fdi::msg::ChannelState s) {
-  switch (s) {
-    case fdi::msg::CHANNEL_OK: return "OK";
-    case fdi::msg::CHANNEL_SUSPECT: return "SUSPECT";
-    case fdi::msg::CHANNEL_ISOLATED: return "ISOLATED";
-    case fdi::msg::CHANNEL_STALE: return "STALE";
-  }
-  return "UNKNOWN";
-}
+// The IDL's enumerators are the core's, in the same order (checked at build time): the names
+// come from the core, once.
+static_assert(fdi::msg::NOMINAL == static_cast<int>(GroupState::nominal) &&
+              fdi::msg::FAULT_DETECTED == static_cast<int>(GroupState::fault_detected) &&
+              fdi::msg::ISOLATED == static_cast<int>(GroupState::isolated) &&
+              fdi::msg::DEGRADED == static_cast<int>(GroupState::degraded) &&
+              fdi::msg::STALE == static_cast<int>(GroupState::stale));
+static_assert(fdi::msg::CHANNEL_OK == static_cast<int>(ChannelState::ok) &&
+              fdi::msg::CHANNEL_SUSPECT == static_cast<int>(ChannelState::suspect) &&
+              fdi::msg::CHANNEL_ISOLATED == static_cast<int>(ChannelState::isolated) &&
+              fdi::msg::CHANNEL_STALE == static_cast<int>(ChannelState::stale));
+const char* to_string(fdi::msg::GroupState s) { return fdi::to_string(static_cast<GroupState>(s)); }
+const char* to_string(fdi::msg::ChannelState s) { return fdi::to_string(static_cast<ChannelState>(s)); }
 
 const char* to_string(fdi::msg::Quantity q) {
   return q == fdi::msg::ANGULAR_RATE_DEG_S ? "angular_rate_deg_s" : "specific_force_m_s2";
@@ -173,6 +150,14 @@ void fill_health(fdi::msg::Health& m, const std::string& group_id, config::Quant
   r.incomplete_epochs(h.rejected.incomplete_epochs);
   m.rejected(r);
   m.gdop(h.gdop);
+}
+
+double parse_positive(const std::string& option, const std::string& text, const char* expected) {
+  char* end = nullptr;
+  const double x = std::strtod(text.c_str(), &end);
+  if (end == text.c_str() || *end != '\0' || !(x > 0) || !std::isfinite(x))
+    throw std::invalid_argument(option + ": expected " + expected + ", got '" + text + "'");
+  return x;
 }
 
 int parse_domain(const std::string& text) {

@@ -66,5 +66,7 @@ void fill_health(fdi::msg::Health& m, const std::string& group_id, config::Quant
 
 /// Parses a domain id argument (0..232); throws std::invalid_argument with a clear message.
 int parse_domain(const std::string& text);
+/// Parses a command-line number > 0; throws std::invalid_argument naming the option.
+double parse_positive(const std::string& option, const std::string& text, const char* expected = "a positive number");
 
 }  // namespace fdi::dds

@@ -131,11 +131,12 @@ class ServiceApp : public DataReaderListener {
         est.clear();
         g.mon->process(now, est);
         for (const auto& e : est) publish_recovered(g, e, rec);
-        const bool changed = g.mon->changed_since_published(now);
-        if (changed) log_changes(g, now);
-        if (changed || now - g.last_health_ns >= cfg_.heartbeat_ms * 1'000'000) publish_health(g, now);
+        const bool changed = g.mon->changed_since_published(now);  // computes the health at now
+        const fdi::GroupHealth& h = g.mon->last_health();
+        if (changed) log_changes(g, h);
+        if (changed || now - g.last_health_ns >= cfg_.heartbeat_ms * 1'000'000) publish_health(g, h, now);
         if (g.rejected_since_log > 0 && now - g.last_reject_log_ns >= 1'000'000'000) {
-          const auto& r = g.mon->health(now).rejected;
+          const auto& r = h.rejected;
           spdlog::warn("group {}: {} sample(s) rejected in the last second (totals: nan {}, inf {}, out_of_range {}, "
                        "duplicate {}, out_of_order {}, unknown_channel {})", g.cfg.id, g.rejected_since_log, r.nan, r.inf,
                        r.out_of_range, r.duplicate, r.out_of_order, r.unknown_channel);
@@ -299,16 +300,15 @@ class ServiceApp : public DataReaderListener {
     recovered_writer_->write(&m);
   }
 
-  void publish_health(Group& g, std::int64_t now) {
+  void publish_health(Group& g, const fdi::GroupHealth& h, std::int64_t now) {
     fdi::msg::Health m;
-    fd::fill_health(m, g.cfg.id, g.cfg.quantity, g.mon->health(now), unknown_group_.load(), ++g.health_seq);
+    fd::fill_health(m, g.cfg.id, g.cfg.quantity, h, unknown_group_.load(), ++g.health_seq);
     m.rejected().queue_overrun(overrun_.load());
     health_writer_->write(&m);
     g.last_health_ns = now;
   }
 
-  void log_changes(Group& g, std::int64_t now) {
-    const fdi::GroupHealth& h = g.mon->health(now);
+  void log_changes(Group& g, const fdi::GroupHealth& h) {
     if (!g.logged_once) {
       spdlog::info("group {}: {} (waiting for samples)", g.cfg.id, fdi::to_string(h.state));
     } else if (h.state != g.last_state) {

@@ -4,6 +4,7 @@
 
 #include <cctype>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -474,6 +475,69 @@ Trajectory trajectory_from(const Cursor& t) {
 /// `group:` / `config:` is a path to a group file or an inline group mapping.
 GroupModel group_ref(const Cursor& gref) { return file_or_inline(gref, "group", group_from, group_from_file); }
 
+/// One fault entry {type, channel (1-based), onset_s, duration_s, the mode's parameters}, for
+/// experiments and scenarios alike. Parameters may be written with the accelerometer units
+/// (*_m_s2 for *_deg_s, *_m_s3 for *_deg_s2). With `sweep_key`, one parameter may be a list:
+/// its name and values go there and the spec holds the first.
+FaultSpec fault_entry_from(const Cursor& f, int channels, double run_duration_s, const char* run_kind,
+                           std::string* sweep_key = nullptr, std::vector<double>* sweep_values = nullptr) {
+  f.require_map();
+  const Cursor type_c = f.at("type");
+  const auto type = fault_type_from_string(type_c.text());
+  if (!type) type_c.fail("unknown fault type '" + type_c.text() +
+                         "' (expected step, ramp, stuck, cyclic, erratic, spike, stuck_variance, saturation)");
+  auto accel_alias = [](const std::string& k) {
+    auto ends = [&](const char* suf) {
+      const std::size_t n = std::strlen(suf);
+      return k.size() > n && k.compare(k.size() - n, n, suf) == 0;
+    };
+    if (ends("_deg_s2")) return k.substr(0, k.size() - 7) + "_m_s3";
+    if (ends("_deg_s")) return k.substr(0, k.size() - 6) + "_m_s2";
+    return std::string();
+  };
+  std::set<std::string> allowed{"type", "channel", "onset_s", "duration_s"};
+  for (const auto& k : fault_keys_for(*type)) {
+    allowed.insert(k);
+    if (const std::string a = accel_alias(k); !a.empty()) allowed.insert(a);
+  }
+  f.allow_only(allowed);
+  FaultSpec spec;
+  spec.type = *type;
+  spec.channel = static_cast<int>(f.at("channel").integer(1, channels)) - 1;
+  spec.onset_s = f.at("onset_s").non_negative();
+  if (spec.onset_s >= run_duration_s)
+    f.at("onset_s").fail(std::string("the onset must come before the end of the ") + run_kind + " (duration_s)");
+  if (auto d = f.opt("duration_s")) spec.duration_s = d->non_negative();
+  for (const auto& key : fault_keys_for(*type)) {
+    auto v = f.opt(key);
+    if (const std::string a = accel_alias(key); !a.empty() && f.has(a)) {
+      if (v) f.at(a).fail("give either " + key + " or " + a + ", not both");
+      v = f.opt(a);
+    }
+    if (!v) continue;
+    if (v->is_seq() && sweep_key) {
+      if (!sweep_key->empty()) v->fail("only one fault parameter may be a list (already sweeping " + *sweep_key + ")");
+      *sweep_key = key;
+      *sweep_values = v->numbers();
+      set_fault_parameter(spec, key, sweep_values->front());
+    } else {
+      set_fault_parameter(spec, key, v->number());
+    }
+  }
+  try {
+    validate_fault_spec(spec);
+    if (sweep_key)
+      for (double sv : *sweep_values) {
+        FaultSpec probe = spec;
+        set_fault_parameter(probe, *sweep_key, sv);
+        validate_fault_spec(probe);
+      }
+  } catch (const ModelError& err) {
+    f.fail(err.what());
+  }
+  return spec;
+}
+
 ExperimentConfig experiment_from(const Cursor& c) {
   c.allow_only({"name", "group", "protocol", "runs", "seed", "duration_s", "trajectory", "tau_deg_s", "fault"});
   ExperimentConfig e;
@@ -503,43 +567,8 @@ ExperimentConfig experiment_from(const Cursor& c) {
   if (e.protocol == Protocol::false_alarm && fault) fault->fail("a false_alarm experiment has no fault");
   if (e.protocol != Protocol::false_alarm) {
     if (!fault) c.at("fault");  // throws "missing required key"
-    const Cursor& f = *fault;
-    f.require_map();
-    const Cursor type_c = f.at("type");
-    const auto type = fault_type_from_string(type_c.text());
-    if (!type) type_c.fail("unknown fault type '" + type_c.text() +
-                           "' (expected step, ramp, stuck, cyclic, erratic, spike, stuck_variance, saturation)");
-    std::set<std::string> allowed = fault_keys_for(*type);
-    allowed.insert({"type", "channel", "onset_s", "duration_s"});
-    f.allow_only(allowed);
-    FaultSpec spec;
-    spec.type = *type;
-    spec.channel = static_cast<int>(f.at("channel").integer(1, e.group.h.rows())) - 1;
-    spec.onset_s = f.at("onset_s").non_negative();
-    if (spec.onset_s >= e.duration_s) f.at("onset_s").fail("the onset must come before the end of the run (duration_s)");
-    if (auto d = f.opt("duration_s")) spec.duration_s = d->non_negative();
-    for (const auto& key : fault_keys_for(*type)) {
-      auto v = f.opt(key);
-      if (!v) continue;
-      if (v->is_seq()) {
-        if (!e.sweep_parameter.empty()) v->fail("only one fault parameter may be a list (already sweeping " + e.sweep_parameter + ")");
-        e.sweep_parameter = key;
-        e.sweep_values = v->numbers();
-        set_fault_parameter(spec, key, e.sweep_values.front());
-      } else {
-        set_fault_parameter(spec, key, v->number());
-      }
-    }
-    try {
-      validate_fault_spec(spec);
-      for (double sv : e.sweep_values) {
-        FaultSpec probe = spec;
-        set_fault_parameter(probe, e.sweep_parameter, sv);
-        validate_fault_spec(probe);
-      }
-    } catch (const ModelError& err) {
-      f.fail(err.what());
-    }
+    const FaultSpec spec = fault_entry_from(*fault, static_cast<int>(e.group.h.rows()), e.duration_s, "run",
+                                            &e.sweep_parameter, &e.sweep_values);
     e.fault = spec;
   }
   return e;
@@ -637,46 +666,6 @@ BadSampleSpec::Kind bad_kind_from(const Cursor& k) {
   k.fail("unknown bad-sample kind '" + v + "' (expected one of: " + list + ")");
 }
 
-/// Fault keys may be written with the accelerometer units (_m_s2, _m_s3) too.
-std::string canonical_fault_key(const std::string& key) {
-  auto ends = [&](const std::string& suf) { return key.size() > suf.size() && key.compare(key.size() - suf.size(), suf.size(), suf) == 0; };
-  if (ends("_m_s2")) return key.substr(0, key.size() - 5) + "_deg_s";
-  if (ends("_m_s3")) return key.substr(0, key.size() - 5) + "_deg_s2";
-  return key;
-}
-
-FaultSpec scenario_fault_from(const Cursor& f, int channels, double duration_s) {
-  f.require_map();
-  const Cursor type_c = f.at("type");
-  const auto type = fault_type_from_string(type_c.text());
-  if (!type) type_c.fail("unknown fault type '" + type_c.text() +
-                         "' (expected step, ramp, stuck, cyclic, erratic, spike, stuck_variance, saturation)");
-  std::set<std::string> allowed{"type", "channel", "onset_s", "duration_s"};
-  for (const auto& k : fault_keys_for(*type)) {
-    allowed.insert(k);
-    if (k.size() > 6 && k.compare(k.size() - 6, 6, "_deg_s") == 0) allowed.insert(k.substr(0, k.size() - 6) + "_m_s2");
-    if (k.size() > 7 && k.compare(k.size() - 7, 7, "_deg_s2") == 0) allowed.insert(k.substr(0, k.size() - 7) + "_m_s3");
-  }
-  f.allow_only(allowed);
-  FaultSpec spec;
-  spec.type = *type;
-  spec.channel = static_cast<int>(f.at("channel").integer(1, channels)) - 1;
-  spec.onset_s = f.at("onset_s").non_negative();
-  if (spec.onset_s >= duration_s) f.at("onset_s").fail("the onset must come before the end of the scenario (duration_s)");
-  if (auto d = f.opt("duration_s")) spec.duration_s = d->non_negative();
-  for (auto it = f.node().begin(); it != f.node().end(); ++it) {
-    const std::string key = it->first.Scalar();
-    if (key == "type" || key == "channel" || key == "onset_s" || key == "duration_s") continue;
-    set_fault_parameter(spec, canonical_fault_key(key), f.at(key).number());
-  }
-  try {
-    validate_fault_spec(spec);
-  } catch (const ModelError& err) {
-    f.fail(err.what());
-  }
-  return spec;
-}
-
 ScenarioConfig scenario_from(const Cursor& c) {
   c.allow_only({"name", "duration_s", "real_time", "rate_hz", "start_delay_s", "seed", "trajectory", "groups"});
   ScenarioConfig s;
@@ -704,7 +693,7 @@ ScenarioConfig scenario_from(const Cursor& c) {
     if (!s.groups.empty() && s.rate_hz == 0.0 && g.group.sample_rate_hz != s.groups.front().group.sample_rate_hz)
       cfg.fail("all groups of a scenario share one sample rate (or set the scenario's rate_hz)");
     if (auto fl = item.opt("faults"))
-      for (const auto& f : fl->items()) g.faults.push_back(scenario_fault_from(f, channels, s.duration_s));
+      for (const auto& f : fl->items()) g.faults.push_back(fault_entry_from(f, channels, s.duration_s, "scenario"));
     if (auto bl = item.opt("bad_samples")) {
       for (const auto& b : bl->items()) {
         b.allow_only({"kind", "epoch", "channel"});

@@ -20,6 +20,7 @@
 #include "dds_common.hpp"
 #include "default_paths.hpp"
 #include "fdi/faults.hpp"
+#include "fdi/montecarlo.hpp"
 #include "fdi/rng.hpp"
 #include "fdi/sensor_model.hpp"
 #include "fdiPubSubTypes.h"
@@ -92,8 +93,8 @@ class GroupSource {
         n_main_(static_cast<int>(g.group.h.rows())),
         n_helper_(g.group.helper_count),
         mains_(g.group.h, g.group.sensors, dt_s, fdi::derive_seed(seed, 1)),
-        helpers_(helper_h(g.group), helper_specs(g.group), dt_s, fdi::derive_seed(seed, 2)),
-        values_(static_cast<std::size_t>(n_main_ + std::max(1, n_helper_))) {
+        helpers_(fdi::make_helper_array(g.group, dt_s, fdi::derive_seed(seed, 2))),
+        values_(static_cast<std::size_t>(n_main_ + n_helper_)) {
     if (g.replay) {
       log_ = read_log(*g.replay);
       for (int c = 0; c < n_main_ + n_helper_; ++c) noise_.emplace_back(fdi::derive_seed(seed, 3, static_cast<std::uint64_t>(c)));
@@ -140,15 +141,6 @@ class GroupSource {
   }
 
  private:
-  static fdi::MatrixX3 helper_h(const fdi::GroupModel& g) {
-    fdi::MatrixX3 hh(std::max(1, g.helper_count), 3);
-    for (int i = 0; i < hh.rows(); ++i) hh.row(i) = (g.helper_count ? g.helper_axis : Eigen::Vector3d::UnitX()).transpose();
-    return hh;
-  }
-  static std::vector<fdi::SensorSpec> helper_specs(const fdi::GroupModel& g) {
-    return std::vector<fdi::SensorSpec>(static_cast<std::size_t>(std::max(1, g.helper_count)),
-                                        g.helper_count ? g.helper_spec : g.sensors[0]);
-  }
   const fdi::config::ScenarioGroup& cfg_;
   int n_main_, n_helper_;
   fdi::SensorArray mains_, helpers_;
@@ -301,14 +293,6 @@ const char* kUsage =
     "\n"
     "Exit status: 0 ok, 1 runtime failure, 2 bad arguments or scenario.\n";
 
-double positive_arg(const std::string& name, const std::string& v) {
-  char* end = nullptr;
-  const double x = std::strtod(v.c_str(), &end);
-  if (end == v.c_str() || *end != '\0' || !(x > 0) || !std::isfinite(x))
-    throw std::invalid_argument(name + ": expected a positive number, got '" + v + "'");
-  return x;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -328,10 +312,10 @@ int main(int argc, char** argv) {
       } else if (a == "--scenario") opt.scenario = value();
       else if (a == "--domain") opt.domain = fd::parse_domain(value()), opt.domain_set = true;
       else if (a == "--fast") opt.fast = true;
-      else if (a == "--rate") opt.rate_hz = positive_arg(a, value());
-      else if (a == "--duration") opt.duration_s = positive_arg(a, value());
-      else if (a == "--wait-readers") opt.wait_readers = static_cast<int>(positive_arg(a, value()));
-      else if (a == "--deadline-ms") opt.deadline_ms = static_cast<long>(positive_arg(a, value()));
+      else if (a == "--rate") opt.rate_hz = fd::parse_positive(a, value());
+      else if (a == "--duration") opt.duration_s = fd::parse_positive(a, value());
+      else if (a == "--wait-readers") opt.wait_readers = static_cast<int>(fd::parse_positive(a, value()));
+      else if (a == "--deadline-ms") opt.deadline_ms = static_cast<long>(fd::parse_positive(a, value()));
       else if (a == "--quiet") opt.quiet = true;
       else throw std::invalid_argument("unknown argument '" + a + "'");
     }

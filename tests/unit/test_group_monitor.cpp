@@ -22,17 +22,10 @@ GroupModel group(const std::string& name) {
 struct Source {
   Source(const GroupModel& g, std::uint64_t seed)
       : mains(g.h, g.sensors, g.dt_s(), seed),
-        helpers(helper_h(g), std::vector<SensorSpec>(static_cast<std::size_t>(std::max(1, g.helper_count)),
-                                                      g.helper_count ? g.helper_spec : g.sensors[0]),
-                g.dt_s(), seed + 1),
+        helpers(make_helper_array(g, g.dt_s(), seed + 1)),
         n_main(static_cast<int>(g.h.rows())),
         n_helper(g.helper_count),
-        values(static_cast<std::size_t>(n_main + std::max(1, n_helper))) {}
-  static MatrixX3 helper_h(const GroupModel& g) {
-    MatrixX3 hh(std::max(1, g.helper_count), 3);
-    for (int i = 0; i < hh.rows(); ++i) hh.row(i) = g.helper_axis.transpose();
-    return hh;
-  }
+        values(static_cast<std::size_t>(n_main + n_helper)) {}
   const std::vector<double>& at(long k, const Eigen::Vector3d& w) {
     mains.sample(k, w, values.data());
     helpers.sample(k, w, values.data() + n_main);

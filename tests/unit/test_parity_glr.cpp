@@ -22,9 +22,7 @@ struct Run {
 /// 40 s at 100 Hz, w = 0; a step of `magnitude` in `channel` (0..3 mains, 4 = the aux) at 20 s.
 Run run(const GroupModel& g, int channel, double magnitude, std::uint64_t seed) {
   SensorArray mains(g.h, g.sensors, g.dt_s(), seed);
-  MatrixX3 hh(1, 3);
-  hh.row(0) = g.helper_axis.transpose();
-  SensorArray aux(hh, {g.helper_spec}, g.dt_s(), seed + 1000);
+  SensorArray aux = make_helper_array(g, g.dt_s(), seed + 1000);
   FaultSpec f;
   f.onset_s = 20.0;
   f.magnitude_deg_s = magnitude;

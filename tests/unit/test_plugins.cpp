@@ -212,12 +212,9 @@ TEST_CASE("every strategy isolates a 0.1 deg/s step in each main and recovers", 
     f.onset_s = 5.0;
     f.magnitude_deg_s = 0.1;
     mains.add_fault(f, seed);
-    MatrixX3 hh(std::max(1, g.helper_count), 3);
-    for (int i = 0; i < hh.rows(); ++i) hh.row(i) = g.helper_axis.transpose();
-    SensorArray helpers(hh, std::vector<SensorSpec>(static_cast<std::size_t>(hh.rows()), g.helper_count ? g.helper_spec : g.sensors[0]),
-                        g.dt_s(), seed + 77);
+    SensorArray helpers = make_helper_array(g, g.dt_s(), seed + 77);
     FdiPipeline pipe(g, make());
-    std::vector<double> raw(static_cast<std::size_t>(g.h.rows())), hraw(static_cast<std::size_t>(hh.rows()));
+    std::vector<double> raw(static_cast<std::size_t>(g.h.rows())), hraw(static_cast<std::size_t>(g.helper_count));
     long isolated_at = -1;
     for (long k = 0; k < 1500; ++k) {
       const Eigen::Vector3d w = truth.at(static_cast<double>(k) * g.dt_s());

@@ -94,6 +94,8 @@ class GroupMonitor {
   /// True when the state, an isolation or any channel's state changed since the last call
   /// that returned true (the service publishes health then).
   bool changed_since_published(std::int64_t now_ns);
+  /// The report as last computed by health() or changed_since_published() (no recompute).
+  const GroupHealth& last_health() const { return health_; }
   const FdiPipeline& pipeline() const { return pipeline_; }
   /// Deadline misses ignored because the channel was heard from within half the deadline.
   std::uint64_t spurious_deadlines() const { return spurious_deadlines_; }

@@ -44,6 +44,10 @@ struct GroupModel {
 /// Throws ModelError if the group cannot be run (geometry, specs, filters, channel count).
 void validate_group(const GroupModel& group);
 
+/// The group's helper channels as one sensor assembly: helper_count channels on the helper
+/// axis with the helper spec (none when the group has no helper).
+SensorArray make_helper_array(const GroupModel& group, double dt_s, std::uint64_t seed);
+
 struct DetectionTrial {
   GroupModel group;
   Trajectory trajectory;
