@@ -2,6 +2,7 @@
 # End-to-end DDS benchmark: latency at 100 Hz and 1 kHz and the highest sustained epoch rate
 # with zero lost epochs, for fdi-service and for the raw two-hop relay baseline, in one run.
 # usage: bench/run_dds_bench.sh BUILD_DIR [SUSTAIN_S=60] [RATES="2000 5000 8000 10000"]
+#   FDI_BENCH_LATENCY_REPS=N  latency repetitions per rate (default 3; 0 = sustained rates only)
 set -euo pipefail
 B=$(cd "${1:-build/release}" && pwd)
 SUSTAIN=${2:-60}
@@ -37,7 +38,7 @@ run() {  # TARGET RATE DURATION
 }
 echo "# latency (20 s each), then sustained rate ($SUSTAIN s each); $(nproc) cores, $(date -u +%F)"
 for rate in 100 1000; do
-  for rep in 1 2 3; do
+  for ((rep = 1; rep <= ${FDI_BENCH_LATENCY_REPS:-3}; ++rep)); do
     run relay "$rate" 20
     run service "$rate" 20
   done

@@ -243,3 +243,43 @@ TEST_CASE("every strategy isolates a 0.1 deg/s step in each main and recovers", 
     CHECK(o.can_detect == (g.h.rows() - 1 >= 4));  // 5 mains leave 4: detection goes on
   }
 }
+
+// A limit of the thesis's aux rule (docs/service.md), on the simulator's streams for scenario
+// seed 10: GIVEN an assembly whose aux turn-on bias is 2.2 sigma, WHEN sensor 4 steps by
+// 0.1 deg/s, THEN the fault is detected but never isolated (eq. 3.6 cannot hold for sensor 4);
+// with the aux bias zeroed, the same streams isolate sensor 4.
+TEST_CASE("a large aux turn-on bias makes the thesis rule unable to isolate sensor 4", "[plugins][isolation]") {
+  const std::uint64_t gs = derive_seed(10, 0, 0x51);  // fdi-sim: group 0 of a scenario with seed 10
+  auto run = [&](bool zero_aux_bias, double& aux_bias, bool& detected) {
+    GroupModel g = group("aux_sensor");
+    if (zero_aux_bias) g.helper_spec.bias_initial_sigma_deg_s = 0.0;
+    SensorArray mains(g.h, g.sensors, g.dt_s(), derive_seed(gs, 1));
+    FaultSpec f;
+    f.channel = 3;
+    f.onset_s = 1.5;
+    f.magnitude_deg_s = 0.1;
+    mains.add_fault(f, derive_seed(gs, 4, 0));
+    SensorArray aux = make_helper_array(g, g.dt_s(), derive_seed(gs, 2));
+    aux_bias = aux.bias_deg_s()(0);
+    FdiPipeline pipe(g, make_strategy_factory(g)());
+    Trajectory tr;
+    tr.kind = Trajectory::Kind::thesis_eq_4_1;
+    double m[4], a[1];
+    int isolated = -1;
+    for (long k = 0; k < 400 && isolated < 0; ++k) {
+      const Eigen::Vector3d w = tr.at(static_cast<double>(k) * g.dt_s());
+      mains.sample(k, w, m);
+      aux.sample(k, w, a);
+      isolated = pipe.step(k, m, a).isolated_now;
+    }
+    detected = pipe.output().detected || isolated >= 0;
+    return isolated;
+  };
+  double bias = 0.0;
+  bool detected = false;
+  CHECK(run(false, bias, detected) == -1);
+  CHECK(detected);
+  CHECK(bias == Approx(6.05e-4).epsilon(0.01));  // 2.2 x the EG-120's 2.78e-4 deg/s
+  CHECK(run(true, bias, detected) == 3);
+  CHECK(bias == 0.0);
+}
