@@ -63,7 +63,6 @@ GroupMonitor::GroupMonitor(std::string id, const GroupModel& group, std::unique_
   last_reject_reason_.assign(n, 0);
   last_reject_ns_.assign(n, 0);
   lost_reason_.assign(n, 0);
-  pub_channels_.assign(n, ChannelState::stale);
   main_raw_.assign(static_cast<std::size_t>(n_main_), 0.0);
   helper_raw_.assign(static_cast<std::size_t>(group_.helper_count), 0.0);
 }
@@ -193,16 +192,19 @@ const GroupHealth& GroupMonitor::health(std::int64_t now_ns) {
 
 bool GroupMonitor::changed_since_published(std::int64_t now_ns) {
   const GroupHealth& h = health(now_ns);
-  bool changed = !published_once_ || h.state != pub_state_ || h.isolated_channels.size() != pub_isolations_ ||
-                 h.strategy_disabled != pub_disabled_ || h.helper_fault != pub_helper_fault_;
-  for (std::size_t c = 0; c < h.channels.size() && !changed; ++c) changed = h.channels[c].state != pub_channels_[c];
-  if (!changed) return false;
-  published_once_ = true;
-  pub_state_ = h.state;
-  pub_isolations_ = h.isolated_channels.size();
-  pub_disabled_ = h.strategy_disabled;
-  pub_helper_fault_ = h.helper_fault;
-  for (std::size_t c = 0; c < h.channels.size(); ++c) pub_channels_[c] = h.channels[c].state;
+  PublishedState now;
+  now.valid = true;
+  now.state = h.state;
+  for (const auto& c : h.channels) now.channels.push_back(c.state);
+  now.isolations = h.isolated_channels.size();
+  now.strategy_disabled = h.strategy_disabled;
+  now.helper_fault = h.helper_fault;
+  const PublishedState& was = published_;
+  if (was.valid && now.state == was.state && now.channels == was.channels && now.isolations == was.isolations &&
+      now.strategy_disabled == was.strategy_disabled && now.helper_fault == was.helper_fault)
+    return false;
+  previous_ = std::move(published_);
+  published_ = std::move(now);
   return true;
 }
 

@@ -239,10 +239,6 @@ class ServiceApp : public DataReaderListener {
     std::uint64_t health_seq = 0;
     std::uint64_t rejected_since_log = 0;
     std::int64_t last_reject_log_ns = 0;
-    fdi::GroupState last_state = fdi::GroupState::stale;
-    std::vector<fdi::ChannelState> last_channels;
-    std::size_t last_isolations = 0;
-    bool logged_once = false;
   };
 
   int group_index(const std::string& id) const {
@@ -308,18 +304,20 @@ class ServiceApp : public DataReaderListener {
     g.last_health_ns = now;
   }
 
+  /// One line per change, against the previously published state (the monitor keeps it).
   void log_changes(Group& g, const fdi::GroupHealth& h) {
-    if (!g.logged_once) {
+    const fdi::PublishedState& was = g.mon->previous_published();
+    if (!was.valid) {
       spdlog::info("group {}: {} (waiting for samples)", g.cfg.id, fdi::to_string(h.state));
-    } else if (h.state != g.last_state) {
+    } else if (h.state != was.state) {
       if (h.state == fdi::GroupState::fault_detected)
         spdlog::warn("group {}: {} -> {} (statistic {:.3g} > threshold {:.3g} {}, epoch {})", g.cfg.id,
-                     fdi::to_string(g.last_state), fdi::to_string(h.state), h.statistic, h.threshold,
+                     fdi::to_string(was.state), fdi::to_string(h.state), h.statistic, h.threshold,
                      fdi::config::unit_of(g.cfg.quantity), h.detection_epoch);
       else
-        spdlog::info("group {}: {} -> {} (epoch {})", g.cfg.id, fdi::to_string(g.last_state), fdi::to_string(h.state), h.last_epoch);
+        spdlog::info("group {}: {} -> {} (epoch {})", g.cfg.id, fdi::to_string(was.state), fdi::to_string(h.state), h.last_epoch);
     }
-    if (h.isolated_channels.size() != g.last_isolations && !h.isolated_channels.empty()) {
+    if (h.isolated_channels.size() != was.isolations && !h.isolated_channels.empty()) {
       const int c = h.isolated_channels.back();
       if (c >= static_cast<int>(g.cfg.group.h.rows()))
         spdlog::warn("group {}: the helper was found faulty; no main isolated", g.cfg.id);
@@ -327,18 +325,13 @@ class ServiceApp : public DataReaderListener {
         spdlog::warn("group {}: isolated sensor {} (channel_id {}) by {}, {:.2f} s after detection; estimating with "
                      "the rest (GDOP {:.3f})", g.cfg.id, c + 1, c, h.strategy, h.isolation_delay_s, h.gdop);
     }
-    g.last_channels.resize(h.channels.size(), fdi::ChannelState::stale);
-    for (std::size_t c = 0; c < h.channels.size(); ++c) {
-      if (g.logged_once && h.channels[c].state != g.last_channels[c])
-        spdlog::info("group {}: channel_id {} {} -> {} (reasons 0x{:x})", g.cfg.id, c, fdi::to_string(g.last_channels[c]),
-                     fdi::to_string(h.channels[c].state), h.channels[c].reasons);
-      g.last_channels[c] = h.channels[c].state;
-    }
-    if (h.strategy_disabled && !h.strategy_error.empty() && h.state != g.last_state)
+    if (was.valid)
+      for (std::size_t c = 0; c < h.channels.size() && c < was.channels.size(); ++c)
+        if (h.channels[c].state != was.channels[c])
+          spdlog::info("group {}: channel_id {} {} -> {} (reasons 0x{:x})", g.cfg.id, c, fdi::to_string(was.channels[c]),
+                       fdi::to_string(h.channels[c].state), h.channels[c].reasons);
+    if (h.strategy_disabled && !h.strategy_error.empty() && (!was.valid || h.state != was.state))
       spdlog::error("group {}: isolation strategy disabled: {}", g.cfg.id, h.strategy_error);
-    g.last_state = h.state;
-    g.last_isolations = h.isolated_channels.size();
-    g.logged_once = true;
   }
 
   fdi::config::ServiceConfig cfg_;

@@ -75,6 +75,16 @@ struct RecoveredEstimate {
   GroupState state = GroupState::nominal;
 };
 
+/// What a published health said, to tell changes apart (and log them).
+struct PublishedState {
+  bool valid = false;  // false before the first publication
+  GroupState state = GroupState::stale;
+  std::vector<ChannelState> channels;
+  std::size_t isolations = 0;
+  bool strategy_disabled = false;
+  bool helper_fault = false;
+};
+
 class GroupMonitor {
  public:
   GroupMonitor(std::string id, const GroupModel& group, std::unique_ptr<IsolationStrategy> strategy,
@@ -96,6 +106,8 @@ class GroupMonitor {
   bool changed_since_published(std::int64_t now_ns);
   /// The report as last computed by health() or changed_since_published() (no recompute).
   const GroupHealth& last_health() const { return health_; }
+  /// The published state just before the latest change (what a log line says it came from).
+  const PublishedState& previous_published() const { return previous_; }
   const FdiPipeline& pipeline() const { return pipeline_; }
   /// Deadline misses ignored because the channel was heard from within half the deadline.
   std::uint64_t spurious_deadlines() const { return spurious_deadlines_; }
@@ -118,13 +130,8 @@ class GroupMonitor {
   std::uint64_t detection_epoch_ = 0;
   AlignedEpoch scratch_;
   std::vector<double> main_raw_, helper_raw_;
-  // what was last published, to detect changes
-  GroupState pub_state_ = GroupState::stale;
-  std::vector<ChannelState> pub_channels_;
-  std::size_t pub_isolations_ = 0;
-  bool pub_disabled_ = false;
-  bool pub_helper_fault_ = false;
-  bool published_once_ = false;
+  PublishedState published_;  // what was last published, to detect changes
+  PublishedState previous_;   // and before that
 };
 
 }  // namespace fdi
