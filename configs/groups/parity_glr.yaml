@@ -20,5 +20,5 @@ group:
     false_alarms_per_hour: 0.001
     window_s: 1.5
     calibration_s: 5
-    margin: 20               # log-likelihood-ratio gap: best hypothesis e^10 x more likely
-    confirm_epochs: 30
+    margin: 16               # log-likelihood-ratio gap: best hypothesis e^8 x more likely
+    confirm_epochs: 10

@@ -98,7 +98,11 @@ class ParityGlr {
       if (++calib_count_ == calib_n_) offset_ = calib_sum_ / static_cast<double>(calib_n_);
       return;
     }
-    const bool fired = det_->update(p - offset_);
+    const Eigen::VectorXd q = p - offset_;
+    const bool fired = det_->update(q);
+    recent_[static_cast<std::size_t>(recent_next_)] = q;  // the last window of parity, for the onset
+    recent_next_ = (recent_next_ + 1) % window_;
+    recent_count_ = std::min(recent_count_ + 1, window_);
     d.detection_statistic = det_->statistic();
     // The fault state is the strategy's own: set when the test fires, released when the
     // statistic has stayed below half the threshold for two windows (a transient, or a false
@@ -121,10 +125,9 @@ class ParityGlr {
     // Evidence for isolation accumulates from the detecting window on: a persistent fault's
     // GLR gap grows with time, so mains that differ only through the noisy aux get separated.
     if (acc_n_ == 0) {
-      acc_sum_ = det_->mean() * static_cast<double>(window_);
-      acc_n_ = window_;
+      start_evidence();
     } else {
-      acc_sum_ += p - offset_;
+      acc_sum_ += q;
       ++acc_n_;
     }
     if (ps_->dof() < 2) return;  // one dof detects, cannot isolate
@@ -184,10 +187,33 @@ class ParityGlr {
     calib_sum_ = Eigen::VectorXd::Zero(ps_->dof());
     calib_count_ = 0;
     acc_n_ = 0;
+    recent_.assign(static_cast<std::size_t>(window_), Eigen::VectorXd::Zero(ps_->dof()));
+    recent_next_ = 0;
+    recent_count_ = 0;
     in_fault_ = false;
     quiet_ = 0;
     current_ = -1;
     count_ = 0;
+  }
+
+  // Onset of a detected fault: the start of the suffix of the last window whose mean is the
+  // most significant, argmax_k |sum_{i>=k} p_i|^2 / (n - k + 1) (the GLR of a step starting at
+  // k, Willsky & Jones). Isolation evidence accumulates from there: starting from the whole
+  // detecting window instead would mix up to window_s of pre-fault noise into it.
+  void start_evidence() {
+    Eigen::VectorXd sum = Eigen::VectorXd::Zero(ps_->dof());
+    double best = -1.0;
+    long best_n = 0;
+    for (int i = 1; i <= recent_count_; ++i) {  // newest first
+      sum += recent_[static_cast<std::size_t>((recent_next_ - i + window_) % window_)];
+      const double s = sum.squaredNorm() / i;
+      if (s > best) {
+        best = s;
+        best_n = i;
+        acc_sum_ = sum;
+      }
+    }
+    acc_n_ = best_n;
   }
 
   // settings
@@ -220,6 +246,8 @@ class ParityGlr {
   long calib_count_ = 0;
   Eigen::VectorXd acc_sum_;  // parity sum since detection
   long acc_n_ = 0;
+  std::vector<Eigen::VectorXd> recent_;  // ring of the last window_ parity vectors (offset removed)
+  int recent_next_ = 0, recent_count_ = 0;
   bool in_fault_ = false;
   long quiet_ = 0;
   int current_ = -1;
