@@ -115,10 +115,21 @@ IsolationOutcome run_isolation_trial(const IsolationTrial& trial, IsolationStrat
   const GroupModel& g = trial.group;
   const double dt = g.dt_s();
   const long epochs = std::lround(trial.duration_s / dt);
+  const int n_main = static_cast<int>(g.h.rows());
+  const bool helper_fault = trial.fault.channel >= n_main;
   SensorArray mains(g.h, g.sensors, dt, seed);
-  mains.add_fault(trial.fault, seed);
   const int nh = g.helper_count;
   SensorArray helpers = make_helper_array(g, dt, derive_seed(seed, 0xA0C5ULL));
+  if (helper_fault) {
+    if (trial.fault.channel >= n_main + nh)
+      throw ModelError("group '" + g.name + "': fault channel " + std::to_string(trial.fault.channel + 1) +
+                       " beyond the mains and helpers");
+    FaultSpec f = trial.fault;
+    f.channel -= n_main;
+    helpers.add_fault(f, seed);
+  } else {
+    mains.add_fault(trial.fault, seed);
+  }
   strategy.reset();
   FdiPipeline pipe(g, std::make_unique<BorrowedStrategy>(strategy));
   IsolationOutcome out;
@@ -133,7 +144,12 @@ IsolationOutcome run_isolation_trial(const IsolationTrial& trial, IsolationStrat
     const PipelineOutput& o = pipe.step(k, raw.data(), hraw.data());
     if (!o.ready) continue;
     if (out.detect_k < 0 && o.alarm) out.detect_k = k;
+    if (helper_fault && o.isolated_now == n_main) {
+      if (out.helper_k < 0) out.helper_k = k;  // reported; the run goes on to see what follows
+      continue;
+    }
     if (o.strategy_disabled && o.isolated_now < 0) {
+      if (helper_fault && out.helper_k >= 0) break;  // a thesis strategy stops at a faulty helper
       out.strategy_error = true;
       out.error = o.strategy_error;
       break;
@@ -153,6 +169,15 @@ IsolationSummary summarize_isolation(const IsolationTrial& trial, const std::vec
   for (const auto& o : outcomes) {
     ++s.runs;
     if (o.strategy_error) ++s.strategy_errors;
+    if (trial.fault.channel >= trial.group.h.rows()) {  // helper health: reported, no main lost
+      if (o.isolated >= 0) {
+        ++s.wrong;
+      } else if (o.helper_k >= o.onset_k) {
+        ++s.correct;
+        s.delay_s.add(detection_delay_s(o.helper_k, o.onset_k, dt));
+      }
+      continue;
+    }
     if (o.isolated < 0) continue;
     if (o.isolated == trial.fault.channel && o.isolate_k >= o.onset_k) {
       ++s.correct;

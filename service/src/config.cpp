@@ -567,8 +567,10 @@ ExperimentConfig experiment_from(const Cursor& c) {
   if (e.protocol == Protocol::false_alarm && fault) fault->fail("a false_alarm experiment has no fault");
   if (e.protocol != Protocol::false_alarm) {
     if (!fault) c.at("fault");  // throws "missing required key"
-    const FaultSpec spec = fault_entry_from(*fault, static_cast<int>(e.group.h.rows()), e.duration_s, "run",
+    const FaultSpec spec = fault_entry_from(*fault, static_cast<int>(e.group.h.rows()) + e.group.helper_count, e.duration_s, "run",
                                             &e.sweep_parameter, &e.sweep_values);
+    if (spec.channel >= e.group.h.rows() && e.protocol != Protocol::isolation)
+      fault->at("channel").fail("a fault in a helper channel (the aux sensor or a cluster member) needs protocol: isolation");
     e.fault = spec;
   }
   return e;

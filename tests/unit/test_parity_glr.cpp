@@ -2,6 +2,7 @@
 #include <string>
 
 #include "fdi/config.hpp"
+#include "fdi/montecarlo.hpp"
 #include "fdi/pipeline.hpp"
 #include "fdi/plugin_host.hpp"
 #include "fdi/sensor_model.hpp"
@@ -76,7 +77,7 @@ TEST_CASE("parity_glr isolates a 2.8e-4 deg/s step in each main with the aux sen
     CHECK(r.detected_at >= 2000);
     CHECK(r.isolated == ch);
     CHECK(r.isolated_at >= 2000);
-    CHECK(r.isolated_at < 2000 + 1500);  // within 15 s (sensor 1: 2.5 s on average; docs/parity.md)
+    CHECK(r.isolated_at < 2000 + 600);  // within 6 s (1.2-1.8 s on average; docs/parity.md)
     CHECK(r.all.size() == 1);
   }
 }
@@ -92,4 +93,32 @@ TEST_CASE("parity_glr reports an aux fault as an aux fault and raises nothing wh
   const Run healthy = run(g, 0, 0.0, 78);
   CHECK(healthy.detected_at < 0);
   CHECK(healthy.all.empty());
+}
+
+// The helper-health protocol of the Monte Carlo: GIVEN a step in the aux (fault channel 5 =
+// the helper), THEN each run reports the helper after the onset, keeps running to its end, and
+// no main is isolated; a main isolated in such a run is counted wrong, not correct.
+TEST_CASE("Monte Carlo helper-fault trials: the aux reported, no main isolated", "[parity][plugins][montecarlo]") {
+  IsolationTrial t;
+  t.group = glr_group();
+  t.duration_s = 40.0;
+  t.fault.channel = 4;
+  t.fault.onset_s = 20.0;
+  t.fault.magnitude_deg_s = 0.01;
+  auto strategy = make_strategy_factory(t.group)();
+  std::vector<IsolationOutcome> outs;
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    outs.push_back(run_isolation_trial(t, *strategy, seed));
+    CHECK(outs.back().helper_k >= 2000);
+    CHECK(outs.back().helper_k < 2000 + 100);  // 0.12 s on average (docs/parity.md)
+    CHECK(outs.back().isolated == -1);
+  }
+  IsolationSummary s = summarize_isolation(t, outs);
+  CHECK(s.correct == 5);
+  CHECK(s.wrong == 0);
+  outs[0].isolated = 2;  // had a main been isolated after the report
+  outs[0].isolate_k = 3000;
+  s = summarize_isolation(t, outs);
+  CHECK(s.correct == 4);
+  CHECK(s.wrong == 1);
 }

@@ -91,7 +91,10 @@ struct DetectionSummary {
 };
 
 /// One isolation run (protocols WI / SI / RI): detection on the mains, then the strategy
-/// (only after detection), stopped at the first isolation.
+/// (only after detection), stopped at the first isolation. A fault in a helper channel
+/// (fault.channel >= the mains' count; the aux sensor, or cluster member channel - n_main) is
+/// the helper-health protocol: the run goes on to its end after the helper is reported, and
+/// stops at the first main isolated (which is then a wrong isolation).
 struct IsolationTrial {
   GroupModel group;   // with helper and isolation settings
   Trajectory trajectory;
@@ -104,6 +107,7 @@ struct IsolationOutcome {
   long detect_k = -1;    // first alarm (any time)
   long isolate_k = -1;   // first isolation (any time)
   int isolated = -1;     // channel isolated (group.h.rows() = the helper)
+  long helper_k = -1;    // helper-fault trials: first epoch the helper was reported faulty
   bool strategy_error = false;
   std::string error;
 };
@@ -113,7 +117,7 @@ IsolationOutcome run_isolation_trial(const IsolationTrial& trial, IsolationStrat
 struct IsolationSummary {
   long runs = 0;
   long correct = 0;
-  long wrong = 0;            // a healthy main or the helper isolated
+  long wrong = 0;            // a healthy main or the helper isolated (helper faults: any main)
   long strategy_errors = 0;
   Interval cp_correct{0, 0};
   Interval cp_wrong{0, 0};
