@@ -144,8 +144,16 @@ IsolationOutcome run_isolation_trial(const IsolationTrial& trial, IsolationStrat
     const PipelineOutput& o = pipe.step(k, raw.data(), hraw.data());
     if (!o.ready) continue;
     if (out.detect_k < 0 && o.alarm) out.detect_k = k;
+    auto keep_estimate = [&] {
+      out.estimated_class = o.isolation.fault_class;
+      out.estimated_onset_k = o.isolation.fault_onset_k;
+      out.estimated_magnitude_deg_s = o.isolation.magnitude_deg_s;
+    };
     if (helper_fault && o.isolated_now == n_main) {
-      if (out.helper_k < 0) out.helper_k = k;  // reported; the run goes on to see what follows
+      if (out.helper_k < 0) {
+        out.helper_k = k;  // reported; the run goes on to see what follows
+        keep_estimate();
+      }
       continue;
     }
     if (o.strategy_disabled && o.isolated_now < 0) {
@@ -157,15 +165,34 @@ IsolationOutcome run_isolation_trial(const IsolationTrial& trial, IsolationStrat
     if (o.isolated_now >= 0) {
       out.isolate_k = k;
       out.isolated = o.isolated_now;
+      keep_estimate();
       break;
     }
   }
   return out;
 }
 
+FaultClass expected_class(FaultType t) {
+  switch (t) {
+    case FaultType::step: return FaultClass::step;
+    case FaultType::ramp: return FaultClass::ramp;
+    case FaultType::stuck: return FaultClass::stuck;
+    case FaultType::spike: return FaultClass::spike;
+    case FaultType::erratic: return FaultClass::noise_increase;
+    default: return FaultClass::none;
+  }
+}
+
 IsolationSummary summarize_isolation(const IsolationTrial& trial, const std::vector<IsolationOutcome>& outcomes) {
   IsolationSummary s;
   const double dt = trial.group.dt_s();
+  const FaultClass want = expected_class(trial.fault.type);
+  auto estimate = [&](const IsolationOutcome& o) {
+    if (o.estimated_class == FaultClass::none) return;
+    ++s.estimated;
+    if (o.estimated_class == want) ++s.class_correct;
+    if (o.estimated_onset_k >= 0) s.onset_error_s.add(static_cast<double>(o.estimated_onset_k - o.onset_k) * dt);
+  };
   for (const auto& o : outcomes) {
     ++s.runs;
     if (o.strategy_error) ++s.strategy_errors;
@@ -175,12 +202,14 @@ IsolationSummary summarize_isolation(const IsolationTrial& trial, const std::vec
       } else if (o.helper_k >= o.onset_k) {
         ++s.correct;
         s.delay_s.add(detection_delay_s(o.helper_k, o.onset_k, dt));
+        estimate(o);
       }
       continue;
     }
     if (o.isolated < 0) continue;
     if (o.isolated == trial.fault.channel && o.isolate_k >= o.onset_k) {
       ++s.correct;
+      estimate(o);
       const double d = detection_delay_s(o.isolate_k, o.onset_k, dt);
       s.delay_s.add(d);
       if (trial.fault.type == FaultType::ramp) s.magnitude_at_isolation_deg_s.add(trial.fault.slope_deg_s2 * d);

@@ -105,4 +105,96 @@ bool ParityDetector::update(const Eigen::VectorXd& p) {
   return full() && statistic_ > threshold_;
 }
 
+const char* to_string(FaultClass c) {
+  switch (c) {
+    case FaultClass::none: return "none";
+    case FaultClass::step: return "step";
+    case FaultClass::ramp: return "ramp";
+    case FaultClass::stuck: return "stuck";
+    case FaultClass::spike: return "spike";
+    case FaultClass::noise_increase: return "noise_increase";
+  }
+  return "?";
+}
+
+void FaultEvidence::reset(int dof, long onset_k, double dt_s) {
+  n_ = 0;
+  onset_k_ = onset_k;
+  dt_s_ = dt_s;
+  t1_ = t2_ = 0.0;
+  sq_ = Eigen::VectorXd::Zero(dof);
+  stq_ = Eigen::VectorXd::Zero(dof);
+  sqq_ = Eigen::MatrixXd::Zero(dof, dof);
+  qmax_ = Eigen::VectorXd::Zero(dof);
+  qmax2_ = -1.0;
+}
+
+void FaultEvidence::add(const Eigen::VectorXd& q) {
+  const double t = static_cast<double>(n_) * dt_s_;
+  ++n_;
+  t1_ += t;
+  t2_ += t * t;
+  sq_ += q;
+  stq_ += t * q;
+  sqq_.noalias() += q * q.transpose();
+  if (const double q2 = q.squaredNorm(); q2 > qmax2_) {
+    qmax2_ = q2;
+    qmax_ = q;
+  }
+}
+
+FaultEstimate FaultEvidence::classify(const Eigen::VectorXd& s, bool transient, bool stuck) const {
+  FaultEstimate e;
+  e.onset_k = onset_k_;
+  const double s2 = s.squaredNorm();
+  if (n_ < 3 || !(s2 > 0.0)) {
+    e.kind = n_ > 0 ? FaultClass::step : FaultClass::none;
+    if (n_ > 0) e.magnitude = s.dot(sq_) / s2 / static_cast<double>(n_);
+    return e;
+  }
+  const Eigen::VectorXd u = s / s2;  // b_k = u . q_k
+  const double var0 = 1.0 / s2;      // var(b_k) when healthy
+  const double n = static_cast<double>(n_);
+  const double b1 = u.dot(sq_), tb = u.dot(stq_), b2 = u.dot(sqq_ * u);
+  const double stt = t2_ - t1_ * t1_ / n;        // sum (t - tbar)^2
+  const double sty = tb - t1_ * b1 / n;          // sum (t - tbar)(b - bbar)
+  const double syy = std::max(0.0, b2 - b1 * b1 / n);
+  const double c1 = stt > 0.0 ? sty / stt : 0.0;
+  const double mean = b1 / n;
+  const double rss = std::max(0.0, syy - c1 * sty);
+  const double ratio = rss / (n - 2.0) / var0;   // ~1 for white noise of the specs
+  const double var = var0 * std::max(1.0, ratio);
+  const double z_slope = stt > 0.0 ? std::abs(c1) / std::sqrt(var / stt) : 0.0;
+  const double t_now = static_cast<double>(n_ - 1) * dt_s_;
+  // spike: one sample holds most of the fault energy beyond the noise (sum b^2 - n var0), and
+  // that excess is significant
+  const double bmax = u.dot(qmax_);
+  const double excess = b2 - n * var0;
+  const bool spiky = excess > 25.0 * var0 && bmax * bmax > 0.5 * excess;
+  // noise increase: residual variance well beyond chi-square's spread (5 sigma of
+  // chi2(n-2)/(n-2), i.e. 5 sqrt(2/(n-2))) and at least 4x the spec's, with a mean and trend
+  // not large against the spread (not against the mean's standard error: a noise fault is
+  // rarely white, and the isolation itself selects a moment when its mean is far from 0)
+  const double spread = std::sqrt(rss / (n - 2.0));
+  const bool noisy = ratio > 4.0 && ratio > 1.0 + 5.0 * std::sqrt(2.0 / (n - 2.0));
+  if (stuck) {
+    e.kind = FaultClass::stuck;
+    e.magnitude = mean;
+  } else if (spiky || (transient && !noisy)) {
+    e.kind = FaultClass::spike;
+    e.magnitude = spiky ? bmax : mean;
+  } else if (noisy && std::abs(mean) < 3.0 * spread && std::abs(c1) * t_now < 3.0 * spread) {
+    e.kind = FaultClass::noise_increase;
+    e.magnitude = std::sqrt((ratio - 1.0) * var0);
+  } else if (z_slope > 5.0 && std::abs(c1) * t_now > 0.5 * std::abs(mean)) {
+    e.kind = FaultClass::ramp;
+    e.slope_per_s = c1;
+    e.magnitude = mean + c1 * (t_now - t1_ / n);  // the fitted size now
+  } else {
+    e.kind = FaultClass::step;
+    e.magnitude = mean;
+  }
+  return e;
+}
+
 }  // namespace fdi

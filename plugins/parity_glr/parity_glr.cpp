@@ -10,7 +10,12 @@
 //   - isolation: GLR over single-channel hypotheses on the parity mean accumulated since the
 //     detecting window (evidence grows while the fault lasts); the best must beat
 //     the second by margin (a log-likelihood-ratio gap) for confirm_epochs in a row; a helper
-//     found faulty is reported (FDI_DECISION_HELPER_FAULT and isolated = n_main), never a main.
+//     found faulty is reported (FDI_DECISION_HELPER_FAULT and isolated = n_main), never a main;
+//   - fault estimate: the onset (step GLR over the last window), and the most likely channel's
+//     fault history since then fitted as c0 + c1 t (step, ramp, noise increase; spike when the
+//     test stops firing while the fault state holds; stuck when the raw output stops changing,
+//     stuck_epochs in a row).
+#include <algorithm>
 #include <memory>
 #include <set>
 #include <string>
@@ -26,7 +31,8 @@ class ParityGlr {
  public:
   std::string initialize(const fdi_group_info& g) {
     fdi_plugins::Params p(g);
-    if (auto e = p.unknown_keys({"false_alarms_per_hour", "window_s", "calibration_s", "tracking_s", "margin", "confirm_epochs"});
+    if (auto e = p.unknown_keys({"false_alarms_per_hour", "window_s", "calibration_s", "tracking_s", "margin", "confirm_epochs",
+                                    "stuck_epochs"});
         !e.empty())
       return e;
     if (auto e = p.number("tracking_s", tracking_s_, 1, 1e6, false); !e.empty()) return e;
@@ -37,6 +43,9 @@ class ParityGlr {
     if (auto e = p.number("margin", margin_, 0, 1e6, false); !e.empty()) return e;
     if (auto e = p.number("confirm_epochs", confirm, 1, 100000, false); !e.empty()) return e;
     confirm_ = static_cast<unsigned>(confirm);
+    double stuck = static_cast<double>(stuck_epochs_);
+    if (auto e = p.number("stuck_epochs", stuck, 2, 1e6, false); !e.empty()) return e;
+    stuck_epochs_ = static_cast<long>(stuck);
     n_main_ = static_cast<int>(g.n_main);
     n_helper_ = static_cast<int>(g.n_helper);
     if (n_main_ < 4 && n_helper_ == 0) return "needs at least 4 channels (mains + helper)";
@@ -58,6 +67,9 @@ class ParityGlr {
     track_gain_ = 1.0 / (tracking_s_ * rate_hz_);
     per_test_ = fdi::per_test_probability(fa_per_hour_, rate_hz_);
     if (!(per_test_ < 0.5)) return "key 'false_alarms_per_hour': the budget is larger than one alarm every two epochs";
+    last_.assign(static_cast<std::size_t>(n_main_ + 1), 0.0);
+    have_last_.assign(static_cast<std::size_t>(n_main_ + 1), 0);
+    repeats_.assign(static_cast<std::size_t>(n_main_ + 1), 0);
     reset();
     return "";
   }
@@ -68,6 +80,8 @@ class ParityGlr {
     built_.clear();
     current_ = -1;
     count_ = 0;
+    std::fill(have_last_.begin(), have_last_.end(), 0);
+    std::fill(repeats_.begin(), repeats_.end(), 0);
   }
 
   void evaluate(const fdi_epoch& e, fdi_decision& d) {
@@ -91,6 +105,14 @@ class ParityGlr {
       for (int i = 0; i < n_helper_; ++i) sum += helpers[i];
       m.push_back(sum / n_helper_);
       d.helper_value_deg_s = m.back();
+    }
+    // raw outputs that stop changing (a stuck sensor; white noise never repeats exactly)
+    for (std::size_t i = 0; i < m.size(); ++i) {
+      const int c = chan_[i];
+      const std::size_t u = static_cast<std::size_t>(c);
+      repeats_[u] = (have_last_[u] && m[i] == last_[u]) ? repeats_[u] + 1 : 0;
+      last_[u] = m[i];
+      have_last_[u] = 1;
     }
     const Eigen::VectorXd p = ps_->parity(m.data());
     if (calib_count_ < calib_n_) {  // healthy calibration of the parity offset (all turn-on biases)
@@ -125,10 +147,11 @@ class ParityGlr {
     // Evidence for isolation accumulates from the detecting window on: a persistent fault's
     // GLR gap grows with time, so mains that differ only through the noisy aux get separated.
     if (acc_n_ == 0) {
-      start_evidence();
+      start_evidence(static_cast<long>(e.k));
     } else {
       acc_sum_ += q;
       ++acc_n_;
+      evidence_.add(q);
     }
     if (ps_->dof() < 2) return;  // one dof detects, cannot isolate
     Eigen::VectorXd stat, mag;
@@ -153,6 +176,17 @@ class ParityGlr {
     d.confirmations = count_;
     d.confidence = std::min(1.0, static_cast<double>(count_) / confirm_);
     d.fault_magnitude_deg_s = best >= 0 ? mag(best) : 0.0;
+    if (best >= 0) {
+      const int c = chan_[static_cast<std::size_t>(best)];
+      const bool transient = det_->statistic() < threshold_;
+      const bool stuck = repeats_[static_cast<std::size_t>(c)] + 1 >= stuck_epochs_;
+      const fdi::FaultEstimate est = evidence_.classify(ps_->signatures().col(best), transient, stuck);
+      d.fault_channel = c;
+      d.fault_class = static_cast<std::uint32_t>(est.kind);
+      d.fault_onset_k = est.onset_k;
+      d.fault_magnitude_deg_s = est.magnitude;
+      d.fault_slope_deg_s2 = est.slope_per_s;
+    }
     if (acc >= 0 && count_ >= confirm_) {
       d.isolated = acc;
       if (acc == n_main_) d.flags |= FDI_DECISION_HELPER_FAULT;
@@ -200,12 +234,15 @@ class ParityGlr {
   // most significant, argmax_k |sum_{i>=k} p_i|^2 / (n - k + 1) (the GLR of a step starting at
   // k, Willsky & Jones). Isolation evidence accumulates from there: starting from the whole
   // detecting window instead would mix up to window_s of pre-fault noise into it.
-  void start_evidence() {
+  void start_evidence(long k_now) {
     Eigen::VectorXd sum = Eigen::VectorXd::Zero(ps_->dof());
     double best = -1.0;
     long best_n = 0;
+    auto at = [&](long i) -> const Eigen::VectorXd& {  // i-th newest, 1-based
+      return recent_[static_cast<std::size_t>((recent_next_ - i + window_) % window_)];
+    };
     for (int i = 1; i <= recent_count_; ++i) {  // newest first
-      sum += recent_[static_cast<std::size_t>((recent_next_ - i + window_) % window_)];
+      sum += at(i);
       const double s = sum.squaredNorm() / i;
       if (s > best) {
         best = s;
@@ -214,6 +251,8 @@ class ParityGlr {
       }
     }
     acc_n_ = best_n;
+    evidence_.reset(ps_->dof(), k_now - best_n + 1, 1.0 / rate_hz_);
+    for (long i = best_n; i >= 1; --i) evidence_.add(at(i));  // in time order
   }
 
   // settings
@@ -224,6 +263,7 @@ class ParityGlr {
   double track_gain_ = 1e-3;
   double margin_ = 13.8;       // 2 ln(1000): the best hypothesis 1000x more likely than the next
   unsigned confirm_ = 10;
+  long stuck_epochs_ = 10;  // identical raw outputs in a row that make a fault 'stuck'
   // group
   int n_main_ = 0, n_helper_ = 0;
   fdi::MatrixX3 h_main_;
@@ -248,6 +288,10 @@ class ParityGlr {
   long acc_n_ = 0;
   std::vector<Eigen::VectorXd> recent_;  // ring of the last window_ parity vectors (offset removed)
   int recent_next_ = 0, recent_count_ = 0;
+  fdi::FaultEvidence evidence_;     // since the estimated onset, for the fault estimate
+  std::vector<double> last_;        // per decision channel: last raw value
+  std::vector<std::uint8_t> have_last_;
+  std::vector<long> repeats_;       // identical raw values in a row
   bool in_fault_ = false;
   long quiet_ = 0;
   int current_ = -1;

@@ -13,6 +13,14 @@
 
 namespace fdi {
 
+static_assert(FDI_FAULT_NONE == static_cast<unsigned>(FaultClass::none) &&
+                  FDI_FAULT_STEP == static_cast<unsigned>(FaultClass::step) &&
+                  FDI_FAULT_RAMP == static_cast<unsigned>(FaultClass::ramp) &&
+                  FDI_FAULT_STUCK == static_cast<unsigned>(FaultClass::stuck) &&
+                  FDI_FAULT_SPIKE == static_cast<unsigned>(FaultClass::spike) &&
+                  FDI_FAULT_NOISE_INCREASE == static_cast<unsigned>(FaultClass::noise_increase),
+              "the ABI's fault classes and the core's must agree");
+
 namespace fs = std::filesystem;
 
 LoadedPlugin::LoadedPlugin(void* handle, const fdi_plugin_descriptor* d, std::string path)
@@ -155,14 +163,21 @@ bool PluginStrategy::evaluate(const IsolationEpoch& e, IsolationOutput& out, std
   fdi_decision d{};
   d.accused = -1;
   d.isolated = -1;
+  d.fault_channel = -1;
+  d.fault_onset_k = -1;
   char err[256] = "";
   if (plugin_->descriptor().evaluate(instance_, &ep, &d, err, sizeof err) != 0) {
     error = err[0] ? err : "evaluate failed without a message";
     return false;
   }
-  if (d.isolated < -1 || d.isolated > n_main_ || d.accused < -1 || d.accused > n_main_) {
+  if (d.isolated < -1 || d.isolated > n_main_ || d.accused < -1 || d.accused > n_main_ || d.fault_channel < -1 ||
+      d.fault_channel > n_main_) {
     error = "returned channel out of range (accused " + std::to_string(d.accused) + ", isolated " +
-            std::to_string(d.isolated) + ")";
+            std::to_string(d.isolated) + ", fault estimate " + std::to_string(d.fault_channel) + ")";
+    return false;
+  }
+  if (d.fault_class > FDI_FAULT_NOISE_INCREASE) {
+    error = "returned an unknown fault class " + std::to_string(d.fault_class);
     return false;
   }
   out.accused = d.accused;
@@ -176,6 +191,10 @@ bool PluginStrategy::evaluate(const IsolationEpoch& e, IsolationOutput& out, std
   out.statistic = d.detection_statistic;
   out.threshold = d.detection_threshold;
   out.magnitude_deg_s = d.fault_magnitude_deg_s;
+  out.fault_channel = d.fault_channel;
+  out.fault_class = static_cast<FaultClass>(d.fault_class);
+  out.fault_onset_k = static_cast<long>(d.fault_onset_k);
+  out.fault_slope_deg_s2 = d.fault_slope_deg_s2;
   return true;
 }
 

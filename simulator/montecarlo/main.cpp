@@ -278,24 +278,34 @@ int run_isolation_experiment(const Options& o, const config::ExperimentConfig& e
   mc::CsvTable out;
   out.header = {"experiment", "strategy", "fault_type", "swept_parameter", "swept_value", "n_runs", "correct",
                 "correct_isolation_pct", "cp_low_pct", "cp_high_pct", "wrong", "wrong_isolation_pct", "wrong_cp_low_pct",
-                "wrong_cp_high_pct", "mean_delay_s", "std_delay_s", "mean_magnitude_at_isolation_deg_s", "strategy_errors"};
+                "wrong_cp_high_pct", "mean_delay_s", "std_delay_s", "mean_magnitude_at_isolation_deg_s", "strategy_errors",
+                "estimated_class_correct_pct", "class_cp_low_pct", "class_cp_high_pct", "mean_onset_error_s"};
   if (!o.quiet)
-    std::fprintf(stderr, "%-14s %8s %26s %26s %10s\n", "swept value", "runs", "correct % [95% CP]", "wrong % [95% CP]", "delay s");
+    std::fprintf(stderr, "%-14s %8s %26s %26s %10s %10s\n", "swept value", "runs", "correct % [95% CP]", "wrong % [95% CP]", "delay s",
+                 "class ok %");
   for (std::size_t j = 0; j < trials.size(); ++j) {
     const IsolationSummary s = summarize_isolation(trials[j], outcomes[j]);
     const double n = static_cast<double>(s.runs);
     const std::string sv = e.sweep_parameter.empty() ? "" : num("%g", values[j]);
+    std::string cls, cls_lo, cls_hi;  // the strategy's fault-class estimates, when it makes them
+    if (s.estimated > 0) {
+      const Interval ci = clopper_pearson(s.class_correct, s.estimated);
+      cls = num("%.2f", 100.0 * static_cast<double>(s.class_correct) / static_cast<double>(s.estimated));
+      cls_lo = num("%.2f", 100.0 * ci.low);
+      cls_hi = num("%.2f", 100.0 * ci.high);
+    }
     out.rows.push_back({e.name, e.group.isolation.plugin, to_string(trials[j].fault.type), e.sweep_parameter, sv,
                         std::to_string(s.runs), std::to_string(s.correct), num("%.2f", 100.0 * static_cast<double>(s.correct) / n),
                         num("%.2f", 100.0 * s.cp_correct.low), num("%.2f", 100.0 * s.cp_correct.high), std::to_string(s.wrong),
                         num("%.2f", 100.0 * static_cast<double>(s.wrong) / n), num("%.2f", 100.0 * s.cp_wrong.low), num("%.2f", 100.0 * s.cp_wrong.high),
                         s.correct ? num("%.5f", s.delay_s.mean()) : "", s.correct > 1 ? num("%.5f", s.delay_s.stddev()) : "",
                         s.magnitude_at_isolation_deg_s.count() ? num("%.5f", s.magnitude_at_isolation_deg_s.mean()) : "",
-                        std::to_string(s.strategy_errors)});
+                        std::to_string(s.strategy_errors), cls, cls_lo, cls_hi,
+                        s.onset_error_s.count() ? num("%.5f", s.onset_error_s.mean()) : ""});
     if (!o.quiet)
-      std::fprintf(stderr, "%-14s %8ld %8.2f [%6.2f, %6.2f] %8.2f [%6.2f, %6.2f] %10s\n", sv.empty() ? "-" : sv.c_str(), s.runs,
+      std::fprintf(stderr, "%-14s %8ld %8.2f [%6.2f, %6.2f] %8.2f [%6.2f, %6.2f] %10s %10s\n", sv.empty() ? "-" : sv.c_str(), s.runs,
                    100.0 * static_cast<double>(s.correct) / n, 100.0 * s.cp_correct.low, 100.0 * s.cp_correct.high, 100.0 * static_cast<double>(s.wrong) / n,
-                   100.0 * s.cp_wrong.low, 100.0 * s.cp_wrong.high, s.correct ? num("%.4f", s.delay_s.mean()).c_str() : "");
+                   100.0 * s.cp_wrong.low, 100.0 * s.cp_wrong.high, s.correct ? num("%.4f", s.delay_s.mean()).c_str() : "", cls.c_str());
   }
   write_output(o.out, out.to_string());
   return kExitOk;

@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <string>
 
 #include "fdi/parity.hpp"
 #include "fdi/rng.hpp"
@@ -113,4 +114,48 @@ TEST_CASE("the time-averaged statistic is chi-square with dof degrees of freedom
     fired = avg.update(ps.parity(m));
   }
   CHECK(fired);
+}
+
+// Fault estimates on hand-built parity sequences: q_k = s_j b_k + N(0, I) with the fault
+// history b_k of each class, for a main of the 4 + aux group. The estimate must name the class
+// and recover the size (or slope, or added sigma) within a few standard errors.
+TEST_CASE("fault estimates tell step, ramp, noise increase, spike and stuck apart", "[parity][estimate]") {
+  const ParitySpace ps(aux_geometry(), kSigma);
+  const Eigen::VectorXd s = ps.signatures().col(1);  // sensor 2
+  const double sb = 1.0 / s.norm();                  // per-sample sigma of the fault size
+  const double dt = 0.01;
+  const int n = 300;
+  Rng rng(11);
+  auto run = [&](auto b_of_k, bool transient = false, bool stuck = false) {
+    FaultEvidence ev;
+    ev.reset(ps.dof(), 1234, dt);
+    for (int k = 0; k < n; ++k) {
+      Eigen::VectorXd q(ps.dof());
+      for (int i = 0; i < q.size(); ++i) q(i) = rng.normal();
+      ev.add(q + s * b_of_k(k));
+    }
+    CHECK(ev.samples() == n);
+    return ev.classify(s, transient, stuck);
+  };
+  const double b = 20.0 * sb;
+  const FaultEstimate step = run([&](int) { return b; });
+  CHECK(step.kind == FaultClass::step);
+  CHECK(step.onset_k == 1234);
+  CHECK(step.magnitude == Approx(b).margin(5.0 * sb / std::sqrt(n)));
+  const double slope = 2.0 * sb;  // per second: 6 sb after 3 s
+  const FaultEstimate ramp = run([&](int k) { return slope * k * dt; });
+  CHECK(ramp.kind == FaultClass::ramp);
+  CHECK(ramp.slope_per_s == Approx(slope).epsilon(0.1));
+  CHECK(ramp.magnitude == Approx(slope * (n - 1) * dt).epsilon(0.1));
+  const double extra = 5.0 * sb;  // added white noise, 5x the spec's
+  const FaultEstimate noise = run([&](int) { return extra * rng.normal(); });
+  CHECK(noise.kind == FaultClass::noise_increase);
+  CHECK(noise.magnitude == Approx(extra).epsilon(0.15));
+  const FaultEstimate spike = run([&](int k) { return k == 40 ? 200.0 * sb : 0.0; });
+  CHECK(spike.kind == FaultClass::spike);
+  CHECK(spike.magnitude == Approx(200.0 * sb).margin(5.0 * sb));
+  CHECK(run([&](int) { return b; }, false, true).kind == FaultClass::stuck);
+  // a short burst whose test no longer fires is a passed transient, reported as a spike
+  CHECK(run([&](int k) { return k < 20 ? 3.0 * sb : 0.0; }, true).kind == FaultClass::spike);
+  CHECK(std::string(to_string(FaultClass::noise_increase)) == "noise_increase");
 }

@@ -18,15 +18,21 @@ struct Run {
   long detected_at = -1;
   bool helper_fault = false;
   std::vector<int> all;
+  IsolationOutput at_isolation;  // the strategy's output (and fault estimate) when it isolated
 };
 
-/// 40 s at 100 Hz, w = 0; a step of `magnitude` in `channel` (0..3 mains, 4 = the aux) at 20 s.
-Run run(const GroupModel& g, int channel, double magnitude, std::uint64_t seed) {
+/// 40 s at 100 Hz, w = 0; a step of `magnitude` (or a ramp of `slope`) in `channel` (0..3
+/// mains, 4 = the aux) at 20 s.
+Run run(const GroupModel& g, int channel, double magnitude, std::uint64_t seed, double slope_deg_s2 = 0.0) {
   SensorArray mains(g.h, g.sensors, g.dt_s(), seed);
   SensorArray aux = make_helper_array(g, g.dt_s(), seed + 1000);
   FaultSpec f;
   f.onset_s = 20.0;
   f.magnitude_deg_s = magnitude;
+  if (slope_deg_s2 > 0.0) {
+    f.type = FaultType::ramp;
+    f.slope_deg_s2 = slope_deg_s2;
+  }
   if (channel < 4) {
     f.channel = channel;
     mains.add_fault(f, seed);
@@ -47,6 +53,7 @@ Run run(const GroupModel& g, int channel, double magnitude, std::uint64_t seed) 
       if (r.isolated_at < 0) {
         r.isolated_at = k;
         r.isolated = o.isolated_now;
+        r.at_isolation = o.isolation;
       }
     }
     r.helper_fault = r.helper_fault || o.isolation.helper_fault;
@@ -79,7 +86,24 @@ TEST_CASE("parity_glr isolates a 2.8e-4 deg/s step in each main with the aux sen
     CHECK(r.isolated_at >= 2000);
     CHECK(r.isolated_at < 2000 + 600);  // within 6 s (1.2-1.8 s on average; docs/parity.md)
     CHECK(r.all.size() == 1);
+    // the fault estimate that goes into health: a step, in that sensor, from the onset, its size
+    CHECK(r.at_isolation.fault_channel == ch);
+    CHECK(r.at_isolation.fault_class == FaultClass::step);
+    CHECK(std::abs(r.at_isolation.fault_onset_k - 2000) <= 2);
+    CHECK(r.at_isolation.magnitude_deg_s == Approx(2.8e-4).epsilon(0.1));
   }
+}
+
+// GIVEN a 5e-4 deg/s^2 ramp in sensor 3, THEN it is isolated and estimated as a ramp of about
+// that slope, with the onset within half a second.
+TEST_CASE("parity_glr estimates a ramp as a ramp, with its slope and onset", "[parity][plugins][estimate]") {
+  const GroupModel g = glr_group();
+  const Run r = run(g, 2, 0.0, 41, 5e-4);
+  REQUIRE(r.isolated == 2);
+  CHECK(r.at_isolation.fault_class == FaultClass::ramp);
+  CHECK(r.at_isolation.fault_slope_deg_s2 == Approx(5e-4).epsilon(0.25));
+  CHECK(r.at_isolation.fault_onset_k >= 2000);
+  CHECK(r.at_isolation.fault_onset_k <= 2050);
 }
 
 // GIVEN a 0.01 deg/s step in the aux sensor itself, THEN it is reported as a helper fault and

@@ -39,7 +39,7 @@ TEST_CASE("plugin loading failures name the plugin and the path", "[plugins]") {
   }
   SECTION("ABI mismatch") {
     const auto msg = plugin_error([] { load_plugin_file(fixture("fixture_bad_abi")); });
-    CHECK_THAT(msg, Contains("fixture_bad_abi.so") && Contains("ABI mismatch") && Contains("ABI 100") && Contains("host speaks ABI 2"));
+    CHECK_THAT(msg, Contains("fixture_bad_abi.so") && Contains("ABI mismatch") && Contains("ABI 101") && Contains("host speaks ABI 3"));
   }
   SECTION("a file holding another strategy") {
     const auto msg = plugin_error([] { load_plugin_file(fixture("fixture_wrong_name"), "fixture_wrong_name"); });

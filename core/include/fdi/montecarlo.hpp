@@ -108,6 +108,10 @@ struct IsolationOutcome {
   long isolate_k = -1;   // first isolation (any time)
   int isolated = -1;     // channel isolated (group.h.rows() = the helper)
   long helper_k = -1;    // helper-fault trials: first epoch the helper was reported faulty
+  // the strategy's fault estimate at that isolation (or helper report), if it makes one
+  FaultClass estimated_class = FaultClass::none;
+  long estimated_onset_k = -1;
+  double estimated_magnitude_deg_s = 0.0;
   bool strategy_error = false;
   std::string error;
 };
@@ -123,7 +127,14 @@ struct IsolationSummary {
   Interval cp_wrong{0, 0};
   RunningStats delay_s;      // over correct isolations
   RunningStats magnitude_at_isolation_deg_s;  // ramp: slope * delay
+  // Fault estimates, over correct isolations whose strategy made one (estimated != none):
+  long estimated = 0;
+  long class_correct = 0;        // the estimated class is the injected fault's (expected_class)
+  RunningStats onset_error_s;    // estimated onset - true onset
 };
+/// The class a fault estimate should report for an injected fault mode (none: no single class,
+/// e.g. cyclic or saturation).
+FaultClass expected_class(FaultType t);
 IsolationSummary summarize_isolation(const IsolationTrial& trial, const std::vector<IsolationOutcome>& outcomes);
 
 /// Folds the outcomes for threshold index tau_index of a trial.

@@ -9,6 +9,7 @@
 //   p = V m~ ~ N(0, I_{n-3}) when healthy        -> chi-square detection with n-3 dof
 //   a fault of size b in channel j adds b s_j, s_j = V e_j / sigma_j (its signature)
 //   GLR for "fault in j": max_b over the likelihood = (s_j . p)^2 / |s_j|^2, b^ = s_j . p / |s_j|^2
+#include <cstdint>
 #include <utility>
 #include <vector>
 
@@ -65,6 +66,48 @@ class ParityDetector {
   Eigen::VectorXd sum_, mean_;
   int next_ = 0, count_ = 0;
   double statistic_ = 0.0;
+};
+
+/// What kind of fault the evidence since the onset looks like (the estimate reported in
+/// health; the simulator's injected modes are fdi::FaultType).
+enum class FaultClass : std::uint8_t { none, step, ramp, stuck, spike, noise_increase };
+const char* to_string(FaultClass c);
+
+/// The estimate of one channel's fault from the parity vectors since the estimated onset.
+struct FaultEstimate {
+  int channel = -1;               // parity channel index (callers map it), -1 none
+  FaultClass kind = FaultClass::none;
+  long onset_k = -1;              // epoch of the estimated onset
+  double magnitude = 0.0;         // step: size; ramp: size now; noise: added sigma (channel unit)
+  double slope_per_s = 0.0;       // ramp: growth (channel unit per second)
+};
+
+/// Sums of the parity vectors q_k since a fault's onset (offset removed) from which any
+/// channel's fault history can be fitted: per sample, channel j's fault size is
+/// b_k = u_j . q_k with u_j = s_j / |s_j|^2 and variance 1 / |s_j|^2 when healthy (the GLR
+/// estimate of ParitySpace::glr for one sample). Fitting b_k = c0 + c1 t by least squares
+/// tells a step (c1 ~ 0) from a ramp (c1 significant), and the residual variance against
+/// 1 / |s_j|^2 a noise increase (residual ratio >> 1 with an insignificant mean); a
+/// single sample holding most of the excess energy is a spike.
+class FaultEvidence {
+ public:
+  void reset(int dof, long onset_k, double dt_s);
+  void add(const Eigen::VectorXd& q);  // the next epoch's parity vector, in order
+  long samples() const { return n_; }
+  long onset_k() const { return onset_k_; }
+  /// Classifies channel j's fault with signature s_j. `transient`: the detection test is no
+  /// longer firing although the fault state holds (a spike that has passed); `stuck`: the
+  /// channel's raw output has stopped changing.
+  FaultEstimate classify(const Eigen::VectorXd& signature, bool transient, bool stuck) const;
+
+ private:
+  long n_ = 0, onset_k_ = -1;
+  double dt_s_ = 0.01;
+  double t1_ = 0.0, t2_ = 0.0;  // sum t, sum t^2 (t from the onset, s)
+  Eigen::VectorXd sq_, stq_;     // sum q, sum t q
+  Eigen::MatrixXd sqq_;          // sum q q^T
+  Eigen::VectorXd qmax_;         // the sample of largest |q| (a spike's)
+  double qmax2_ = -1.0;
 };
 
 }  // namespace fdi

@@ -20,8 +20,9 @@
 extern "C" {
 #endif
 
-/* 2: the descriptor gained `capabilities`, the decision the detection fields. */
-#define FDI_PLUGIN_ABI_MAJOR 2u
+/* 2: the descriptor gained `capabilities`, the decision the detection fields.
+ * 3: the decision gained the fault estimate (channel, class, onset, slope). */
+#define FDI_PLUGIN_ABI_MAJOR 3u
 #define FDI_PLUGIN_ENTRY_SYMBOL "fdi_plugin_entry"
 #if defined(__GNUC__)
 #define FDI_PLUGIN_EXPORT __attribute__((visibility("default")))
@@ -83,8 +84,22 @@ typedef struct fdi_decision {
   uint8_t fault_detected;      /* the strategy's detection test fires this epoch */
   double detection_statistic;
   double detection_threshold;
-  double fault_magnitude_deg_s; /* estimated size of the accused channel's fault */
+  double fault_magnitude_deg_s; /* estimated size of the fault of fault_channel (or accused) */
+  /* The fault estimate (ABI 3), for any strategy that makes one: the host sets fault_channel
+   * and fault_onset_k to -1 and the rest to 0 before each evaluate(). */
+  int32_t fault_channel;        /* channel the estimate is about (the most likely culprit) */
+  uint32_t fault_class;         /* FDI_FAULT_* */
+  int64_t fault_onset_k;        /* epoch of the estimated onset */
+  double fault_slope_deg_s2;    /* FDI_FAULT_RAMP: growth per second (unit of the channel / s) */
 } fdi_decision;
+
+/* fdi_decision.fault_class */
+#define FDI_FAULT_NONE 0u
+#define FDI_FAULT_STEP 1u
+#define FDI_FAULT_RAMP 2u
+#define FDI_FAULT_STUCK 3u
+#define FDI_FAULT_SPIKE 4u
+#define FDI_FAULT_NOISE_INCREASE 5u
 
 /* fdi_plugin_descriptor.capabilities bits */
 #define FDI_CAP_OWNS_DETECTION 0x1u /* evaluate() runs every epoch and decides detection too */
