@@ -74,7 +74,11 @@ std::string health_json(const fdi::msg::Health& h, std::int64_t rx_ns) {
   const auto& r = h.rejected();
   o << "],\"rejected\":{\"nan\":" << r.nan() << ",\"inf\":" << r.inf() << ",\"out_of_range\":" << r.out_of_range()
     << ",\"duplicate\":" << r.duplicate() << ",\"out_of_order\":" << r.out_of_order() << ",\"unknown_channel\":"
-    << r.unknown_channel() << ",\"unknown_group\":" << r.unknown_group() << ",\"incomplete_epochs\":" << r.incomplete_epochs() << ",\"queue_overrun\":" << r.queue_overrun() << "}}";
+    << r.unknown_channel() << ",\"unknown_group\":" << r.unknown_group() << ",\"incomplete_epochs\":" << r.incomplete_epochs() << ",\"queue_overrun\":" << r.queue_overrun() << "}";
+  const auto& f = h.fault();
+  o << ",\"fault\":{\"channel\":" << f.channel_id() << ",\"class\":\"" << fd::to_string(f.fault_class())
+    << "\",\"onset_epoch\":" << f.onset_epoch() << ",\"magnitude\":" << num(f.magnitude())
+    << ",\"slope_per_s\":" << num(f.slope_per_s()) << "}}";
   return o.str();
 }
 
@@ -190,6 +194,17 @@ class MonitorApp : public DataReaderListener {
  private:
   bool wanted(const std::string& g) const { return opt_.group.empty() || g == opt_.group; }
 
+  static std::string fault_text(const fdi::msg::Health& h) {
+    const auto& f = h.fault();
+    if (f.channel_id() < 0 || f.fault_class() == fdi::msg::FAULT_NONE) return "";
+    const char* unit = h.quantity() == fdi::msg::ANGULAR_RATE_DEG_S ? " deg/s" : " m/s^2";
+    std::ostringstream o;
+    o << "  fault: " << fd::to_string(f.fault_class()) << " in channel_id " << f.channel_id() << " from epoch "
+      << f.onset_epoch() << ", " << num(f.magnitude()) << unit;
+    if (f.fault_class() == fdi::msg::FAULT_RAMP) o << ", " << num(f.slope_per_s()) << unit << " per s";
+    return o.str();
+  }
+
   static std::string event_line(const fdi::msg::Health& h) {
     std::ostringstream o;
     o << ">> " << h.group_id().to_string() << ": " << fd::to_string(h.state());
@@ -198,6 +213,7 @@ class MonitorApp : public DataReaderListener {
     if (h.isolated_channel() >= 0)
       o << "  isolated sensor " << h.isolated_channel() + 1 << " (channel_id " << h.isolated_channel() << ") by "
         << h.strategy().to_string() << " after " << num(h.isolation_delay_s()) << " s";
+    o << fault_text(h);
     return o.str();
   }
 
@@ -213,6 +229,7 @@ class MonitorApp : public DataReaderListener {
         o << "  [" << fd::to_string(h.state()) << "]  strategy " << (h.strategy().size() ? h.strategy().to_string() : "none")
           << "  statistic " << num(h.statistic()) << " / threshold " << num(h.threshold()) << (gyro ? " deg/s" : " m/s^2");
         if (h.isolated_channel() >= 0) o << "  isolated sensor " << h.isolated_channel() + 1 << " after " << num(h.isolation_delay_s()) << " s";
+        o << fault_text(h);
         o << "\n  sensors:";
         for (const auto& c : h.channels()) o << "  " << c.channel_id() + 1 << ":" << fd::to_string(c.state());
         const auto& r = h.rejected();

@@ -122,6 +122,16 @@ int GroupMonitor::process(std::int64_t now_ns, std::vector<RecoveredEstimate>& o
       detection_epoch_ = scratch_.epoch;
       health_.detection_epoch = detection_epoch_;
     }
+    // the estimate follows the fault while it is open, and stays as it was at the isolation
+    if ((o.detected || o.isolated_now >= 0) && o.isolation.fault_channel >= 0 &&
+        o.isolation.fault_class != FaultClass::none) {
+      GroupHealth::Fault& f = health_.fault;
+      f.channel = o.isolation.fault_channel;
+      f.kind = o.isolation.fault_class;
+      f.onset_epoch = o.isolation.fault_onset_k >= 0 ? static_cast<std::uint64_t>(o.isolation.fault_onset_k) : 0;
+      f.magnitude = o.isolation.magnitude_deg_s;
+      f.slope_per_s = o.isolation.fault_slope_deg_s2;
+    }
     if (o.isolated_now >= 0 && o.isolated_now < n_main_) {
       health_.isolation_delay_s = static_cast<double>(scratch_.epoch - detection_epoch_) * group_.dt_s();
       detection_open_ = false;

@@ -101,6 +101,13 @@ static_assert(fdi::msg::CHANNEL_OK == static_cast<int>(ChannelState::ok) &&
               fdi::msg::CHANNEL_SUSPECT == static_cast<int>(ChannelState::suspect) &&
               fdi::msg::CHANNEL_ISOLATED == static_cast<int>(ChannelState::isolated) &&
               fdi::msg::CHANNEL_STALE == static_cast<int>(ChannelState::stale));
+static_assert(fdi::msg::FAULT_NONE == static_cast<int>(FaultClass::none) &&
+              fdi::msg::FAULT_STEP == static_cast<int>(FaultClass::step) &&
+              fdi::msg::FAULT_RAMP == static_cast<int>(FaultClass::ramp) &&
+              fdi::msg::FAULT_STUCK == static_cast<int>(FaultClass::stuck) &&
+              fdi::msg::FAULT_SPIKE == static_cast<int>(FaultClass::spike) &&
+              fdi::msg::FAULT_NOISE_INCREASE == static_cast<int>(FaultClass::noise_increase));
+const char* to_string(fdi::msg::FaultClass c) { return fdi::to_string(static_cast<FaultClass>(c)); }
 const char* to_string(fdi::msg::GroupState s) { return fdi::to_string(static_cast<GroupState>(s)); }
 const char* to_string(fdi::msg::ChannelState s) { return fdi::to_string(static_cast<ChannelState>(s)); }
 
@@ -150,6 +157,13 @@ void fill_health(fdi::msg::Health& m, const std::string& group_id, config::Quant
   r.incomplete_epochs(h.rejected.incomplete_epochs);
   m.rejected(r);
   m.gdop(h.gdop);
+  fdi::msg::FaultEstimate f;
+  f.channel_id(static_cast<std::int16_t>(h.fault.channel));
+  f.fault_class(static_cast<fdi::msg::FaultClass>(h.fault.kind));
+  f.onset_epoch(h.fault.onset_epoch);
+  f.magnitude(h.fault.magnitude);
+  f.slope_per_s(h.fault.slope_per_s);
+  m.fault(f);
 }
 
 double parse_positive(const std::string& option, const std::string& text, const char* expected) {

@@ -59,6 +59,7 @@ fdi::msg::ChannelState to_msg(ChannelState s);
 const char* to_string(fdi::msg::GroupState s);
 const char* to_string(fdi::msg::ChannelState s);
 const char* to_string(fdi::msg::Quantity q);
+const char* to_string(fdi::msg::FaultClass c);
 
 /// Fills a Health message from the core's report.
 void fill_health(fdi::msg::Health& m, const std::string& group_id, config::Quantity q, const GroupHealth& h,

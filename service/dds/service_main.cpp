@@ -324,6 +324,10 @@ class ServiceApp : public DataReaderListener {
       else
         spdlog::warn("group {}: isolated sensor {} (channel_id {}) by {}, {:.2f} s after detection; estimating with "
                      "the rest (GDOP {:.3f})", g.cfg.id, c + 1, c, h.strategy, h.isolation_delay_s, h.gdop);
+      if (h.fault.channel >= 0)
+        spdlog::info("group {}: fault estimate: {} in channel_id {} from epoch {}, size {:.4g}, slope {:.4g} per s",
+                     g.cfg.id, fdi::to_string(h.fault.kind), h.fault.channel, h.fault.onset_epoch, h.fault.magnitude,
+                     h.fault.slope_per_s);
     }
     if (was.valid)
       for (std::size_t c = 0; c < h.channels.size() && c < was.channels.size(); ++c)

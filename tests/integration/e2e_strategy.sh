@@ -42,6 +42,18 @@ iso=$(grep -m1 '"type":"health","group":"gyro","state":"ISOLATED"' "$WORK/monito
 [ "$(field "$iso" isolated_channel)" = 2 ] || fail "isolated channel $(field "$iso" isolated_channel), expected 2: $iso"
 [ "$(field "$iso" strategy)" = "$STRATEGY" ] || fail "strategy $(field "$iso" strategy) in health"
 grep -q '{"id":2,"state":"ISOLATED"' <<<"$iso" || fail "channel 2 not ISOLATED in health: $iso"
+# the fault estimate in health: parity_glr estimates one (a 0.1 deg/s step in channel_id 2
+# from epoch 600 = 6 s), the thesis's strategies make none
+if [ "$STRATEGY" = parity_glr ]; then
+  grep -q '"fault":{"channel":2,"class":"step"' <<<"$iso" || fail "no step estimate for channel_id 2 in health: $iso"
+  onset=$(field "$iso" onset_epoch)
+  mag=$(field "$iso" magnitude)
+  awk -v k="$onset" -v m="$mag" 'BEGIN { exit !(k >= 598 && k <= 602 && m > 0.09 && m < 0.11) }' ||
+    fail "fault estimate onset epoch $onset, size $mag (expected 600, 0.1)"
+  grep -q "fault estimate: step in channel_id 2" "$WORK/service.err" || fail "no fault-estimate line in the service log"
+else
+  grep -q '"fault":{"channel":-1,"class":"none"' <<<"$iso" || fail "a fault estimate from $STRATEGY, which makes none: $iso"
+fi
 delay=$(field "$iso" isolation_delay_s)
 awk -v d="$delay" 'BEGIN { exit !(d >= 0 && d < 2.0) }' || fail "isolation delay $delay s"
 # recovered output after the isolation: no channel 2, finite, still published

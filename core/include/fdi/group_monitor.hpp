@@ -63,6 +63,15 @@ struct GroupHealth {
   RejectCounters rejected;
   double gdop = 0.0;
   bool helper_fault = false;
+  /// The strategy's fault estimate (channel -1: none): the current fault's while detected,
+  /// then the last one (as it was at its isolation) until the next detection.
+  struct Fault {
+    int channel = -1;
+    FaultClass kind = FaultClass::none;
+    std::uint64_t onset_epoch = 0;
+    double magnitude = 0.0;     // unit of the group
+    double slope_per_s = 0.0;
+  } fault;
 };
 
 struct RecoveredEstimate {
