@@ -3,7 +3,7 @@ file(GLOB FDI_THESIS_CSV ${PROJECT_SOURCE_DIR}/tests/data/thesis/*.csv)
 list(SORT FDI_THESIS_CSV)
 fdi_embed_files(${CMAKE_CURRENT_BINARY_DIR}/thesis_tables_embedded.cpp NAMESPACE fdi::mc::embedded FILES ${FDI_THESIS_CSV})
 
-add_library(fdi_montecarlo runner.cpp csv.cpp tables.cpp ${CMAKE_CURRENT_BINARY_DIR}/thesis_tables_embedded.cpp)
+add_library(fdi_montecarlo runner.cpp csv.cpp tables.cpp compare.cpp ${CMAKE_CURRENT_BINARY_DIR}/thesis_tables_embedded.cpp)
 target_include_directories(fdi_montecarlo PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fdi_montecarlo PUBLIC fdi::core fdi::shell Threads::Threads)
 fdi_set_warnings(fdi_montecarlo)

@@ -19,6 +19,7 @@
 #include "fdi/plugin_host.hpp"
 #include "fdi/statistics.hpp"
 #include "runner.hpp"
+#include "compare.hpp"
 #include "tables.hpp"
 
 namespace fs = std::filesystem;
@@ -35,6 +36,7 @@ const char* kHelp = R"(fdi-montecarlo - Monte Carlo runs of the redundant-inerti
 Usage:
   fdi-montecarlo reproduce <table-id>|all [options]
   fdi-montecarlo run --config FILE [options]
+  fdi-montecarlo compare EXPERIMENT [EXPERIMENT...] [--out-dir DIR] [options]
   fdi-montecarlo validate FILE [FILE...]
   fdi-montecarlo list
   fdi-montecarlo reliability [--out FILE]
@@ -54,6 +56,13 @@ Commands:
               protocol false_alarm, detection (any fault mode, one swept parameter) or
               isolation (the group's isolation plugin; correct/wrong isolation rates).
               CSV to --out or stdout, a summary on stderr.
+  compare     Run isolation experiments (each: a strategy's group, a fault mode and a
+              swept magnitude) on the same seeds and put them side by side: strategy x
+              fault type x magnitude -> correct %, wrong %, mean delay, with 95 %
+              Clopper-Pearson intervals, and the fault-type estimate's accuracy. CSV to
+              --out or stdout (a Markdown table on stderr); with --out-dir DIR,
+              DIR/compare.csv, DIR/compare.md and one PNG per fault type (gnuplot).
+              Every file must have the same seed and runs, unless --seed / --runs say.
   validate    Check config files (sensor_model, group or experiment). Exit 0 when all
               are valid, 2 with 'file:line: key '...': message' on the first error.
   list        List the reproducible tables and their protocols.
@@ -68,7 +77,8 @@ Options:
   --out FILE     write the CSV here instead of stdout
   --plot FILE    (reproduce) draw ours with its interval band over the thesis's points
                  as a PNG (needs gnuplot)
-  --out-dir DIR  (reproduce all) write table_<id>.csv and table_<id>.png per table in DIR
+  --out-dir DIR  (reproduce all) write table_<id>.csv and table_<id>.png per table in DIR;
+                 (compare) compare.csv, compare.md and compare_<fault>.png in DIR
   --check        (reproduce) exit 1 if any row disagrees with the thesis and no known
                  thesis anomaly explains it
   --configs DIR  where configs/groups/*.yaml live (default: $FDI_CONFIG_DIR, then the
@@ -258,22 +268,9 @@ std::string num(const char* f, double v) {
   return std::string(b);
 }
 
-int run_isolation_experiment(const Options& o, const config::ExperimentConfig& e, const std::vector<DetectionTrial>& det,
-                             const std::vector<double>& values, long runs, std::uint64_t seed) {
-  std::vector<IsolationTrial> trials;
-  std::vector<StrategyFactory> factories;
-  const StrategyFactory factory = make_strategy_factory(e.group);
-  for (const auto& d : det) {
-    IsolationTrial t;
-    t.group = e.group;
-    t.trajectory = d.trajectory;
-    t.duration_s = d.duration_s;
-    t.fault = *d.fault;
-    trials.push_back(t);
-    factories.push_back(factory);
-  }
+int run_isolation_experiment(const Options& o, const config::ExperimentConfig& e, long runs, std::uint64_t seed) {
   mc::ProgressBar bar("experiment " + e.name);
-  const auto outcomes = mc::run_isolation_trials(trials, factories, runs, seed, o.threads, std::ref(bar));
+  const auto rows = mc::run_isolation_rows(e, runs, seed, o.threads, std::ref(bar));
   bar.finish();
   mc::CsvTable out;
   out.header = {"experiment", "strategy", "fault_type", "swept_parameter", "swept_value", "n_runs", "correct",
@@ -283,10 +280,10 @@ int run_isolation_experiment(const Options& o, const config::ExperimentConfig& e
   if (!o.quiet)
     std::fprintf(stderr, "%-14s %8s %26s %26s %10s %10s\n", "swept value", "runs", "correct % [95% CP]", "wrong % [95% CP]", "delay s",
                  "class ok %");
-  for (std::size_t j = 0; j < trials.size(); ++j) {
-    const IsolationSummary s = summarize_isolation(trials[j], outcomes[j]);
+  for (const auto& r : rows) {
+    const IsolationSummary& s = r.summary;
     const double n = static_cast<double>(s.runs);
-    const std::string sv = e.sweep_parameter.empty() ? "" : num("%g", values[j]);
+    const std::string sv = e.sweep_parameter.empty() ? "" : num("%g", r.value);
     std::string cls, cls_lo, cls_hi;  // the strategy's fault-class estimates, when it makes them
     if (s.estimated > 0) {
       const Interval ci = clopper_pearson(s.class_correct, s.estimated);
@@ -294,7 +291,7 @@ int run_isolation_experiment(const Options& o, const config::ExperimentConfig& e
       cls_lo = num("%.2f", 100.0 * ci.low);
       cls_hi = num("%.2f", 100.0 * ci.high);
     }
-    out.rows.push_back({e.name, e.group.isolation.plugin, to_string(trials[j].fault.type), e.sweep_parameter, sv,
+    out.rows.push_back({e.name, r.strategy, r.fault_type, e.sweep_parameter, sv,
                         std::to_string(s.runs), std::to_string(s.correct), num("%.2f", 100.0 * static_cast<double>(s.correct) / n),
                         num("%.2f", 100.0 * s.cp_correct.low), num("%.2f", 100.0 * s.cp_correct.high), std::to_string(s.wrong),
                         num("%.2f", 100.0 * static_cast<double>(s.wrong) / n), num("%.2f", 100.0 * s.cp_wrong.low), num("%.2f", 100.0 * s.cp_wrong.high),
@@ -308,6 +305,51 @@ int run_isolation_experiment(const Options& o, const config::ExperimentConfig& e
                    100.0 * s.cp_wrong.low, 100.0 * s.cp_wrong.high, s.correct ? num("%.4f", s.delay_s.mean()).c_str() : "", cls.c_str());
   }
   write_output(o.out, out.to_string());
+  return kExitOk;
+}
+
+int cmd_compare(const Options& o) {
+  if (o.positional.empty()) usage_error("compare needs at least one isolation experiment FILE");
+  std::vector<config::ExperimentConfig> exps;
+  for (const auto& f : o.positional) {
+    exps.push_back(config::load_experiment(f));
+    if (exps.back().protocol != config::Protocol::isolation)
+      usage_error("compare runs isolation experiments; " + f + " has another protocol");
+  }
+  // the same seeds for every strategy: the first file's (or --seed / --runs), and a file that
+  // says otherwise is an error rather than a silent override
+  const std::uint64_t seed = o.seed_given ? o.seed : exps.front().seed;
+  const long runs = o.runs_given ? o.runs : exps.front().runs;
+  for (std::size_t i = 1; i < exps.size(); ++i) {
+    if (!o.seed_given && exps[i].seed != seed)
+      usage_error(o.positional[i] + " has seed " + std::to_string(exps[i].seed) + ", " + o.positional[0] + " " +
+                  std::to_string(seed) + ": compare runs every strategy on the same seeds (give --seed to override)");
+    if (!o.runs_given && exps[i].runs != runs)
+      usage_error(o.positional[i] + " has " + std::to_string(exps[i].runs) + " runs, " + o.positional[0] + " " +
+                  std::to_string(runs) + " (give --runs to override)");
+  }
+  std::vector<mc::CompareRow> rows;
+  for (const auto& e : exps) {
+    mc::ProgressBar bar("compare " + e.name);
+    auto part = mc::run_isolation_rows(e, runs, seed, o.threads, std::ref(bar));
+    bar.finish();
+    if (!o.quiet) std::fprintf(stderr, "compare: %s (%s, %zu values) done\n", e.name.c_str(), e.group.isolation.plugin.c_str(), part.size());
+    rows.insert(rows.end(), part.begin(), part.end());
+  }
+  const std::string csv = mc::compare_csv(rows).to_string();
+  const std::string md = mc::compare_markdown(rows, runs, seed);
+  if (o.out_dir.empty()) {
+    write_output(o.out, csv);
+    if (!o.quiet) std::fputs(md.c_str(), stderr);
+    return kExitOk;
+  }
+  write_output(o.out_dir + "/compare.csv", csv);
+  write_output(o.out_dir + "/compare.md", md);
+  const auto pngs = mc::plot_compare(rows, o.out_dir);
+  if (!o.quiet) {
+    std::fputs(md.c_str(), stderr);
+    std::fprintf(stderr, "wrote %s/compare.csv, compare.md and %zu plot(s)\n", o.out_dir.c_str(), pngs.size());
+  }
   return kExitOk;
 }
 
@@ -331,7 +373,7 @@ int cmd_run(const Options& o) {
     }
     trials.push_back(std::move(t));
   }
-  if (e.protocol == config::Protocol::isolation) return run_isolation_experiment(o, e, trials, values, runs, seed);
+  if (e.protocol == config::Protocol::isolation) return run_isolation_experiment(o, e, runs, seed);
   mc::ProgressBar bar("experiment " + e.name);
   const auto outcomes = mc::run_trials(trials, runs, seed, o.threads, std::ref(bar));
   bar.finish();
@@ -396,6 +438,7 @@ int main(int argc, char** argv) {
   try {
     if (o.command == "reproduce") return cmd_reproduce(o);
     if (o.command == "run") return cmd_run(o);
+    if (o.command == "compare") return cmd_compare(o);
     if (o.command == "validate") return cmd_validate(o);
     if (o.command == "list") return cmd_list();
     if (o.command == "reliability") return cmd_reliability(o);

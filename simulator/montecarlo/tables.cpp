@@ -484,10 +484,14 @@ void plot_reproduction(const Reproduction& rep, const std::string& png_path) {
         << "', \\\n  '' using 1:2 with " << style << " lc rgb '#1060c0' title 'ours', \\\n  '" << thesis.string();
     g << "' using 1:2:3:4 with yerrorbars lc rgb '#d04010' pt 5 title '" << pts << "'\n";
   }
-  const std::string cmd = "gnuplot '" + script.string() + "' 2>&1";
+  run_gnuplot(script.string(), dir.string(), png_path);
+}
+
+void run_gnuplot(const std::string& script, const std::string& scratch_dir, const std::string& png_path) {
+  const std::string cmd = "gnuplot '" + script + "' 2>&1";
   const int rc = std::system(cmd.c_str());
   std::error_code ec;
-  fs::remove_all(dir, ec);
+  std::filesystem::remove_all(scratch_dir, ec);
   if (rc != 0) {
     throw std::runtime_error("gnuplot failed (exit " + std::to_string(WIFEXITED(rc) ? WEXITSTATUS(rc) : rc) +
                              ") while writing " + png_path + "; is the gnuplot-nox package installed?");
