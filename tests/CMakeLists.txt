@@ -33,6 +33,8 @@ add_test(NAME cli.reproduce_4_1_csv_and_plot
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/reproduce_csv_and_plot.sh $<TARGET_FILE:fdi-montecarlo>
           ${CMAKE_CURRENT_SOURCE_DIR}/data/thesis)
 set_tests_properties(cli.reproduce_4_1_csv_and_plot PROPERTIES TIMEOUT 600)
+add_test(NAME cli.compare_strategies
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/compare.sh $<TARGET_FILE:fdi-montecarlo> ${PROJECT_SOURCE_DIR}/configs)
 add_test(NAME cli.switch_strategies_by_config
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/switch_strategies.sh $<TARGET_FILE:fdi-montecarlo> ${PROJECT_SOURCE_DIR}/configs)
 

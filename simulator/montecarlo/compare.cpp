@@ -139,8 +139,10 @@ std::vector<std::string> plot_compare(const std::vector<CompareRow>& rows, const
     const fs::path script = scratch / "plot.gp";
     {
       std::ofstream g(script);
-      std::string title = key;
-      std::replace(title.begin(), title.end(), '_', ' ');
+      const bool helper = list.front()->helper_fault;
+      std::string type = list.front()->fault_type;
+      std::replace(type.begin(), type.end(), '_', ' ');
+      const std::string title = type + (helper ? " in the helper: reported, no main isolated" : " in a main sensor");
       std::string xl = xlabel;  // magnitude_deg_s -> magnitude (deg/s)
       for (const auto& [suffix, unit] : {std::pair<std::string, std::string>{"_deg_s2", " (deg/s^2)"}, {"_deg_s", " (deg/s)"}})
         if (xl.size() > suffix.size() && xl.compare(xl.size() - suffix.size(), suffix.size(), suffix) == 0) {
@@ -148,10 +150,10 @@ std::vector<std::string> plot_compare(const std::vector<CompareRow>& rows, const
           break;
         }
       std::replace(xl.begin(), xl.end(), '_', ' ');
-      g << "set terminal pngcairo size 1000,620 enhanced font 'sans,11'\nset output '" << png << "'\n";
+      g << "set terminal pngcairo size 1200,650 enhanced font 'sans,11'\nset output '" << png << "'\n";
       g << "set grid\nset key outside right top noenhanced\nset logscale x\nset format x '10^{%L}'\n";
-      g << "set title 'Isolation of a " << title << " fault: correct (solid, 95% CP band) and wrong (dashed), "
-        << list.front()->summary.runs << " runs, same seeds'\n";
+      g << "set title '" << title << " - correct % (solid, 95% CP band), wrong % (dashed); " << list.front()->summary.runs
+        << " runs, same seeds'\n";
       g << "set xlabel '" << xl << "'\nset ylabel 'isolations (%)'\nset yrange [-2:102]\n";
       g << "plot ";
       for (std::size_t i = 0; i < series.size(); ++i) {
