@@ -117,7 +117,11 @@ class ParityGlr {
     const Eigen::VectorXd p = ps_->parity(m.data());
     if (calib_count_ < calib_n_) {  // healthy calibration of the parity offset (all turn-on biases)
       calib_sum_ += p;
-      if (++calib_count_ == calib_n_) offset_ = calib_sum_ / static_cast<double>(calib_n_);
+      if (++calib_count_ == calib_n_) {
+        offset_ = calib_sum_ / static_cast<double>(calib_n_);
+        offset_var_ = 1.0 / static_cast<double>(calib_n_);  // per whitened component
+        offset_n_ = calib_n_;
+      }
       return;
     }
     const Eigen::VectorXd q = p - offset_;
@@ -138,7 +142,11 @@ class ParityGlr {
     d.fault_detected = in_fault_ ? 1 : 0;
     if (!in_fault_) {
       // healthy: the offset follows the slow bias random walks (time constant tracking_s)
-      offset_ += (p - offset_) * track_gain_;
+      // (a growing average first, as long as it is shorter than tracking_s: the calibration
+      // goes on while the group is healthy)
+      const double g = std::max(track_gain_, 1.0 / static_cast<double>(++offset_n_));
+      offset_ += (p - offset_) * g;
+      offset_var_ = (1.0 - g) * (1.0 - g) * offset_var_ + g * g;
       acc_n_ = 0;
       current_ = -1;
       count_ = 0;
@@ -157,7 +165,13 @@ class ParityGlr {
     Eigen::VectorXd stat, mag;
     const Eigen::VectorXd mean = acc_sum_ / static_cast<double>(acc_n_);
     ps_->glr(mean, stat, mag);
-    stat *= static_cast<double>(acc_n_);
+    // The mean since the onset is b s_j + (its noise, variance 1/n) - (the offset's error,
+    // variance offset_var_ per component, fixed for the whole fault): the likelihood uses
+    // both, so evidence stops growing once the offset's error dominates, instead of letting a
+    // small fault and a slightly wrong offset add up to a confident wrong isolation. The
+    // offset's error is that of the calibration's average (1/n per component), and later of the
+    // tracking's exponential average.
+    stat /= 1.0 / static_cast<double>(acc_n_) + offset_var_;
     int best = -1, second = -1;
     for (int j = 0; j < stat.size(); ++j) {
       if (best < 0 || stat(j) > stat(best)) {
@@ -220,6 +234,8 @@ class ParityGlr {
     offset_ = Eigen::VectorXd::Zero(ps_->dof());
     calib_sum_ = Eigen::VectorXd::Zero(ps_->dof());
     calib_count_ = 0;
+    offset_var_ = 0.0;
+    offset_n_ = 0;
     acc_n_ = 0;
     recent_.assign(static_cast<std::size_t>(window_), Eigen::VectorXd::Zero(ps_->dof()));
     recent_next_ = 0;
@@ -283,6 +299,8 @@ class ParityGlr {
   std::unique_ptr<fdi::ParityDetector> det_;
   double threshold_ = 0.0;
   Eigen::VectorXd offset_, calib_sum_;
+  double offset_var_ = 0.0;  // variance of the offset estimate's error, per whitened component
+  long offset_n_ = 0;        // healthy epochs averaged into the offset so far
   long calib_count_ = 0;
   Eigen::VectorXd acc_sum_;  // parity sum since detection
   long acc_n_ = 0;
