@@ -102,7 +102,28 @@ bool ParityDetector::update(const Eigen::VectorXd& p) {
   }
   mean_ = sum_ / static_cast<double>(count_);
   statistic_ = static_cast<double>(count_) * mean_.squaredNorm();  // ~ chi2(dof) when healthy
-  return full() && statistic_ > threshold_;
+  // count * |mean|^2 is chi2(dof) for any count, so the test holds before the window is full
+  // too (a fault right after the calibration is not left waiting for a window)
+  return statistic_ > threshold_;
+}
+
+void ParityOffset::reset(int dof, double memory_epochs) {
+  if (!(memory_epochs >= 1.0)) throw ModelError("parity offset: the memory must be >= 1 epoch");
+  offset_ = Eigen::VectorXd::Zero(dof);
+  gain_min_ = 1.0 / memory_epochs;
+  var_ = 0.0;
+  n_ = 0;
+}
+
+void ParityOffset::update(const Eigen::VectorXd& p) {
+  const double g = std::max(gain_min_, 1.0 / static_cast<double>(++n_));
+  offset_ += (p - offset_) * g;
+  var_ = (1.0 - g) * (1.0 - g) * var_ + g * g;  // 1/n while growing, g/(2-g) in the end
+}
+
+double ParityOffset::channel_bias(const Eigen::VectorXd& offset, const Eigen::VectorXd& s) {
+  const double s2 = s.squaredNorm();
+  return s2 > 0.0 ? s.dot(offset) / s2 : 0.0;
 }
 
 const char* to_string(FaultClass c) {

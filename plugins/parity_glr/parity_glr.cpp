@@ -64,7 +64,6 @@ class ParityGlr {
     rate_hz_ = g.sample_rate_hz;
     window_ = std::max(1, static_cast<int>(std::lround(window_s_ * rate_hz_)));
     calib_n_ = std::max(1L, std::lround(calibration_s_ * rate_hz_));
-    track_gain_ = 1.0 / (tracking_s_ * rate_hz_);
     per_test_ = fdi::per_test_probability(fa_per_hour_, rate_hz_);
     if (!(per_test_ < 0.5)) return "key 'false_alarms_per_hour': the budget is larger than one alarm every two epochs";
     last_.assign(static_cast<std::size_t>(n_main_ + 1), 0.0);
@@ -115,16 +114,11 @@ class ParityGlr {
       have_last_[u] = 1;
     }
     const Eigen::VectorXd p = ps_->parity(m.data());
-    if (calib_count_ < calib_n_) {  // healthy calibration of the parity offset (all turn-on biases)
-      calib_sum_ += p;
-      if (++calib_count_ == calib_n_) {
-        offset_ = calib_sum_ / static_cast<double>(calib_n_);
-        offset_var_ = 1.0 / static_cast<double>(calib_n_);  // per whitened component
-        offset_n_ = calib_n_;
-      }
+    if (offset_.samples() < calib_n_) {  // healthy calibration of the parity offset (all turn-on biases)
+      offset_.update(p);
       return;
     }
-    const Eigen::VectorXd q = p - offset_;
+    const Eigen::VectorXd q = p - offset_.offset();
     const bool fired = det_->update(q);
     recent_[static_cast<std::size_t>(recent_next_)] = q;  // the last window of parity, for the onset
     recent_next_ = (recent_next_ + 1) % window_;
@@ -144,9 +138,7 @@ class ParityGlr {
       // healthy: the offset follows the slow bias random walks (time constant tracking_s)
       // (a growing average first, as long as it is shorter than tracking_s: the calibration
       // goes on while the group is healthy)
-      const double g = std::max(track_gain_, 1.0 / static_cast<double>(++offset_n_));
-      offset_ += (p - offset_) * g;
-      offset_var_ = (1.0 - g) * (1.0 - g) * offset_var_ + g * g;
+      offset_.update(p);
       acc_n_ = 0;
       current_ = -1;
       count_ = 0;
@@ -166,12 +158,12 @@ class ParityGlr {
     const Eigen::VectorXd mean = acc_sum_ / static_cast<double>(acc_n_);
     ps_->glr(mean, stat, mag);
     // The mean since the onset is b s_j + (its noise, variance 1/n) - (the offset's error,
-    // variance offset_var_ per component, fixed for the whole fault): the likelihood uses
+    // variance offset_.error_variance() per component, fixed for the whole fault): the likelihood uses
     // both, so evidence stops growing once the offset's error dominates, instead of letting a
     // small fault and a slightly wrong offset add up to a confident wrong isolation. The
     // offset's error is that of the calibration's average (1/n per component), and later of the
     // tracking's exponential average.
-    stat /= 1.0 / static_cast<double>(acc_n_) + offset_var_;
+    stat /= 1.0 / static_cast<double>(acc_n_) + offset_.error_variance();
     int best = -1, second = -1;
     for (int j = 0; j < stat.size(); ++j) {
       if (best < 0 || stat(j) > stat(best)) {
@@ -231,11 +223,7 @@ class ParityGlr {
     ps_ = std::make_unique<fdi::ParitySpace>(h, sig);
     threshold_ = fdi::chi_square_threshold(ps_->dof(), per_test_);
     det_ = std::make_unique<fdi::ParityDetector>(ps_->dof(), window_, threshold_);
-    offset_ = Eigen::VectorXd::Zero(ps_->dof());
-    calib_sum_ = Eigen::VectorXd::Zero(ps_->dof());
-    calib_count_ = 0;
-    offset_var_ = 0.0;
-    offset_n_ = 0;
+    offset_.reset(ps_->dof(), tracking_s_ * rate_hz_);
     acc_n_ = 0;
     recent_.assign(static_cast<std::size_t>(window_), Eigen::VectorXd::Zero(ps_->dof()));
     recent_next_ = 0;
@@ -276,7 +264,6 @@ class ParityGlr {
   double window_s_ = 0.5;
   double calibration_s_ = 5.0;
   double tracking_s_ = 30.0;   // healthy offset tracking time constant
-  double track_gain_ = 1e-3;
   double margin_ = 13.8;       // 2 ln(1000): the best hypothesis 1000x more likely than the next
   unsigned confirm_ = 10;
   long stuck_epochs_ = 10;  // identical raw outputs in a row that make a fault 'stuck'
@@ -298,10 +285,7 @@ class ParityGlr {
   std::unique_ptr<fdi::ParitySpace> ps_;
   std::unique_ptr<fdi::ParityDetector> det_;
   double threshold_ = 0.0;
-  Eigen::VectorXd offset_, calib_sum_;
-  double offset_var_ = 0.0;  // variance of the offset estimate's error, per whitened component
-  long offset_n_ = 0;        // healthy epochs averaged into the offset so far
-  long calib_count_ = 0;
+  fdi::ParityOffset offset_;  // healthy parity offset (every bias), calibrated then tracked
   Eigen::VectorXd acc_sum_;  // parity sum since detection
   long acc_n_ = 0;
   std::vector<Eigen::VectorXd> recent_;  // ring of the last window_ parity vectors (offset removed)

@@ -2,6 +2,7 @@
 #include <cmath>
 #include <string>
 
+#include "fdi/error.hpp"
 #include "fdi/parity.hpp"
 #include "fdi/rng.hpp"
 #include "fdi/statistics.hpp"
@@ -158,4 +159,45 @@ TEST_CASE("fault estimates tell step, ramp, noise increase, spike and stuck apar
   // a short burst whose test no longer fires is a passed transient, reported as a spike
   CHECK(run([&](int k) { return k < 20 ? 3.0 * sb : 0.0; }, true).kind == FaultClass::spike);
   CHECK(std::string(to_string(FaultClass::noise_increase)) == "noise_increase");
+}
+
+// The online bias estimator: GIVEN healthy parity vectors around an offset c (every channel's
+// bias seen through the parity basis), THEN the estimate converges to c within its own error
+// (variance 1/n while it is a growing average, g/(2-g) once it is exponential), and the aux
+// sensor's bias read back from it is the one put in.
+TEST_CASE("the parity offset (bias) estimator converges, and recovers the aux sensor's bias", "[parity][bias]") {
+  const ParitySpace ps(aux_geometry(), kSigma);
+  const double aux_bias = 6.05e-4;  // deg/s: a 2.2-sigma EG-120 turn-on bias
+  Rng rng(5);
+  ParityOffset off;
+  const double memory = 3000.0;  // epochs (30 s at 100 Hz)
+  off.reset(ps.dof(), memory);
+  const Eigen::Vector3d w(0.3, -0.2, 0.1);  // any constant rate: the parity space ignores it
+  const MatrixX3 h = aux_geometry();
+  double m[5];
+  for (long n = 1; n <= 20000; ++n) {
+    for (int i = 0; i < 5; ++i) m[i] = h.row(i).dot(w) + kSigma[static_cast<std::size_t>(i)] * rng.normal() + (i == 4 ? aux_bias : 0.0);
+    off.update(ps.parity(m));
+    if (n == 500 || n == 2000) {
+      INFO("after " << n << " epochs");
+      CHECK(off.error_variance() == Approx(1.0 / static_cast<double>(n)));  // a growing average so far
+      const double b = ParityOffset::channel_bias(off.offset(), ps.signatures().col(4));
+      const double sd = std::sqrt(off.error_variance()) / ps.signatures().col(4).norm();
+      CHECK(std::abs(b - aux_bias) < 5.0 * sd);
+      CHECK(sd < aux_bias / 10.0);  // the estimate is a tenth of the bias or better
+    }
+  }
+  CHECK(off.samples() == 20000);
+  CHECK(off.error_variance() == Approx(1.0 / (2.0 * memory - 1.0)).epsilon(0.01));  // exponential
+  const double b = ParityOffset::channel_bias(off.offset(), ps.signatures().col(4));
+  CHECK(std::abs(b - aux_bias) < 5.0 * std::sqrt(off.error_variance()) / ps.signatures().col(4).norm());
+  // a main's bias is not mistaken for the aux's: the same with the bias on sensor 2
+  ParityOffset off2;
+  off2.reset(ps.dof(), memory);
+  for (long n = 1; n <= 2000; ++n) {
+    for (int i = 0; i < 5; ++i) m[i] = kSigma[static_cast<std::size_t>(i)] * rng.normal() + (i == 1 ? 3e-5 : 0.0);
+    off2.update(ps.parity(m));
+  }
+  CHECK(ParityOffset::channel_bias(off2.offset(), ps.signatures().col(1)) == Approx(3e-5).epsilon(0.1));
+  CHECK_THROWS_AS(off2.reset(2, 0.5), ModelError);
 }

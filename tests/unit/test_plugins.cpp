@@ -283,3 +283,34 @@ TEST_CASE("a large aux turn-on bias makes the thesis rule unable to isolate sens
   CHECK(run(true, bias, detected) == 3);
   CHECK(bias == 0.0);
 }
+
+// The same streams as above (aux turn-on bias 6.05e-4 deg/s = 2.2 sigma, 0.1 deg/s step in
+// sensor 4 at 6 s, after the 5 s calibration): parity_glr estimates the aux bias against the
+// mains and subtracts it, so it isolates sensor 4 where the thesis rule cannot.
+TEST_CASE("parity_glr isolates sensor 4 despite the aux turn-on bias that defeats the thesis rule", "[plugins][isolation][bias]") {
+  const std::uint64_t gs = derive_seed(10, 0, 0x51);
+  GroupModel g = group("parity_glr");
+  SensorArray mains(g.h, g.sensors, g.dt_s(), derive_seed(gs, 1));
+  FaultSpec f;
+  f.channel = 3;
+  f.onset_s = 6.0;
+  f.magnitude_deg_s = 0.1;
+  mains.add_fault(f, derive_seed(gs, 4, 0));
+  SensorArray aux = make_helper_array(g, g.dt_s(), derive_seed(gs, 2));
+  CHECK(aux.bias_deg_s()(0) == Approx(6.05e-4).epsilon(0.01));
+  FdiPipeline pipe(g, make_strategy_factory(g)());
+  Trajectory tr;
+  tr.kind = Trajectory::Kind::thesis_eq_4_1;
+  double m[4], a[1];
+  int isolated = -1;
+  long k = 0;
+  for (; k < 1000 && isolated < 0; ++k) {
+    const Eigen::Vector3d w = tr.at(static_cast<double>(k) * g.dt_s());
+    mains.sample(k, w, m);
+    aux.sample(k, w, a);
+    isolated = pipe.step(k, m, a).isolated_now;
+  }
+  CHECK(isolated == 3);
+  CHECK(k > 600);
+  CHECK(k < 630);  // within 0.3 s of the onset
+}

@@ -51,7 +51,8 @@ double per_test_probability(double false_alarms_per_hour, double tests_per_secon
 class ParityDetector {
  public:
   ParityDetector(int dof, int window, double threshold);
-  /// Streams one parity vector; true when the statistic exceeds the threshold.
+  /// Streams one parity vector; true when the statistic (over the window, or over what has
+  /// come so far while it fills) exceeds the threshold.
   bool update(const Eigen::VectorXd& p);
   double statistic() const { return statistic_; }
   double threshold() const { return threshold_; }
@@ -66,6 +67,29 @@ class ParityDetector {
   Eigen::VectorXd sum_, mean_;
   int next_ = 0, count_ = 0;
   double statistic_ = 0.0;
+};
+
+/// The parity vector's offset while healthy: every channel's bias (the aux's turn-on bias, as
+/// large as its noise, among them) seen through V diag(1/sigma), estimated online and
+/// subtracted before detection and isolation. A growing average (the calibration) that turns
+/// into an exponential one of time constant `memory_epochs`, to follow the biases' random
+/// walks; with the variance of its error per whitened component (1/n while it grows).
+class ParityOffset {
+ public:
+  void reset(int dof, double memory_epochs);
+  void update(const Eigen::VectorXd& p);  // one healthy epoch
+  long samples() const { return n_; }
+  const Eigen::VectorXd& offset() const { return offset_; }
+  double error_variance() const { return var_; }
+  /// The bias of the channel with signature s that alone would explain the offset,
+  /// s . offset / |s|^2, in the channel's unit (e.g. the aux sensor's bias against the mains).
+  static double channel_bias(const Eigen::VectorXd& offset, const Eigen::VectorXd& signature);
+
+ private:
+  Eigen::VectorXd offset_;
+  double gain_min_ = 1e-3;
+  double var_ = 0.0;
+  long n_ = 0;
 };
 
 /// What kind of fault the evidence since the onset looks like (the estimate reported in
