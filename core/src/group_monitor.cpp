@@ -167,6 +167,7 @@ const GroupHealth& GroupMonitor::health(std::int64_t now_ns) {
   h.helper_fault = o.isolation.helper_fault || (!o.isolated.empty() && o.isolated.back() == n_main_);
   int live_mains = 0;
   bool any_stale = false;
+  bool any_member_out = false;
   for (int c = 0; c < aligner_.channels(); ++c) {
     const auto u = static_cast<std::size_t>(c);
     ChannelHealth& ch = h.channels[u];
@@ -175,6 +176,11 @@ const GroupHealth& GroupMonitor::health(std::int64_t now_ns) {
     const bool is_helper = c >= n_main_;
     bool isolated = false;
     for (int i : o.isolated) isolated = isolated || i == c || (is_helper && i == n_main_);
+    // a cluster member the strategy excluded for good (its bit cleared in the mask)
+    const bool member_out = is_helper && o.isolation.members_excluded && c - n_main_ < 64 &&
+                            !((o.isolation.helper_good_mask >> (c - n_main_)) & 1U);
+    isolated = isolated || member_out;
+    if (member_out) any_member_out = true;
     const bool stale = aligner_.stale(c, now_ns);
     const bool recent_reject = last_reject_ns_[u] != 0 && now_ns - last_reject_ns_[u] <= cfg_.stale_ns;
     if (recent_reject) ch.reasons |= last_reject_reason_[u];
@@ -194,7 +200,8 @@ const GroupHealth& GroupMonitor::health(std::int64_t now_ns) {
   }
   if (live_mains < 3 || !o.ready) h.state = GroupState::stale;
   else if (o.detected) h.state = GroupState::fault_detected;
-  else if (any_stale || o.strategy_disabled || h.helper_fault || o.usable_mains < live_mains) h.state = GroupState::degraded;
+  else if (any_stale || o.strategy_disabled || h.helper_fault || any_member_out || o.usable_mains < live_mains)
+    h.state = GroupState::degraded;
   else if (!o.isolated.empty()) h.state = GroupState::isolated;
   else h.state = GroupState::nominal;
   return h;

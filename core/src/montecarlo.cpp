@@ -149,6 +149,16 @@ IsolationOutcome run_isolation_trial(const IsolationTrial& trial, IsolationStrat
       out.estimated_onset_k = o.isolation.fault_onset_k;
       out.estimated_magnitude_deg_s = o.isolation.magnitude_deg_s;
     };
+    // cluster members excluded by the strategy (their bits cleared): the faulty one is a
+    // helper report, any other a false exclusion
+    if (o.isolation.members_excluded && nh > 1) {
+      const std::uint64_t all = nh >= 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << nh) - 1;
+      std::uint64_t out_mask = ~o.isolation.helper_good_mask & all;
+      const bool faulty_out = helper_fault && ((out_mask >> (trial.fault.channel - n_main)) & 1U);
+      if (helper_fault) out_mask &= ~(std::uint64_t{1} << (trial.fault.channel - n_main));
+      out.members_falsely_excluded = out_mask != 0;
+      if (faulty_out && out.helper_k < 0) out.helper_k = k;  // (the estimate is about channels, not members)
+    }
     if (helper_fault && o.isolated_now == n_main) {
       if (out.helper_k < 0) {
         out.helper_k = k;  // reported; the run goes on to see what follows
@@ -196,6 +206,7 @@ IsolationSummary summarize_isolation(const IsolationTrial& trial, const std::vec
   for (const auto& o : outcomes) {
     ++s.runs;
     if (o.strategy_error) ++s.strategy_errors;
+    if (o.members_falsely_excluded) ++s.member_false_exclusions;
     if (trial.fault.channel >= trial.group.h.rows()) {  // helper health: reported, no main lost
       if (o.isolated >= 0) {
         ++s.wrong;

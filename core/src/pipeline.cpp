@@ -155,7 +155,8 @@ const PipelineOutput& FdiPipeline::step(long k, const double* main_raw, const do
           out_.isolated_now = c;
           out_.isolated.push_back(c);
           out_.detected = false;
-          strategy_->reset();
+          // not reset: a strategy that owns detection sees the new channel set in the epoch
+          // (no helper from now on) and keeps what it learnt (biases, cluster members)
         }
       } else if (c == n_) {
         // the helper itself was isolated: no main is dropped, isolation is over
@@ -169,7 +170,7 @@ const PipelineOutput& FdiPipeline::step(long k, const double* main_raw, const do
         out_.isolated_now = c;
         out_.isolated.push_back(c);
         out_.detected = false;
-        strategy_->reset();
+        if (!owned) strategy_->reset();  // an owning strategy sees the channel set in main_active
         rebuild();
         out_.estimate_deg_s = estimator_ * Eigen::Map<const Eigen::VectorXd>(main_f_.data(), n_);
       }

@@ -27,6 +27,114 @@
 
 namespace {
 
+/// Health of the members of a cluster helper (n_helper > 1): each member against the mean of
+/// the others, with its own bias (relative to the cluster, calibrated and tracked like the
+/// parity offset), tested over the window with a chi-square(1) threshold from the same
+/// false-alarm budget shared by the members; a member that fails for confirm_epochs in a row
+/// is excluded for good. The cluster's value is the mean of the good members, each corrected
+/// by its bias, so that it keeps the all-member mean's bias and the parity offset stays valid.
+class ClusterMembers {
+ public:
+  void reset(int n, double sigma, int window, double memory_epochs, double threshold, unsigned confirm) {
+    n_ = n;
+    sigma_ = sigma;
+    window_ = window;
+    threshold_ = threshold;
+    confirm_ = confirm;
+    good_.assign(static_cast<std::size_t>(n), 1);
+    bias_.reset(n, memory_epochs);
+    ring_.assign(static_cast<std::size_t>(n * window), 0.0);
+    sum_.assign(static_cast<std::size_t>(n), 0.0);
+    corrected_.assign(static_cast<std::size_t>(n), 0.0);
+    target_ = Eigen::VectorXd::Zero(n);
+    restart_test();
+  }
+  int good() const {
+    int k = 0;
+    for (auto g : good_) k += g;
+    return k;
+  }
+  int accused() const { return accused_; }  // member failing its test now, -1 none
+  std::uint64_t good_mask() const {
+    std::uint64_t m = 0;
+    for (int i = 0; i < n_ && i < 64; ++i)
+      if (good_[static_cast<std::size_t>(i)]) m |= std::uint64_t{1} << i;
+    return m;
+  }
+  /// One epoch of member values: returns the cluster's value (mean of the good members,
+  /// bias-corrected); `calibrating` while the group's offset calibrates, `healthy` while no
+  /// fault is detected (the biases are tracked then). Sets `excluded` to a member excluded
+  /// this epoch, or -1.
+  double update(const double* x, bool calibrating, bool healthy, int& excluded) {
+    excluded = -1;
+    const int ng = good();
+    double total = 0.0;
+    for (int i = 0; i < n_; ++i) {
+      const auto u = static_cast<std::size_t>(i);
+      corrected_[u] = x[i] - bias_.offset()(i);
+      if (good_[u]) total += corrected_[u];
+    }
+    const double value = total / static_cast<double>(ng);
+    if (ng < 3) return value;  // two members cannot tell which one is wrong
+    // residual of each good member against the mean of the others (variance sigma^2 (1 + 1/(ng-1)))
+    double best = 0.0;
+    int best_i = -1;
+    const double var = sigma_ * sigma_ * (1.0 + 1.0 / static_cast<double>(ng - 1));
+    count_ = std::min(count_ + 1, window_);
+    for (int i = 0; i < n_; ++i) {
+      const auto u = static_cast<std::size_t>(i);
+      if (!good_[u]) {
+        target_(i) = bias_.offset()(i);  // frozen
+        continue;
+      }
+      const double others = (total - corrected_[u]) / static_cast<double>(ng - 1);
+      const double r = corrected_[u] - others;
+      target_(i) = bias_.offset()(i) + r;  // the member's bias that would make r zero
+      double& slot = ring_[u * static_cast<std::size_t>(window_) + static_cast<std::size_t>(next_)];
+      sum_[u] += r - slot;
+      slot = r;
+      const double t = sum_[u] * sum_[u] / (static_cast<double>(count_) * var);  // ~ chi2(1) when healthy
+      if (t > best) {
+        best = t;
+        best_i = i;
+      }
+    }
+    next_ = (next_ + 1) % window_;
+    if (calibrating || (healthy && best <= threshold_)) bias_.update(target_);
+    if (calibrating) return value;
+    const int acc = best > threshold_ ? best_i : -1;
+    if (acc < 0 || acc != accused_) confirmations_ = 0;
+    accused_ = acc;
+    if (acc >= 0 && ++confirmations_ >= confirm_) {
+      good_[static_cast<std::size_t>(acc)] = 0;
+      excluded = acc;
+      restart_test();
+    }
+    return value;
+  }
+
+ private:
+  void restart_test() {
+    std::fill(ring_.begin(), ring_.end(), 0.0);
+    std::fill(sum_.begin(), sum_.end(), 0.0);
+    next_ = 0;
+    count_ = 0;
+    accused_ = -1;
+    confirmations_ = 0;
+  }
+  int n_ = 0, window_ = 1;
+  double sigma_ = 1.0, threshold_ = 1.0;
+  unsigned confirm_ = 1;
+  std::vector<std::uint8_t> good_;
+  fdi::ParityOffset bias_;            // per member, relative to the cluster (the same estimator)
+  std::vector<double> ring_, sum_;    // residuals over the window, per member
+  std::vector<double> corrected_;
+  Eigen::VectorXd target_;
+  int next_ = 0, count_ = 0;
+  int accused_ = -1;
+  unsigned confirmations_ = 0;
+};
+
 class ParityGlr {
  public:
   std::string initialize(const fdi_group_info& g) {
@@ -58,7 +166,8 @@ class ParityGlr {
       if (!(s > 0)) return "every main sensor needs a noise sigma > 0 (the whitening divides by it)";
     if (n_helper_ > 0) {
       axis_ = Eigen::Vector3d(g.helper_axis[0], g.helper_axis[1], g.helper_axis[2]);
-      sigma_helper_ = g.helper_noise_sigma_deg_s / std::sqrt(static_cast<double>(n_helper_));  // mean of members
+      sigma_member_ = g.helper_noise_sigma_deg_s;
+      sigma_helper_ = sigma_member_ / std::sqrt(static_cast<double>(n_helper_));  // mean of members
       if (!(sigma_helper_ > 0)) return "the helper needs a noise sigma > 0";
     }
     rate_hz_ = g.sample_rate_hz;
@@ -66,6 +175,8 @@ class ParityGlr {
     calib_n_ = std::max(1L, std::lround(calibration_s_ * rate_hz_));
     per_test_ = fdi::per_test_probability(fa_per_hour_, rate_hz_);
     if (!(per_test_ < 0.5)) return "key 'false_alarms_per_hour': the budget is larger than one alarm every two epochs";
+    if (n_helper_ > 1)  // the members share the budget (one test each per epoch)
+      member_threshold_ = fdi::chi_square_threshold(1, per_test_ / n_helper_);
     last_.assign(static_cast<std::size_t>(n_main_ + 1), 0.0);
     have_last_.assign(static_cast<std::size_t>(n_main_ + 1), 0);
     repeats_.assign(static_cast<std::size_t>(n_main_ + 1), 0);
@@ -74,6 +185,9 @@ class ParityGlr {
   }
 
   void reset() {
+    if (n_helper_ > 1)
+      members_.reset(n_helper_, sigma_member_, window_, tracking_s_ * rate_hz_, member_threshold_, confirm_);
+    sigma_helper_ = n_helper_ > 0 ? sigma_member_ / std::sqrt(static_cast<double>(n_helper_)) : 0.0;
     ps_.reset();
     det_.reset();
     built_.clear();
@@ -99,10 +213,14 @@ class ParityGlr {
     m.clear();
     for (int i = 0; i < n_main_; ++i)
       if (e.main_active[i]) m.push_back(mains[i]);
-    if (helper) {
-      double sum = 0;
-      for (int i = 0; i < n_helper_; ++i) sum += helpers[i];
-      m.push_back(sum / n_helper_);
+    int excluded = -1;
+    if (helper && n_helper_ > 1) {
+      m.push_back(members_.update(helpers, offset_.samples() < calib_n_, !in_fault_, excluded));
+      d.helper_value_deg_s = m.back();
+      d.helper_good_mask = members_.good_mask();
+      d.flags |= FDI_DECISION_MEMBERS_EXCLUDED;
+    } else if (helper) {
+      m.push_back(helpers[0]);
       d.helper_value_deg_s = m.back();
     }
     // raw outputs that stop changing (a stuck sensor; white noise never repeats exactly)
@@ -113,6 +231,7 @@ class ParityGlr {
       last_[u] = m[i];
       have_last_[u] = 1;
     }
+    if (excluded >= 0) rebase_helper();  // the cluster's noise changed: new whitening, same biases
     const Eigen::VectorXd p = ps_->parity(m.data());
     if (offset_.samples() < calib_n_) {  // healthy calibration of the parity offset (all turn-on biases)
       offset_.update(p);
@@ -193,16 +312,32 @@ class ParityGlr {
       d.fault_magnitude_deg_s = est.magnitude;
       d.fault_slope_deg_s2 = est.slope_per_s;
     }
-    if (acc >= 0 && count_ >= confirm_) {
+    // a cluster whose member is failing its own test is not isolated as a whole: that member
+    // is about to be excluded, and the cluster kept
+    const bool member_pending = acc == n_main_ && n_helper_ > 1 && members_.accused() >= 0;
+    if (acc >= 0 && count_ >= confirm_ && !member_pending) {
       d.isolated = acc;
       if (acc == n_main_) d.flags |= FDI_DECISION_HELPER_FAULT;
     }
   }
 
  private:
+  // The parity space of the channels in `key` (and the current helper sigma). A calibrated
+  // offset is carried over rather than calibrated again: the biases are the same, only the
+  // channel set (an isolation, the helper lost) or the helper's noise (a cluster member
+  // excluded) changed, so the minimum-norm bias vector that explains the old offset is seen
+  // through the new space (any H x part it lacks is invisible to both). The fault test starts
+  // afresh: its window was in the old space.
   void build(const std::vector<std::uint8_t>& key) {
+    const std::unique_ptr<fdi::ParitySpace> old = std::move(ps_);
+    const std::vector<int> old_chan = chan_;
+    bool carry = old && offset_.samples() >= calib_n_;
+    Eigen::VectorXd beta;
+    if (carry) {
+      const Eigen::MatrixXd& s_old = old->signatures();  // p = S m
+      beta = s_old.transpose() * (s_old * s_old.transpose()).ldlt().solve(offset_.offset());
+    }
     built_ = key;
-    ps_.reset();
     chan_.clear();
     std::vector<double> sig;
     std::vector<Eigen::RowVector3d> rows;
@@ -223,7 +358,14 @@ class ParityGlr {
     ps_ = std::make_unique<fdi::ParitySpace>(h, sig);
     threshold_ = fdi::chi_square_threshold(ps_->dof(), per_test_);
     det_ = std::make_unique<fdi::ParityDetector>(ps_->dof(), window_, threshold_);
-    offset_.reset(ps_->dof(), tracking_s_ * rate_hz_);
+    Eigen::VectorXd b(static_cast<Eigen::Index>(chan_.size()));
+    for (std::size_t r = 0; carry && r < chan_.size(); ++r) {
+      const auto it = std::find(old_chan.begin(), old_chan.end(), chan_[r]);
+      if (it == old_chan.end()) carry = false;
+      else b(static_cast<Eigen::Index>(r)) = beta(static_cast<Eigen::Index>(it - old_chan.begin()));
+    }
+    if (carry) offset_.rebase(ps_->signatures() * b);
+    else offset_.reset(ps_->dof(), tracking_s_ * rate_hz_);
     acc_n_ = 0;
     recent_.assign(static_cast<std::size_t>(window_), Eigen::VectorXd::Zero(ps_->dof()));
     recent_next_ = 0;
@@ -232,6 +374,12 @@ class ParityGlr {
     quiet_ = 0;
     current_ = -1;
     count_ = 0;
+  }
+
+  // A member left the cluster: its mean is noisier (sigma / sqrt(good members)).
+  void rebase_helper() {
+    sigma_helper_ = sigma_member_ / std::sqrt(static_cast<double>(members_.good()));
+    build(built_);
   }
 
   // Onset of a detected fault: the start of the suffix of the last window whose mean is the
@@ -272,7 +420,10 @@ class ParityGlr {
   fdi::MatrixX3 h_main_;
   Eigen::Vector3d axis_ = Eigen::Vector3d::Zero();
   std::vector<double> sigma_main_;
-  double sigma_helper_ = 0.0;
+  double sigma_helper_ = 0.0;   // of the helper value (the mean of the good members)
+  double sigma_member_ = 0.0;   // of one helper sensor
+  double member_threshold_ = 0.0;
+  ClusterMembers members_;
   double rate_hz_ = 100.0;
   int window_ = 50;
   long calib_n_ = 500;

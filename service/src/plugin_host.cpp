@@ -187,6 +187,7 @@ bool PluginStrategy::evaluate(const IsolationEpoch& e, IsolationOutput& out, std
   out.helper_good_mask = d.helper_good_mask;
   out.helper_value_deg_s = d.helper_value_deg_s;
   out.helper_fault = (d.flags & FDI_DECISION_HELPER_FAULT) != 0;
+  out.members_excluded = (d.flags & FDI_DECISION_MEMBERS_EXCLUDED) != 0;
   out.fault_detected = d.fault_detected != 0;
   out.statistic = d.detection_statistic;
   out.threshold = d.detection_threshold;

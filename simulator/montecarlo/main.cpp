@@ -276,7 +276,8 @@ int run_isolation_experiment(const Options& o, const config::ExperimentConfig& e
   out.header = {"experiment", "strategy", "fault_type", "swept_parameter", "swept_value", "n_runs", "correct",
                 "correct_isolation_pct", "cp_low_pct", "cp_high_pct", "wrong", "wrong_isolation_pct", "wrong_cp_low_pct",
                 "wrong_cp_high_pct", "mean_delay_s", "std_delay_s", "mean_magnitude_at_isolation_deg_s", "strategy_errors",
-                "estimated_class_correct_pct", "class_cp_low_pct", "class_cp_high_pct", "mean_onset_error_s"};
+                "estimated_class_correct_pct", "class_cp_low_pct", "class_cp_high_pct", "mean_onset_error_s",
+                "member_false_exclusion_runs"};
   if (!o.quiet)
     std::fprintf(stderr, "%-14s %8s %26s %26s %10s %10s\n", "swept value", "runs", "correct % [95% CP]", "wrong % [95% CP]", "delay s",
                  "class ok %");
@@ -298,7 +299,10 @@ int run_isolation_experiment(const Options& o, const config::ExperimentConfig& e
                         s.correct ? num("%.5f", s.delay_s.mean()) : "", s.correct > 1 ? num("%.5f", s.delay_s.stddev()) : "",
                         s.magnitude_at_isolation_deg_s.count() ? num("%.5f", s.magnitude_at_isolation_deg_s.mean()) : "",
                         std::to_string(s.strategy_errors), cls, cls_lo, cls_hi,
-                        s.onset_error_s.count() ? num("%.5f", s.onset_error_s.mean()) : ""});
+                        s.onset_error_s.count() ? num("%.5f", s.onset_error_s.mean()) : "",
+                        std::to_string(s.member_false_exclusions)});
+    if (!o.quiet && s.member_false_exclusions > 0)
+      std::fprintf(stderr, "  (%ld run(s) excluded a healthy cluster member)\n", s.member_false_exclusions);
     if (!o.quiet)
       std::fprintf(stderr, "%-14s %8ld %8.2f [%6.2f, %6.2f] %8.2f [%6.2f, %6.2f] %10s %10s\n", sv.empty() ? "-" : sv.c_str(), s.runs,
                    100.0 * static_cast<double>(s.correct) / n, 100.0 * s.cp_correct.low, 100.0 * s.cp_correct.high, 100.0 * static_cast<double>(s.wrong) / n,

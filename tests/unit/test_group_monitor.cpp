@@ -218,3 +218,38 @@ TEST_CASE("silent channels turn STALE, never block, and a restarted source bring
   CHECK(out.back().input_epoch == 99);
   CHECK(out.back().used_mask == 0x1F);
 }
+
+// GIVEN the 4 mains + 12-member cluster with parity_glr behind the monitor, WHEN member 3 steps
+// by 0.25 deg/s at 8 s, THEN health shows that member ISOLATED (reason helper_fault), the other
+// members and the mains OK, the group DEGRADED (a helper lost), and no main isolated.
+TEST_CASE("health reports a cluster member excluded by the strategy", "[monitor][cluster]") {
+  const GroupModel g = group("parity_glr_cluster");
+  GroupMonitor m("gyro", g, make_strategy_factory(g)(), aligner());
+  Source src(g, 31);
+  FaultSpec f;
+  f.channel = 2;
+  f.onset_s = 8.0;
+  f.magnitude_deg_s = 0.25;
+  src.helpers.add_fault(f, 32);
+  std::vector<RecoveredEstimate> out;
+  std::int64_t t = 1000 * ms;
+  for (long k = 0; k < 1000; ++k, t += 10 * ms) {
+    const auto& v = src.at(k, kTruth);
+    for (int c = 0; c < 16; ++c) m.on_sample(c, static_cast<std::uint64_t>(k), v[static_cast<std::size_t>(c)], t, t);
+    m.process(t, out);
+    if (k == 790) REQUIRE(m.health(t).state == GroupState::nominal);  // before the fault
+  }
+  const GroupHealth& h = m.health(t);
+  CHECK(h.state == GroupState::degraded);
+  CHECK(h.isolated_channels.empty());
+  for (int c = 0; c < 16; ++c) {
+    INFO("channel " << c);
+    const auto& ch = h.channels[static_cast<std::size_t>(c)];
+    if (c == 4 + 2) {
+      CHECK(ch.state == ChannelState::isolated);
+      CHECK((ch.reasons & reason::helper_fault) != 0);
+    } else {
+      CHECK(ch.state == ChannelState::ok);
+    }
+  }
+}

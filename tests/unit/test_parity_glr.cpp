@@ -146,3 +146,56 @@ TEST_CASE("Monte Carlo helper-fault trials: the aux reported, no main isolated",
   CHECK(s.correct == 4);
   CHECK(s.wrong == 1);
 }
+
+// Cluster member health: GIVEN the 4 mains + 12-member cluster with parity_glr, WHEN member 3
+// steps by 0.25 deg/s at 20 s and main sensor 2 by 0.05 deg/s at 30 s, THEN member 3 alone is
+// excluded (and reported in the mask), no main is isolated for it, and the cluster, now 11
+// members, still isolates sensor 2; WHEN sensor 4 then steps at 31 s, THEN it is detected at
+// once (the calibrated biases are carried over the isolation, not calibrated again for 5 s).
+TEST_CASE("parity_glr excludes a faulty cluster member and keeps isolating with the rest", "[parity][plugins][cluster]") {
+  const GroupModel g = config::load_group(std::string(FDI_SOURCE_DIR) + "/configs/groups/parity_glr_cluster.yaml");
+  REQUIRE(g.helper_count == 12);
+  SensorArray mains(g.h, g.sensors, g.dt_s(), 21);
+  SensorArray cluster = make_helper_array(g, g.dt_s(), 22);
+  FaultSpec member;
+  member.channel = 2;
+  member.onset_s = 20.0;
+  member.magnitude_deg_s = 0.25;
+  cluster.add_fault(member, 23);
+  FaultSpec main;
+  main.channel = 1;
+  main.onset_s = 30.0;
+  main.magnitude_deg_s = 0.05;
+  mains.add_fault(main, 24);
+  FaultSpec second = main;
+  second.channel = 3;
+  second.onset_s = 31.0;
+  mains.add_fault(second, 25);
+  FdiPipeline pipe(g, make_strategy_factory(g)());
+  double m[4], c[12];
+  long excluded_at = -1, isolated_at = -1, second_alarm = -1;
+  int isolated = -1;
+  std::uint64_t mask = 0;
+  for (long k = 0; k < 4000; ++k) {
+    mains.sample(k, Eigen::Vector3d::Zero(), m);
+    cluster.sample(k, Eigen::Vector3d::Zero(), c);
+    const auto& o = pipe.step(k, m, c);
+    if (!o.ready) continue;
+    CHECK(o.isolation.members_excluded);
+    mask = o.isolation.helper_good_mask;
+    if (excluded_at < 0 && mask != 0xFFFu) excluded_at = k;
+    if (o.isolated_now >= 0 && isolated < 0) {
+      isolated = o.isolated_now;
+      isolated_at = k;
+    }
+    if (k >= 3100 && o.alarm && second_alarm < 0) second_alarm = k;
+  }
+  CHECK(mask == (0xFFFu & ~(1u << 2)));  // member 3 out, the other 11 in
+  CHECK(excluded_at >= 2000);
+  CHECK(excluded_at < 2100);   // within 1 s (0.26 s on average over 300 runs; docs/parity.md)
+  CHECK(isolated == 1);        // sensor 2, not the helper
+  CHECK(isolated_at >= 3000);
+  CHECK(isolated_at < 3100);
+  CHECK(second_alarm >= 3100);
+  CHECK(second_alarm < 3200);  // within 1 s (the cluster alone checks 3 mains now); not 5 s of calibration
+}

@@ -34,6 +34,7 @@ struct IsolationOutput {
   std::uint64_t helper_good_mask = 0;
   double helper_value_deg_s = 0.0;
   bool helper_fault = false;
+  bool members_excluded = false;  // helper_good_mask is the set of members still in use
   // Strategies that own detection (owns_detection()) report it here every epoch.
   bool fault_detected = false;
   double statistic = 0.0;   // the strategy's own test statistic (e.g. chi-square)

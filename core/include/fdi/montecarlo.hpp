@@ -108,6 +108,8 @@ struct IsolationOutcome {
   long isolate_k = -1;   // first isolation (any time)
   int isolated = -1;     // channel isolated (group.h.rows() = the helper)
   long helper_k = -1;    // helper-fault trials: first epoch the helper was reported faulty
+                         // (isolated as one channel, or the faulty cluster member excluded)
+  bool members_falsely_excluded = false;  // a healthy cluster member was excluded
   // the strategy's fault estimate at that isolation (or helper report), if it makes one
   FaultClass estimated_class = FaultClass::none;
   long estimated_onset_k = -1;
@@ -123,6 +125,7 @@ struct IsolationSummary {
   long correct = 0;
   long wrong = 0;            // a healthy main or the helper isolated (helper faults: any main)
   long strategy_errors = 0;
+  long member_false_exclusions = 0;  // runs in which a healthy cluster member was excluded
   Interval cp_correct{0, 0};
   Interval cp_wrong{0, 0};
   RunningStats delay_s;      // over correct isolations

@@ -25,7 +25,7 @@ class ParitySpace {
   int channels() const { return static_cast<int>(sigma_.size()); }
   int dof() const { return channels() - 3; }
   const Eigen::MatrixXd& basis() const { return v_; }            // V, (n-3) x n
-  const Eigen::MatrixXd& signatures() const { return s_; }       // s_j as columns, (n-3) x n
+  const Eigen::MatrixXd& signatures() const { return s_; }       // s_j as columns, (n-3) x n: p = S m
   /// p = V diag(1/sigma) m for the n measurements m.
   Eigen::VectorXd parity(const double* m) const;
   /// Per channel: the GLR statistic of "fault in channel j" and the estimated fault size.
@@ -78,6 +78,9 @@ class ParityOffset {
  public:
   void reset(int dof, double memory_epochs);
   void update(const Eigen::VectorXd& p);  // one healthy epoch
+  /// The same biases seen through a new parity basis (the whitening changed): the offset is
+  /// replaced, its history (count, error variance) kept.
+  void rebase(const Eigen::VectorXd& offset) { offset_ = offset; }
   long samples() const { return n_; }
   const Eigen::VectorXd& offset() const { return offset_; }
   double error_variance() const { return var_; }

@@ -67,6 +67,9 @@ typedef struct fdi_epoch {
 } fdi_epoch;
 
 #define FDI_DECISION_HELPER_FAULT 0x1u /* the strategy believes the helper itself is faulty */
+/* helper_good_mask lists the cluster members the strategy still uses; a member whose bit is
+ * clear was found faulty and excluded for good (without it, the mask is per-epoch validation) */
+#define FDI_DECISION_MEMBERS_EXCLUDED 0x2u
 
 /* The strategy's answer for one epoch. Channel numbers: 0 .. n_main-1 are mains, n_main is
  * the helper (aux sensor or cluster). */
