@@ -147,15 +147,19 @@ double mc_channel_samples_per_s(int n, int threads, long runs, double duration_s
 /// Per-epoch cost of the whole pipeline of a group config (filters on every main and helper
 /// channel, detection, and the strategy evaluating every epoch because a fault is detected
 /// but too small to isolate). strategy=false: the same pipeline without isolation (baseline).
-double ns_per_epoch_pipeline(const GroupModel& g, bool strategy, long epochs) {
+/// Default fault: a 2e-4 deg/s step in sensor 1 from the start (detected at tau = 4e-5, below
+/// every thesis strategy's phi: their isolation runs every epoch and never commits).
+/// fault_share: if given, the share of epochs spent with a fault detected.
+double ns_per_epoch_pipeline(const GroupModel& g, bool strategy, long epochs, int channel = 0, double magnitude = 2e-4,
+                             double onset_s = 0.0, double* fault_share = nullptr) {
   const int n = static_cast<int>(g.h.rows());
   const int nh = g.helper_count;
   SensorArray mains(g.h, g.sensors, g.dt_s(), 5);
   FaultSpec f;
-  f.channel = 0;
-  f.onset_s = 0.0;
-  f.magnitude_deg_s = 2e-4;  // detected at tau = 4e-5, below every strategy's phi
-  mains.add_fault(f, 5);
+  f.channel = channel;
+  f.onset_s = onset_s;
+  f.magnitude_deg_s = magnitude;
+  if (magnitude > 0.0) mains.add_fault(f, 5);
   SensorArray helpers = make_helper_array(g, g.dt_s(), 6);
   std::vector<double> raw(static_cast<std::size_t>(n * epochs)), hraw(static_cast<std::size_t>(nh * epochs));
   for (long k = 0; k < epochs; ++k) {
@@ -165,13 +169,15 @@ double ns_per_epoch_pipeline(const GroupModel& g, bool strategy, long epochs) {
   auto strat = strategy ? make_strategy_factory(g)() : nullptr;
   const bool owns = strat && strat->owns_detection();  // runs every epoch, healthy or not
   FdiPipeline pipe(g, std::move(strat));
-  long isolations = 0;
+  long isolations = 0, detected = 0;
   const double t0 = now_s();
   for (long k = 0; k < epochs; ++k) {
     const auto& o = pipe.step(k, &raw[static_cast<std::size_t>(k * n)], hraw.data() + k * nh);
     isolations += o.isolated_now >= 0;
+    detected += o.detected;
   }
   const double dt = now_s() - t0;
+  if (fault_share) *fault_share = static_cast<double>(detected) / static_cast<double>(epochs);
   if (strategy && !owns && (!pipe.output().detected || isolations > 0)) std::fprintf(stderr, "warning: isolation was not active all the time\n");
   g_sink = g_sink + static_cast<double>(isolations) + pipe.output().statistic_deg_s;
   return dt / static_cast<double>(epochs) * 1e9;
@@ -220,7 +226,7 @@ int main(int argc, char** argv) {
   }
 
   std::printf("\n%-44s %14s %14s %8s\n", "per-epoch cost with isolation active", "pipeline", "no strategy", "added");
-  for (const char* name : {"aux_sensor", "five_principal", "knn_cluster", "parity_glr"}) {
+  for (const char* name : {"aux_sensor", "five_principal", "knn_cluster"}) {
     const GroupModel g = config::load_group(std::string(FDI_SOURCE_CONFIG_DIR) + "/groups/" + name + ".yaml");
     std::vector<double> with, without;
     for (int r = 0; r < reps; ++r) {
@@ -230,6 +236,25 @@ int main(int argc, char** argv) {
     std::printf("%-44s %11.1f ns %11.1f ns %5.1f ns\n", (std::string(name) + " (" + std::to_string(g.h.rows()) + " mains, " +
                                                        std::to_string(g.helper_count) + " helpers)").c_str(),
                 median(with), median(without), median(with) - median(without));
+  }
+  // parity_glr runs on every epoch (it owns detection): healthy, and in a fault state that
+  // lasts (a step in sensor 2 from 10 s, after the calibration, detected but too small to
+  // commit: the GLR and the fault estimate run every epoch; 'fault' = share of epochs detected)
+  std::printf("%-44s %14s %14s %8s %6s\n", "", "", "", "", "fault");
+  for (const char* name : {"parity_glr", "parity_glr_cluster"}) {
+    const GroupModel g = config::load_group(std::string(FDI_SOURCE_CONFIG_DIR) + "/groups/" + name + ".yaml");
+    const double small = g.helper_count > 1 ? 2e-3 : 3e-5;
+    for (const double mag : {0.0, small}) {
+      std::vector<double> with, without;
+      double share = 0.0;
+      for (int r = 0; r < reps; ++r) {
+        with.push_back(ns_per_epoch_pipeline(g, true, 100000, 1, mag, 10.0, &share));
+        without.push_back(ns_per_epoch_pipeline(g, false, 100000, 1, mag, 10.0));
+      }
+      std::printf("%-44s %11.1f ns %11.1f ns %5.1f ns %5.0f%%\n",
+                  (std::string(name) + (mag > 0 ? ", in a fault" : ", healthy") + " (" + std::to_string(g.helper_count) + " helpers)").c_str(),
+                  median(with), median(without), median(with) - median(without), 100.0 * share);
+    }
   }
   return 0;
 }
