@@ -207,6 +207,7 @@ IsolationSummary summarize_isolation(const IsolationTrial& trial, const std::vec
     ++s.runs;
     if (o.strategy_error) ++s.strategy_errors;
     if (o.members_falsely_excluded) ++s.member_false_exclusions;
+    if (o.detect_k >= 0 && o.detect_k < o.onset_k) ++s.false_alarm_runs;
     if (trial.fault.channel >= trial.group.h.rows()) {  // helper health: reported, no main lost
       if (o.isolated >= 0) {
         ++s.wrong;
@@ -231,6 +232,7 @@ IsolationSummary summarize_isolation(const IsolationTrial& trial, const std::vec
   if (s.runs > 0) {
     s.cp_correct = clopper_pearson(s.correct, s.runs);
     s.cp_wrong = clopper_pearson(s.wrong, s.runs);
+    s.cp_false_alarm = clopper_pearson(s.false_alarm_runs, s.runs);
   }
   return s;
 }

@@ -71,7 +71,7 @@ CsvTable compare_csv(const std::vector<CompareRow>& rows) {
   t.header = {"experiment", "strategy", "group", "fault_type", "fault_channel", "target", "swept_parameter", "swept_value",
               "n_runs", "correct", "correct_pct", "cp_low_pct", "cp_high_pct", "wrong", "wrong_pct", "wrong_cp_low_pct",
               "wrong_cp_high_pct", "mean_delay_s", "std_delay_s", "estimated_class_correct_pct", "mean_onset_error_s",
-              "member_false_exclusion_runs"};
+              "member_false_exclusion_runs", "false_alarm_runs"};
   for (const auto& r : rows) {
     const auto& s = r.summary;
     t.rows.push_back({r.experiment, r.strategy, r.group, r.fault_type, std::to_string(r.channel),
@@ -83,7 +83,7 @@ CsvTable compare_csv(const std::vector<CompareRow>& rows) {
                       s.correct > 1 ? num("%.4f", s.delay_s.stddev()) : "",
                       s.estimated ? num("%.2f", pct(s.class_correct, s.estimated)) : "",
                       s.onset_error_s.count() ? num("%.4f", s.onset_error_s.mean()) : "",
-                      std::to_string(s.member_false_exclusions)});
+                      std::to_string(s.member_false_exclusions), std::to_string(s.false_alarm_runs)});
   }
   return t;
 }

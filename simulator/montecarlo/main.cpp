@@ -277,7 +277,7 @@ int run_isolation_experiment(const Options& o, const config::ExperimentConfig& e
                 "correct_isolation_pct", "cp_low_pct", "cp_high_pct", "wrong", "wrong_isolation_pct", "wrong_cp_low_pct",
                 "wrong_cp_high_pct", "mean_delay_s", "std_delay_s", "mean_magnitude_at_isolation_deg_s", "strategy_errors",
                 "estimated_class_correct_pct", "class_cp_low_pct", "class_cp_high_pct", "mean_onset_error_s",
-                "member_false_exclusion_runs"};
+                "member_false_exclusion_runs", "false_alarm_runs", "false_alarm_cp_low_pct", "false_alarm_cp_high_pct"};
   if (!o.quiet)
     std::fprintf(stderr, "%-14s %8s %26s %26s %10s %10s\n", "swept value", "runs", "correct % [95% CP]", "wrong % [95% CP]", "delay s",
                  "class ok %");
@@ -300,7 +300,10 @@ int run_isolation_experiment(const Options& o, const config::ExperimentConfig& e
                         s.magnitude_at_isolation_deg_s.count() ? num("%.5f", s.magnitude_at_isolation_deg_s.mean()) : "",
                         std::to_string(s.strategy_errors), cls, cls_lo, cls_hi,
                         s.onset_error_s.count() ? num("%.5f", s.onset_error_s.mean()) : "",
-                        std::to_string(s.member_false_exclusions)});
+                        std::to_string(s.member_false_exclusions), std::to_string(s.false_alarm_runs),
+                        num("%.2f", 100.0 * s.cp_false_alarm.low), num("%.2f", 100.0 * s.cp_false_alarm.high)});
+    if (!o.quiet && s.false_alarm_runs > 0)
+      std::fprintf(stderr, "  (%ld run(s) raised an alarm before the onset)\n", s.false_alarm_runs);
     if (!o.quiet && s.member_false_exclusions > 0)
       std::fprintf(stderr, "  (%ld run(s) excluded a healthy cluster member)\n", s.member_false_exclusions);
     if (!o.quiet)

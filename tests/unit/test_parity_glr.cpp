@@ -140,11 +140,15 @@ TEST_CASE("Monte Carlo helper-fault trials: the aux reported, no main isolated",
   IsolationSummary s = summarize_isolation(t, outs);
   CHECK(s.correct == 5);
   CHECK(s.wrong == 0);
+  CHECK(s.false_alarm_runs == 0);
   outs[0].isolated = 2;  // had a main been isolated after the report
   outs[0].isolate_k = 3000;
+  outs[1].detect_k = 100;  // had an alarm come before the onset
   s = summarize_isolation(t, outs);
   CHECK(s.correct == 4);
   CHECK(s.wrong == 1);
+  CHECK(s.false_alarm_runs == 1);
+  CHECK(s.cp_false_alarm.low > 0.0);
 }
 
 // Cluster member health: GIVEN the 4 mains + 12-member cluster with parity_glr, WHEN member 3

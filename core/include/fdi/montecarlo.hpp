@@ -126,6 +126,8 @@ struct IsolationSummary {
   long wrong = 0;            // a healthy main or the helper isolated (helper faults: any main)
   long strategy_errors = 0;
   long member_false_exclusions = 0;  // runs in which a healthy cluster member was excluded
+  long false_alarm_runs = 0;         // runs with an alarm before the onset (a false alarm)
+  Interval cp_false_alarm{0, 0};
   Interval cp_correct{0, 0};
   Interval cp_wrong{0, 0};
   RunningStats delay_s;      // over correct isolations
