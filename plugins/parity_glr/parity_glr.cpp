@@ -263,8 +263,8 @@ class ParityGlr {
       count_ = 0;
       return;
     }
-    // Evidence for isolation accumulates from the detecting window on: a persistent fault's
-    // GLR gap grows with time, so mains that differ only through the noisy aux get separated.
+    // Evidence for isolation accumulates from the estimated onset on: a persistent fault's GLR
+    // gap grows with time, so mains that differ only through the noisy aux get separated.
     if (acc_n_ == 0) {
       start_evidence(static_cast<long>(e.k));
     } else {

@@ -46,6 +46,14 @@ AlignerConfig aligner() {
 
 const Eigen::Vector3d kTruth(0.5, -0.25, 1.0);  // deg/s
 
+/// Epoch k of every channel of src into the monitor at time t, then process.
+void feed(GroupMonitor& m, Source& src, long k, std::int64_t t, std::vector<RecoveredEstimate>& out) {
+  const auto& v = src.at(k, kTruth);
+  for (int c = 0; c < src.n_main + src.n_helper; ++c)
+    m.on_sample(c, static_cast<std::uint64_t>(k), v[static_cast<std::size_t>(c)], t, t);
+  m.process(t, out);
+}
+
 /// Epochs a group's filters take before their first output.
 std::size_t warmup_epochs(const GroupModel& g) {
   FdiPipeline p(g, nullptr);
@@ -150,9 +158,7 @@ TEST_CASE("a step is detected, isolated and recovered through the monitor", "[mo
   std::vector<GroupState> seen;
   std::int64_t t = 1000 * ms;
   for (long k = 0; k < 600; ++k, t += 10 * ms) {
-    const auto& v = src.at(k, kTruth);
-    for (int c = 0; c < 5; ++c) m.on_sample(c, static_cast<std::uint64_t>(k), v[static_cast<std::size_t>(c)], t, t);
-    m.process(t, out);
+    feed(m, src, k, t, out);
     if (m.changed_since_published(t) && (seen.empty() || seen.back() != m.health(t).state))
       seen.push_back(m.health(t).state);
   }
@@ -234,9 +240,7 @@ TEST_CASE("health reports a cluster member excluded by the strategy", "[monitor]
   std::vector<RecoveredEstimate> out;
   std::int64_t t = 1000 * ms;
   for (long k = 0; k < 1000; ++k, t += 10 * ms) {
-    const auto& v = src.at(k, kTruth);
-    for (int c = 0; c < 16; ++c) m.on_sample(c, static_cast<std::uint64_t>(k), v[static_cast<std::size_t>(c)], t, t);
-    m.process(t, out);
+    feed(m, src, k, t, out);
     if (k == 790) REQUIRE(m.health(t).state == GroupState::nominal);  // before the fault
   }
   const GroupHealth& h = m.health(t);

@@ -244,73 +244,65 @@ TEST_CASE("every strategy isolates a 0.1 deg/s step in each main and recovers", 
   }
 }
 
+namespace {
+/// The simulator's streams for scenario seed 10 (group 0 of fdi-sim): the assembly whose aux
+/// turn-on bias is 2.2 sigma, with a 0.1 deg/s step in sensor 4 at onset_s, on the thesis's
+/// trajectory, run through group g's pipeline for up to `epochs`.
+struct Seed10Run {
+  int isolated = -1;
+  long isolated_k = -1;
+  bool detected = false;
+  double aux_bias = 0.0;
+};
+Seed10Run run_seed10_sensor4_step(const GroupModel& g, double onset_s, long epochs) {
+  const std::uint64_t gs = derive_seed(10, 0, 0x51);  // fdi-sim: group 0 of a scenario with seed 10
+  SensorArray mains(g.h, g.sensors, g.dt_s(), derive_seed(gs, 1));
+  FaultSpec f;
+  f.channel = 3;
+  f.onset_s = onset_s;
+  f.magnitude_deg_s = 0.1;
+  mains.add_fault(f, derive_seed(gs, 4, 0));
+  SensorArray aux = make_helper_array(g, g.dt_s(), derive_seed(gs, 2));
+  Seed10Run r;
+  r.aux_bias = aux.bias_deg_s()(0);
+  FdiPipeline pipe(g, make_strategy_factory(g)());
+  Trajectory tr;
+  tr.kind = Trajectory::Kind::thesis_eq_4_1;
+  double m[4], a[1];
+  for (long k = 0; k < epochs && r.isolated < 0; ++k) {
+    const Eigen::Vector3d w = tr.at(static_cast<double>(k) * g.dt_s());
+    mains.sample(k, w, m);
+    aux.sample(k, w, a);
+    r.isolated = pipe.step(k, m, a).isolated_now;
+    if (r.isolated >= 0) r.isolated_k = k;
+  }
+  r.detected = pipe.output().detected || r.isolated >= 0;
+  return r;
+}
+}  // namespace
+
 // A limit of the thesis's aux rule (docs/service.md), on the simulator's streams for scenario
 // seed 10: GIVEN an assembly whose aux turn-on bias is 2.2 sigma, WHEN sensor 4 steps by
 // 0.1 deg/s, THEN the fault is detected but never isolated (eq. 3.6 cannot hold for sensor 4);
 // with the aux bias zeroed, the same streams isolate sensor 4.
 TEST_CASE("a large aux turn-on bias makes the thesis rule unable to isolate sensor 4", "[plugins][isolation]") {
-  const std::uint64_t gs = derive_seed(10, 0, 0x51);  // fdi-sim: group 0 of a scenario with seed 10
-  auto run = [&](bool zero_aux_bias, double& aux_bias, bool& detected) {
-    GroupModel g = group("aux_sensor");
-    if (zero_aux_bias) g.helper_spec.bias_initial_sigma_deg_s = 0.0;
-    SensorArray mains(g.h, g.sensors, g.dt_s(), derive_seed(gs, 1));
-    FaultSpec f;
-    f.channel = 3;
-    f.onset_s = 1.5;
-    f.magnitude_deg_s = 0.1;
-    mains.add_fault(f, derive_seed(gs, 4, 0));
-    SensorArray aux = make_helper_array(g, g.dt_s(), derive_seed(gs, 2));
-    aux_bias = aux.bias_deg_s()(0);
-    FdiPipeline pipe(g, make_strategy_factory(g)());
-    Trajectory tr;
-    tr.kind = Trajectory::Kind::thesis_eq_4_1;
-    double m[4], a[1];
-    int isolated = -1;
-    for (long k = 0; k < 400 && isolated < 0; ++k) {
-      const Eigen::Vector3d w = tr.at(static_cast<double>(k) * g.dt_s());
-      mains.sample(k, w, m);
-      aux.sample(k, w, a);
-      isolated = pipe.step(k, m, a).isolated_now;
-    }
-    detected = pipe.output().detected || isolated >= 0;
-    return isolated;
-  };
-  double bias = 0.0;
-  bool detected = false;
-  CHECK(run(false, bias, detected) == -1);
-  CHECK(detected);
-  CHECK(bias == Approx(6.05e-4).epsilon(0.01));  // 2.2 x the EG-120's 2.78e-4 deg/s
-  CHECK(run(true, bias, detected) == 3);
-  CHECK(bias == 0.0);
+  GroupModel g = group("aux_sensor");
+  const Seed10Run biased = run_seed10_sensor4_step(g, 1.5, 400);
+  CHECK(biased.isolated == -1);
+  CHECK(biased.detected);
+  CHECK(biased.aux_bias == Approx(6.05e-4).epsilon(0.01));  // 2.2 x the EG-120's 2.78e-4 deg/s
+  g.helper_spec.bias_initial_sigma_deg_s = 0.0;
+  const Seed10Run zeroed = run_seed10_sensor4_step(g, 1.5, 400);
+  CHECK(zeroed.isolated == 3);
+  CHECK(zeroed.aux_bias == 0.0);
 }
 
-// The same streams as above (aux turn-on bias 6.05e-4 deg/s = 2.2 sigma, 0.1 deg/s step in
-// sensor 4 at 6 s, after the 5 s calibration): parity_glr estimates the aux bias against the
-// mains and subtracts it, so it isolates sensor 4 where the thesis rule cannot.
+// The same streams (the step at 6 s, after the 5 s calibration): parity_glr estimates the aux
+// bias against the mains and subtracts it, so it isolates sensor 4 where the thesis rule cannot.
 TEST_CASE("parity_glr isolates sensor 4 despite the aux turn-on bias that defeats the thesis rule", "[plugins][isolation][bias]") {
-  const std::uint64_t gs = derive_seed(10, 0, 0x51);
-  GroupModel g = group("parity_glr");
-  SensorArray mains(g.h, g.sensors, g.dt_s(), derive_seed(gs, 1));
-  FaultSpec f;
-  f.channel = 3;
-  f.onset_s = 6.0;
-  f.magnitude_deg_s = 0.1;
-  mains.add_fault(f, derive_seed(gs, 4, 0));
-  SensorArray aux = make_helper_array(g, g.dt_s(), derive_seed(gs, 2));
-  CHECK(aux.bias_deg_s()(0) == Approx(6.05e-4).epsilon(0.01));
-  FdiPipeline pipe(g, make_strategy_factory(g)());
-  Trajectory tr;
-  tr.kind = Trajectory::Kind::thesis_eq_4_1;
-  double m[4], a[1];
-  int isolated = -1;
-  long k = 0;
-  for (; k < 1000 && isolated < 0; ++k) {
-    const Eigen::Vector3d w = tr.at(static_cast<double>(k) * g.dt_s());
-    mains.sample(k, w, m);
-    aux.sample(k, w, a);
-    isolated = pipe.step(k, m, a).isolated_now;
-  }
-  CHECK(isolated == 3);
-  CHECK(k > 600);
-  CHECK(k < 630);  // within 0.3 s of the onset
+  const Seed10Run r = run_seed10_sensor4_step(group("parity_glr"), 6.0, 1000);
+  CHECK(r.aux_bias == Approx(6.05e-4).epsilon(0.01));
+  CHECK(r.isolated == 3);
+  CHECK(r.isolated_k > 600);
+  CHECK(r.isolated_k < 630);  // within 0.3 s of the onset
 }
