@@ -191,6 +191,7 @@ class ParityGlr {
     ps_.reset();
     det_.reset();
     built_.clear();
+    seen_.clear();
     current_ = -1;
     count_ = 0;
     std::fill(have_last_.begin(), have_last_.end(), 0);
@@ -332,6 +333,7 @@ class ParityGlr {
     const std::unique_ptr<fdi::ParitySpace> old = std::move(ps_);
     const std::vector<int> old_chan = chan_;
     bool carry = old && offset_.samples() >= calib_n_;
+    if (carry) remember(built_, sigma_old_, offset_);
     Eigen::VectorXd beta;
     if (carry) {
       const Eigen::MatrixXd& s_old = old->signatures();  // p = S m
@@ -364,7 +366,10 @@ class ParityGlr {
       if (it == old_chan.end()) carry = false;
       else b(static_cast<Eigen::Index>(r)) = beta(static_cast<Eigen::Index>(it - old_chan.begin()));
     }
-    if (carry) offset_.rebase(ps_->signatures() * b);
+    sigma_old_ = sigma_helper_;
+    // a channel set seen before (a main back from a gap): its own offset, as it was
+    if (const fdi::ParityOffset* seen = recall(key, sigma_helper_)) offset_ = *seen;
+    else if (carry) offset_.rebase(ps_->signatures() * b);
     else offset_.reset(ps_->dof(), tracking_s_ * rate_hz_);
     acc_n_ = 0;
     recent_.assign(static_cast<std::size_t>(window_), Eigen::VectorXd::Zero(ps_->dof()));
@@ -374,6 +379,22 @@ class ParityGlr {
     quiet_ = 0;
     current_ = -1;
     count_ = 0;
+  }
+
+  // Calibrated offsets of the channel sets met so far (a main that drops out for a gap and comes
+  // back returns to a set whose offset is known; the biases have only random-walked since).
+  void remember(const std::vector<std::uint8_t>& key, double sigma_helper, const fdi::ParityOffset& o) {
+    for (auto& s : seen_)
+      if (s.key == key && s.sigma_helper == sigma_helper) {
+        s.offset = o;
+        return;
+      }
+    seen_.push_back({key, sigma_helper, o});
+  }
+  const fdi::ParityOffset* recall(const std::vector<std::uint8_t>& key, double sigma_helper) const {
+    for (const auto& s : seen_)
+      if (s.key == key && s.sigma_helper == sigma_helper) return &s.offset;
+    return nullptr;
   }
 
   // A member left the cluster: its mean is noisier (sigma / sqrt(good members)).
@@ -437,6 +458,13 @@ class ParityGlr {
   std::unique_ptr<fdi::ParityDetector> det_;
   double threshold_ = 0.0;
   fdi::ParityOffset offset_;  // healthy parity offset (every bias), calibrated then tracked
+  struct Seen {
+    std::vector<std::uint8_t> key;
+    double sigma_helper;
+    fdi::ParityOffset offset;
+  };
+  std::vector<Seen> seen_;    // offsets of the channel sets met before
+  double sigma_old_ = 0.0;    // the helper sigma the current space was built with
   Eigen::VectorXd acc_sum_;  // parity sum since detection
   long acc_n_ = 0;
   std::vector<Eigen::VectorXd> recent_;  // ring of the last window_ parity vectors (offset removed)

@@ -203,3 +203,40 @@ TEST_CASE("parity_glr excludes a faulty cluster member and keeps isolating with 
   CHECK(second_alarm >= 3100);
   CHECK(second_alarm < 3200);  // within 1 s (the cluster alone checks 3 mains now); not 5 s of calibration
 }
+
+// GIVEN the aux group with parity_glr, WHEN sensor 3's samples are missing for 0.5 s (a gap:
+// its filter refills, the strategy works on the other channels meanwhile) and a 0.0075 deg/s
+// step hits sensor 1 half a second after it is back, THEN the step is detected and sensor 1
+// isolated at once: the channel set's calibrated biases are restored on its return, not
+// calibrated again (5 s during which the step would have been absorbed into the offset).
+TEST_CASE("parity_glr keeps its calibration across a channel's gap", "[parity][plugins][bias]") {
+  const GroupModel g = glr_group();
+  SensorArray mains(g.h, g.sensors, g.dt_s(), 51);
+  SensorArray aux = make_helper_array(g, g.dt_s(), 52);
+  FaultSpec f;
+  f.channel = 0;
+  f.onset_s = 16.0;
+  f.magnitude_deg_s = 0.0075;
+  mains.add_fault(f, 53);
+  FdiPipeline pipe(g, make_strategy_factory(g)());
+  double m[4], a[1];
+  std::uint8_t present[5] = {1, 1, 1, 1, 1};
+  long detected_at = -1, isolated_at = -1;
+  int isolated = -1;
+  for (long k = 0; k < 2000 && isolated < 0; ++k) {
+    mains.sample(k, Eigen::Vector3d::Zero(), m);
+    aux.sample(k, Eigen::Vector3d::Zero(), a);
+    present[2] = (k >= 1500 && k < 1550) ? 0 : 1;
+    const auto& o = pipe.step(k, m, a, present);
+    if (k > 1000 && k < 1600) CHECK_FALSE(o.alarm);  // the gap itself raises nothing
+    if (o.alarm && detected_at < 0) detected_at = k;
+    if (o.isolated_now >= 0) {
+      isolated = o.isolated_now;
+      isolated_at = k;
+    }
+  }
+  CHECK(detected_at >= 1600);
+  CHECK(detected_at < 1605);
+  CHECK(isolated == 0);
+  CHECK(isolated_at < 1650);
+}
