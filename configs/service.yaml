@@ -1,6 +1,8 @@
 # The FDI service's default config: gyros and accelerometers as two groups.
 # Swap a group's isolation strategy by pointing its `config` at another group file
-# (groups/aux_sensor.yaml, groups/knn_cluster.yaml, groups/five_principal.yaml): no rebuild.
+# (groups/aux_sensor.yaml, groups/knn_cluster.yaml, groups/five_principal.yaml, or
+# groups/parity_glr.yaml: the same hardware as aux_sensor.yaml with the noise-weighted parity
+# strategy, its fault estimates in health; docs/parity.md): no rebuild.
 service:
   name: fdi-service
   domain_id: 0             # --domain N overrides
