@@ -40,6 +40,9 @@ void FdiPipeline::restart_filters() {
   std::fill(restart_.begin(), restart_.end(), 1);
   std::fill(warm_.begin(), warm_.end(), 0);
   out_.ready = false;
+  // A restarted source may be a power-cycled assembly with new turn-on biases: the strategy
+  // starts over (parity_glr calibrates its offset again). Isolations stay latched.
+  if (strategy_) strategy_->reset();
 }
 
 void FdiPipeline::rebuild() {

@@ -240,3 +240,29 @@ TEST_CASE("parity_glr keeps its calibration across a channel's gap", "[parity][p
   CHECK(isolated == 0);
   CHECK(isolated_at < 1650);
 }
+
+// GIVEN parity_glr calibrated on one assembly, WHEN the source restarts (restart_filters, as the
+// service does when the aligner resyncs) with a power-cycled assembly (new turn-on biases: the
+// aux's differs by about its noise), THEN no alarm is raised: the strategy calibrates again
+// rather than testing the new biases against the old offset.
+TEST_CASE("parity_glr calibrates again after a source restart", "[parity][plugins][bias]") {
+  const GroupModel g = glr_group();
+  FdiPipeline pipe(g, make_strategy_factory(g)());
+  double m[4], a[1];
+  long alarms = 0;
+  auto run = [&](std::uint64_t seed, long from, long to) {
+    SensorArray mains(g.h, g.sensors, g.dt_s(), seed);
+    SensorArray aux = make_helper_array(g, g.dt_s(), seed + 1);
+    for (long k = from; k < to; ++k) {
+      mains.sample(k, Eigen::Vector3d::Zero(), m);
+      aux.sample(k, Eigen::Vector3d::Zero(), a);
+      alarms += pipe.step(k, m, a).alarm ? 1 : 0;
+    }
+    return aux.bias_deg_s()(0);
+  };
+  const double before = run(61, 0, 1000);
+  pipe.restart_filters();
+  const double after = run(64, 0, 2000);
+  CHECK(std::abs(after - before) > 2.78e-4);  // the new aux bias is more than a noise sigma away
+  CHECK(alarms == 0);
+}

@@ -43,7 +43,8 @@ class FdiPipeline {
   /// is warm again; its value is not read.
   const PipelineOutput& step(long k, const double* main_raw, const double* helper_raw,
                              const std::uint8_t* present = nullptr);
-  /// Restarts every filter (a data gap, e.g. a publisher restart); isolations are kept.
+  /// Restarts every filter and the strategy (a publisher restart: the aligner resynced; the
+  /// assembly may have new turn-on biases); isolations are kept.
   void restart_filters();
   int main_count() const { return n_; }
   const PipelineOutput& output() const { return out_; }
