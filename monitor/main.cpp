@@ -77,7 +77,8 @@ std::string health_json(const fdi::msg::Health& h, std::int64_t rx_ns) {
     << r.unknown_channel() << ",\"unknown_group\":" << r.unknown_group() << ",\"incomplete_epochs\":" << r.incomplete_epochs() << ",\"queue_overrun\":" << r.queue_overrun() << "}";
   const auto& f = h.fault();
   o << ",\"fault\":{\"channel\":" << f.channel_id() << ",\"class\":\"" << fd::to_string(f.fault_class())
-    << "\",\"onset_epoch\":" << f.onset_epoch() << ",\"magnitude\":" << num(f.magnitude())
+    << "\",\"onset_epoch\":" << f.onset_epoch() << ",\"onset_timestamp_ns\":" << f.onset_timestamp_ns()
+    << ",\"magnitude\":" << num(f.magnitude())
     << ",\"slope_per_s\":" << num(f.slope_per_s()) << "}}";
   return o.str();
 }

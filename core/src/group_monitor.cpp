@@ -1,5 +1,7 @@
 #include "fdi/group_monitor.hpp"
 
+#include <cmath>
+
 namespace fdi {
 
 const char* to_string(GroupState s) {
@@ -129,6 +131,8 @@ int GroupMonitor::process(std::int64_t now_ns, std::vector<RecoveredEstimate>& o
       f.channel = o.isolation.fault_channel;
       f.kind = o.isolation.fault_class;
       f.onset_epoch = o.isolation.fault_onset_k >= 0 ? static_cast<std::uint64_t>(o.isolation.fault_onset_k) : 0;
+      const double since_s = static_cast<double>(k - static_cast<long>(f.onset_epoch)) * group_.dt_s();
+      f.onset_timestamp_ns = scratch_.newest_timestamp_ns - static_cast<std::int64_t>(std::llround(since_s * 1e9));
       f.magnitude = o.isolation.magnitude_deg_s;
       f.slope_per_s = o.isolation.fault_slope_deg_s2;
     }

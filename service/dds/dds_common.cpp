@@ -161,6 +161,7 @@ void fill_health(fdi::msg::Health& m, const std::string& group_id, config::Quant
   f.channel_id(static_cast<std::int16_t>(h.fault.channel));
   f.fault_class(static_cast<fdi::msg::FaultClass>(h.fault.kind));
   f.onset_epoch(h.fault.onset_epoch);
+  f.onset_timestamp_ns(h.fault.onset_timestamp_ns);
   f.magnitude(h.fault.magnitude);
   f.slope_per_s(h.fault.slope_per_s);
   m.fault(f);

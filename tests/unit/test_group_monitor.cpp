@@ -257,3 +257,33 @@ TEST_CASE("health reports a cluster member excluded by the strategy", "[monitor]
     }
   }
 }
+
+// GIVEN parity_glr behind the monitor, WHEN sensor 2 steps by 0.0075 deg/s at 8 s (epoch 800),
+// THEN after the isolation health carries the fault estimate: a step in channel 1, its onset
+// epoch and time (the samples' clock), its size.
+TEST_CASE("health carries the strategy's fault estimate, onset time included", "[monitor][estimate]") {
+  const GroupModel g = group("parity_glr");
+  GroupMonitor m("gyro", g, make_strategy_factory(g)(), aligner());
+  Source src(g, 41);
+  FaultSpec f;
+  f.channel = 1;
+  f.onset_s = 8.0;
+  f.magnitude_deg_s = 0.0075;
+  src.mains.add_fault(f, 42);
+  std::vector<RecoveredEstimate> out;
+  const std::int64_t t0 = 1000 * ms;
+  std::int64_t t = t0;
+  for (long k = 0; k < 1000; ++k, t += 10 * ms) {
+    feed(m, src, k, t, out);
+    if (k == 790) REQUIRE(m.health(t).fault.channel == -1);  // nothing estimated before the fault
+  }
+  const GroupHealth& h = m.health(t);
+  REQUIRE(h.isolated_channels.size() == 1);
+  CHECK(h.isolated_channel == 1);
+  CHECK(h.fault.channel == 1);
+  CHECK(h.fault.kind == FaultClass::step);
+  CHECK(h.fault.onset_epoch >= 799);
+  CHECK(h.fault.onset_epoch <= 801);
+  CHECK(std::abs(h.fault.onset_timestamp_ns - (t0 + 800 * 10 * ms)) <= 10 * ms);
+  CHECK(h.fault.magnitude == Approx(0.0075).epsilon(0.05));
+}

@@ -69,6 +69,7 @@ struct GroupHealth {
     int channel = -1;
     FaultClass kind = FaultClass::none;
     std::uint64_t onset_epoch = 0;
+    std::int64_t onset_timestamp_ns = 0;  // sample time of the estimating epoch minus the epochs since
     double magnitude = 0.0;     // unit of the group
     double slope_per_s = 0.0;
   } fault;
