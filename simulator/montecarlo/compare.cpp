@@ -133,7 +133,9 @@ std::vector<std::string> plot_compare(const std::vector<CompareRow>& rows, const
       for (const auto* r : pts) {
         const auto& s = r->summary;
         d << r->value << ' ' << pct(s.correct, s.runs) << ' ' << 100.0 * s.cp_correct.low << ' ' << 100.0 * s.cp_correct.high
-          << ' ' << pct(s.wrong, s.runs) << '\n';
+          << ' ' << pct(s.wrong, s.runs) << ' ';
+        if (s.correct > 0) d << s.delay_s.mean() << '\n';  // no delay: gnuplot skips the point
+        else d << "NaN\n";
         xlabel = r->swept_parameter;
       }
     }
@@ -167,6 +169,20 @@ std::vector<std::string> plot_compare(const std::vector<CompareRow>& rows, const
           << f << "' using 1:5 with linespoints lw 1 dt 2 pt 6 lc rgb '" << c << "' notitle";
       }
       g << "\n";
+      // and the mean delay of the correct isolations, on a second image
+      const std::string delay_png = (fs::path(dir) / ("compare_" + key + "_delay.png")).string();
+      g << "set output '" << delay_png << "'\nset logscale y\nset autoscale y\nset format y '%g'\n";
+      g << "set title '" << title << " - mean delay of the correct isolations, from the onset; "
+        << list.front()->summary.runs << " runs, same seeds'\n";
+      g << "set ylabel 'mean delay (s)'\nplot ";
+      for (std::size_t i = 0; i < series.size(); ++i) {
+        const std::string f = (scratch / (std::to_string(i) + ".dat")).string();
+        const char* c = colors[i % (sizeof colors / sizeof *colors)];
+        if (i) g << ", \\\n  ";
+        g << "'" << f << "' using 1:6 with linespoints lw 2 pt 7 lc rgb '" << c << "' title '" << series[i] << "'";
+      }
+      g << "\n";
+      written.push_back(delay_png);
     }
     run_gnuplot(script.string(), scratch.string(), png);
     written.push_back(png);

@@ -30,9 +30,10 @@ std::vector<CompareRow> run_isolation_rows(const config::ExperimentConfig& e, lo
 CsvTable compare_csv(const std::vector<CompareRow>& rows);
 std::string compare_markdown(const std::vector<CompareRow>& rows, long runs, std::uint64_t seed);
 
-/// One PNG per fault type (and helper/main target) in dir: compare_<type>[_helper].png with
+/// Two PNGs per fault type (and helper/main target) in dir: compare_<type>[_helper].png with
 /// the correct % of every experiment (solid) and its wrong % (dashed) against the swept
-/// value, log x. Returns the files written. Throws when gnuplot fails.
+/// value, log x, and compare_<type>[_helper]_delay.png with the mean delay of the correct
+/// isolations, log-log. Returns the files written. Throws when gnuplot fails.
 std::vector<std::string> plot_compare(const std::vector<CompareRow>& rows, const std::string& dir);
 
 }  // namespace fdi::mc

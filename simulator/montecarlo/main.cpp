@@ -61,7 +61,8 @@ Commands:
               fault type x magnitude -> correct %, wrong %, mean delay, with 95 %
               Clopper-Pearson intervals, and the fault-type estimate's accuracy. CSV to
               --out or stdout (a Markdown table on stderr); with --out-dir DIR,
-              DIR/compare.csv, DIR/compare.md and one PNG per fault type (gnuplot).
+              DIR/compare.csv, DIR/compare.md and two PNGs per fault type (gnuplot):
+              rates, and mean delays, against the magnitude.
               Every file must have the same seed and runs, unless --seed / --runs say.
   validate    Check config files (sensor_model, group or experiment). Exit 0 when all
               are valid, 2 with 'file:line: key '...': message' on the first error.

@@ -19,7 +19,7 @@ csv=$tmp/out/compare.csv
 grep -q '^parity_glr_aux_fault,parity_glr,parity_glr,step,5,helper,magnitude_deg_s,0.01,20,20,100.00,' "$csv" ||
   { echo "FAIL aux-fault row"; grep aux_fault "$csv"; fail=1; }
 grep -q '| parity_glr | parity_glr | step | 1 | 0.00028 | 100.0' "$tmp/out/compare.md" || { echo "FAIL markdown"; fail=1; }
-for png in compare_step.png compare_step_helper.png; do
+for png in compare_step.png compare_step_helper.png compare_step_delay.png; do
   [ "$(head -c 4 "$tmp/out/$png" | od -An -c | tr -d ' ')" = '211PNG' ] || { echo "FAIL no $png"; fail=1; }
 done
 # the same numbers as `run` (same seed and runs), and with one thread as with two
