@@ -47,7 +47,7 @@ add_test(NAME cli.dds_tools
 # timing on 2 cores, and the shared-memory leftover check).
 set(FDI_IT ${CMAKE_CURRENT_SOURCE_DIR}/integration)
 set(fdi_domain 151)
-foreach(strategy aux_sensor knn_cluster five_principal parity_glr)
+foreach(strategy aux_sensor knn_cluster five_principal parity_glr parity_glr_cluster)
   add_test(NAME dds.step_isolated_by_${strategy}
     COMMAND bash ${FDI_IT}/e2e_strategy.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/configs ${fdi_domain} ${strategy})
   math(EXPR fdi_domain "${fdi_domain} + 1")

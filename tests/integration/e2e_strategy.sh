@@ -3,15 +3,16 @@
 # WHEN the simulator steps gyro sensor 3 by 0.1 deg/s,
 # THEN health goes FAULT_DETECTED -> ISOLATED with sensor 3 (channel_id 2), the recovered
 # output continues without it, and everything shuts down cleanly leaving no shared memory.
-# usage: e2e_strategy.sh BUILD_DIR CONFIG_DIR DOMAIN STRATEGY
+# usage: e2e_strategy.sh BUILD_DIR CONFIG_DIR DOMAIN GROUP_NAME (configs/groups/GROUP_NAME.yaml)
 source "$(dirname "$0")/lib.sh" "$1" "$2" "$3"
-STRATEGY=$4
-GROUP="$CONFIGS/groups/$STRATEGY.yaml"
+GROUP="$CONFIGS/groups/$4.yaml"
 [ -f "$GROUP" ] || fail "no group file $GROUP"
+STRATEGY=$(sed -n '/^ *plugin:/{s/^ *plugin: *\([a-z_0-9]*\).*/\1/p;q;}' "$GROUP")   # the plugin the group names
+[ -n "$STRATEGY" ] || fail "no plugin named in $GROUP"
 service_config "$WORK/service.yaml" "$GROUP"
 cat >"$WORK/scenario.yaml" <<YAML
 scenario:
-  name: e2e-$STRATEGY
+  name: e2e-$4
   duration_s: 9
   real_time: true
   start_delay_s: 0
@@ -65,4 +66,4 @@ mask=$(field "$last" channels_used_mask)
 grep -q '"estimate":\[[^]]*null' "$WORK/monitor.out" && fail "a non-finite estimate was published"
 leftover=$(new_shm_files)
 [ -z "$leftover" ] || fail "shared-memory files left after a clean shutdown: $leftover"
-log "PASS $STRATEGY: sensor 3 isolated $delay s after detection; $after estimates after; mask $mask"
+log "PASS $4 ($STRATEGY): sensor 3 isolated $delay s after detection; $after estimates after; mask $mask"
