@@ -26,6 +26,12 @@ std::string num(const char* f, double v) {
 
 double pct(long k, long n) { return n > 0 ? 100.0 * static_cast<double>(k) / static_cast<double>(n) : 0.0; }
 
+/// Half-width of the 95 % interval of a mean delay (normal approximation, 1.96 standard
+/// errors; the delays of hundreds of runs), 0 with fewer than two.
+double delay_half_width(const RunningStats& d) {
+  return d.count() > 1 ? 1.96 * d.stddev() / std::sqrt(static_cast<double>(d.count())) : 0.0;
+}
+
 std::string plot_key(const CompareRow& r) { return r.fault_type + (r.helper_fault ? "_helper" : ""); }
 
 }  // namespace
@@ -70,7 +76,8 @@ CsvTable compare_csv(const std::vector<CompareRow>& rows) {
   CsvTable t;
   t.header = {"experiment", "strategy", "group", "fault_type", "fault_channel", "target", "swept_parameter", "swept_value",
               "n_runs", "correct", "correct_pct", "cp_low_pct", "cp_high_pct", "wrong", "wrong_pct", "wrong_cp_low_pct",
-              "wrong_cp_high_pct", "mean_delay_s", "std_delay_s", "estimated_class_correct_pct", "mean_onset_error_s",
+              "wrong_cp_high_pct", "mean_delay_s", "std_delay_s", "delay_ci_low_s", "delay_ci_high_s",
+              "estimated_class_correct_pct", "mean_onset_error_s",
               "member_false_exclusion_runs", "false_alarm_runs"};
   for (const auto& r : rows) {
     const auto& s = r.summary;
@@ -81,6 +88,8 @@ CsvTable compare_csv(const std::vector<CompareRow>& rows) {
                       num("%.2f", pct(s.wrong, s.runs)), num("%.2f", 100.0 * s.cp_wrong.low),
                       num("%.2f", 100.0 * s.cp_wrong.high), s.correct ? num("%.4f", s.delay_s.mean()) : "",
                       s.correct > 1 ? num("%.4f", s.delay_s.stddev()) : "",
+                      s.correct > 1 ? num("%.4f", s.delay_s.mean() - delay_half_width(s.delay_s)) : "",
+                      s.correct > 1 ? num("%.4f", s.delay_s.mean() + delay_half_width(s.delay_s)) : "",
                       s.estimated ? num("%.2f", pct(s.class_correct, s.estimated)) : "",
                       s.onset_error_s.count() ? num("%.4f", s.onset_error_s.mean()) : "",
                       std::to_string(s.member_false_exclusions), std::to_string(s.false_alarm_runs)});
@@ -93,7 +102,7 @@ std::string compare_markdown(const std::vector<CompareRow>& rows, long runs, std
   o << "Every strategy on the same seeds: " << runs << " runs per row, master seed " << seed
     << ". Correct: the faulty channel isolated after the onset (a helper fault: the helper reported and no main "
        "isolated to the end of the run); wrong: any other channel isolated. Brackets: 95 % Clopper-Pearson. "
-       "Delay: from the onset, over correct isolations. Class: the strategy's fault-type estimate right, over "
+       "Delay: from the onset, mean over correct isolations +- the half-width of its 95 % interval (1.96 standard errors). Class: the strategy's fault-type estimate right, over "
        "correct isolations (blank: the strategy makes none).\n\n";
   o << "| strategy | group | fault | channel | value | correct % [95 %] | wrong % [95 %] | mean delay s | class % |\n";
   o << "|---|---|---|---|---|---|---|---|---|\n";
@@ -104,7 +113,8 @@ std::string compare_markdown(const std::vector<CompareRow>& rows, long runs, std
       << num("%.1f", pct(s.correct, s.runs)) << " [" << num("%.1f", 100.0 * s.cp_correct.low) << ", "
       << num("%.1f", 100.0 * s.cp_correct.high) << "] | " << num("%.1f", pct(s.wrong, s.runs)) << " ["
       << num("%.1f", 100.0 * s.cp_wrong.low) << ", " << num("%.1f", 100.0 * s.cp_wrong.high) << "] | "
-      << (s.correct ? num("%.3f", s.delay_s.mean()) : "") << " | "
+      << (s.correct ? num("%.3f", s.delay_s.mean()) : "")
+      << (s.correct > 1 ? " +- " + num("%.3f", delay_half_width(s.delay_s)) : "") << " | "
       << (s.estimated ? num("%.1f", pct(s.class_correct, s.estimated)) : "") << " |\n";
   }
   return o.str();
