@@ -47,9 +47,11 @@ add_test(NAME cli.dds_tools
 # timing on 2 cores, and the shared-memory leftover check).
 set(FDI_IT ${CMAKE_CURRENT_SOURCE_DIR}/integration)
 set(fdi_domain 151)
+set(fdi_dds_tests)  # every test below: they all get the lock
 foreach(strategy aux_sensor knn_cluster five_principal parity_glr parity_glr_cluster)
   add_test(NAME dds.step_isolated_by_${strategy}
     COMMAND bash ${FDI_IT}/e2e_strategy.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/configs ${fdi_domain} ${strategy})
+  list(APPEND fdi_dds_tests dds.step_isolated_by_${strategy})
   math(EXPR fdi_domain "${fdi_domain} + 1")
 endforeach()
 add_test(NAME dds.late_joiner_gets_current_health
@@ -64,10 +66,8 @@ add_test(NAME dds.replayed_imu_log_isolated
 add_test(NAME dds.health_readable_by_a_generated_app
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/interop/generated_reader.sh ${PROJECT_BINARY_DIR}
           ${PROJECT_SOURCE_DIR}/configs 165 ${PROJECT_SOURCE_DIR}/idl/fdi.idl)
-set_tests_properties(dds.step_isolated_by_aux_sensor dds.step_isolated_by_knn_cluster
-  dds.step_isolated_by_five_principal dds.step_isolated_by_parity_glr dds.late_joiner_gets_current_health
-  dds.killed_simulator_goes_stale_and_recovers dds.bad_samples_counted_never_corrupt
-  dds.replayed_imu_log_isolated dds.health_readable_by_a_generated_app
-  PROPERTIES RESOURCE_LOCK fdi_dds TIMEOUT 240)
+list(APPEND fdi_dds_tests dds.late_joiner_gets_current_health dds.killed_simulator_goes_stale_and_recovers
+  dds.bad_samples_counted_never_corrupt dds.replayed_imu_log_isolated dds.health_readable_by_a_generated_app)
+set_tests_properties(${fdi_dds_tests} PROPERTIES RESOURCE_LOCK fdi_dds TIMEOUT 240)
 # the tools these tests run
 add_custom_target(fdi_dds_tools ALL DEPENDS fdi-service fdi-sim fdi-monitor)
