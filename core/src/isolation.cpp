@@ -93,23 +93,18 @@ int TriadIsolator::sole_accused(unsigned mask) const {
 
 void TriadIsolator::step(const double* m, IsolationOutput& out) {
   const int acc = sole_accused(accusations(m));
-  if (acc < 0 || acc != current_) count_ = 0;
-  current_ = acc;
-  if (acc >= 0) ++count_;
+  const unsigned count = confirm_.update(acc);
   out.accused = acc;
-  out.confirmations = count_;
-  out.confidence = std::min(1.0, static_cast<double>(count_) / params_.kappa);
-  const bool confirmed = acc >= 0 && count_ >= static_cast<unsigned>(params_.kappa);
+  out.confirmations = count;
+  out.confidence = std::min(1.0, static_cast<double>(count) / params_.kappa);
+  const bool confirmed = acc >= 0 && count >= static_cast<unsigned>(params_.kappa);
   // The helper confirmed as sole accused is reported, never committed: it is not a navigation
   // sensor, and the thesis has no recovery for it (sec. 3.3). Isolation of the mains goes on.
   out.helper_fault = confirmed && acc == helper_;
   out.isolated = confirmed && acc != helper_ ? acc : -1;
 }
 
-void TriadIsolator::reset() {
-  current_ = -1;
-  count_ = 0;
-}
+void TriadIsolator::reset() { confirm_.reset(); }
 
 KnnResult knn_validate(const double* x, int n, int k_neighbors, double rho) {
   KnnResult r;

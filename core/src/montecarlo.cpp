@@ -147,7 +147,6 @@ IsolationOutcome run_isolation_trial(const IsolationTrial& trial, IsolationStrat
     auto keep_estimate = [&] {
       out.estimated_class = o.isolation.fault_class;
       out.estimated_onset_k = o.isolation.fault_onset_k;
-      out.estimated_magnitude_deg_s = o.isolation.magnitude_deg_s;
     };
     // cluster members excluded by the strategy (their bits cleared): the faulty one is a
     // helper report, any other a false exclusion

@@ -121,11 +121,6 @@ void ParityOffset::update(const Eigen::VectorXd& p) {
   var_ = (1.0 - g) * (1.0 - g) * var_ + g * g;  // 1/n while growing, g/(2-g) in the end
 }
 
-double ParityOffset::channel_bias(const Eigen::VectorXd& offset, const Eigen::VectorXd& s) {
-  const double s2 = s.squaredNorm();
-  return s2 > 0.0 ? s.dot(offset) / s2 : 0.0;
-}
-
 const char* to_string(FaultClass c) {
   switch (c) {
     case FaultClass::none: return "none";

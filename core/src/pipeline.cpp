@@ -114,15 +114,11 @@ const PipelineOutput& FdiPipeline::step(long k, const double* main_raw, const do
   out_.filtered_k = k - delay_;
   out_.estimate_deg_s = estimator_ * Eigen::Map<const Eigen::VectorXd>(main_f_.data(), n_);
   const bool owned = strategy_ && !out_.strategy_disabled && strategy_->owns_detection();
-  if (detector_ && !owned) {
-    out_.alarm = detector_->update(main_f_.data());
-    out_.statistic_deg_s = detector_->last_statistic();
+  if (!owned) {  // the thesis's test (an owning strategy reports its own below)
     out_.threshold = group_.tau_deg_s;
+    out_.alarm = detector_ && detector_->update(main_f_.data());
+    out_.statistic_deg_s = detector_ ? detector_->last_statistic() : 0.0;
     if (out_.alarm) out_.detected = true;  // latched until an isolation
-  } else if (!owned) {
-    out_.alarm = false;
-    out_.statistic_deg_s = 0.0;
-    out_.threshold = group_.tau_deg_s;
   }
   out_.isolation_paused = group_.helper_count > 0 && !helpers_warm;
   // Isolation runs only after detection (sec. 3.3), and only with every helper channel present;

@@ -7,20 +7,22 @@
 //     (time constant tracking_s);
 //   - detection: window * |mean parity|^2 over window_s, against the chi-square threshold of
 //     the false-alarm budget (false_alarms_per_hour, at one test per epoch);
-//   - isolation: GLR over single-channel hypotheses on the parity mean accumulated since the
-//     detecting window (evidence grows while the fault lasts); the best must beat
-//     the second by margin (a log-likelihood-ratio gap) for confirm_epochs in a row; a helper
-//     found faulty is reported (FDI_DECISION_HELPER_FAULT and isolated = n_main), never a main;
+//   - isolation: GLR over single-channel hypotheses on the parity mean since the estimated
+//     onset (evidence grows while the fault lasts), with the offset estimate's error in the
+//     likelihood; the best must beat the second by margin (a log-likelihood-ratio gap) for
+//     confirm_epochs in a row; a helper found faulty is reported (FDI_DECISION_HELPER_FAULT
+//     and isolated = n_main), never a main; a cluster's members are tested one by one and a
+//     faulty one excluded (FDI_DECISION_MEMBERS_EXCLUDED);
 //   - fault estimate: the onset (step GLR over the last window), and the most likely channel's
 //     fault history since then fitted as c0 + c1 t (step, ramp, noise increase; spike when the
 //     test stops firing while the fault state holds; stuck when the raw output stops changing,
 //     stuck_epochs in a row).
 #include <algorithm>
 #include <memory>
-#include <set>
 #include <string>
 #include <vector>
 
+#include "fdi/isolation.hpp"  // Confirmations
 #include "fdi/parity.hpp"
 #include "fdi/plugin_sdk.h"
 #include "strategy_params.hpp"
@@ -37,24 +39,20 @@ class ClusterMembers {
  public:
   void reset(int n, double sigma, int window, double memory_epochs, double threshold, unsigned confirm) {
     n_ = n;
+    n_good_ = n;
     sigma_ = sigma;
-    window_ = window;
     threshold_ = threshold;
     confirm_ = confirm;
     good_.assign(static_cast<std::size_t>(n), 1);
     bias_.reset(n, memory_epochs);
-    ring_.assign(static_cast<std::size_t>(n * window), 0.0);
-    sum_.assign(static_cast<std::size_t>(n), 0.0);
+    test_ = std::make_unique<fdi::ParityDetector>(n, window, threshold);
     corrected_.assign(static_cast<std::size_t>(n), 0.0);
+    residual_ = Eigen::VectorXd::Zero(n);
     target_ = Eigen::VectorXd::Zero(n);
-    restart_test();
+    confirmations_.reset();
   }
-  int good() const {
-    int k = 0;
-    for (auto g : good_) k += g;
-    return k;
-  }
-  int accused() const { return accused_; }  // member failing its test now, -1 none
+  int good() const { return n_good_; }
+  int accused() const { return confirmations_.accused(); }  // member failing its test now, -1 none
   std::uint64_t good_mask() const {
     std::uint64_t m = 0;
     for (int i = 0; i < n_ && i < 64; ++i)
@@ -63,76 +61,59 @@ class ClusterMembers {
   }
   /// One epoch of member values: returns the cluster's value (mean of the good members,
   /// bias-corrected); `calibrating` while the group's offset calibrates, `healthy` while no
-  /// fault is detected (the biases are tracked then). Sets `excluded` to a member excluded
-  /// this epoch, or -1.
-  double update(const double* x, bool calibrating, bool healthy, int& excluded) {
-    excluded = -1;
-    const int ng = good();
+  /// fault is detected (the biases are tracked then). A member failing its test for confirm
+  /// epochs in a row is excluded (good() drops).
+  double update(const double* x, bool calibrating, bool healthy) {
     double total = 0.0;
     for (int i = 0; i < n_; ++i) {
       const auto u = static_cast<std::size_t>(i);
       corrected_[u] = x[i] - bias_.offset()(i);
       if (good_[u]) total += corrected_[u];
     }
-    const double value = total / static_cast<double>(ng);
-    if (ng < 3) return value;  // two members cannot tell which one is wrong
-    // residual of each good member against the mean of the others (variance sigma^2 (1 + 1/(ng-1)))
-    double best = 0.0;
-    int best_i = -1;
-    const double var = sigma_ * sigma_ * (1.0 + 1.0 / static_cast<double>(ng - 1));
-    count_ = std::min(count_ + 1, window_);
+    const double value = total / static_cast<double>(n_good_);
+    if (n_good_ < 3) return value;  // two members cannot tell which one is wrong
+    // residual of each good member against the mean of the others (variance
+    // sigma^2 (1 + 1/(good-1))); an excluded member's stays 0 and its bias frozen
     for (int i = 0; i < n_; ++i) {
       const auto u = static_cast<std::size_t>(i);
-      if (!good_[u]) {
-        target_(i) = bias_.offset()(i);  // frozen
-        continue;
-      }
-      const double others = (total - corrected_[u]) / static_cast<double>(ng - 1);
-      const double r = corrected_[u] - others;
-      target_(i) = bias_.offset()(i) + r;  // the member's bias that would make r zero
-      double& slot = ring_[u * static_cast<std::size_t>(window_) + static_cast<std::size_t>(next_)];
-      sum_[u] += r - slot;
-      slot = r;
-      const double t = sum_[u] * sum_[u] / (static_cast<double>(count_) * var);  // ~ chi2(1) when healthy
-      if (t > best) {
+      const double others = (total - corrected_[u]) / static_cast<double>(n_good_ - 1);
+      residual_(i) = good_[u] ? corrected_[u] - others : 0.0;
+      target_(i) = bias_.offset()(i) + residual_(i);  // the member's bias that would make it zero
+    }
+    test_->update(residual_);  // its window means, per member
+    const double var = sigma_ * sigma_ * (1.0 + 1.0 / static_cast<double>(n_good_ - 1));
+    double best = 0.0;
+    int best_i = -1;
+    for (int i = 0; i < n_; ++i) {
+      const double mean = test_->mean()(i);
+      const double t = static_cast<double>(test_->count()) * mean * mean / var;  // ~ chi2(1) when healthy
+      if (good_[static_cast<std::size_t>(i)] && t > best) {
         best = t;
         best_i = i;
       }
     }
-    next_ = (next_ + 1) % window_;
     if (calibrating || (healthy && best <= threshold_)) bias_.update(target_);
     if (calibrating) return value;
     const int acc = best > threshold_ ? best_i : -1;
-    if (acc < 0 || acc != accused_) confirmations_ = 0;
-    accused_ = acc;
-    if (acc >= 0 && ++confirmations_ >= confirm_) {
+    if (confirmations_.update(acc) >= confirm_) {
       good_[static_cast<std::size_t>(acc)] = 0;
-      excluded = acc;
-      restart_test();
+      --n_good_;
+      test_->reset();
+      confirmations_.reset();
     }
     return value;
   }
 
  private:
-  void restart_test() {
-    std::fill(ring_.begin(), ring_.end(), 0.0);
-    std::fill(sum_.begin(), sum_.end(), 0.0);
-    next_ = 0;
-    count_ = 0;
-    accused_ = -1;
-    confirmations_ = 0;
-  }
-  int n_ = 0, window_ = 1;
+  int n_ = 0, n_good_ = 0;
   double sigma_ = 1.0, threshold_ = 1.0;
   unsigned confirm_ = 1;
   std::vector<std::uint8_t> good_;
-  fdi::ParityOffset bias_;            // per member, relative to the cluster (the same estimator)
-  std::vector<double> ring_, sum_;    // residuals over the window, per member
+  fdi::ParityOffset bias_;                    // per member, relative to the cluster (the same estimator)
+  std::unique_ptr<fdi::ParityDetector> test_; // the residuals' window, per member
+  fdi::Confirmations confirmations_;
   std::vector<double> corrected_;
-  Eigen::VectorXd target_;
-  int next_ = 0, count_ = 0;
-  int accused_ = -1;
-  unsigned confirmations_ = 0;
+  Eigen::VectorXd residual_, target_;
 };
 
 class ParityGlr {
@@ -167,8 +148,7 @@ class ParityGlr {
     if (n_helper_ > 0) {
       axis_ = Eigen::Vector3d(g.helper_axis[0], g.helper_axis[1], g.helper_axis[2]);
       sigma_member_ = g.helper_noise_sigma_deg_s;
-      sigma_helper_ = sigma_member_ / std::sqrt(static_cast<double>(n_helper_));  // mean of members
-      if (!(sigma_helper_ > 0)) return "the helper needs a noise sigma > 0";
+      if (!(sigma_member_ > 0)) return "the helper needs a noise sigma > 0";
     }
     rate_hz_ = g.sample_rate_hz;
     window_ = std::max(1, static_cast<int>(std::lround(window_s_ * rate_hz_)));
@@ -187,42 +167,44 @@ class ParityGlr {
   void reset() {
     if (n_helper_ > 1)
       members_.reset(n_helper_, sigma_member_, window_, tracking_s_ * rate_hz_, member_threshold_, confirm_);
-    sigma_helper_ = n_helper_ > 0 ? sigma_member_ / std::sqrt(static_cast<double>(n_helper_)) : 0.0;
     ps_.reset();
     det_.reset();
     built_.clear();
     seen_.clear();
-    current_ = -1;
-    count_ = 0;
+    confirmations_.reset();
     std::fill(have_last_.begin(), have_last_.end(), 0);
     std::fill(repeats_.begin(), repeats_.end(), 0);
   }
 
   void evaluate(const fdi_epoch& e, fdi_decision& d) {
     const bool helper = n_helper_ > 0 && e.helper_deg_s != nullptr;
-    key_.assign(e.main_active, e.main_active + n_main_);  // members: no allocation per epoch
-    key_.push_back(helper ? 1 : 0);
-    if (key_ != built_) build(key_);
-    d.detection_threshold = threshold_;
-    if (!ps_) return;  // fewer than 4 channels left: nothing to test
     // Raw samples: the chi-square statistics assume the white noise of the specs; the
     // thesis's filters (recursive median, WMA) correlate it in time.
     const bool raw = e.main_raw_deg_s != nullptr && (!helper || e.helper_raw_deg_s != nullptr);
     const double* mains = raw ? e.main_raw_deg_s : e.main_deg_s;
     const double* helpers = raw ? e.helper_raw_deg_s : e.helper_deg_s;
+    double helper_value = 0.0;
+    if (helper && n_helper_ > 1) {
+      helper_value = members_.update(helpers, offset_.samples() < calib_n_, !in_fault_);
+      d.helper_good_mask = members_.good_mask();
+      d.flags |= FDI_DECISION_MEMBERS_EXCLUDED;
+    } else if (helper) {
+      helper_value = helpers[0];
+    }
+    // the channel set: active mains, and how many helper sensors make the helper value (a
+    // cluster member excluded changes its noise, so its whitening)
+    key_.assign(e.main_active, e.main_active + n_main_);  // members: no allocation per epoch
+    key_.push_back(static_cast<std::uint8_t>(!helper ? 0 : n_helper_ > 1 ? members_.good() : 1));
+    if (key_ != built_) build(key_);
+    d.detection_threshold = threshold_;
+    if (!ps_) return;  // fewer than 4 channels left: nothing to test
     std::vector<double>& m = m_;
     m.clear();
     for (int i = 0; i < n_main_; ++i)
       if (e.main_active[i]) m.push_back(mains[i]);
-    int excluded = -1;
-    if (helper && n_helper_ > 1) {
-      m.push_back(members_.update(helpers, offset_.samples() < calib_n_, !in_fault_, excluded));
-      d.helper_value_deg_s = m.back();
-      d.helper_good_mask = members_.good_mask();
-      d.flags |= FDI_DECISION_MEMBERS_EXCLUDED;
-    } else if (helper) {
-      m.push_back(helpers[0]);
-      d.helper_value_deg_s = m.back();
+    if (helper) {
+      m.push_back(helper_value);
+      d.helper_value_deg_s = helper_value;
     }
     // raw outputs that stop changing (a stuck sensor; white noise never repeats exactly)
     for (std::size_t i = 0; i < m.size(); ++i) {
@@ -232,17 +214,13 @@ class ParityGlr {
       last_[u] = m[i];
       have_last_[u] = 1;
     }
-    if (excluded >= 0) rebase_helper();  // the cluster's noise changed: new whitening, same biases
     const Eigen::VectorXd p = ps_->parity(m.data());
     if (offset_.samples() < calib_n_) {  // healthy calibration of the parity offset (all turn-on biases)
       offset_.update(p);
       return;
     }
     const Eigen::VectorXd q = p - offset_.offset();
-    const bool fired = det_->update(q);
-    recent_[static_cast<std::size_t>(recent_next_)] = q;  // the last window of parity, for the onset
-    recent_next_ = (recent_next_ + 1) % window_;
-    recent_count_ = std::min(recent_count_ + 1, window_);
+    const bool fired = det_->update(q);  // its window is also what the onset is looked for in
     d.detection_statistic = det_->statistic();
     // The fault state is the strategy's own: set when the test fires, released when the
     // statistic has stayed below half the threshold for two windows (a transient, or a false
@@ -259,31 +237,28 @@ class ParityGlr {
       // (a growing average first, as long as it is shorter than tracking_s: the calibration
       // goes on while the group is healthy)
       offset_.update(p);
-      acc_n_ = 0;
-      current_ = -1;
-      count_ = 0;
+      evidence_open_ = false;
+      confirmations_.reset();
       return;
     }
     // Evidence for isolation accumulates from the estimated onset on: a persistent fault's GLR
     // gap grows with time, so mains that differ only through the noisy aux get separated.
-    if (acc_n_ == 0) {
+    if (!evidence_open_) {
       start_evidence(static_cast<long>(e.k));
     } else {
-      acc_sum_ += q;
-      ++acc_n_;
       evidence_.add(q);
     }
     if (ps_->dof() < 2) return;  // one dof detects, cannot isolate
     Eigen::VectorXd stat, mag;
-    const Eigen::VectorXd mean = acc_sum_ / static_cast<double>(acc_n_);
-    ps_->glr(mean, stat, mag);
+    const auto n = static_cast<double>(evidence_.samples());
+    ps_->glr(evidence_.sum() / n, stat, mag);
     // The mean since the onset is b s_j + (its noise, variance 1/n) - (the offset's error,
     // variance offset_.error_variance() per component, fixed for the whole fault): the likelihood uses
     // both, so evidence stops growing once the offset's error dominates, instead of letting a
     // small fault and a slightly wrong offset add up to a confident wrong isolation. The
     // offset's error is that of the calibration's average (1/n per component), and later of the
     // tracking's exponential average.
-    stat /= 1.0 / static_cast<double>(acc_n_) + offset_.error_variance();
+    stat /= 1.0 / n + offset_.error_variance();
     int best = -1, second = -1;
     for (int j = 0; j < stat.size(); ++j) {
       if (best < 0 || stat(j) > stat(best)) {
@@ -295,13 +270,10 @@ class ParityGlr {
     }
     const bool clear = best >= 0 && (second < 0 || stat(best) - stat(second) >= margin_);
     const int acc = clear ? chan_[static_cast<std::size_t>(best)] : -1;
-    if (acc < 0 || acc != current_) count_ = 0;
-    current_ = acc;
-    if (acc >= 0) ++count_;
+    const unsigned count = confirmations_.update(acc);
     d.accused = acc;
-    d.confirmations = count_;
-    d.confidence = std::min(1.0, static_cast<double>(count_) / confirm_);
-    d.fault_magnitude_deg_s = best >= 0 ? mag(best) : 0.0;
+    d.confirmations = count;
+    d.confidence = std::min(1.0, static_cast<double>(count) / confirm_);
     if (best >= 0) {
       const int c = chan_[static_cast<std::size_t>(best)];
       const bool transient = det_->statistic() < threshold_;
@@ -316,7 +288,7 @@ class ParityGlr {
     // a cluster whose member is failing its own test is not isolated as a whole: that member
     // is about to be excluded, and the cluster kept
     const bool member_pending = acc == n_main_ && n_helper_ > 1 && members_.accused() >= 0;
-    if (acc >= 0 && count_ >= confirm_ && !member_pending) {
+    if (acc >= 0 && count >= confirm_ && !member_pending) {
       d.isolated = acc;
       if (acc == n_main_) d.flags |= FDI_DECISION_HELPER_FAULT;
     }
@@ -333,7 +305,7 @@ class ParityGlr {
     const std::unique_ptr<fdi::ParitySpace> old = std::move(ps_);
     const std::vector<int> old_chan = chan_;
     bool carry = old && offset_.samples() >= calib_n_;
-    if (carry) remember(built_, sigma_old_, offset_);
+    if (carry) remember(built_, offset_);
     Eigen::VectorXd beta;
     if (carry) {
       const Eigen::MatrixXd& s_old = old->signatures();  // p = S m
@@ -349,9 +321,9 @@ class ParityGlr {
         sig.push_back(sigma_main_[static_cast<std::size_t>(i)]);
         chan_.push_back(i);
       }
-    if (key.back()) {
+    if (key.back()) {  // the helper: the mean of key.back() sensors
       rows.push_back(axis_.transpose());
-      sig.push_back(sigma_helper_);
+      sig.push_back(sigma_member_ / std::sqrt(static_cast<double>(key.back())));
       chan_.push_back(n_main_);
     }
     if (rows.size() < 4) return;
@@ -366,41 +338,30 @@ class ParityGlr {
       if (it == old_chan.end()) carry = false;
       else b(static_cast<Eigen::Index>(r)) = beta(static_cast<Eigen::Index>(it - old_chan.begin()));
     }
-    sigma_old_ = sigma_helper_;
     // a channel set seen before (a main back from a gap): its own offset, as it was
-    if (const fdi::ParityOffset* seen = recall(key, sigma_helper_)) offset_ = *seen;
+    if (const fdi::ParityOffset* seen = recall(key)) offset_ = *seen;
     else if (carry) offset_.rebase(ps_->signatures() * b);
     else offset_.reset(ps_->dof(), tracking_s_ * rate_hz_);
-    acc_n_ = 0;
-    recent_.assign(static_cast<std::size_t>(window_), Eigen::VectorXd::Zero(ps_->dof()));
-    recent_next_ = 0;
-    recent_count_ = 0;
+    evidence_open_ = false;
     in_fault_ = false;
     quiet_ = 0;
-    current_ = -1;
-    count_ = 0;
+    confirmations_.reset();
   }
 
   // Calibrated offsets of the channel sets met so far (a main that drops out for a gap and comes
   // back returns to a set whose offset is known; the biases have only random-walked since).
-  void remember(const std::vector<std::uint8_t>& key, double sigma_helper, const fdi::ParityOffset& o) {
+  void remember(const std::vector<std::uint8_t>& key, const fdi::ParityOffset& o) {
     for (auto& s : seen_)
-      if (s.key == key && s.sigma_helper == sigma_helper) {
+      if (s.key == key) {
         s.offset = o;
         return;
       }
-    seen_.push_back({key, sigma_helper, o});
+    seen_.push_back({key, o});
   }
-  const fdi::ParityOffset* recall(const std::vector<std::uint8_t>& key, double sigma_helper) const {
+  const fdi::ParityOffset* recall(const std::vector<std::uint8_t>& key) const {
     for (const auto& s : seen_)
-      if (s.key == key && s.sigma_helper == sigma_helper) return &s.offset;
+      if (s.key == key) return &s.offset;
     return nullptr;
-  }
-
-  // A member left the cluster: its mean is noisier (sigma / sqrt(good members)).
-  void rebase_helper() {
-    sigma_helper_ = sigma_member_ / std::sqrt(static_cast<double>(members_.good()));
-    build(built_);
   }
 
   // Onset of a detected fault: the start of the suffix of the last window whose mean is the
@@ -410,22 +371,18 @@ class ParityGlr {
   void start_evidence(long k_now) {
     Eigen::VectorXd sum = Eigen::VectorXd::Zero(ps_->dof());
     double best = -1.0;
-    long best_n = 0;
-    auto at = [&](long i) -> const Eigen::VectorXd& {  // i-th newest, 1-based
-      return recent_[static_cast<std::size_t>((recent_next_ - i + window_) % window_)];
-    };
-    for (int i = 1; i <= recent_count_; ++i) {  // newest first
-      sum += at(i);
+    int best_n = 0;
+    for (int i = 1; i <= det_->count(); ++i) {  // newest first
+      sum += det_->newest(i);
       const double s = sum.squaredNorm() / i;
       if (s > best) {
         best = s;
         best_n = i;
-        acc_sum_ = sum;
       }
     }
-    acc_n_ = best_n;
     evidence_.reset(ps_->dof(), k_now - best_n + 1, 1.0 / rate_hz_);
-    for (long i = best_n; i >= 1; --i) evidence_.add(at(i));  // in time order
+    for (int i = best_n; i >= 1; --i) evidence_.add(det_->newest(i));  // in time order
+    evidence_open_ = true;
   }
 
   // settings
@@ -441,8 +398,7 @@ class ParityGlr {
   fdi::MatrixX3 h_main_;
   Eigen::Vector3d axis_ = Eigen::Vector3d::Zero();
   std::vector<double> sigma_main_;
-  double sigma_helper_ = 0.0;   // of the helper value (the mean of the good members)
-  double sigma_member_ = 0.0;   // of one helper sensor
+  double sigma_member_ = 0.0;   // of one helper sensor (the helper value: the mean of the good ones)
   double member_threshold_ = 0.0;
   ClusterMembers members_;
   double rate_hz_ = 100.0;
@@ -460,23 +416,17 @@ class ParityGlr {
   fdi::ParityOffset offset_;  // healthy parity offset (every bias), calibrated then tracked
   struct Seen {
     std::vector<std::uint8_t> key;
-    double sigma_helper;
     fdi::ParityOffset offset;
   };
-  std::vector<Seen> seen_;    // offsets of the channel sets met before
-  double sigma_old_ = 0.0;    // the helper sigma the current space was built with
-  Eigen::VectorXd acc_sum_;  // parity sum since detection
-  long acc_n_ = 0;
-  std::vector<Eigen::VectorXd> recent_;  // ring of the last window_ parity vectors (offset removed)
-  int recent_next_ = 0, recent_count_ = 0;
-  fdi::FaultEvidence evidence_;     // since the estimated onset, for the fault estimate
+  std::vector<Seen> seen_;          // offsets of the channel sets met before
+  fdi::FaultEvidence evidence_;     // since the estimated onset: isolation and the fault estimate
+  bool evidence_open_ = false;
   std::vector<double> last_;        // per decision channel: last raw value
   std::vector<std::uint8_t> have_last_;
   std::vector<long> repeats_;       // identical raw values in a row
   bool in_fault_ = false;
   long quiet_ = 0;
-  int current_ = -1;
-  unsigned count_ = 0;
+  fdi::Confirmations confirmations_;  // of the best hypothesis
 };
 
 }  // namespace

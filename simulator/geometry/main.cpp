@@ -10,6 +10,7 @@
 #include "fdi/error.hpp"
 #include "fdi/geometry.hpp"
 #include "fdi/isolation.hpp"
+#include "fdi/parity.hpp"
 #include "fdi/units.hpp"
 
 using namespace fdi;
@@ -25,6 +26,11 @@ the isolability of each single-sensor fault under the triad rule (eq. 3.6-3.7): 
 fault in sensor k, the largest spread between triads containing k (what phi is compared
 with), and for a fault in a main, the spread between the four main-only triads (what the
 helper's own eq. 3.6 test compares with eps: the helper-tie factor).
+
+With at least 5 channels it also prints, for the noise-weighted parity strategy (parity_glr,
+docs/parity.md), how far each main's fault lies from the closest other hypothesis in the
+parity space whitened by the specs' noise: d^2 = |s_i|^2 (1 - cos^2(s_i, s_j)) per sample, so
+that a step of size b is told from it after about margin / (d^2 b^2) samples.
 
 --suggest-axis  proposes the 5th axis that minimises the worst triad condition number, and
                 the one that minimises the helper-noise gain of eq. 3.6 (what a noisy
@@ -103,6 +109,30 @@ int main(int argc, char** argv) {
         if (g.helper_count) iso.candidate_spreads(m, 4, main_spread, dummy);
         std::printf("  %-8d %22.4f %28s\n", k + 1, with,
                     g.helper_count && k < 4 ? std::to_string(main_spread).c_str() : "-");
+      }
+    }
+    if (n >= 5 && problems.empty()) {
+      std::vector<double> sigma;
+      for (const auto& s : g.sensors) sigma.push_back(s.noise_sigma_deg_s);
+      if (g.helper_count) sigma.push_back(g.helper_spec.noise_sigma_deg_s / std::sqrt(static_cast<double>(g.helper_count)));
+      const ParitySpace ps(all, sigma);
+      const Eigen::MatrixXd& s = ps.signatures();
+      const char* unit = g.sensors.front().unit == "m_s2" ? "(m/s^2)^-2" : "(deg/s)^-2";
+      std::printf("parity separation (whitened by the specs' noise, per sample, %s): closest other hypothesis\n", unit);
+      for (int i = 0; i < g.h.rows(); ++i) {
+        double best = 1e300;
+        int closest = -1;
+        for (int j = 0; j < n; ++j) {
+          if (j == i) continue;
+          const double c = s.col(i).dot(s.col(j)) / (s.col(i).norm() * s.col(j).norm());
+          const double d2 = s.col(i).squaredNorm() * (1.0 - c * c);
+          if (d2 < best) {
+            best = d2;
+            closest = j;
+          }
+        }
+        std::printf("  fault in sensor %d: closest %s %d, d^2 = %.4g\n", i + 1, closest < g.h.rows() ? "sensor" : "helper",
+                    closest + 1, best);
       }
     }
     // Noise-free sweep of each single-sensor fault under the group's own eps/phi: which sensor

@@ -18,12 +18,6 @@
 namespace fdi::mc {
 namespace {
 
-std::string num(const char* f, double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, f, v);
-  return b;
-}
-
 double pct(long k, long n) { return n > 0 ? 100.0 * static_cast<double>(k) / static_cast<double>(n) : 0.0; }
 
 /// Half-width of the 95 % interval of a mean delay (normal approximation, 1.96 standard
@@ -72,6 +66,12 @@ std::vector<CompareRow> run_isolation_rows(const config::ExperimentConfig& e, lo
   return rows;
 }
 
+std::vector<std::string> rate_cells(const IsolationSummary& s) {
+  return {std::to_string(s.runs),           std::to_string(s.correct),         fmt("%.2f", pct(s.correct, s.runs)),
+          fmt("%.2f", 100.0 * s.cp_correct.low), fmt("%.2f", 100.0 * s.cp_correct.high), std::to_string(s.wrong),
+          fmt("%.2f", pct(s.wrong, s.runs)), fmt("%.2f", 100.0 * s.cp_wrong.low), fmt("%.2f", 100.0 * s.cp_wrong.high)};
+}
+
 CsvTable compare_csv(const std::vector<CompareRow>& rows) {
   CsvTable t;
   t.header = {"experiment", "strategy", "group", "fault_type", "fault_channel", "target", "swept_parameter", "swept_value",
@@ -81,18 +81,18 @@ CsvTable compare_csv(const std::vector<CompareRow>& rows) {
               "member_false_exclusion_runs", "false_alarm_runs"};
   for (const auto& r : rows) {
     const auto& s = r.summary;
-    t.rows.push_back({r.experiment, r.strategy, r.group, r.fault_type, std::to_string(r.channel),
-                      r.helper_fault ? "helper" : "main", r.swept_parameter, std::isnan(r.value) ? "" : num("%g", r.value),
-                      std::to_string(s.runs), std::to_string(s.correct), num("%.2f", pct(s.correct, s.runs)),
-                      num("%.2f", 100.0 * s.cp_correct.low), num("%.2f", 100.0 * s.cp_correct.high), std::to_string(s.wrong),
-                      num("%.2f", pct(s.wrong, s.runs)), num("%.2f", 100.0 * s.cp_wrong.low),
-                      num("%.2f", 100.0 * s.cp_wrong.high), s.correct ? num("%.4f", s.delay_s.mean()) : "",
-                      s.correct > 1 ? num("%.4f", s.delay_s.stddev()) : "",
-                      s.correct > 1 ? num("%.4f", s.delay_s.mean() - delay_half_width(s.delay_s)) : "",
-                      s.correct > 1 ? num("%.4f", s.delay_s.mean() + delay_half_width(s.delay_s)) : "",
-                      s.estimated ? num("%.2f", pct(s.class_correct, s.estimated)) : "",
-                      s.onset_error_s.count() ? num("%.4f", s.onset_error_s.mean()) : "",
+    std::vector<std::string> row{r.experiment, r.strategy, r.group, r.fault_type, std::to_string(r.channel),
+                                 r.helper_fault ? "helper" : "main", r.swept_parameter, fmt("%g", r.value)};
+    const auto rates = rate_cells(s);
+    row.insert(row.end(), rates.begin(), rates.end());
+    row.insert(row.end(), {s.correct ? fmt("%.4f", s.delay_s.mean()) : "",
+                      s.correct > 1 ? fmt("%.4f", s.delay_s.stddev()) : "",
+                      s.correct > 1 ? fmt("%.4f", s.delay_s.mean() - delay_half_width(s.delay_s)) : "",
+                      s.correct > 1 ? fmt("%.4f", s.delay_s.mean() + delay_half_width(s.delay_s)) : "",
+                      s.estimated ? fmt("%.2f", pct(s.class_correct, s.estimated)) : "",
+                      s.onset_error_s.count() ? fmt("%.4f", s.onset_error_s.mean()) : "",
                       std::to_string(s.member_false_exclusions), std::to_string(s.false_alarm_runs)});
+    t.rows.push_back(std::move(row));
   }
   return t;
 }
@@ -109,13 +109,13 @@ std::string compare_markdown(const std::vector<CompareRow>& rows, long runs, std
   for (const auto& r : rows) {
     const auto& s = r.summary;
     o << "| " << r.strategy << " | " << r.group << " | " << r.fault_type << " | " << r.channel
-      << (r.helper_fault ? " (helper)" : "") << " | " << (std::isnan(r.value) ? "" : num("%g", r.value)) << " | "
-      << num("%.1f", pct(s.correct, s.runs)) << " [" << num("%.1f", 100.0 * s.cp_correct.low) << ", "
-      << num("%.1f", 100.0 * s.cp_correct.high) << "] | " << num("%.1f", pct(s.wrong, s.runs)) << " ["
-      << num("%.1f", 100.0 * s.cp_wrong.low) << ", " << num("%.1f", 100.0 * s.cp_wrong.high) << "] | "
-      << (s.correct ? num("%.3f", s.delay_s.mean()) : "")
-      << (s.correct > 1 ? " +- " + num("%.3f", delay_half_width(s.delay_s)) : "") << " | "
-      << (s.estimated ? num("%.1f", pct(s.class_correct, s.estimated)) : "") << " |\n";
+      << (r.helper_fault ? " (helper)" : "") << " | " << (std::isnan(r.value) ? "" : fmt("%g", r.value)) << " | "
+      << fmt("%.1f", pct(s.correct, s.runs)) << " [" << fmt("%.1f", 100.0 * s.cp_correct.low) << ", "
+      << fmt("%.1f", 100.0 * s.cp_correct.high) << "] | " << fmt("%.1f", pct(s.wrong, s.runs)) << " ["
+      << fmt("%.1f", 100.0 * s.cp_wrong.low) << ", " << fmt("%.1f", 100.0 * s.cp_wrong.high) << "] | "
+      << (s.correct ? fmt("%.3f", s.delay_s.mean()) : "")
+      << (s.correct > 1 ? " +- " + fmt("%.3f", delay_half_width(s.delay_s)) : "") << " | "
+      << (s.estimated ? fmt("%.1f", pct(s.class_correct, s.estimated)) : "") << " |\n";
   }
   return o.str();
 }

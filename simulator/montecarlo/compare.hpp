@@ -26,6 +26,10 @@ struct CompareRow {
 std::vector<CompareRow> run_isolation_rows(const config::ExperimentConfig& e, long runs, std::uint64_t seed, int threads,
                                            const ProgressFn& progress = {});
 
+/// The counts and rates of an isolation summary as CSV cells, for `run` and `compare` alike:
+/// n_runs, correct, its %, its 95 % Clopper-Pearson bounds (%), wrong, its %, its bounds.
+std::vector<std::string> rate_cells(const IsolationSummary& s);
+
 /// The comparison as CSV (one row per CompareRow) and as a Markdown table.
 CsvTable compare_csv(const std::vector<CompareRow>& rows);
 std::string compare_markdown(const std::vector<CompareRow>& rows, long runs, std::uint64_t seed);

@@ -1,6 +1,7 @@
 #include "csv.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -73,6 +74,13 @@ double parse_number(const std::string& s) {
   const double v = std::stod(s, &used);
   if (used != s.size()) throw std::invalid_argument("not a number: '" + s + "'");
   return v;
+}
+
+std::string fmt(const char* f, double v) {
+  if (std::isnan(v)) return "";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
 }
 
 }  // namespace fdi::mc

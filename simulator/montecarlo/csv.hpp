@@ -19,5 +19,7 @@ struct CsvTable {
 CsvTable parse_csv(std::string_view text);
 /// Empty string -> NaN; otherwise the number (throws std::invalid_argument when malformed).
 double parse_number(const std::string& s);
+/// One number as printf's format f writes it; NaN -> the empty cell.
+std::string fmt(const char* f, double v);
 
 }  // namespace fdi::mc

@@ -263,12 +263,6 @@ int cmd_reproduce(const Options& o) {
   return (o.check && mismatches > 0) ? kExitFailure : kExitOk;
 }
 
-std::string num(const char* f, double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, f, v);
-  return std::string(b);
-}
-
 int run_isolation_experiment(const Options& o, const config::ExperimentConfig& e, long runs, std::uint64_t seed) {
   mc::ProgressBar bar("experiment " + e.name);
   const auto rows = mc::run_isolation_rows(e, runs, seed, o.threads, std::ref(bar));
@@ -285,24 +279,24 @@ int run_isolation_experiment(const Options& o, const config::ExperimentConfig& e
   for (const auto& r : rows) {
     const IsolationSummary& s = r.summary;
     const double n = static_cast<double>(s.runs);
-    const std::string sv = e.sweep_parameter.empty() ? "" : num("%g", r.value);
+    const std::string sv = e.sweep_parameter.empty() ? "" : mc::fmt("%g", r.value);
     std::string cls, cls_lo, cls_hi;  // the strategy's fault-class estimates, when it makes them
     if (s.estimated > 0) {
       const Interval ci = clopper_pearson(s.class_correct, s.estimated);
-      cls = num("%.2f", 100.0 * static_cast<double>(s.class_correct) / static_cast<double>(s.estimated));
-      cls_lo = num("%.2f", 100.0 * ci.low);
-      cls_hi = num("%.2f", 100.0 * ci.high);
+      cls = mc::fmt("%.2f", 100.0 * static_cast<double>(s.class_correct) / static_cast<double>(s.estimated));
+      cls_lo = mc::fmt("%.2f", 100.0 * ci.low);
+      cls_hi = mc::fmt("%.2f", 100.0 * ci.high);
     }
-    out.rows.push_back({e.name, r.strategy, r.fault_type, e.sweep_parameter, sv,
-                        std::to_string(s.runs), std::to_string(s.correct), num("%.2f", 100.0 * static_cast<double>(s.correct) / n),
-                        num("%.2f", 100.0 * s.cp_correct.low), num("%.2f", 100.0 * s.cp_correct.high), std::to_string(s.wrong),
-                        num("%.2f", 100.0 * static_cast<double>(s.wrong) / n), num("%.2f", 100.0 * s.cp_wrong.low), num("%.2f", 100.0 * s.cp_wrong.high),
-                        s.correct ? num("%.5f", s.delay_s.mean()) : "", s.correct > 1 ? num("%.5f", s.delay_s.stddev()) : "",
-                        s.magnitude_at_isolation_deg_s.count() ? num("%.5f", s.magnitude_at_isolation_deg_s.mean()) : "",
+    std::vector<std::string> row{e.name, r.strategy, r.fault_type, e.sweep_parameter, sv};
+    const auto rates = mc::rate_cells(s);
+    row.insert(row.end(), rates.begin(), rates.end());
+    row.insert(row.end(), {s.correct ? mc::fmt("%.5f", s.delay_s.mean()) : "", s.correct > 1 ? mc::fmt("%.5f", s.delay_s.stddev()) : "",
+                        s.magnitude_at_isolation_deg_s.count() ? mc::fmt("%.5f", s.magnitude_at_isolation_deg_s.mean()) : "",
                         std::to_string(s.strategy_errors), cls, cls_lo, cls_hi,
-                        s.onset_error_s.count() ? num("%.5f", s.onset_error_s.mean()) : "",
+                        s.onset_error_s.count() ? mc::fmt("%.5f", s.onset_error_s.mean()) : "",
                         std::to_string(s.member_false_exclusions), std::to_string(s.false_alarm_runs),
-                        num("%.2f", 100.0 * s.cp_false_alarm.low), num("%.2f", 100.0 * s.cp_false_alarm.high)});
+                        mc::fmt("%.2f", 100.0 * s.cp_false_alarm.low), mc::fmt("%.2f", 100.0 * s.cp_false_alarm.high)});
+    out.rows.push_back(std::move(row));
     if (!o.quiet && s.false_alarm_runs > 0)
       std::fprintf(stderr, "  (%ld run(s) raised an alarm before the onset)\n", s.false_alarm_runs);
     if (!o.quiet && s.member_false_exclusions > 0)
@@ -310,7 +304,7 @@ int run_isolation_experiment(const Options& o, const config::ExperimentConfig& e
     if (!o.quiet)
       std::fprintf(stderr, "%-14s %8ld %8.2f [%6.2f, %6.2f] %8.2f [%6.2f, %6.2f] %10s %10s\n", sv.empty() ? "-" : sv.c_str(), s.runs,
                    100.0 * static_cast<double>(s.correct) / n, 100.0 * s.cp_correct.low, 100.0 * s.cp_correct.high, 100.0 * static_cast<double>(s.wrong) / n,
-                   100.0 * s.cp_wrong.low, 100.0 * s.cp_wrong.high, s.correct ? num("%.4f", s.delay_s.mean()).c_str() : "", cls.c_str());
+                   100.0 * s.cp_wrong.low, 100.0 * s.cp_wrong.high, s.correct ? mc::fmt("%.4f", s.delay_s.mean()).c_str() : "", cls.c_str());
   }
   write_output(o.out, out.to_string());
   return kExitOk;
@@ -396,16 +390,16 @@ int cmd_run(const Options& o) {
       const bool any = s.detections > 0 && e.fault;
       out.rows.push_back({e.name, e.protocol == config::Protocol::false_alarm ? "false_alarm" : "detection",
                           e.fault ? to_string(e.fault->type) : "none", e.sweep_parameter,
-                          e.sweep_parameter.empty() ? "" : num("%g", values[j]), num("%g", e.taus_deg_s[k]),
-                          std::to_string(s.runs), std::to_string(s.detections), num("%.2f", 100.0 * s.rate()),
-                          num("%.2f", 100.0 * s.cp.low), num("%.2f", 100.0 * s.cp.high),
-                          any ? num("%.5f", s.delay_s.mean()) : "", any && s.detections > 1 ? num("%.5f", s.delay_s.stddev()) : "",
-                          s.magnitude_at_detection_deg_s.count() ? num("%.4E", s.magnitude_at_detection_deg_s.mean()) : "",
+                          e.sweep_parameter.empty() ? "" : mc::fmt("%g", values[j]), mc::fmt("%g", e.taus_deg_s[k]),
+                          std::to_string(s.runs), std::to_string(s.detections), mc::fmt("%.2f", 100.0 * s.rate()),
+                          mc::fmt("%.2f", 100.0 * s.cp.low), mc::fmt("%.2f", 100.0 * s.cp.high),
+                          any ? mc::fmt("%.5f", s.delay_s.mean()) : "", any && s.detections > 1 ? mc::fmt("%.5f", s.delay_s.stddev()) : "",
+                          s.magnitude_at_detection_deg_s.count() ? mc::fmt("%.4E", s.magnitude_at_detection_deg_s.mean()) : "",
                           std::to_string(s.pre_onset_alarms)});
       if (!o.quiet)
         std::fprintf(stderr, "%-14s %-10g %8ld %8.2f [%6.2f, %6.2f] %10s\n",
-                     e.sweep_parameter.empty() ? "-" : num("%g", values[j]).c_str(), e.taus_deg_s[k], s.runs,
-                     100.0 * s.rate(), 100.0 * s.cp.low, 100.0 * s.cp.high, any ? num("%.4f", s.delay_s.mean()).c_str() : "");
+                     e.sweep_parameter.empty() ? "-" : mc::fmt("%g", values[j]).c_str(), e.taus_deg_s[k], s.runs,
+                     100.0 * s.rate(), 100.0 * s.cp.low, 100.0 * s.cp.high, any ? mc::fmt("%.4f", s.delay_s.mean()).c_str() : "");
     }
   }
   write_output(o.out, out.to_string());
@@ -421,8 +415,8 @@ int cmd_reliability(const Options& o) {
   for (int i = 0; i < points; ++i) {
     const double lt = max_lt * i / (points - 1);
     const double r = std::exp(-lt);
-    t.rows.push_back({num("%.4f", lt), num("%.8f", r), num("%.8f", reliability_r4(r)), num("%.8f", reliability_r5(r)),
-                      num("%.8f", reliability_r5aux(r)), num("%.8f", reliability_cluster(r)), num("%.8f", reliability_r5cl(r))});
+    t.rows.push_back({mc::fmt("%.4f", lt), mc::fmt("%.8f", r), mc::fmt("%.8f", reliability_r4(r)), mc::fmt("%.8f", reliability_r5(r)),
+                      mc::fmt("%.8f", reliability_r5aux(r)), mc::fmt("%.8f", reliability_cluster(r)), mc::fmt("%.8f", reliability_r5cl(r))});
   }
   write_output(o.out, t.to_string());
   if (!o.quiet)

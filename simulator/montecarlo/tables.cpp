@@ -21,14 +21,6 @@ namespace embedded {
 const std::vector<std::pair<std::string_view, std::string_view>>& embedded_files();
 }
 
-namespace {
-std::string fmt(const char* f, double v) {
-  if (std::isnan(v)) return "";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
-}  // namespace
 
 const std::vector<TableSpec>& table_specs() {
   using K = TableKind;

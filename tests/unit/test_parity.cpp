@@ -175,13 +175,19 @@ TEST_CASE("the parity offset (bias) estimator converges, and recovers the aux se
   const Eigen::Vector3d w(0.3, -0.2, 0.1);  // any constant rate: the parity space ignores it
   const MatrixX3 h = aux_geometry();
   double m[5];
+  // the bias of channel j that alone explains an offset: the GLR's fault size for it
+  auto bias_of = [&](const Eigen::VectorXd& offset, int j) {
+    Eigen::VectorXd stat, size;
+    ps.glr(offset, stat, size);
+    return size(j);
+  };
   for (long n = 1; n <= 20000; ++n) {
     for (int i = 0; i < 5; ++i) m[i] = h.row(i).dot(w) + kSigma[static_cast<std::size_t>(i)] * rng.normal() + (i == 4 ? aux_bias : 0.0);
     off.update(ps.parity(m));
     if (n == 500 || n == 2000) {
       INFO("after " << n << " epochs");
       CHECK(off.error_variance() == Approx(1.0 / static_cast<double>(n)));  // a growing average so far
-      const double b = ParityOffset::channel_bias(off.offset(), ps.signatures().col(4));
+      const double b = bias_of(off.offset(), 4);
       const double sd = std::sqrt(off.error_variance()) / ps.signatures().col(4).norm();
       CHECK(std::abs(b - aux_bias) < 5.0 * sd);
       CHECK(sd < aux_bias / 10.0);  // the estimate is a tenth of the bias or better
@@ -189,7 +195,7 @@ TEST_CASE("the parity offset (bias) estimator converges, and recovers the aux se
   }
   CHECK(off.samples() == 20000);
   CHECK(off.error_variance() == Approx(1.0 / (2.0 * memory - 1.0)).epsilon(0.01));  // exponential
-  const double b = ParityOffset::channel_bias(off.offset(), ps.signatures().col(4));
+  const double b = bias_of(off.offset(), 4);
   CHECK(std::abs(b - aux_bias) < 5.0 * std::sqrt(off.error_variance()) / ps.signatures().col(4).norm());
   // a main's bias is not mistaken for the aux's: the same with the bias on sensor 2
   ParityOffset off2;
@@ -198,6 +204,6 @@ TEST_CASE("the parity offset (bias) estimator converges, and recovers the aux se
     for (int i = 0; i < 5; ++i) m[i] = kSigma[static_cast<std::size_t>(i)] * rng.normal() + (i == 1 ? 3e-5 : 0.0);
     off2.update(ps.parity(m));
   }
-  CHECK(ParityOffset::channel_bias(off2.offset(), ps.signatures().col(1)) == Approx(3e-5).epsilon(0.1));
+  CHECK(bias_of(off2.offset(), 1) == Approx(3e-5).epsilon(0.1));
   CHECK_THROWS_AS(off2.reset(2, 0.5), ModelError);
 }

@@ -62,6 +62,29 @@ class IsolationStrategy {
 };
 using StrategyFactory = std::function<std::unique_ptr<IsolationStrategy>()>;
 
+/// Consecutive epochs with the same sole accused: the confirmation count of every isolation
+/// rule here (kappa in the thesis). A gap (-1) or a change of accused starts it again.
+class Confirmations {
+ public:
+  /// This epoch's sole accused (-1: none); returns the count, 0 when there is none.
+  unsigned update(int accused) {
+    if (accused < 0 || accused != current_) count_ = 0;
+    current_ = accused;
+    if (accused >= 0) ++count_;
+    return count_;
+  }
+  int accused() const { return current_; }
+  unsigned count() const { return count_; }
+  void reset() {
+    current_ = -1;
+    count_ = 0;
+  }
+
+ private:
+  int current_ = -1;
+  unsigned count_ = 0;
+};
+
 /// Which triad pairs eq. 3.7 takes its maximum over (docs/isolation.md).
 enum class PhiPairs {
   both_contain_k,  // literal formula: k not in {i, j, m, n} for both triads
@@ -110,8 +133,7 @@ class TriadIsolator {
   std::vector<Eigen::Matrix3d> inverses_;        // H_T^-1
   std::vector<std::vector<std::pair<int, int>>> pairs_without_;  // per candidate
   std::vector<std::vector<std::pair<int, int>>> pairs_with_;
-  int current_ = -1;
-  unsigned count_ = 0;
+  Confirmations confirm_;
 };
 
 /// kNN validation of a cluster (sec. 2.5, 3.4): member i is good if at least k other members

@@ -113,7 +113,6 @@ struct IsolationOutcome {
   // the strategy's fault estimate at that isolation (or helper report), if it makes one
   FaultClass estimated_class = FaultClass::none;
   long estimated_onset_k = -1;
-  double estimated_magnitude_deg_s = 0.0;
   bool strategy_error = false;
   std::string error;
 };

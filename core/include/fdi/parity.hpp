@@ -57,7 +57,12 @@ class ParityDetector {
   double statistic() const { return statistic_; }
   double threshold() const { return threshold_; }
   bool full() const { return count_ >= window_; }
-  const Eigen::VectorXd& mean() const { return mean_; }
+  int count() const { return count_; }                    // vectors in the window so far
+  const Eigen::VectorXd& mean() const { return mean_; }   // their mean, per component
+  /// The i-th newest vector of the window (1 = this epoch's), 1 <= i <= count().
+  const Eigen::VectorXd& newest(int i) const {
+    return ring_[static_cast<std::size_t>((next_ - i + window_) % window_)];
+  }
   void reset();
 
  private:
@@ -84,9 +89,6 @@ class ParityOffset {
   long samples() const { return n_; }
   const Eigen::VectorXd& offset() const { return offset_; }
   double error_variance() const { return var_; }
-  /// The bias of the channel with signature s that alone would explain the offset,
-  /// s . offset / |s|^2, in the channel's unit (e.g. the aux sensor's bias against the mains).
-  static double channel_bias(const Eigen::VectorXd& offset, const Eigen::VectorXd& signature);
 
  private:
   Eigen::VectorXd offset_;
@@ -102,7 +104,6 @@ const char* to_string(FaultClass c);
 
 /// The estimate of one channel's fault from the parity vectors since the estimated onset.
 struct FaultEstimate {
-  int channel = -1;               // parity channel index (callers map it), -1 none
   FaultClass kind = FaultClass::none;
   long onset_k = -1;              // epoch of the estimated onset
   double magnitude = 0.0;         // step: size; ramp: size now; noise: added sigma (channel unit)
@@ -122,6 +123,7 @@ class FaultEvidence {
   void add(const Eigen::VectorXd& q);  // the next epoch's parity vector, in order
   long samples() const { return n_; }
   long onset_k() const { return onset_k_; }
+  const Eigen::VectorXd& sum() const { return sq_; }  // sum of q since the onset
   /// Classifies channel j's fault with signature s_j. `transient`: the detection test is no
   /// longer firing although the fault state holds (a spike that has passed); `stuck`: the
   /// channel's raw output has stopped changing.

@@ -65,8 +65,8 @@ class FdiPipeline {
   std::vector<std::uint8_t> usable_;   // active and with a warm filter this epoch
   std::vector<std::uint8_t> built_;    // the usable set the detector/estimator were built for
   std::vector<std::uint8_t> warm_;     // per channel (mains, then helpers): filter output valid
-  std::vector<std::uint8_t> restart_;
-  bool helper_isolated_ = false;       // by a strategy that owns detection: it goes on without  // per channel: filter must restart at the next sample
+  std::vector<std::uint8_t> restart_;  // per channel: filter must restart at the next sample
+  bool helper_isolated_ = false;       // by a strategy that owns detection: it goes on without it
   std::unique_ptr<GroupDetector> detector_;
   Eigen::Matrix<double, 3, Eigen::Dynamic> estimator_;
   PipelineOutput out_;
