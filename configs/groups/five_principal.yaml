@@ -16,3 +16,6 @@ group:
     kappa: 10
     eps_deg_s: 0.0001     # table 4.7
     phi_deg_s: 0.0005
+    # helper_tie_channel: 5  would make a tie of sensor 5 with exactly one other sensor go to
+    # the other, as the thesis's own 5-main runs did (docs/isolation.md, reading 4; `reproduce`
+    # sets it for tables 4.5-4.9). Unset (or 0), a tie never isolates: no sensor is favoured.

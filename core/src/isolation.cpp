@@ -9,9 +9,12 @@
 namespace fdi {
 
 TriadIsolator::TriadIsolator(const MatrixX3& h, int helper_index, TriadRuleParams params)
-    : helper_(helper_index), params_(params) {
+    : helper_(helper_index), tie_(helper_index >= 0 ? helper_index : params.tie_channel), params_(params) {
   if (h.rows() != 5) throw ModelError("the triad rule needs exactly 5 channels, got " + std::to_string(h.rows()));
   if (helper_index < -1 || helper_index > 4) throw ModelError("helper index out of range");
+  if (params.tie_channel < -1 || params.tie_channel > 4) throw ModelError("tie channel out of range");
+  if (helper_index >= 0 && params.tie_channel >= 0 && params.tie_channel != helper_index)
+    throw ModelError("with a helper, the tie rule applies to the helper only");
   if (params.kappa < 1) throw ModelError("kappa must be >= 1");
   if (!(params.eps_deg_s > 0.0) || !(params.phi_deg_s > 0.0)) throw ModelError("eps and phi must be > 0");
   validate_geometry(h);
@@ -81,9 +84,9 @@ unsigned TriadIsolator::accusations(const double* m) const {
 
 int TriadIsolator::sole_accused(unsigned mask) const {
   if (mask == 0) return -1;
-  if (helper_ >= 0 && (mask & (1u << helper_)) && mask != (1u << helper_)) {
-    const unsigned mains = mask & ~(1u << helper_);
-    if ((mains & (mains - 1)) == 0) mask = mains;  // helper tie: exactly one main with it
+  if (tie_ >= 0 && (mask & (1u << tie_)) && mask != (1u << tie_)) {
+    const unsigned others = mask & ~(1u << tie_);
+    if ((others & (others - 1)) == 0) mask = others;  // helper tie: exactly one other with it
   }
   if ((mask & (mask - 1)) != 0) return -1;  // two or more accused: no decision
   int k = 0;

@@ -1,6 +1,7 @@
 #pragma once
 // The triad rule (eq. 3.5-3.7 + kappa) as a plugin class, shared by aux_sensor, knn_cluster
 // and five_principal; they differ in where the 5th measurement comes from.
+#include <cmath>
 #include <memory>
 #include <set>
 #include <stdexcept>
@@ -21,6 +22,7 @@ class TriadStrategy {
     Params p(g);
     // Thresholds are in the group's unit: *_deg_s for gyros, *_m_s2 for accelerometers.
     std::set<std::string> allowed = {"kappa", "eps_deg_s", "phi_deg_s", "eps_m_s2", "phi_m_s2", "phi_pairs"};
+    if (kind == Fifth::five_principal) allowed.insert("helper_tie_channel");
     if (kind == Fifth::knn_cluster) allowed.insert({"k_neighbors", "rho_deg_s", "rho_m_s2"});
     if (auto e = p.unknown_keys(allowed); !e.empty()) return e;
     auto unit_key = [&](const std::string& base, std::string& err) {
@@ -48,6 +50,12 @@ class TriadStrategy {
       if (s == "both_contain_k") pairs = fdi::PhiPairs::both_contain_k;
       else if (s != "one_contains_k") return "key 'phi_pairs': expected one_contains_k or both_contain_k, got '" + s + "'";
     }
+    // five_principal: the helper-tie rule for one of the 5 mains (1-based; 0, the default:
+    // none), as the thesis's 5-main tables show it applied to sensor 5 (docs/isolation.md).
+    double tie_channel = 0;
+    if (auto e = p.number("helper_tie_channel", tie_channel, 0, 5, false); !e.empty()) return e;
+    if (tie_channel != std::floor(tie_channel))
+      return "key 'helper_tie_channel': expected a channel number 1..5, or 0 for none";
     fdi::MatrixX3 h(5, 3);
     if (kind == Fifth::five_principal) {
       if (g.n_main != 5 || g.n_helper != 0) return "five_principal needs 5 main channels and no helper";
@@ -68,7 +76,8 @@ class TriadStrategy {
       helper_index_ = 4;
     }
     n_helper_ = static_cast<int>(g.n_helper);
-    isolator_ = std::make_unique<fdi::TriadIsolator>(h, helper_index_, fdi::TriadRuleParams{static_cast<int>(kappa), eps, phi, pairs});
+    isolator_ = std::make_unique<fdi::TriadIsolator>(
+        h, helper_index_, fdi::TriadRuleParams{static_cast<int>(kappa), eps, phi, pairs, static_cast<int>(tie_channel) - 1});
     return "";
   }
 

@@ -140,15 +140,20 @@ int main(int argc, char** argv) {
     // window that a slowly growing (ramp) fault crosses.
     double eps = 0, phi = 0;
     std::string pairs = "one_contains_k";
+    int tie_channel = 0;  // five_principal's helper_tie_channel (1-based, 0 = none)
     for (const auto& [k, v] : g.isolation.params) {
       if (k == "eps_deg_s") eps = std::atof(v.c_str());
       if (k == "phi_deg_s") phi = std::atof(v.c_str());
       if (k == "phi_pairs") pairs = v;
+      if (k == "helper_tie_channel") tie_channel = std::atoi(v.c_str());
     }
+    if (g.helper_count || tie_channel < 0 || tie_channel > 5) tie_channel = 0;  // the plugin refuses those
     if (n == 5 && problems.empty() && eps > 0 && phi > 0) {
-      TriadRuleParams p{10, eps, phi, pairs == "both_contain_k" ? PhiPairs::both_contain_k : PhiPairs::one_contains_k};
+      TriadRuleParams p{10, eps, phi, pairs == "both_contain_k" ? PhiPairs::both_contain_k : PhiPairs::one_contains_k,
+                        tie_channel - 1};
       TriadIsolator iso(all, g.helper_count ? 4 : -1, p);
-      std::printf("accusations as a single fault grows (eps %g, phi %g, noise-free):\n", eps, phi);
+      std::printf("accusations as a single fault grows (eps %g, phi %g, noise-free%s):\n", eps, phi,
+                  tie_channel ? (", a tie of sensor " + std::to_string(tie_channel) + " with one other goes to the other").c_str() : "");
       for (int k = 0; k < (g.helper_count ? 4 : 5); ++k) {
         std::printf("  fault in sensor %d:", k + 1);
         int last = -2;

@@ -48,10 +48,14 @@ Commands:
               values, our 95 % Clopper-Pearson bounds in cp_low_pct/cp_high_pct) to
               --out or stdout, and a side-by-side comparison on stderr: ours against
               the thesis with both intervals, flagging rows whose intervals do not
-              overlap (NO-OVERLAP) or whose mean delay disagrees (DELAY) beyond
-              max(0.01 s, 20 %, 3 standard errors of the thesis mean).
+              overlap (NO-OVERLAP), whose wrong-isolation rates do not (WRONG) or
+              whose mean delay disagrees (DELAY) beyond max(0.01 s, 20 %, 3 standard
+              errors of the thesis mean).
               Detection tables 4.1 4.2 A.1-A.8 A.36-A.43; isolation tables 4.3-4.9
-              and A.9-A.35, run through the isolation plugins (see 'list').
+              and A.9-A.35, run through the isolation plugins (see 'list'). The
+              5-main tables 4.5-4.9 apply the helper-tie rule to sensor 5, as the
+              thesis's own runs did (docs/isolation.md); a --group file with
+              'helper_tie_channel: 0' in its isolation settings runs the text's rule.
   run         Run an experiment described in a YAML file (see configs/experiments/):
               protocol false_alarm, detection (any fault mode, one swept parameter) or
               isolation (the group's isolation plugin; correct/wrong isolation rates).
@@ -85,8 +89,9 @@ Options:
   --configs DIR  where configs/groups/*.yaml live (default: $FDI_CONFIG_DIR, then the
                  install prefix's share/fdi/configs, then the source tree)
   --group FILE   (reproduce) use this group file instead of the table's default
-  --trajectory T (reproduce) true rate for the fault tables: zero or thesis_eq_4_1
-                 (default: zero for false-alarm tables, thesis_eq_4_1 for the others)
+  --trajectory T (reproduce) true rate for the fault tables: zero (the default, which
+                 fits them better: docs/reproduction.md) or thesis_eq_4_1; the
+                 false-alarm tables always use zero, as the thesis states
   --config FILE  (run) the experiment file
   --quiet        no comparison table or summary on stderr
 

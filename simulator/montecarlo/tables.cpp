@@ -58,11 +58,11 @@ const std::vector<TableSpec>& table_specs() {
     const double si_run = 60, ri_run = 1820, onset = 20;
     s.push_back({"4.3", "table_4_3_aux_wrong_isolation_eps_phi.csv", K::wrong_isolation, "aux_sensor", si_run, onset, T::zero, 0.0});
     s.push_back({"4.4", "table_4_4_aux_wrong_isolation_matrix_long.csv", K::wrong_isolation, "aux_sensor", si_run, onset, T::zero, 0.0});
-    s.push_back({"4.5", "table_4_5_five_main_wrong_isolation_matrix_long.csv", K::wrong_isolation, "five_principal", si_run, onset, T::zero, 0.01});
-    s.push_back({"4.6", "table_4_6_five_main_step_isolation_eps_0.0005.csv", K::step_isolation, "five_principal", si_run, onset, T::zero, 0.01});
-    s.push_back({"4.7", "table_4_7_five_main_step_isolation_eps_0.0001.csv", K::step_isolation, "five_principal", si_run, onset, T::zero, 0.01});
-    s.push_back({"4.8", "table_4_8_five_main_ramp_isolation_eps_0.0005.csv", K::ramp_isolation, "five_principal", ri_run, onset, T::zero, 0.01});
-    s.push_back({"4.9", "table_4_9_five_main_ramp_isolation_eps_0.0001.csv", K::ramp_isolation, "five_principal", ri_run, onset, T::zero, 0.01});
+    s.push_back({"4.5", "table_4_5_five_main_wrong_isolation_matrix_long.csv", K::wrong_isolation, "five_principal", si_run, onset, T::zero, 0.01, 5});
+    s.push_back({"4.6", "table_4_6_five_main_step_isolation_eps_0.0005.csv", K::step_isolation, "five_principal", si_run, onset, T::zero, 0.01, 5});
+    s.push_back({"4.7", "table_4_7_five_main_step_isolation_eps_0.0001.csv", K::step_isolation, "five_principal", si_run, onset, T::zero, 0.01, 5});
+    s.push_back({"4.8", "table_4_8_five_main_ramp_isolation_eps_0.0005.csv", K::ramp_isolation, "five_principal", ri_run, onset, T::zero, 0.01, 5});
+    s.push_back({"4.9", "table_4_9_five_main_ramp_isolation_eps_0.0001.csv", K::ramp_isolation, "five_principal", ri_run, onset, T::zero, 0.01, 5});
     const char* aux_si[] = {"0.0125", "0.0100", "0.0075", "0.0050", "0.0025"};
     for (int i = 0; i < 5; ++i)
       s.push_back({"A." + std::to_string(9 + i), std::string("table_a_") + (9 + i < 10 ? "0" : "") + std::to_string(9 + i) +
@@ -166,6 +166,11 @@ Reproduction reproduce_isolation(const TableSpec& spec, const GroupModel& base, 
     set_param(g, "k_neighbors", opt("k_neighbors"));
     set_param(g, "rho_deg_s", opt("rho_deg_s"));
     if (!opt("tau_deg_s").empty()) g.tau_deg_s = parse_number(opt("tau_deg_s"));
+    if (spec.helper_tie_channel > 0 && g.isolation.plugin == "five_principal") {
+      bool given = false;  // a group file's own helper_tie_channel (0 = none) wins
+      for (const auto& kv : g.isolation.params) given = given || kv.first == "helper_tie_channel";
+      if (!given) set_param(g, "helper_tie_channel", std::to_string(spec.helper_tie_channel));
+    }
     // matrix tables print NA (empty) for the cells they did not run (eps > phi)
     if (th.cell(r, rate_col).empty()) skip[r] = true;
     IsolationTrial t;
@@ -210,7 +215,21 @@ Reproduction reproduce_isolation(const TableSpec& spec, const GroupModel& base, 
       const double ours_pct = 100.0 * static_cast<double>(wi ? s.wrong : s.correct) / static_cast<double>(s.runs);
       const Interval ci = wi ? s.cp_wrong : s.cp_correct;
       set(rate_col, fmt("%.2f", ours_pct));
-      if (!wi) set("wrong_isolation_pct", fmt("%.2f", 100.0 * static_cast<double>(s.wrong) / static_cast<double>(s.runs)));
+      if (!wi) {
+        set("wrong_isolation_pct", fmt("%.2f", 100.0 * static_cast<double>(s.wrong) / static_cast<double>(s.runs)));
+        const std::string tw = th.col("wrong_isolation_pct") >= 0 ? th.cell(r, "wrong_isolation_pct") : "";
+        if (!tw.empty()) {
+          cmp.has_wrong = true;
+          cmp.ours_wrong_pct = 100.0 * static_cast<double>(s.wrong) / static_cast<double>(s.runs);
+          cmp.ours_wrong_lo = 100.0 * s.cp_wrong.low;
+          cmp.ours_wrong_hi = 100.0 * s.cp_wrong.high;
+          cmp.thesis_wrong_pct = parse_number(tw);
+          const Interval t = clopper_pearson(std::lround(cmp.thesis_wrong_pct * 3.0), 300);
+          cmp.thesis_wrong_lo = 100.0 * t.low;
+          cmp.thesis_wrong_hi = 100.0 * t.high;
+          cmp.wrong_ok = intervals_overlap(cmp.ours_wrong_lo, cmp.ours_wrong_hi, cmp.thesis_wrong_lo, cmp.thesis_wrong_hi);
+        }
+      }
       set("cp_low_pct", fmt("%.2f", 100.0 * ci.low));
       set("cp_high_pct", fmt("%.2f", 100.0 * ci.high));
       const bool any = s.correct > 0;
@@ -385,6 +404,12 @@ void print_comparison(const Reproduction& rep, std::FILE* out) {
     std::string flag = "ok";
     if (!r.rate_ok) flag = "NO-OVERLAP";
     if (!r.delay_ok) flag = flag == "ok" ? "DELAY" : flag + "+DELAY";
+    if (!r.wrong_ok) flag = flag == "ok" ? "WRONG" : flag + "+WRONG";
+    if (r.has_wrong) {
+      char w[48];
+      std::snprintf(w, sizeof w, "  wrong %.2f vs %.2f", r.ours_wrong_pct, r.thesis_wrong_pct);
+      flag += w;
+    }
     if (!r.ok() && !r.anomaly.empty()) flag += " (thesis anomaly: " + r.anomaly + ")";
     else if (!r.anomaly.empty()) flag += " (thesis anomaly noted)";
     std::fprintf(out, "%-16s %26s %26s %9s %9s %9s  %s\n", r.label.c_str(), ours, thesis, d1, d2, tol, flag.c_str());

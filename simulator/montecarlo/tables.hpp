@@ -25,6 +25,9 @@ struct TableSpec {
   /// Added to our mean delay before comparing with this table's delays: the thesis's own
   /// convention differs by whole samples in some tables (see docs/reproduction.md).
   double thesis_delay_offset_s = 0.0;
+  /// five_principal tables: the channel (1-based) the thesis's runs applied the helper-tie
+  /// rule to (sensor 5; docs/isolation.md), unless the group file sets helper_tie_channel.
+  int helper_tie_channel = 0;
 };
 
 const std::vector<TableSpec>& table_specs();
@@ -49,8 +52,14 @@ struct RowComparison {
   bool has_delay = false;
   double ours_delay_s = 0, thesis_delay_s = 0, delay_tol_s = 0;  // ours_delay_s includes the table's offset
   bool delay_ok = true;
+  // Step and ramp isolation tables: the wrong-isolation rate too (the thesis prints it
+  // without an interval; its interval is that of the printed rate over 300 runs).
+  bool has_wrong = false;
+  double ours_wrong_pct = 0, ours_wrong_lo = 0, ours_wrong_hi = 0;
+  double thesis_wrong_pct = 0, thesis_wrong_lo = 0, thesis_wrong_hi = 0;
+  bool wrong_ok = true;
   std::string anomaly;  // non-empty: a known thesis inconsistency explains a flag here
-  bool ok() const { return rate_ok && delay_ok; }
+  bool ok() const { return rate_ok && delay_ok && wrong_ok; }
 };
 
 struct Reproduction {

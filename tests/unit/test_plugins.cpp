@@ -66,6 +66,17 @@ TEST_CASE("plugin loading failures name the plugin and the path", "[plugins]") {
     g.isolation.plugin = "aux_sensor";
     g.isolation.params = {{"eps_deg_s", "0.002"}, {"phi_deg_s", "0.01"}};
     CHECK_THAT(plugin_error([&] { make_strategy_factory(g); }), Contains("exactly one helper"));
+    g = group("aux_sensor");  // the helper-tie channel is five_principal's setting only
+    g.isolation.params.emplace_back("helper_tie_channel", "5");
+    CHECK_THAT(plugin_error([&] { make_strategy_factory(g); }), Contains("unknown key 'helper_tie_channel'"));
+    for (const char* bad : {"6", "2.5", "five"}) {
+      g = group("five_principal");
+      g.isolation.params.emplace_back("helper_tie_channel", bad);
+      CHECK_THAT(plugin_error([&] { make_strategy_factory(g); }), Contains("key 'helper_tie_channel'"));
+    }
+    g = group("five_principal");
+    g.isolation.params.emplace_back("helper_tie_channel", "0");
+    CHECK_NOTHROW(make_strategy_factory(g));
   }
 }
 
@@ -180,6 +191,52 @@ TEST_CASE("triad rule on hand-built epochs (eq. 3.6-3.7, kappa)", "[plugins][iso
     wide.candidate_spreads(m.data(), 4, without, with);
     CHECK(without == Approx(1.2247 * 0.01).epsilon(1e-3));  // the helper's eq. 3.6 spread: 1.22 |f|
     CHECK(wide.sole_accused((1u << 1) | (1u << 2)) == -1);  // two mains: no decision
+  }
+}
+
+TEST_CASE("five mains: the helper-tie rule for sensor 5 (the thesis's 5-main runs)", "[plugins][isolation]") {
+  const GroupModel g = group("five_principal");
+  const MatrixX3& h5 = g.h;
+  REQUIRE(h5.rows() == 5);
+  const Eigen::Vector3d w(0.3, -0.2, 1.0);
+  auto epoch = [&](double f) {
+    Eigen::VectorXd m = h5 * w;
+    m(0) += f;  // a step in sensor 1
+    return m;
+  };
+  // Table 4.6's settings. Noise-free, a 2e-4 step in sensor 1 accuses its two neighbours on
+  // the cone, sensors 2 and 5 (their eq. 3.6 spread 1.665 |f| < eps, eq. 3.7 2.693 |f| > phi),
+  // and not sensor 1 (1.934 |f| < phi); 3e-4 accuses 1, 2 and 5 (1.665 x 3e-4 = 4.994e-4 < eps).
+  const TriadRuleParams text{10, 5e-4, 5e-4};
+  TriadRuleParams thesis = text;
+  thesis.tie_channel = 4;
+  TriadIsolator literal(h5, -1, text), tie5(h5, -1, thesis);
+  const unsigned m2 = literal.accusations(epoch(2e-4).data());
+  const unsigned m3 = literal.accusations(epoch(3e-4).data());
+  CHECK(m2 == ((1u << 1) | (1u << 4)));
+  CHECK(m3 == ((1u << 0) | (1u << 1) | (1u << 4)));
+  CHECK(tie5.accusations(epoch(2e-4).data()) == m2);  // the rule changes the decision, not the tests
+  SECTION("the text's rule: every tie is no decision") {
+    CHECK(literal.sole_accused(m2) == -1);
+    CHECK(literal.sole_accused(m3) == -1);
+  }
+  SECTION("sensor 5 with exactly one other: the other (a wrong isolation of sensor 2 at 2e-4)") {
+    CHECK(tie5.sole_accused(m2) == 1);
+    CHECK(tie5.sole_accused(m3) == -1);  // two others with sensor 5: still no decision
+    CHECK(tie5.sole_accused((1u << 0) | (1u << 4)) == 0);
+    CHECK(tie5.sole_accused(1u << 4) == 4);  // sensor 5 alone is an ordinary main here
+    IsolationOutput out;
+    const Eigen::VectorXd m = epoch(2e-4);
+    for (int e = 1; e <= 10; ++e) tie5.step(m.data(), out);
+    CHECK(out.isolated == 1);
+    CHECK_FALSE(out.helper_fault);
+  }
+  SECTION("configuration") {
+    CHECK_THROWS_WITH(TriadIsolator(h5, -1, TriadRuleParams{10, 5e-4, 5e-4, PhiPairs::one_contains_k, 5}),
+                      Contains("tie channel out of range"));
+    const GroupModel aux = group("aux_sensor");
+    CHECK_THROWS_WITH(TriadIsolator(aux.h_with_helper(), 4, TriadRuleParams{10, 5e-4, 5e-4, PhiPairs::one_contains_k, 2}),
+                      Contains("applies to the helper only"));
   }
 }
 

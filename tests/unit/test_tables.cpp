@@ -72,3 +72,28 @@ TEST_CASE("ramp-detection delays of table A.5 are reproduced", "[tables][slow]")
   CHECK(rep.ours.cell(0, "mean_delay_s") == "3.000E-02");
   CHECK(rep.ours.cell(1, "mean_delay_s") == "5.000E-02");
 }
+
+TEST_CASE("table 4.6 is reproduced with the thesis's sensor-5 tie, and not with the text's rule", "[tables][slow]") {
+  // The thesis prints 100 % wrong isolations at 2e-4 deg/s, where the two neighbours of the
+  // faulty sensor are accused together: only a tie rule can isolate one of them.
+  const auto* spec = mc::find_table("4.6");
+  REQUIRE(spec != nullptr);
+  CHECK(spec->helper_tie_channel == 5);
+  const auto rep = mc::reproduce_table(*spec, group("five_principal"), 100, 1, 2);
+  REQUIRE(rep.rows.size() == 9);
+  for (const auto& r : rep.rows) {
+    INFO(r.label);
+    CHECK(r.rate_ok);
+    CHECK(r.has_wrong);
+    CHECK(r.wrong_ok);
+    CHECK(r.delay_ok);
+  }
+  CHECK(rep.rows[7].ours_wrong_pct == Approx(100.0));  // 2e-4
+  CHECK(rep.rows[6].ours_pct > 60.0);                  // 3e-4: thesis 75 %
+  GroupModel text = group("five_principal");
+  text.isolation.params.emplace_back("helper_tie_channel", "0");  // the group file's own setting wins
+  const auto lit = mc::reproduce_table(*spec, text, 100, 1, 2);
+  CHECK(lit.rows[7].ours_wrong_pct == Approx(0.0));
+  CHECK_FALSE(lit.rows[7].wrong_ok);
+  CHECK(lit.unexplained_mismatches() >= 1);
+}

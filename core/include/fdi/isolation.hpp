@@ -97,6 +97,10 @@ struct TriadRuleParams {
   double eps_deg_s = 0.0;  // eq. 3.6: triads without k agree within eps
   double phi_deg_s = 0.0;  // eq. 3.7: triads with k disagree by more than phi
   PhiPairs phi_pairs = PhiPairs::one_contains_k;
+  /// With 5 mains (no helper): the channel (0-based) the helper-tie rule applies to, or -1
+  /// (none: every tie is no decision). The thesis's tables 4.5, 4.6 and 4.8 show its 5-main
+  /// runs treating sensor 5 so (docs/isolation.md); with a helper the rule always applies to it.
+  int tie_channel = -1;
 };
 
 /// The triad rule over 5 channels (4 mains + helper, or 5 mains). For every candidate k:
@@ -106,7 +110,8 @@ struct TriadRuleParams {
 /// accused; a gap or a change of accused resets the count. The helper confirmed as sole
 /// accused sets helper_fault (a helper-suspect report) and is never committed.
 /// Helper tie (documented in docs/isolation.md): when exactly one main and the helper are
-/// accused together, the main is taken as the accused. Read literally, (3.6)-(3.7) accuse
+/// accused together, the main is taken as the accused (with 5 mains, for the channel
+/// TriadRuleParams::tie_channel names, if any). Read literally, (3.6)-(3.7) accuse
 /// both whenever eps > ~1.22 |fault|, because the helper's own test compares only main
 /// triads, which then agree within eps merely because the fault is small against eps; the
 /// main's accusation is the stronger evidence, and the helper is never a navigation sensor.
@@ -128,6 +133,7 @@ class TriadIsolator {
  private:
   void triad_estimates(const double* m, double* w) const;  // 10 x 3
   int helper_;
+  int tie_;  // the channel the helper-tie rule applies to (the helper, or tie_channel), or -1
   TriadRuleParams params_;
   std::vector<std::array<int, 3>> triads_;       // channel indices of each triad
   std::vector<Eigen::Matrix3d> inverses_;        // H_T^-1
