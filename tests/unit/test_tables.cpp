@@ -97,3 +97,23 @@ TEST_CASE("table 4.6 is reproduced with the thesis's sensor-5 tie, and not with 
   CHECK_FALSE(lit.rows[7].wrong_ok);
   CHECK(lit.unexplained_mismatches() >= 1);
 }
+
+TEST_CASE("table A.13 with the thesis-like aux axis: its rates down to 0.0075 deg/s, its delays down to 0.01", "[tables][slow]") {
+  // docs/isolation.md, "An axis like the thesis's": a noise-free search against A.9-A.13 gave
+  // this axis; with it the eq. 3.6 noise gives delays near the thesis's 0.3 s, ours 0.11-0.14 s.
+  const auto* spec = mc::find_table("A.13");
+  REQUIRE(spec != nullptr);
+  const auto like = mc::reproduce_table(*spec, group("aux_sensor_thesis_axis"), 100, 1, 2);
+  const auto ours = mc::reproduce_table(*spec, group("aux_sensor"), 100, 1, 2);
+  REQUIRE(like.rows.size() == 11);
+  for (std::size_t r = 0; r < 8; ++r) {  // 0.5 ... 0.0075 deg/s
+    INFO(like.rows[r].label);
+    CHECK(like.rows[r].rate_ok);
+    if (r < 7) CHECK(like.rows[r].delay_ok);  // 0.0075: the thesis has 0.77 s (std 2.6 s); ours 0.26 s at 100 runs (outside), 0.33 s at 300 (inside)
+    CHECK(like.rows[r].wrong_ok);
+    CHECK(like.rows[r].ours_delay_s > 0.2);
+    CHECK(ours.rows[r].ours_delay_s < 0.16);  // the conditioning axis: faster than the thesis
+  }
+  CHECK(ours.rows[8].ours_pct > 90.0);  // 0.005 deg/s: isolated on our axis, not on the thesis's
+  CHECK(like.rows[8].ours_pct < 50.0);
+}
