@@ -65,6 +65,7 @@ GroupMonitor::GroupMonitor(std::string id, const GroupModel& group, std::unique_
   last_reject_reason_.assign(n, 0);
   last_reject_ns_.assign(n, 0);
   lost_reason_.assign(n, 0);
+  missed_.assign(n, 0);
   main_raw_.assign(static_cast<std::size_t>(n_main_), 0.0);
   helper_raw_.assign(static_cast<std::size_t>(group_.helper_count), 0.0);
 }
@@ -112,6 +113,7 @@ int GroupMonitor::process(std::int64_t now_ns, std::vector<RecoveredEstimate>& o
   while (aligner_.pop(scratch_, now_ns)) {
     if (scratch_.resynced) pipeline_.restart_filters();
     if (!scratch_.complete) ++health_.rejected.incomplete_epochs;
+    for (std::size_t c = 0; c < missed_.size(); ++c) missed_[c] = static_cast<std::uint8_t>(!scratch_.present[c]);
     for (int i = 0; i < n_main_; ++i) main_raw_[static_cast<std::size_t>(i)] = scratch_.values[static_cast<std::size_t>(i)];
     for (int i = 0; i < group_.helper_count; ++i)
       helper_raw_[static_cast<std::size_t>(i)] = scratch_.values[static_cast<std::size_t>(n_main_ + i)];
@@ -189,11 +191,16 @@ const GroupHealth& GroupMonitor::health(std::int64_t now_ns) {
     const bool recent_reject = last_reject_ns_[u] != 0 && now_ns - last_reject_ns_[u] <= cfg_.stale_ns;
     if (recent_reject) ch.reasons |= last_reject_reason_[u];
     if (stale) ch.reasons |= lost_reason_[u] ? lost_reason_[u] : reason::timeout;
+    // missing from the last epoch processed, which the alignment timeout closed without it
+    // (a source that died mid-epoch, a lost sample): said before the channel is stale
+    if (!stale && missed_[u] && !isolated) ch.reasons |= reason::timeout;
     if (isolated) ch.reasons |= is_helper ? reason::helper_fault : reason::isolated;
     if (is_helper && h.helper_fault) ch.reasons |= reason::helper_fault;
     const bool accused = o.detected && o.isolation.accused == c && !isolated;
     if (accused) ch.reasons |= reason::accused;
-    const bool warming = !stale && !is_helper && o.ready && !isolated && !((o.used_mask >> c) & 1U);
+    // filters refilling (at start-up or after a gap): also while the pipeline is not ready,
+    // which is then why the group is STALE
+    const bool warming = !stale && !is_helper && !isolated && !missed_[u] && !((o.warm_mask >> c) & 1U);
     if (warming) ch.reasons |= reason::warming_up;
     if (isolated) ch.state = ChannelState::isolated;
     else if (stale) ch.state = ChannelState::stale;

@@ -27,11 +27,16 @@ sleep 1
 lines_before=$(wc -l <"$WORK/monitor.out")
 t_kill=$(date +%s%N)
 stop sim KILL
-stale=$(wait_for_after "$WORK/monitor.out" "$lines_before" '"group":"gyro","state":"STALE"' 5)
+# A kill in the middle of an epoch leaves it incomplete: the alignment timeout (50 ms) closes it
+# and the group is STALE at once, its missing channels with REASON_TIMEOUT (1) or, after a
+# gap, REASON_WARMING_UP (2048). Whichever comes first must say why, and the deadline-missed
+# reason (2) must follow within the deadline.
+first=$(wait_for_after "$WORK/monitor.out" "$lines_before" '"group":"gyro","state":"STALE"' 5)
+grep -qE '"reasons":[1-9]' <<<"$first" || fail "STALE health without any channel's reason: $first"
+stale=$(wait_for_after "$WORK/monitor.out" "$lines_before" '"group":"gyro","state":"STALE".*"reasons":2,' 5)
 rx=$(field "$stale" received_ns)
 ms=$(( (rx - t_kill) / 1000000 ))
-(( ms <= DEADLINE_MS + 300 )) || fail "STALE seen $ms ms after the kill (deadline $DEADLINE_MS ms)"
-grep -q '"reasons":2,' <<<"$stale" || fail "STALE health without the deadline-missed reason: $stale"
+(( ms <= DEADLINE_MS + 300 )) || fail "STALE with the deadline-missed reason seen $ms ms after the kill (deadline $DEADLINE_MS ms)"
 lines_before=$(wc -l <"$WORK/monitor.out")
 start sim "$SIM" --scenario "$WORK/scenario.yaml" --domain "$DOMAIN" --wait-readers 1 --quiet
 back=$(wait_for_after "$WORK/monitor.out" "$lines_before" '"group":"gyro","state":"NOMINAL"' 15)

@@ -180,6 +180,43 @@ TEST_CASE("a step is detected, isolated and recovered through the monitor", "[mo
   CHECK((out.back().estimate - kTruth).norm() < 1e-3);
 }
 
+// GIVEN a running group, WHEN the source dies in the middle of an epoch (one channel of five
+// sent), THEN the alignment timeout closes that epoch, the group can no longer estimate (STALE)
+// and the health says why before any channel is stale: the four missing channels carry
+// REASON_TIMEOUT, and once samples come again, REASON_WARMING_UP while their filters refill.
+TEST_CASE("a source dying mid-epoch: STALE with the missing channels' reasons, before the deadline", "[monitor]") {
+  const GroupModel g = group("five_main");
+  GroupMonitor m("gyro", g, nullptr, aligner());
+  Source src(g, 15);
+  std::vector<RecoveredEstimate> out;
+  std::int64_t t = 1000 * ms;
+  long k = 0;
+  for (; k < 100; ++k, t += 10 * ms) feed(m, src, k, t, out);
+  REQUIRE(m.health(t).state == GroupState::nominal);
+  const auto& v = src.at(k, kTruth);
+  m.on_sample(0, static_cast<std::uint64_t>(k), v[0], t, t);  // the last sample it sent
+  t += 60 * ms;                                              // past the 50 ms alignment timeout
+  m.process(t, out);
+  const GroupHealth& h = m.health(t);
+  CHECK(h.rejected.incomplete_epochs == 1);
+  CHECK(h.state == GroupState::stale);
+  CHECK(h.channels[0].reasons == 0u);
+  for (int c = 1; c < 5; ++c) {
+    INFO("channel " << c);
+    CHECK(h.channels[static_cast<std::size_t>(c)].state == ChannelState::ok);  // 60 ms < the 200 ms deadline
+    CHECK((h.channels[static_cast<std::size_t>(c)].reasons & reason::timeout) != 0);
+  }
+  ++k;  // it comes back: the four refill their filters, the group waits for them
+  t += 10 * ms;
+  feed(m, src, k, t, out);
+  const GroupHealth& back = m.health(t);
+  CHECK(back.state == GroupState::stale);
+  for (int c = 1; c < 5; ++c) CHECK(back.channels[static_cast<std::size_t>(c)].reasons == reason::warming_up);
+  for (int i = 0; i < 20; ++i) feed(m, src, ++k, t += 10 * ms, out);
+  CHECK(m.health(t).state == GroupState::nominal);
+  for (const auto& ch : m.health(t).channels) CHECK(ch.reasons == 0u);
+}
+
 // GIVEN a running group, WHEN one channel stops, THEN it turns STALE and the group DEGRADED
 // without waiting on it; WHEN every channel stops, THEN the group is STALE; WHEN the source
 // restarts from epoch 0, THEN the group is NOMINAL again.

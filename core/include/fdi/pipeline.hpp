@@ -25,6 +25,7 @@ struct PipelineOutput {
   bool can_detect = true;           // >= 4 usable mains (active, present, filters warm)
   int usable_mains = 0;             // mains in this epoch's estimate
   std::uint64_t used_mask = 0;      // bit i: main i is in the estimate
+  std::uint64_t warm_mask = 0;      // bit i: main i's filter is warm (set even when not ready)
   bool isolation_paused = false;    // a helper channel was missing: isolation not evaluated
   Eigen::Vector3d estimate_deg_s = Eigen::Vector3d::Zero();  // least squares on the active mains
   double gdop = 0.0;                // of the active mains
