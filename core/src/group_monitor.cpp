@@ -192,8 +192,9 @@ const GroupHealth& GroupMonitor::health(std::int64_t now_ns) {
     if (recent_reject) ch.reasons |= last_reject_reason_[u];
     if (stale) ch.reasons |= lost_reason_[u] ? lost_reason_[u] : reason::timeout;
     // missing from the last epoch processed, which the alignment timeout closed without it
-    // (a source that died mid-epoch, a lost sample): said before the channel is stale
-    if (!stale && missed_[u] && !isolated) ch.reasons |= reason::timeout;
+    // (a source that died mid-epoch, a lost sample): said before the channel is stale. A
+    // sample rejected on arrival leaves the epoch too, but its own reason says why.
+    if (!stale && missed_[u] && !isolated && !recent_reject) ch.reasons |= reason::timeout;
     if (isolated) ch.reasons |= is_helper ? reason::helper_fault : reason::isolated;
     if (is_helper && h.helper_fault) ch.reasons |= reason::helper_fault;
     const bool accused = o.detected && o.isolation.accused == c && !isolated;

@@ -117,6 +117,8 @@ TEST_CASE("bad samples are counted and reported and never corrupt the estimate",
     if (k == 310) m.on_sample(7, e, 0.0, t, t);         // unknown channel
     if (k == 100) CHECK((m.health(t).channels[1].reasons & reason::nan) != 0);
     if (k == 100) CHECK(m.health(t).channels[1].state == ChannelState::suspect);
+    // the epoch it left closes by the alignment timeout: the rejection says why, not a timeout
+    if (k >= 100 && k <= 110) CHECK((m.health(t).channels[1].reasons & reason::timeout) == 0u);
   }
   const GroupHealth& h = m.health(t);
   CHECK(h.rejected.nan == 1);
