@@ -65,7 +65,6 @@ GroupMonitor::GroupMonitor(std::string id, const GroupModel& group, std::unique_
   last_reject_reason_.assign(n, 0);
   last_reject_ns_.assign(n, 0);
   lost_reason_.assign(n, 0);
-  missed_.assign(n, 0);
   main_raw_.assign(static_cast<std::size_t>(n_main_), 0.0);
   helper_raw_.assign(static_cast<std::size_t>(group_.helper_count), 0.0);
 }
@@ -113,7 +112,6 @@ int GroupMonitor::process(std::int64_t now_ns, std::vector<RecoveredEstimate>& o
   while (aligner_.pop(scratch_, now_ns)) {
     if (scratch_.resynced) pipeline_.restart_filters();
     if (!scratch_.complete) ++health_.rejected.incomplete_epochs;
-    for (std::size_t c = 0; c < missed_.size(); ++c) missed_[c] = static_cast<std::uint8_t>(!scratch_.present[c]);
     for (int i = 0; i < n_main_; ++i) main_raw_[static_cast<std::size_t>(i)] = scratch_.values[static_cast<std::size_t>(i)];
     for (int i = 0; i < group_.helper_count; ++i)
       helper_raw_[static_cast<std::size_t>(i)] = scratch_.values[static_cast<std::size_t>(n_main_ + i)];
@@ -194,14 +192,16 @@ const GroupHealth& GroupMonitor::health(std::int64_t now_ns) {
     // missing from the last epoch processed, which the alignment timeout closed without it
     // (a source that died mid-epoch, a lost sample): said before the channel is stale. A
     // sample rejected on arrival leaves the epoch too, but its own reason says why.
-    if (!stale && missed_[u] && !isolated && !recent_reject) ch.reasons |= reason::timeout;
+    // (scratch_ keeps the last epoch popped: pop() leaves it alone when it has none)
+    const bool missed = u < scratch_.present.size() && !scratch_.present[u];
+    if (!stale && missed && !isolated && !recent_reject) ch.reasons |= reason::timeout;
     if (isolated) ch.reasons |= is_helper ? reason::helper_fault : reason::isolated;
     if (is_helper && h.helper_fault) ch.reasons |= reason::helper_fault;
     const bool accused = o.detected && o.isolation.accused == c && !isolated;
     if (accused) ch.reasons |= reason::accused;
     // filters refilling (at start-up or after a gap): also while the pipeline is not ready,
     // which is then why the group is STALE
-    const bool warming = !stale && !is_helper && !isolated && !missed_[u] && !((o.warm_mask >> c) & 1U);
+    const bool warming = !stale && !is_helper && !isolated && !missed && !pipeline_.filter_warm(c);
     if (warming) ch.reasons |= reason::warming_up;
     if (isolated) ch.state = ChannelState::isolated;
     else if (stale) ch.state = ChannelState::stale;

@@ -97,10 +97,8 @@ const PipelineOutput& FdiPipeline::step(long k, const double* main_raw, const do
   }
   int usable = 0;
   int active = 0;
-  out_.warm_mask = 0;
   for (int i = 0; i < n_; ++i) {
     const auto u = static_cast<std::size_t>(i);
-    if (warm_[u] && i < 64) out_.warm_mask |= std::uint64_t{1} << i;
     usable_[u] = static_cast<std::uint8_t>(active_[u] && warm_[u]);
     usable += usable_[u];
     active += active_[u];

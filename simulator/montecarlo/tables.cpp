@@ -136,6 +136,9 @@ void set_param(GroupModel& g, const std::string& key, const std::string& value) 
   g.isolation.params.emplace_back(key, value);
 }
 
+/// The 95 % Clopper-Pearson interval of a rate the thesis prints without one (300 runs).
+Interval printed_rate_interval(double pct) { return clopper_pearson(std::lround(pct * 3.0), 300); }
+
 /// A reproduction with the thesis table loaded and nothing run yet.
 Reproduction start_reproduction(const TableSpec& spec, long runs, std::uint64_t seed) {
   Reproduction rep;
@@ -166,11 +169,11 @@ Reproduction reproduce_isolation(const TableSpec& spec, const GroupModel& base, 
     set_param(g, "k_neighbors", opt("k_neighbors"));
     set_param(g, "rho_deg_s", opt("rho_deg_s"));
     if (!opt("tau_deg_s").empty()) g.tau_deg_s = parse_number(opt("tau_deg_s"));
-    if (spec.helper_tie_channel > 0 && g.isolation.plugin == "five_principal") {
-      bool given = false;  // a group file's own helper_tie_channel (0 = none) wins
-      for (const auto& kv : g.isolation.params) given = given || kv.first == "helper_tie_channel";
-      if (!given) set_param(g, "helper_tie_channel", std::to_string(spec.helper_tie_channel));
-    }
+    // a group file's own helper_tie_channel (0 = none) wins
+    if (spec.helper_tie_channel > 0 && g.isolation.plugin == "five_principal" &&
+        std::none_of(g.isolation.params.begin(), g.isolation.params.end(),
+                     [](const auto& kv) { return kv.first == "helper_tie_channel"; }))
+      set_param(g, "helper_tie_channel", std::to_string(spec.helper_tie_channel));
     // matrix tables print NA (empty) for the cells they did not run (eps > phi)
     if (th.cell(r, rate_col).empty()) skip[r] = true;
     IsolationTrial t;
@@ -224,7 +227,7 @@ Reproduction reproduce_isolation(const TableSpec& spec, const GroupModel& base, 
           cmp.ours_wrong_lo = 100.0 * s.cp_wrong.low;
           cmp.ours_wrong_hi = 100.0 * s.cp_wrong.high;
           cmp.thesis_wrong_pct = parse_number(tw);
-          const Interval t = clopper_pearson(std::lround(cmp.thesis_wrong_pct * 3.0), 300);
+          const Interval t = printed_rate_interval(cmp.thesis_wrong_pct);
           cmp.thesis_wrong_lo = 100.0 * t.low;
           cmp.thesis_wrong_hi = 100.0 * t.high;
           cmp.wrong_ok = intervals_overlap(cmp.ours_wrong_lo, cmp.ours_wrong_hi, cmp.thesis_wrong_lo, cmp.thesis_wrong_hi);
@@ -247,8 +250,7 @@ Reproduction reproduce_isolation(const TableSpec& spec, const GroupModel& base, 
         cmp.rate_ok = intervals_overlap(cmp.ours_lo, cmp.ours_hi, cmp.thesis_lo, cmp.thesis_hi);
       } else {
         // no printed interval (table 4.4): compare with the interval of the printed rate
-        const long x = std::lround(cmp.thesis_pct * 3.0);
-        const Interval t = clopper_pearson(x, 300);
+        const Interval t = printed_rate_interval(cmp.thesis_pct);
         cmp.thesis_lo = 100.0 * t.low;
         cmp.thesis_hi = 100.0 * t.high;
         cmp.has_rate = true;

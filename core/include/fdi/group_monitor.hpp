@@ -135,7 +135,6 @@ class GroupMonitor {
   std::vector<std::uint32_t> last_reject_reason_;
   std::vector<std::int64_t> last_reject_ns_;
   std::vector<std::uint32_t> lost_reason_;
-  std::vector<std::uint8_t> missed_;  // absent from the last epoch processed (alignment timeout)
   bool detection_open_ = false;
   std::uint64_t spurious_deadlines_ = 0;
   std::uint64_t detection_epoch_ = 0;

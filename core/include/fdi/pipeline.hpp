@@ -25,7 +25,6 @@ struct PipelineOutput {
   bool can_detect = true;           // >= 4 usable mains (active, present, filters warm)
   int usable_mains = 0;             // mains in this epoch's estimate
   std::uint64_t used_mask = 0;      // bit i: main i is in the estimate
-  std::uint64_t warm_mask = 0;      // bit i: main i's filter is warm (set even when not ready)
   bool isolation_paused = false;    // a helper channel was missing: isolation not evaluated
   Eigen::Vector3d estimate_deg_s = Eigen::Vector3d::Zero();  // least squares on the active mains
   double gdop = 0.0;                // of the active mains
@@ -49,6 +48,9 @@ class FdiPipeline {
   void restart_filters();
   int main_count() const { return n_; }
   const PipelineOutput& output() const { return out_; }
+  /// Whether channel i's filter (mains, then helpers) gave an output on the last epoch: false
+  /// at start-up and while it refills after a gap, whether or not the pipeline is ready.
+  bool filter_warm(int i) const { return warm_[static_cast<std::size_t>(i)] != 0; }
   int filter_delay_samples() const { return delay_; }
   void reset();
 
