@@ -21,7 +21,7 @@ class TriadStrategy {
   std::string initialize(const fdi_group_info& g) {
     Params p(g);
     // Thresholds are in the group's unit: *_deg_s for gyros, *_m_s2 for accelerometers.
-    std::set<std::string> allowed = {"kappa", "eps_deg_s", "phi_deg_s", "eps_m_s2", "phi_m_s2", "phi_pairs"};
+    std::set<std::string> allowed = {"kappa", "eps_deg_s", "phi_deg_s", "eps_m_s2", "phi_m_s2", "phi_pairs", "kappa_count"};
     if (kind == Fifth::five_principal) allowed.insert("helper_tie_channel");
     if (kind == Fifth::knn_cluster) allowed.insert({"k_neighbors", "rho_deg_s", "rho_m_s2"});
     if (auto e = p.unknown_keys(allowed); !e.empty()) return e;
@@ -50,6 +50,12 @@ class TriadStrategy {
       if (s == "both_contain_k") pairs = fdi::PhiPairs::both_contain_k;
       else if (s != "one_contains_k") return "key 'phi_pairs': expected one_contains_k or both_contain_k, got '" + s + "'";
     }
+    fdi::ConfirmRule confirm_rule = fdi::ConfirmRule::consecutive;
+    if (const char* v = p.find("kappa_count")) {
+      const std::string s = v;
+      if (s == "reset_on_tie") confirm_rule = fdi::ConfirmRule::reset_on_tie;
+      else if (s != "consecutive") return "key 'kappa_count': expected consecutive or reset_on_tie, got '" + s + "'";
+    }
     // five_principal: the helper-tie rule for one of the 5 mains (1-based; 0, the default:
     // none), as the thesis's 5-main tables show it applied to sensor 5 (docs/isolation.md).
     double tie_channel = 0;
@@ -77,7 +83,8 @@ class TriadStrategy {
     }
     n_helper_ = static_cast<int>(g.n_helper);
     isolator_ = std::make_unique<fdi::TriadIsolator>(
-        h, helper_index_, fdi::TriadRuleParams{static_cast<int>(kappa), eps, phi, pairs, static_cast<int>(tie_channel) - 1});
+        h, helper_index_, fdi::TriadRuleParams{static_cast<int>(kappa), eps, phi, pairs, static_cast<int>(tie_channel) - 1,
+                                                    confirm_rule});
     return "";
   }
 

@@ -77,6 +77,17 @@ TEST_CASE("plugin loading failures name the plugin and the path", "[plugins]") {
     g = group("five_principal");
     g.isolation.params.emplace_back("helper_tie_channel", "0");
     CHECK_NOTHROW(make_strategy_factory(g));
+    for (const char* name : {"aux_sensor", "knn_cluster", "five_principal"}) {
+      g = group(name);
+      g.isolation.params.emplace_back("kappa_count", "sometimes");
+      CHECK_THAT(plugin_error([&] { make_strategy_factory(g); }),
+                 Contains("key 'kappa_count'") && Contains("consecutive or reset_on_tie"));
+      for (const char* ok : {"consecutive", "reset_on_tie"}) {
+        g = group(name);
+        g.isolation.params.emplace_back("kappa_count", ok);
+        CHECK_NOTHROW(make_strategy_factory(g));
+      }
+    }
   }
 }
 
@@ -168,6 +179,29 @@ TEST_CASE("triad rule on hand-built epochs (eq. 3.6-3.7, kappa)", "[plugins][iso
     iso.step(bad.data(), out);
     CHECK(out.isolated == 2);
   }
+  SECTION("reset_on_tie (sec. 4.1.3.1): a gap keeps the count, another accused restarts it") {
+    TriadRuleParams rp{10, 0.0025, 0.0125};
+    rp.confirm_rule = ConfirmRule::reset_on_tie;
+    TriadIsolator cum(h5, 4, rp);
+    IsolationOutput out;
+    const Eigen::VectorXd bad = epoch(2, 0.05);
+    const Eigen::VectorXd good = epoch(-1, 0.0);
+    for (int e = 0; e < 9; ++e) cum.step(bad.data(), out);
+    for (int e = 0; e < 5; ++e) {
+      cum.step(good.data(), out);
+      CHECK(out.accused == -1);
+      CHECK(out.confirmations == 9u);  // held, not reset
+      CHECK(out.isolated == -1);       // nobody is isolated on an epoch without accusation
+    }
+    cum.step(bad.data(), out);
+    CHECK(out.confirmations == 10u);
+    CHECK(out.isolated == 2);  // the 10th accusation, not consecutive
+    cum.reset();
+    for (int e = 0; e < 9; ++e) cum.step(bad.data(), out);
+    cum.step(epoch(1, 0.05).data(), out);  // another sole accused: its own count starts
+    CHECK(out.accused == 1);
+    CHECK(out.confirmations == 1u);
+  }
   SECTION("consistent data accuse nobody") { CHECK(iso.accusations(epoch(-1, 0).data()) == 0u); }
   SECTION("a fault in the helper accuses the helper: reported, never committed") {
     const Eigen::VectorXd m = epoch(4, 0.5);
@@ -230,6 +264,23 @@ TEST_CASE("five mains: the helper-tie rule for sensor 5 (the thesis's 5-main run
     for (int e = 1; e <= 10; ++e) tie5.step(m.data(), out);
     CHECK(out.isolated == 1);
     CHECK_FALSE(out.helper_fault);
+  }
+  SECTION("reset_on_tie: a tie restarts the count") {
+    TriadRuleParams rp = text;
+    rp.confirm_rule = ConfirmRule::reset_on_tie;
+    TriadIsolator cum(h5, -1, rp);
+    const Eigen::VectorXd big = epoch(0.05);  // sensor 1 alone
+    REQUIRE(cum.accusations(big.data()) == 1u);
+    IsolationOutput out;
+    for (int e = 0; e < 9; ++e) cum.step(big.data(), out);
+    CHECK(out.confirmations == 9u);
+    cum.step(epoch(3e-4).data(), out);  // 1, 2 and 5 accused
+    CHECK(out.accused == -1);
+    CHECK(out.confirmations == 0u);
+    for (int e = 0; e < 9; ++e) cum.step(big.data(), out);
+    CHECK(out.isolated == -1);
+    cum.step(big.data(), out);
+    CHECK(out.isolated == 0);
   }
   SECTION("configuration") {
     CHECK_THROWS_WITH(TriadIsolator(h5, -1, TriadRuleParams{10, 5e-4, 5e-4, PhiPairs::one_contains_k, 5}),

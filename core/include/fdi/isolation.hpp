@@ -73,6 +73,9 @@ class Confirmations {
     if (accused >= 0) ++count_;
     return count_;
   }
+  /// An epoch with nobody accused that neither counts nor resets (ConfirmRule::reset_on_tie);
+  /// returns the count kept.
+  unsigned hold() const { return count_; }
   int accused() const { return current_; }
   unsigned count() const { return count_; }
   void reset() {
@@ -92,6 +95,15 @@ enum class PhiPairs {
                    // one triad with k against one without; fits tables 4.6-4.7
 };
 
+/// How the kappa confirmations are counted (docs/isolation.md, reading 3).
+enum class ConfirmRule {
+  consecutive,   // sec. 3.3: kappa consecutive epochs as the sole accused; a gap, a tie or a
+                 // change of accused resets the count
+  reset_on_tie,  // sec. 4.1.3.1, the thesis's implementation: the kappa epochs need not be
+                 // consecutive; an epoch with nobody accused keeps the count, a tie (two or
+                 // more accused) or a change of accused restarts it
+};
+
 struct TriadRuleParams {
   int kappa = 10;          // confirmations
   double eps_deg_s = 0.0;  // eq. 3.6: triads without k agree within eps
@@ -101,13 +113,15 @@ struct TriadRuleParams {
   /// (none: every tie is no decision). The thesis's tables 4.5, 4.6 and 4.8 show its 5-main
   /// runs treating sensor 5 so (docs/isolation.md); with a helper the rule always applies to it.
   int tie_channel = -1;
+  ConfirmRule confirm_rule = ConfirmRule::consecutive;
 };
 
 /// The triad rule over 5 channels (4 mains + helper, or 5 mains). For every candidate k:
 ///   eq. 3.6: max ||w_T - w_U|| < eps over the triads T, U that exclude k;
 ///   eq. 3.7: max ||w_T - w_U|| > phi over the triads T, U that both contain k;
 /// w_T = H_T^-1 m_T (eq. 3.5). k is isolated after kappa consecutive epochs as the sole
-/// accused; a gap or a change of accused resets the count. The helper confirmed as sole
+/// accused; a gap or a change of accused resets the count (ConfirmRule::reset_on_tie: a gap
+/// keeps it). The helper confirmed as sole
 /// accused sets helper_fault (a helper-suspect report) and is never committed.
 /// Helper tie (documented in docs/isolation.md): when exactly one main and the helper are
 /// accused together, the main is taken as the accused (with 5 mains, for the channel
