@@ -14,6 +14,7 @@ group:
   isolation:
     plugin: five_principal
     kappa: 10
+    kappa_count: consecutive  # or reset_on_tie: a gap keeps the count (docs/isolation.md, reading 3)
     eps_deg_s: 0.0001     # table 4.7
     phi_deg_s: 0.0005
     # helper_tie_channel: 5  would make a tie of sensor 5 with exactly one other sensor go to

@@ -17,6 +17,7 @@ group:
   isolation:
     plugin: knn_cluster
     kappa: 10
+    kappa_count: consecutive  # or reset_on_tie: a gap keeps the count (docs/isolation.md, reading 3)
     eps_deg_s: 0.05       # the thesis (A.24-A.35) uses 0.0025: see docs/isolation.md
     phi_deg_s: 0.15       # table A.27 (see docs/isolation.md)
     k_neighbors: 6

@@ -29,9 +29,14 @@ class Params {
     out = x;
     return "";
   }
+  /// An unknown key, or a key given twice (the first would win silently otherwise).
   std::string unknown_keys(const std::set<std::string>& allowed) const {
-    for (size_t i = 0; i < g_.n_params; ++i)
-      if (!allowed.count(g_.params[i].key)) return "unknown key '" + std::string(g_.params[i].key) + "'";
+    std::set<std::string> seen;
+    for (size_t i = 0; i < g_.n_params; ++i) {
+      const std::string k = g_.params[i].key;
+      if (!allowed.count(k)) return "unknown key '" + k + "'";
+      if (!seen.insert(k).second) return "key '" + k + "': given twice";
+    }
     return "";
   }
 

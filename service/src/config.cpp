@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -790,18 +791,30 @@ FileKind validate_file(const std::string& path) {
     sensor_from(c);
     return FileKind::sensor_model;
   }
-  // Loads the plugin a group names and runs its initialize; failures point at `where`.
-  auto check_plugin = [&](const GroupModel& g, const Cursor& where) {
+  // Loads the plugin a group names and runs its initialize; failures point at `where`, or,
+  // when the plugin names one of its own settings ("key 'eps_deg_s': ...") and `iso` (the
+  // isolation subtree of this file) has it, at that setting.
+  auto check_plugin = [&](const GroupModel& g, const Cursor& where, const std::optional<Cursor>& iso = std::nullopt) {
     if (g.isolation.plugin.empty()) return;
     try {
       make_strategy_factory(g);
     } catch (const PluginError& e) {
-      throw ConfigError(path, where.line(), where.key(), e.what());
+      const std::string msg = e.what();
+      const std::string mark = "initialize failed: key '";
+      const auto at = msg.find(mark);
+      if (iso && at != std::string::npos) {
+        const auto b = at + mark.size();
+        const auto end = msg.find('\'', b);
+        const std::string name = end == std::string::npos ? "" : msg.substr(b, end - b);
+        if (!name.empty() && name != "plugin" && name.find('.') == std::string::npos)
+          if (auto k = iso->opt(name)) throw ConfigError(path, k->line(), k->key(), msg);
+      }
+      throw ConfigError(path, where.line(), where.key(), msg);
     }
   };
   if (kind == "group") {
     const GroupModel g = group_from(c);
-    if (!g.isolation.plugin.empty()) check_plugin(g, c.at("isolation").at("plugin"));
+    if (!g.isolation.plugin.empty()) check_plugin(g, c.at("isolation").at("plugin"), c.opt("isolation"));
     return FileKind::group;
   }
   if (kind == "experiment") {

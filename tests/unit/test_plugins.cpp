@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cstdlib>
 #include <string>
@@ -79,14 +80,21 @@ TEST_CASE("plugin loading failures name the plugin and the path", "[plugins]") {
     CHECK_NOTHROW(make_strategy_factory(g));
     for (const char* name : {"aux_sensor", "knn_cluster", "five_principal"}) {
       g = group(name);
-      g.isolation.params.emplace_back("kappa_count", "sometimes");
+      auto set_count = [&](const char* value) {
+        for (auto& [k, v] : g.isolation.params)
+          if (k == "kappa_count") v = value;
+      };
+      REQUIRE(std::count_if(g.isolation.params.begin(), g.isolation.params.end(),
+                            [](const auto& kv) { return kv.first == "kappa_count"; }) == 1);  // shipped files set it
+      set_count("sometimes");
       CHECK_THAT(plugin_error([&] { make_strategy_factory(g); }),
                  Contains("key 'kappa_count'") && Contains("consecutive or reset_on_tie"));
       for (const char* ok : {"consecutive", "reset_on_tie"}) {
-        g = group(name);
-        g.isolation.params.emplace_back("kappa_count", ok);
+        set_count(ok);
         CHECK_NOTHROW(make_strategy_factory(g));
       }
+      g.isolation.params.emplace_back("kappa_count", "consecutive");  // twice: refused, not first-wins
+      CHECK_THAT(plugin_error([&] { make_strategy_factory(g); }), Contains("key 'kappa_count': given twice"));
     }
   }
 }

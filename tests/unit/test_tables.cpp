@@ -10,6 +10,16 @@ namespace {
 GroupModel group(const std::string& name) {
   return config::load_group(std::string(FDI_SOURCE_DIR) + "/configs/groups/" + name + ".yaml");
 }
+/// The group with one isolation setting set (replaced if the file has it).
+GroupModel with_setting(GroupModel g, const std::string& key, const std::string& value) {
+  for (auto& [k, v] : g.isolation.params)
+    if (k == key) {
+      v = value;
+      return g;
+    }
+  g.isolation.params.emplace_back(key, value);
+  return g;
+}
 }  // namespace
 
 TEST_CASE("every listed table is embedded, with its thesis rows", "[tables]") {
@@ -116,4 +126,30 @@ TEST_CASE("table A.13 with the thesis-like aux axis: its rates down to 0.0075 de
   }
   CHECK(ours.rows[8].ours_pct > 90.0);  // 0.005 deg/s: isolated on our axis, not on the thesis's
   CHECK(like.rows[8].ours_pct < 50.0);
+}
+
+TEST_CASE("the kappa counting rule brackets table 4.7's marginal row; reset_on_tie loses A.13's delays", "[tables][slow]") {
+  // docs/isolation.md, reading 3: the thesis's 39 % at 2.5e-4 deg/s lies between the text's
+  // consecutive rule (about 20 %) and reset_on_tie (about 50 %); the aux table A.13 on the
+  // thesis-like axis keeps its ~0.3 s delays only with the consecutive rule.
+  const auto* t47 = mc::find_table("4.7");
+  REQUIRE(t47 != nullptr);
+  const GroupModel cum = with_setting(group("five_principal"), "kappa_count", "reset_on_tie");
+  const auto a = mc::reproduce_table(*t47, group("five_principal"), 300, 1, 2);
+  const auto b = mc::reproduce_table(*t47, cum, 300, 1, 2);
+  REQUIRE(a.rows.size() == 10);
+  REQUIRE(a.rows[6].label == b.rows[6].label);
+  INFO(a.rows[6].label);
+  CHECK(a.rows[6].ours_hi < 39.0);
+  CHECK(b.rows[6].ours_lo > 39.0);
+  for (std::size_t r = 0; r < 10; ++r)
+    if (r != 6) CHECK(a.rows[r].ours_pct == b.rows[r].ours_pct);  // the rule matters only at the margin
+  const auto* t13 = mc::find_table("A.13");
+  REQUIRE(t13 != nullptr);
+  const GroupModel like = with_setting(group("aux_sensor_thesis_axis"), "kappa_count", "reset_on_tie");
+  const auto c = mc::reproduce_table(*t13, like, 100, 1, 2);
+  for (std::size_t r = 0; r < 6; ++r) {  // 0.5 ... 0.025 deg/s: the thesis has 0.29-0.50 s
+    INFO(c.rows[r].label);
+    CHECK(c.rows[r].ours_delay_s < 0.2);  // consecutive: > 0.2 s (the test above)
+  }
 }

@@ -1,4 +1,4 @@
-# expect: 18_plugin_rejects_setting.yaml:13: key 'group.isolation.plugin': plugin 'aux_sensor'
+# expect: 18_plugin_rejects_setting.yaml:12: key 'group.isolation.kappa': plugin 'aux_sensor'
 group:
   name: bad setting
   geometry: {preset: tetrahedral}

@@ -115,7 +115,8 @@ typedef struct fdi_plugin_descriptor {
   const char* name;     /* strategy name, e.g. "aux_sensor" */
   fdi_strategy* (*create)(void);       /* NULL on failure */
   void (*destroy)(fdi_strategy*);
-  /* 0 on success; otherwise a message naming the offending key goes into err. */
+  /* 0 on success; otherwise a message naming the offending key goes into err. Start it with
+   * "key 'name': " and the host's config check points at that key's line. */
   int (*initialize)(fdi_strategy*, const fdi_group_info* group, char* err, size_t err_size);
   /* 0 on success; otherwise the host disables the strategy and reports err. */
   int (*evaluate)(fdi_strategy*, const fdi_epoch* epoch, fdi_decision* out, char* err, size_t err_size);
