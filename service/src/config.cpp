@@ -338,18 +338,22 @@ FilterSpec filters_from(const Cursor& c) {
   return f;
 }
 
-/// The isolation subtree minus 'plugin', as dotted key -> scalar text, for the plugin.
-void flatten_params(const YAML::Node& n, const std::string& prefix, std::vector<std::pair<std::string, std::string>>& out) {
+/// The isolation subtree minus 'plugin', as dotted key -> scalar text, for the plugin; with
+/// each setting's "file:line", for the host's messages.
+void flatten_params(const YAML::Node& n, const std::string& prefix, const std::string& file, int line,
+                    IsolationConfig& out) {
   if (n.IsMap()) {
     for (auto it = n.begin(); it != n.end(); ++it) {
       const std::string k = it->first.Scalar();
       if (prefix.empty() && k == "plugin") continue;
-      flatten_params(it->second, join_key(prefix, k), out);
+      flatten_params(it->second, join_key(prefix, k), file, it->first.Mark().line + 1, out);
     }
   } else if (n.IsSequence()) {
-    for (std::size_t i = 0; i < n.size(); ++i) flatten_params(n[i], prefix + "[" + std::to_string(i) + "]", out);
+    for (std::size_t i = 0; i < n.size(); ++i)
+      flatten_params(n[i], prefix + "[" + std::to_string(i) + "]", file, n[i].Mark().line + 1, out);
   } else if (n.IsScalar()) {
-    out.emplace_back(prefix, n.Scalar());
+    out.params.emplace_back(prefix, n.Scalar());
+    out.param_sources.push_back(file + ":" + std::to_string(line));
   }
 }
 
@@ -402,7 +406,7 @@ GroupModel group_from(const Cursor& c) {
     iso->require_map();
     g.isolation.plugin = iso->at("plugin").text();
     g.isolation.source = iso->source().file + ":" + std::to_string(iso->line());
-    flatten_params(iso->node(), "", g.isolation.params);
+    flatten_params(iso->node(), "", iso->source().file, iso->line(), g.isolation);
   }
   return g;
 }

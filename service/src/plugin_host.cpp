@@ -141,8 +141,16 @@ PluginStrategy::PluginStrategy(std::shared_ptr<LoadedPlugin> plugin, const Group
   if (d.initialize(instance_, &info, err, sizeof err) != 0) {
     d.destroy(instance_);
     instance_ = nullptr;
-    const std::string where = group.isolation.source.empty() ? "" : " (configured at " + group.isolation.source + ")";
-    throw PluginError(who + ": initialize failed: " + (err[0] ? err : "no message") + where);
+    // A message naming one of the settings ("key 'eps_deg_s': ...") points at that setting.
+    const std::string msg = err[0] ? err : "no message";
+    std::string key;
+    if (msg.rfind("key '", 0) == 0) {
+      const auto end = msg.find('\'', 5);
+      if (end != std::string::npos) key = msg.substr(5, end - 5);
+    }
+    const std::string& at = key.empty() ? group.isolation.source : group.isolation.source_of(key);
+    const std::string where = at.empty() ? "" : " (configured at " + at + ")";
+    throw PluginError(who + ": initialize failed: " + msg + where);
   }
 }
 

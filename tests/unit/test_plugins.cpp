@@ -97,6 +97,28 @@ TEST_CASE("plugin loading failures name the plugin and the path", "[plugins]") {
       CHECK_THAT(plugin_error([&] { make_strategy_factory(g); }), Contains("key 'kappa_count': given twice"));
     }
   }
+  SECTION("a refused setting is pointed at by its own file and line") {
+    const std::string yaml =
+        "group:\n"                                        // 1
+        "  name: bad line\n"                              // 2
+        "  geometry: {preset: class_i_cone, n: 5}\n"      // 3
+        "  sensors: {model: main_eg1300.yaml}\n"          // 4
+        "  isolation:\n"                                  // 5
+        "    plugin: five_principal\n"                    // 6
+        "    eps_deg_s: 0.0001\n"                         // 7
+        "    phi_deg_s: 0.0005\n"                         // 8
+        "    kappa_count: sometimes\n";                   // 9
+    const GroupModel bad = config::parse_group(yaml, "bad.yaml", std::string(FDI_SOURCE_DIR) + "/configs/sensors");
+    CHECK(bad.isolation.source_of("kappa_count") == "bad.yaml:9");
+    CHECK(bad.isolation.source_of("eps_deg_s") == "bad.yaml:7");
+    const std::string msg = plugin_error([&] { make_strategy_factory(bad); });
+    CHECK_THAT(msg, Contains("key 'kappa_count'") && Contains("(configured at bad.yaml:9)"));
+    GroupModel other = bad;  // a message that names no setting stays on the isolation block
+    other.isolation.params = {{"eps_deg_s", "0.0001"}, {"phi_deg_s", "0.0005"}, {"colour", "blue"}};
+    other.isolation.param_sources.clear();
+    CHECK_THAT(plugin_error([&] { make_strategy_factory(other); }),
+               Contains("unknown key 'colour'") && Contains("(configured at bad.yaml:6)"));
+  }
 }
 
 TEST_CASE("plugins are found through FDI_PLUGIN_PATH and stay loaded while instances live", "[plugins]") {

@@ -21,6 +21,15 @@ struct IsolationConfig {
   std::string plugin;  // "" = none (detection only)
   std::vector<std::pair<std::string, std::string>> params;  // flattened YAML subtree
   std::string source;  // "file:line" of the isolation key, for error messages
+  /// "file:line" of each setting, parallel to params when loaded from a file (may be shorter
+  /// when settings were added in code).
+  std::vector<std::string> param_sources;
+  /// Where `key` is set, or the isolation key's source.
+  const std::string& source_of(const std::string& key) const {
+    for (std::size_t i = 0; i < params.size() && i < param_sources.size(); ++i)
+      if (params[i].first == key) return param_sources[i];
+    return source;
+  }
 };
 
 /// A sensor group: geometry, one spec per channel, filters and the detection threshold,
