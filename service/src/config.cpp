@@ -803,17 +803,10 @@ FileKind validate_file(const std::string& path) {
     try {
       make_strategy_factory(g);
     } catch (const PluginError& e) {
-      const std::string msg = e.what();
-      const std::string mark = "initialize failed: key '";
-      const auto at = msg.find(mark);
-      if (iso && at != std::string::npos) {
-        const auto b = at + mark.size();
-        const auto end = msg.find('\'', b);
-        const std::string name = end == std::string::npos ? "" : msg.substr(b, end - b);
-        if (!name.empty() && name != "plugin" && name.find('.') == std::string::npos)
-          if (auto k = iso->opt(name)) throw ConfigError(path, k->line(), k->key(), msg);
-      }
-      throw ConfigError(path, where.line(), where.key(), msg);
+      const std::string& name = e.setting();
+      if (iso && !name.empty() && name != "plugin" && name.find('.') == std::string::npos)
+        if (auto k = iso->opt(name)) throw ConfigError(path, k->line(), k->key(), e.what());
+      throw ConfigError(path, where.line(), where.key(), e.what());
     }
   };
   if (kind == "group") {

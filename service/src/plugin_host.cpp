@@ -150,7 +150,7 @@ PluginStrategy::PluginStrategy(std::shared_ptr<LoadedPlugin> plugin, const Group
     }
     const std::string& at = key.empty() ? group.isolation.source : group.isolation.source_of(key);
     const std::string where = at.empty() ? "" : " (configured at " + at + ")";
-    throw PluginError(who + ": initialize failed: " + msg + where);
+    throw PluginError(who + ": initialize failed: " + msg + where, key);
   }
 }
 

@@ -113,6 +113,11 @@ TEST_CASE("plugin loading failures name the plugin and the path", "[plugins]") {
     CHECK(bad.isolation.source_of("eps_deg_s") == "bad.yaml:7");
     const std::string msg = plugin_error([&] { make_strategy_factory(bad); });
     CHECK_THAT(msg, Contains("key 'kappa_count'") && Contains("(configured at bad.yaml:9)"));
+    try {
+      make_strategy_factory(bad);
+    } catch (const PluginError& e) {
+      CHECK(e.setting() == "kappa_count");  // what `validate` points at
+    }
     GroupModel other = bad;  // a message that names no setting stays on the isolation block
     other.isolation.params = {{"eps_deg_s", "0.0001"}, {"phi_deg_s", "0.0005"}, {"colour", "blue"}};
     other.isolation.param_sources.clear();

@@ -5,6 +5,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "fdi/isolation.hpp"
@@ -19,6 +20,13 @@ namespace fdi {
 class PluginError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+  /// An initialize error whose message names one of the strategy's settings ("key 'name': ...").
+  PluginError(const std::string& what, std::string setting) : std::runtime_error(what), setting_(std::move(setting)) {}
+  /// That setting's name, or "" (the error is not about one setting).
+  const std::string& setting() const { return setting_; }
+
+ private:
+  std::string setting_;
 };
 
 class LoadedPlugin {
