@@ -99,9 +99,9 @@ enum class PhiPairs {
 enum class ConfirmRule {
   consecutive,   // sec. 3.3: kappa consecutive epochs as the sole accused; a gap, a tie or a
                  // change of accused resets the count
-  reset_on_tie,  // sec. 4.1.3.1, the thesis's implementation: the kappa epochs need not be
-                 // consecutive; an epoch with nobody accused keeps the count, a tie (two or
-                 // more accused) or a change of accused restarts it
+  reset_on_tie,  // one reading of sec. 4.1.3.1 (the thesis's implementation): the kappa epochs
+                 // need not be consecutive; an epoch with nobody accused keeps the count, a tie
+                 // (two or more accused) or a change of accused restarts it
 };
 
 struct TriadRuleParams {
