@@ -21,5 +21,6 @@ group:
   isolation:
     plugin: aux_sensor
     kappa: 10
+    kappa_count: consecutive  # or reset_on_tie: a gap keeps the count (docs/isolation.md, reading 3)
     eps_deg_s: 0.0025     # table A.13
     phi_deg_s: 0.0125

@@ -99,7 +99,7 @@ void TriadIsolator::step(const double* m, IsolationOutput& out) {
   const int acc = sole_accused(mask);
   // reset_on_tie: an epoch with nobody accused neither counts nor resets (sec. 4.1.3.1)
   const bool hold = mask == 0 && params_.confirm_rule == ConfirmRule::reset_on_tie;
-  const unsigned count = hold ? confirm_.hold() : confirm_.update(acc);
+  const unsigned count = hold ? confirm_.count() : confirm_.update(acc);
   out.accused = acc;
   out.confirmations = count;
   out.confidence = std::min(1.0, static_cast<double>(count) / params_.kappa);

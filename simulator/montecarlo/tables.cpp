@@ -127,13 +127,7 @@ long Reproduction::unexplained_mismatches() const {
 namespace {
 
 void set_param(GroupModel& g, const std::string& key, const std::string& value) {
-  if (value.empty()) return;
-  for (auto& [k, v] : g.isolation.params)
-    if (k == key) {
-      v = value;
-      return;
-    }
-  g.isolation.params.emplace_back(key, value);
+  if (!value.empty()) g.isolation.set(key, value);
 }
 
 /// The 95 % Clopper-Pearson interval of a rate the thesis prints without one (300 runs).
@@ -170,9 +164,7 @@ Reproduction reproduce_isolation(const TableSpec& spec, const GroupModel& base, 
     set_param(g, "rho_deg_s", opt("rho_deg_s"));
     if (!opt("tau_deg_s").empty()) g.tau_deg_s = parse_number(opt("tau_deg_s"));
     // a group file's own helper_tie_channel (0 = none) wins
-    if (spec.helper_tie_channel > 0 && g.isolation.plugin == "five_principal" &&
-        std::none_of(g.isolation.params.begin(), g.isolation.params.end(),
-                     [](const auto& kv) { return kv.first == "helper_tie_channel"; }))
+    if (spec.helper_tie_channel > 0 && g.isolation.plugin == "five_principal" && !g.isolation.find("helper_tie_channel"))
       set_param(g, "helper_tie_channel", std::to_string(spec.helper_tie_channel));
     // matrix tables print NA (empty) for the cells they did not run (eps > phi)
     if (th.cell(r, rate_col).empty()) skip[r] = true;

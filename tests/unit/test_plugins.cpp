@@ -1,4 +1,3 @@
-#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cstdlib>
 #include <string>
@@ -80,17 +79,12 @@ TEST_CASE("plugin loading failures name the plugin and the path", "[plugins]") {
     CHECK_NOTHROW(make_strategy_factory(g));
     for (const char* name : {"aux_sensor", "knn_cluster", "five_principal"}) {
       g = group(name);
-      auto set_count = [&](const char* value) {
-        for (auto& [k, v] : g.isolation.params)
-          if (k == "kappa_count") v = value;
-      };
-      REQUIRE(std::count_if(g.isolation.params.begin(), g.isolation.params.end(),
-                            [](const auto& kv) { return kv.first == "kappa_count"; }) == 1);  // shipped files set it
-      set_count("sometimes");
+      REQUIRE(g.isolation.find("kappa_count"));  // the shipped files set it
+      g.isolation.set("kappa_count", "sometimes");
       CHECK_THAT(plugin_error([&] { make_strategy_factory(g); }),
                  Contains("key 'kappa_count'") && Contains("consecutive or reset_on_tie"));
       for (const char* ok : {"consecutive", "reset_on_tie"}) {
-        set_count(ok);
+        g.isolation.set("kappa_count", ok);
         CHECK_NOTHROW(make_strategy_factory(g));
       }
       g.isolation.params.emplace_back("kappa_count", "consecutive");  // twice: refused, not first-wins

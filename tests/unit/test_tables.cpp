@@ -12,12 +12,7 @@ GroupModel group(const std::string& name) {
 }
 /// The group with one isolation setting set (replaced if the file has it).
 GroupModel with_setting(GroupModel g, const std::string& key, const std::string& value) {
-  for (auto& [k, v] : g.isolation.params)
-    if (k == key) {
-      v = value;
-      return g;
-    }
-  g.isolation.params.emplace_back(key, value);
+  g.isolation.set(key, value);
   return g;
 }
 }  // namespace

@@ -73,9 +73,6 @@ class Confirmations {
     if (accused >= 0) ++count_;
     return count_;
   }
-  /// An epoch with nobody accused that neither counts nor resets (ConfirmRule::reset_on_tie);
-  /// returns the count kept.
-  unsigned hold() const { return count_; }
   int accused() const { return current_; }
   unsigned count() const { return count_; }
   void reset() {

@@ -24,6 +24,21 @@ struct IsolationConfig {
   /// "file:line" of each setting, parallel to params when loaded from a file (may be shorter
   /// when settings were added in code).
   std::vector<std::string> param_sources;
+  /// The value of setting `key`, or nullptr.
+  const std::string* find(const std::string& key) const {
+    for (const auto& kv : params)
+      if (kv.first == key) return &kv.second;
+    return nullptr;
+  }
+  /// Sets `key` in place, or appends it (without a source) when the file does not have it.
+  void set(const std::string& key, const std::string& value) {
+    for (auto& kv : params)
+      if (kv.first == key) {
+        kv.second = value;
+        return;
+      }
+    params.emplace_back(key, value);
+  }
   /// Where `key` is set, or the isolation key's source.
   const std::string& source_of(const std::string& key) const {
     for (std::size_t i = 0; i < params.size() && i < param_sources.size(); ++i)
