@@ -224,12 +224,16 @@ bool GroupMonitor::changed_since_published(std::int64_t now_ns) {
   PublishedState now;
   now.valid = true;
   now.state = h.state;
-  for (const auto& c : h.channels) now.channels.push_back(c.state);
+  for (const auto& c : h.channels) {
+    now.channels.push_back(c.state);
+    now.lost_reasons.push_back(c.reasons & reason::lost_bits);
+  }
   now.isolations = h.isolated_channels.size();
   now.strategy_disabled = h.strategy_disabled;
   now.helper_fault = h.helper_fault;
   const PublishedState& was = published_;
-  if (was.valid && now.state == was.state && now.channels == was.channels && now.isolations == was.isolations &&
+  if (was.valid && now.state == was.state && now.channels == was.channels &&
+      now.lost_reasons == was.lost_reasons && now.isolations == was.isolations &&
       now.strategy_disabled == was.strategy_disabled && now.helper_fault == was.helper_fault)
     return false;
   previous_ = std::move(published_);

@@ -329,11 +329,16 @@ class ServiceApp : public DataReaderListener {
                      g.cfg.id, fdi::to_string(h.fault.kind), h.fault.channel, h.fault.onset_epoch, h.fault.magnitude,
                      h.fault.slope_per_s);
     }
-    if (was.valid)
-      for (std::size_t c = 0; c < h.channels.size() && c < was.channels.size(); ++c)
+    if (was.valid) {
+      for (std::size_t c = 0; c < h.channels.size() && c < was.channels.size(); ++c) {
         if (h.channels[c].state != was.channels[c])
           spdlog::info("group {}: channel_id {} {} -> {} (reasons 0x{:x})", g.cfg.id, c, fdi::to_string(was.channels[c]),
                        fdi::to_string(h.channels[c].state), h.channels[c].reasons);
+        else if (c < was.lost_reasons.size() && (h.channels[c].reasons & fdi::reason::lost_bits) != was.lost_reasons[c])
+          spdlog::info("group {}: channel_id {} {}, now reasons 0x{:x}", g.cfg.id, c, fdi::to_string(h.channels[c].state),
+                       h.channels[c].reasons);
+      }
+    }
     if (h.strategy_disabled && !h.strategy_error.empty() && (!was.valid || h.state != was.state))
       spdlog::error("group {}: isolation strategy disabled: {}", g.cfg.id, h.strategy_error);
   }

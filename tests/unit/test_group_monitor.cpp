@@ -264,6 +264,48 @@ TEST_CASE("silent channels turn STALE, never block, and a restarted source bring
   CHECK(out.back().used_mask == 0x1F);
 }
 
+// GIVEN a running group whose source dies, WHEN our own staleness timer makes every channel
+// STALE (reason timeout) before the DDS deadline listener reports, THEN the late deadline miss,
+// and later the lost liveliness, are each news to publish though no state changed; reasons that
+// say nothing new (the same miss again) are not. (The race seen in dds.killed_simulator_*.)
+TEST_CASE("a deadline miss or lost writer reported after the channel is STALE is published", "[monitor]") {
+  const GroupModel g = group("five_main");
+  GroupMonitor m("gyro", g, nullptr, aligner());
+  Source src(g, 16);
+  std::vector<RecoveredEstimate> out;
+  std::int64_t t = 1000 * ms;
+  long k = 0;
+  for (; k < 100; ++k, t += 10 * ms) feed(m, src, k, t, out);
+  REQUIRE(m.changed_since_published(t));  // the first publication
+  REQUIRE(m.last_health().state == GroupState::nominal);
+  t += 210 * ms;  // silent past the 200 ms deadline: our timer first
+  m.process(t, out);
+  REQUIRE(m.changed_since_published(t));
+  REQUIRE(m.last_health().state == GroupState::stale);
+  for (const auto& ch : m.last_health().channels) REQUIRE(ch.reasons == reason::timeout);
+  CHECK_FALSE(m.changed_since_published(t + 5 * ms));
+  t += 5 * ms;  // then the DDS deadline listener, channel by channel
+  m.on_channel_lost(0, reason::deadline_missed, t);
+  CHECK(m.changed_since_published(t));
+  CHECK(m.last_health().state == GroupState::stale);
+  CHECK(m.last_health().channels[0].reasons == reason::deadline_missed);
+  CHECK(m.last_health().channels[1].reasons == reason::timeout);
+  m.on_channel_lost(0, reason::deadline_missed, t + ms);  // the same news again
+  CHECK_FALSE(m.changed_since_published(t + ms));
+  for (int c = 1; c < 5; ++c) m.on_channel_lost(c, reason::deadline_missed, t + 2 * ms);
+  CHECK(m.changed_since_published(t + 2 * ms));
+  t += 800 * ms;  // the writer's liveliness lease ends
+  for (int c = 0; c < 5; ++c) m.on_channel_lost(c, reason::not_alive, t);
+  CHECK(m.changed_since_published(t));
+  for (const auto& ch : m.last_health().channels) CHECK(ch.reasons == (reason::deadline_missed | reason::not_alive));
+  CHECK_FALSE(m.changed_since_published(t + 100 * ms));
+  k = 0;  // the source restarts: the lost reasons clear with the first sample of each channel
+  for (int i = 0; i < 100; ++i, ++k) feed(m, src, k, t += 10 * ms, out);
+  CHECK(m.changed_since_published(t));
+  CHECK(m.last_health().state == GroupState::nominal);
+  for (const auto& ch : m.last_health().channels) CHECK(ch.reasons == 0u);
+}
+
 // GIVEN the 4 mains + 12-member cluster with parity_glr behind the monitor, WHEN member 3 steps
 // by 0.25 deg/s at 8 s, THEN health shows that member ISOLATED (reason helper_fault), the other
 // members and the mains OK, the group DEGRADED (a helper lost), and no main isolated.

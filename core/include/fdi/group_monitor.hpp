@@ -31,6 +31,8 @@ constexpr std::uint32_t accused = 256;
 constexpr std::uint32_t isolated = 512;
 constexpr std::uint32_t helper_fault = 1024;
 constexpr std::uint32_t warming_up = 2048;
+/// The reasons that say why a channel was lost, reported by DDS (not by our own timers).
+constexpr std::uint32_t lost_bits = deadline_missed | not_alive;
 }  // namespace reason
 
 struct ChannelHealth {
@@ -90,6 +92,11 @@ struct PublishedState {
   bool valid = false;  // false before the first publication
   GroupState state = GroupState::stale;
   std::vector<ChannelState> channels;
+  /// Per channel, its reasons & reason::lost_bits: why a channel is lost is news when it becomes
+  /// known (a DDS deadline or liveliness event can arrive after the alignment timeout already
+  /// made the channel STALE), while reasons that can change at the epoch rate (accused, a
+  /// missed epoch, a rejected sample) are not.
+  std::vector<std::uint32_t> lost_reasons;
   std::size_t isolations = 0;
   bool strategy_disabled = false;
   bool helper_fault = false;
@@ -111,8 +118,9 @@ class GroupMonitor {
   int process(std::int64_t now_ns, std::vector<RecoveredEstimate>& out);
   /// The current health (recomputed at now_ns, so staleness shows without new samples).
   const GroupHealth& health(std::int64_t now_ns);
-  /// True when the state, an isolation or any channel's state changed since the last call
-  /// that returned true (the service publishes health then).
+  /// True when the state, an isolation, any channel's state or why a channel is lost
+  /// (reason::lost_bits) changed since the last call that returned true (the service publishes
+  /// health then).
   bool changed_since_published(std::int64_t now_ns);
   /// The report as last computed by health() or changed_since_published() (no recompute).
   const GroupHealth& last_health() const { return health_; }
