@@ -33,6 +33,7 @@ stop sim KILL
 # reason (2) must follow within the deadline.
 first=$(wait_for_after "$WORK/monitor.out" "$lines_before" '"group":"gyro","state":"STALE"' 5)
 grep -qE '"reasons":[1-9]' <<<"$first" || fail "STALE health without any channel's reason: $first"
+if grep -q '"reasons":2,' <<<"$first"; then order="DDS deadline first"; else order="own timer first, deadline reason published after"; fi
 stale=$(wait_for_after "$WORK/monitor.out" "$lines_before" '"group":"gyro","state":"STALE".*"reasons":2,' 5)
 rx=$(field "$stale" received_ns)
 ms=$(( (rx - t_kill) / 1000000 ))
@@ -45,4 +46,4 @@ stop monitor
 stop service
 [ "$STOP_STATUS" = 0 ] || fail "fdi-service exited with $STOP_STATUS"
 clean_domain_shm
-log "PASS: STALE $ms ms after SIGKILL (deadline $DEADLINE_MS ms); NOMINAL again after the restart"
+log "PASS: STALE $ms ms after SIGKILL (deadline $DEADLINE_MS ms; $order); NOMINAL again after the restart"
