@@ -63,6 +63,20 @@ std::size_t warmup_epochs(const GroupModel& g) {
   return n;
 }
 
+/// A five_main group without a strategy, already fed 100 healthy epochs (NOMINAL) from a source
+/// of the given seed; k is the next epoch, t the time of the last one.
+struct Running {
+  explicit Running(std::uint64_t seed) : g(group("five_main")), m("gyro", g, nullptr, aligner()), src(g, seed) {
+    for (; k < 100; ++k, t += 10 * ms) feed(m, src, k, t, out);
+  }
+  GroupModel g;
+  GroupMonitor m;
+  Source src;
+  std::vector<RecoveredEstimate> out;
+  std::int64_t t = 1000 * ms;
+  long k = 0;
+};
+
 }  // namespace
 
 // GIVEN a healthy 4-main group fed at 100 Hz, THEN it is NOMINAL and the estimate tracks the truth.
@@ -187,13 +201,12 @@ TEST_CASE("a step is detected, isolated and recovered through the monitor", "[mo
 // and the health says why before any channel is stale: the four missing channels carry
 // REASON_TIMEOUT, and once samples come again, REASON_WARMING_UP while their filters refill.
 TEST_CASE("a source dying mid-epoch: STALE with the missing channels' reasons, before the deadline", "[monitor]") {
-  const GroupModel g = group("five_main");
-  GroupMonitor m("gyro", g, nullptr, aligner());
-  Source src(g, 15);
-  std::vector<RecoveredEstimate> out;
-  std::int64_t t = 1000 * ms;
-  long k = 0;
-  for (; k < 100; ++k, t += 10 * ms) feed(m, src, k, t, out);
+  Running r(15);
+  GroupMonitor& m = r.m;
+  Source& src = r.src;
+  std::vector<RecoveredEstimate>& out = r.out;
+  std::int64_t& t = r.t;
+  long& k = r.k;
   REQUIRE(m.health(t).state == GroupState::nominal);
   const auto& v = src.at(k, kTruth);
   m.on_sample(0, static_cast<std::uint64_t>(k), v[0], t, t);  // the last sample it sent
@@ -269,17 +282,13 @@ TEST_CASE("silent channels turn STALE, never block, and a restarted source bring
 // and later the lost liveliness, are each news to publish though no state changed; reasons that
 // say nothing new (the same miss again) are not. (The race seen in dds.killed_simulator_*.)
 TEST_CASE("a deadline miss or lost writer reported after the channel is STALE is published", "[monitor]") {
-  const GroupModel g = group("five_main");
-  GroupMonitor m("gyro", g, nullptr, aligner());
-  Source src(g, 16);
-  std::vector<RecoveredEstimate> out;
-  std::int64_t t = 1000 * ms;
-  long k = 0;
-  for (; k < 100; ++k, t += 10 * ms) feed(m, src, k, t, out);
+  Running r(16);
+  GroupMonitor& m = r.m;
+  std::int64_t& t = r.t;
   REQUIRE(m.changed_since_published(t));  // the first publication
   REQUIRE(m.last_health().state == GroupState::nominal);
   t += 210 * ms;  // silent past the 200 ms deadline: our timer first
-  m.process(t, out);
+  m.process(t, r.out);
   REQUIRE(m.changed_since_published(t));
   REQUIRE(m.last_health().state == GroupState::stale);
   for (const auto& ch : m.last_health().channels) REQUIRE(ch.reasons == reason::timeout);
@@ -299,8 +308,8 @@ TEST_CASE("a deadline miss or lost writer reported after the channel is STALE is
   CHECK(m.changed_since_published(t));
   for (const auto& ch : m.last_health().channels) CHECK(ch.reasons == (reason::deadline_missed | reason::not_alive));
   CHECK_FALSE(m.changed_since_published(t + 100 * ms));
-  k = 0;  // the source restarts: the lost reasons clear with the first sample of each channel
-  for (int i = 0; i < 100; ++i, ++k) feed(m, src, k, t += 10 * ms, out);
+  // the source restarts: the lost reasons clear with the first sample of each channel
+  for (long k = 0; k < 100; ++k) feed(m, r.src, k, t += 10 * ms, r.out);
   CHECK(m.changed_since_published(t));
   CHECK(m.last_health().state == GroupState::nominal);
   for (const auto& ch : m.last_health().channels) CHECK(ch.reasons == 0u);
