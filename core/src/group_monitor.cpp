@@ -219,8 +219,24 @@ const GroupHealth& GroupMonitor::health(std::int64_t now_ns) {
   return h;
 }
 
+namespace {
+/// Whether a health report says what was published: compared field by field, so that the
+/// service loop's call (every few ms) allocates nothing unless something changed.
+bool says_the_same(const PublishedState& was, const GroupHealth& h) {
+  if (!was.valid || h.state != was.state || h.isolated_channels.size() != was.isolations ||
+      h.strategy_disabled != was.strategy_disabled || h.helper_fault != was.helper_fault ||
+      h.channels.size() != was.channels.size())
+    return false;
+  for (std::size_t c = 0; c < h.channels.size(); ++c)
+    if (h.channels[c].state != was.channels[c] || (h.channels[c].reasons & reason::lost_bits) != was.lost_reasons[c])
+      return false;
+  return true;
+}
+}  // namespace
+
 bool GroupMonitor::changed_since_published(std::int64_t now_ns) {
   const GroupHealth& h = health(now_ns);
+  if (says_the_same(published_, h)) return false;
   PublishedState now;
   now.valid = true;
   now.state = h.state;
@@ -231,11 +247,6 @@ bool GroupMonitor::changed_since_published(std::int64_t now_ns) {
   now.isolations = h.isolated_channels.size();
   now.strategy_disabled = h.strategy_disabled;
   now.helper_fault = h.helper_fault;
-  const PublishedState& was = published_;
-  if (was.valid && now.state == was.state && now.channels == was.channels &&
-      now.lost_reasons == was.lost_reasons && now.isolations == was.isolations &&
-      now.strategy_disabled == was.strategy_disabled && now.helper_fault == was.helper_fault)
-    return false;
   previous_ = std::move(published_);
   published_ = std::move(now);
   return true;

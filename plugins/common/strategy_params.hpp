@@ -2,7 +2,9 @@
 // Internal helpers shared by this project's own plugins (not part of the SDK): typed access
 // to the flattened config subtree, with messages that name the key.
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
+#include <initializer_list>
 #include <set>
 #include <string>
 
@@ -28,6 +30,23 @@ class Params {
     if (x < lo || x > hi) return "key '" + key + "': must be between " + fmt(lo) + " and " + fmt(hi) + ", got " + v;
     out = x;
     return "";
+  }
+  /// One of a setting's words: index is its position in `options` (unchanged when the key is
+  /// absent, so it holds the default). Empty string when fine, else the message.
+  std::string choice(const std::string& key, std::initializer_list<const char*> options, int& index) const {
+    const char* v = find(key);
+    if (!v) return "";
+    int i = 0;
+    std::string expected;
+    for (const char* o : options) {
+      if (std::string(v) == o) {
+        index = i;
+        return "";
+      }
+      expected += (i ? " or " : "") + std::string(o);
+      ++i;
+    }
+    return "key '" + key + "': expected " + expected + ", got '" + v + "'";
   }
   /// An unknown key, or a key given twice (the first would win silently otherwise).
   std::string unknown_keys(const std::set<std::string>& allowed) const {

@@ -44,18 +44,11 @@ class TriadStrategy {
       k_neighbors_ = static_cast<int>(k);
       rho_ = rho;
     }
-    fdi::PhiPairs pairs = fdi::PhiPairs::one_contains_k;
-    if (const char* v = p.find("phi_pairs")) {
-      const std::string s = v;
-      if (s == "both_contain_k") pairs = fdi::PhiPairs::both_contain_k;
-      else if (s != "one_contains_k") return "key 'phi_pairs': expected one_contains_k or both_contain_k, got '" + s + "'";
-    }
-    fdi::ConfirmRule confirm_rule = fdi::ConfirmRule::consecutive;
-    if (const char* v = p.find("kappa_count")) {
-      const std::string s = v;
-      if (s == "reset_on_tie") confirm_rule = fdi::ConfirmRule::reset_on_tie;
-      else if (s != "consecutive") return "key 'kappa_count': expected consecutive or reset_on_tie, got '" + s + "'";
-    }
+    int pairs = 0, rule = 0;  // the first word is the default
+    if (auto e = p.choice("phi_pairs", {"one_contains_k", "both_contain_k"}, pairs); !e.empty()) return e;
+    if (auto e = p.choice("kappa_count", {"consecutive", "reset_on_tie"}, rule); !e.empty()) return e;
+    const auto phi_pairs = pairs ? fdi::PhiPairs::both_contain_k : fdi::PhiPairs::one_contains_k;
+    const auto confirm_rule = rule ? fdi::ConfirmRule::reset_on_tie : fdi::ConfirmRule::consecutive;
     // five_principal: the helper-tie rule for one of the 5 mains (1-based; 0, the default:
     // none), as the thesis's 5-main tables show it applied to sensor 5 (docs/isolation.md).
     double tie_channel = 0;
@@ -83,7 +76,7 @@ class TriadStrategy {
     }
     n_helper_ = static_cast<int>(g.n_helper);
     isolator_ = std::make_unique<fdi::TriadIsolator>(
-        h, helper_index_, fdi::TriadRuleParams{static_cast<int>(kappa), eps, phi, pairs, static_cast<int>(tie_channel) - 1,
+        h, helper_index_, fdi::TriadRuleParams{static_cast<int>(kappa), eps, phi, phi_pairs, static_cast<int>(tie_channel) - 1,
                                                     confirm_rule});
     return "";
   }

@@ -91,6 +91,37 @@ TEST_CASE("plugin loading failures name the plugin and the path", "[plugins]") {
       CHECK_THAT(plugin_error([&] { make_strategy_factory(g); }), Contains("key 'kappa_count': given twice"));
     }
   }
+  SECTION("phi_pairs: refused unless one of its two words, and each word takes effect") {
+    GroupModel g = group("five_principal");  // table 4.7: eps 1e-4, phi 5e-4
+    g.isolation.set("phi_pairs", "all");
+    CHECK_THAT(plugin_error([&] { make_strategy_factory(g); }),
+               Contains("key 'phi_pairs': expected one_contains_k or both_contain_k, got 'all'"));
+    // Noise-free, a 2.3e-4 step in sensor 1: its eq. 3.7 spread is 1.934 |f| = 4.45e-4 < phi
+    // over the pairs with one triad containing it, 2.693 |f| = 6.19e-4 > phi over both-contain.
+    const Eigen::Vector3d w(0.3, -0.2, 1.0);
+    Eigen::VectorXd m = g.h * w;
+    m(0) += 2.3e-4;
+    const std::uint8_t act[5] = {1, 1, 1, 1, 1};
+    IsolationEpoch e;
+    e.main = m.data();
+    e.active = act;
+    e.detected = true;
+    auto isolated_after_kappa = [&](const char* word) {
+      g.isolation.set("phi_pairs", word);
+      auto s = make_strategy_factory(g)();
+      IsolationOutput out;
+      std::string err;
+      int isolated = -1;
+      for (int k = 0; k < 10; ++k) {
+        e.k = k;
+        REQUIRE(s->evaluate(e, out, err));
+        if (out.isolated >= 0) isolated = out.isolated;
+      }
+      return isolated;
+    };
+    CHECK(isolated_after_kappa("one_contains_k") == -1);
+    CHECK(isolated_after_kappa("both_contain_k") == 0);
+  }
   SECTION("a refused setting is pointed at by its own file and line") {
     const std::string yaml =
         "group:\n"                                        // 1
@@ -107,11 +138,13 @@ TEST_CASE("plugin loading failures name the plugin and the path", "[plugins]") {
     CHECK(bad.isolation.source_of("eps_deg_s") == "bad.yaml:7");
     const std::string msg = plugin_error([&] { make_strategy_factory(bad); });
     CHECK_THAT(msg, Contains("key 'kappa_count'") && Contains("(configured at bad.yaml:9)"));
+    std::string setting = "(no PluginError)";
     try {
       make_strategy_factory(bad);
     } catch (const PluginError& e) {
-      CHECK(e.setting() == "kappa_count");  // what `validate` points at
+      setting = e.setting();
     }
+    CHECK(setting == "kappa_count");  // what `validate` points at
     GroupModel other = bad;  // a message that names no setting stays on the isolation block
     other.isolation.params = {{"eps_deg_s", "0.0001"}, {"phi_deg_s", "0.0005"}, {"colour", "blue"}};
     other.isolation.param_sources.clear();
