@@ -35,6 +35,8 @@ add_test(NAME cli.reproduce_4_1_csv_and_plot
 set_tests_properties(cli.reproduce_4_1_csv_and_plot PROPERTIES TIMEOUT 600)
 add_test(NAME cli.compare_strategies
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/compare.sh $<TARGET_FILE:fdi-montecarlo> ${PROJECT_SOURCE_DIR}/configs)
+add_test(NAME cli.table_4_7_knife_edge
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/knife_edge.sh $<TARGET_FILE:fdi-montecarlo> ${PROJECT_SOURCE_DIR}/configs)
 add_test(NAME cli.switch_strategies_by_config
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/switch_strategies.sh $<TARGET_FILE:fdi-montecarlo> ${PROJECT_SOURCE_DIR}/configs)
 
