@@ -296,7 +296,7 @@ int run_isolation_experiment(const Options& o, const config::ExperimentConfig& e
     const auto rates = mc::rate_cells(s);
     row.insert(row.end(), rates.begin(), rates.end());
     row.insert(row.end(), {s.correct ? mc::fmt("%.5f", s.delay_s.mean()) : "", s.correct > 1 ? mc::fmt("%.5f", s.delay_s.stddev()) : "",
-                        s.magnitude_at_isolation_deg_s.count() ? mc::fmt("%.5f", s.magnitude_at_isolation_deg_s.mean()) : "",
+                        s.magnitude_at_isolation_deg_s.count() ? mc::fmt("%.4E", s.magnitude_at_isolation_deg_s.mean()) : "",
                         std::to_string(s.strategy_errors), cls, cls_lo, cls_hi,
                         s.onset_error_s.count() ? mc::fmt("%.5f", s.onset_error_s.mean()) : "",
                         std::to_string(s.member_false_exclusions), std::to_string(s.false_alarm_runs),

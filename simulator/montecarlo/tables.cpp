@@ -230,7 +230,7 @@ Reproduction reproduce_isolation(const TableSpec& spec, const GroupModel& base, 
       const bool any = s.correct > 0;
       set("mean_delay_s", any ? fmt_delay(s.delay_s.mean()) : "");
       set("std_delay_s", s.correct > 1 ? fmt_delay(s.delay_s.stddev()) : "");
-      set("magnitude_at_isolation_deg_s", ramp && any ? fmt("%.4f", s.magnitude_at_isolation_deg_s.mean()) : "");
+      set("magnitude_at_isolation_deg_s", ramp && any ? fmt("%.3E", s.magnitude_at_isolation_deg_s.mean()) : "");
       cmp.has_rate = th.col("cp_low_pct") >= 0 && !th.cell(r, "cp_low_pct").empty();
       cmp.ours_pct = ours_pct;
       cmp.ours_lo = 100.0 * ci.low;

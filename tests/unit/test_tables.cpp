@@ -103,6 +103,26 @@ TEST_CASE("table 4.6 is reproduced with the thesis's sensor-5 tie, and not with 
   CHECK(lit.unexplained_mismatches() >= 1);
 }
 
+TEST_CASE("table 4.9's CSV carries the magnitude at isolation to 4 significant digits", "[tables][slow]") {
+  // The thesis prints 2.55E-04 for the slowest ramp; ours must be precise enough to compare
+  // (a fixed "%.4f" once wrote 0.0003 on every row). The mean magnitude at isolation is
+  // slope x mean delay, as in the thesis's own rows (tests/data/thesis/README.md).
+  const auto* spec = mc::find_table("4.9");
+  REQUIRE(spec != nullptr);
+  const auto rep = mc::reproduce_table(*spec, group("five_principal"), 30, 1, 2);
+  REQUIRE(rep.ours.rows.size() == 14);
+  for (std::size_t r = 0; r < rep.ours.rows.size(); ++r) {
+    INFO(rep.rows[r].label);
+    const double slope = mc::parse_number(rep.ours.cell(r, "ramp_slope_deg_s2"));
+    const double delay = mc::parse_number(rep.ours.cell(r, "mean_delay_s"));
+    const double m = mc::parse_number(rep.ours.cell(r, "magnitude_at_isolation_deg_s"));
+    REQUIRE(std::isfinite(m));
+    CHECK(m == Approx(slope * delay).epsilon(2e-3));
+    const double thesis_m = mc::parse_number(rep.thesis.cell(r, "magnitude_at_isolation_deg_s"));
+    CHECK(m == Approx(thesis_m).epsilon(0.02));
+  }
+}
+
 TEST_CASE("table A.13 with the thesis-like aux axis: its rates down to 0.0075 deg/s, its delays down to 0.01", "[tables][slow]") {
   // docs/isolation.md, "An axis like the thesis's": a noise-free search against A.9-A.13 gave
   // this axis; with it the eq. 3.6 noise gives delays near the thesis's 0.3 s, ours 0.11-0.14 s.
