@@ -12,6 +12,7 @@ out=${2:-$root/docs/results}
 mc="$build/simulator/montecarlo/fdi-montecarlo"
 [ -x "$mc" ] || { echo "knife-edge: no $mc; build first (bash scripts/run-tests.sh)" >&2; exit 2; }
 exp="$root/configs/experiments/five_principal_knife_edge.yaml"
+mkdir -p "$out"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 # a copy of the experiment file that still finds its group, with one more edit
