@@ -310,6 +310,12 @@ int main(int argc, char** argv) {
     std::cerr << "fdi-monitor: " << e.what() << "\n" << kUsage;
     return 2;
   }
+  try {
+    fd::load_profiles();
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "fdi-monitor: " << e.what() << "\n";
+    return 2;
+  }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   try {

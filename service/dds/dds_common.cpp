@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <random>
 #include <stdexcept>
 
 namespace fdi::dds {
@@ -69,10 +70,38 @@ DataReaderQos health_reader_qos() { return reliable_keep_last(DATAREADER_QOS_DEF
 DataWriterQos recovered_writer_qos() { return reliable_keep_last(DATAWRITER_QOS_DEFAULT, VOLATILE_DURABILITY_QOS, 64); }
 DataReaderQos recovered_reader_qos() { return reliable_keep_last(DATAREADER_QOS_DEFAULT, VOLATILE_DURABILITY_QOS, 64); }
 
+void load_profiles() {
+  DomainParticipantFactory* factory = DomainParticipantFactory::get_instance();
+  // Fast DDS only logs a profiles file it cannot parse and goes on without it: a user's
+  // transports or interfaces would be silently ignored. So the file is loaded here first.
+  if (const char* path = std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE"); path && *path) {
+    if (factory->load_XML_profiles_file(path) != ReturnCode_t::RETCODE_OK)
+      throw std::invalid_argument(std::string("FASTRTPS_DEFAULT_PROFILES_FILE=") + path +
+                                  ": not a Fast DDS XML profiles file that can be read (Fast DDS's XMLPARSER "
+                                  "messages above say why)");
+  }
+  if (factory->load_profiles() != ReturnCode_t::RETCODE_OK) throw std::invalid_argument("cannot load the Fast DDS XML profiles");
+}
+
+int fresh_participant_id() {
+  std::random_device device;
+  return std::uniform_int_distribution<int>(0, kAutoParticipantIds - 1)(device);
+}
+
 DomainParticipant* create_participant(int domain, const std::string& name) {
-  DomainParticipantQos qos = PARTICIPANT_QOS_DEFAULT;
+  DomainParticipantFactory* factory = DomainParticipantFactory::get_instance();
+  // The default participant QoS of the XML profiles (FASTRTPS_DEFAULT_PROFILES_FILE, or
+  // DEFAULT_FASTRTPS_PROFILES.xml in the working directory), if any: transports, interfaces,
+  // initial peers, lease and a fixed participantID are the user's to set.
+  load_profiles();
+  DomainParticipantQos qos = factory->get_default_participant_qos();
   qos.name(name);
-  DomainParticipant* p = DomainParticipantFactory::get_instance()->create_participant(domain, qos);
+  // Left to Fast DDS, the participant id is the lowest free one: a process restarted after a
+  // crash takes the dead one's ports while its peers still hold its proxy (for the lease, 20 s
+  // by default), and Fast DDS 2.9.1 then takes 1-5 s to match the new endpoints, and now and
+  // then never matches them (docs/wire-contract.md, "Restarts"). A random id makes that rare.
+  if (qos.wire_protocol().participant_id < 0) qos.wire_protocol().participant_id = fresh_participant_id();
+  DomainParticipant* p = factory->create_participant(domain, qos);
   if (!p) throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(domain));
   return p;
 }

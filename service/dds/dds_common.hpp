@@ -48,7 +48,20 @@ eprosima::fastdds::dds::DataReaderQos health_reader_qos();
 eprosima::fastdds::dds::DataWriterQos recovered_writer_qos();
 eprosima::fastdds::dds::DataReaderQos recovered_reader_qos();
 
-/// A participant on `domain`; throws std::runtime_error naming the domain on failure.
+/// Loads the Fast DDS XML profiles (the file FASTRTPS_DEFAULT_PROFILES_FILE names, then
+/// DEFAULT_FASTRTPS_PROFILES.xml in the working directory); throws std::invalid_argument naming
+/// the file if it cannot be read or parsed. Called before the participant is made, so that a
+/// bad profile is a configuration error (exit status 2).
+void load_profiles();
+/// Participant ids drawn when the XML profile does not fix one: 0..kAutoParticipantIds-1
+/// (ports 7410 + 250 domain + 2 id and + 1; Fast DDS moves up to the next id if one is taken,
+/// and ids up to 119 stay inside the domain's port range).
+inline constexpr int kAutoParticipantIds = 100;
+/// A random id in 0..kAutoParticipantIds-1 (a restarted process seldom takes the dead one's).
+int fresh_participant_id();
+/// A participant on `domain`, from the XML profiles' default participant QoS if there are any,
+/// named `name`, with a fresh_participant_id() unless the profile fixes one; throws
+/// std::runtime_error naming the domain on failure.
 eprosima::fastdds::dds::DomainParticipant* create_participant(int domain, const std::string& name);
 /// Deletes everything the participant contains, then the participant (safe on nullptr).
 void destroy_participant(eprosima::fastdds::dds::DomainParticipant* p);

@@ -92,8 +92,9 @@ class ServiceApp : public DataReaderListener {
       fd::destroy_participant(participant_);
       throw;
     }
-    spdlog::info("fdi-service '{}' on domain {}: {} group(s), deadline {} ms, heartbeat {} ms", cfg_.name, domain,
-                 groups_.size(), cfg_.deadline_ms, cfg_.heartbeat_ms);
+    spdlog::info("fdi-service '{}' on domain {} (participant id {} requested): {} group(s), deadline {} ms, heartbeat {} ms", cfg_.name,
+                 domain, participant_->get_qos().wire_protocol().participant_id, groups_.size(), cfg_.deadline_ms,
+                 cfg_.heartbeat_ms);
     for (const auto& g : groups_)
       spdlog::info("group {}: {} mains + {} helper(s), {} ({}), strategy {}", g.cfg.id, g.cfg.group.h.rows(),
                    g.cfg.group.helper_count, fdi::config::to_string(g.cfg.quantity), fdi::config::unit_of(g.cfg.quantity),
@@ -424,6 +425,7 @@ int main(int argc, char** argv) {
     const auto lv = spdlog::level::from_str(level);
     if (lv == spdlog::level::off && level != "off") throw std::invalid_argument("--log-level: unknown level '" + level + "'");
     spdlog::set_level(lv);
+    fd::load_profiles();
   } catch (const fdi::config::ConfigError& e) {
     std::cerr << "fdi-service: " << e.what() << "\n";
     return 2;

@@ -170,6 +170,8 @@ class SimApp : public DataWriterListener {
       fd::destroy_participant(participant_);
       throw;
     }
+    spdlog::info("fdi-sim on domain {} (participant id {} requested)", opt_.domain,
+                 participant_->get_qos().wire_protocol().participant_id);
   }
   ~SimApp() override { fd::destroy_participant(participant_); }
 
@@ -327,7 +329,11 @@ int main(int argc, char** argv) {
   try {
     if (opt.scenario.empty()) opt.scenario = fdi::paths::default_config("scenarios/step_fault_demo.yaml");
     sc = fdi::config::load_scenario(opt.scenario);
+    fd::load_profiles();
   } catch (const fdi::config::ConfigError& e) {
+    std::cerr << "fdi-sim: " << e.what() << "\n";
+    return 2;
+  } catch (const std::invalid_argument& e) {
     std::cerr << "fdi-sim: " << e.what() << "\n";
     return 2;
   }
