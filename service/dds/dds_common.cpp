@@ -100,7 +100,9 @@ DomainParticipant* create_participant(int domain, const std::string& name) {
   // crash takes the dead one's ports while its peers still hold its proxy (for the lease, 20 s
   // by default), and Fast DDS 2.9.1 then takes 1-5 s to match the new endpoints, and now and
   // then never matches them (docs/wire-contract.md, "Restarts"). A random id makes that rare.
-  if (qos.wire_protocol().participant_id < 0) qos.wire_protocol().participant_id = fresh_participant_id();
+  // Not with initial peers: Fast DDS probes only the lowest ids' ports of a peer address.
+  if (qos.wire_protocol().participant_id < 0 && qos.wire_protocol().builtin.initialPeersList.empty())
+    qos.wire_protocol().participant_id = fresh_participant_id();
   DomainParticipant* p = factory->create_participant(domain, qos);
   if (!p) throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(domain));
   return p;

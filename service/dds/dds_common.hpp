@@ -60,7 +60,8 @@ inline constexpr int kAutoParticipantIds = 100;
 /// A random id in 0..kAutoParticipantIds-1 (a restarted process seldom takes the dead one's).
 int fresh_participant_id();
 /// A participant on `domain`, from the XML profiles' default participant QoS if there are any,
-/// named `name`, with a fresh_participant_id() unless the profile fixes one; throws
+/// named `name`, with a fresh_participant_id() unless the profile fixes one or lists initial
+/// peers (then Fast DDS's lowest free id, the one its peer probing expects); throws
 /// std::runtime_error naming the domain on failure.
 eprosima::fastdds::dds::DomainParticipant* create_participant(int domain, const std::string& name);
 /// Deletes everything the participant contains, then the participant (safe on nullptr).
