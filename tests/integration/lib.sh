@@ -20,6 +20,10 @@ SIM="$BUILD/simulator/fdi-sim"
 MONITOR="$BUILD/monitor/fdi-monitor"
 WORK=$(mktemp -d "${TMPDIR:-/tmp}/fdi-it.XXXXXX")
 declare -A PIDS=()
+# Segments of processes killed earlier (SIGKILL, by this suite's restart test or by anyone)
+# are removed first: with such zombies in /dev/shm, a new participant was seen to leave one
+# segment behind after a clean stop (stop 12), which the leftover check below would report.
+command -v fastdds >/dev/null && fastdds shm clean >/dev/null 2>&1 || true
 SHM_BEFORE=$(ls /dev/shm 2>/dev/null | sort || true)
 KEEP_WORK=0
 
