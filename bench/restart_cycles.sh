@@ -6,8 +6,9 @@
 #   PINNED_ID:    every simulator gets an XML profile fixing that participantID, so each restart
 #                 takes the killed one's ports: what Fast DDS's lowest free id does after a crash
 #                 (the baseline).
-# Prints one line per restart, then the median, the 90th percentile, the maximum, and the
-# restarts not NOMINAL within 15 s, with their 95 % Clopper-Pearson interval.
+# Prints one line per restart, then the median, the 90th percentile and the maximum (nearest
+# rank), and the restarts not NOMINAL within 15 s with their 95 % Clopper-Pearson interval
+# (`fdi-montecarlo interval`, so the build needs fdi-montecarlo too).
 set -uo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 [ $# -ge 3 ] || { echo "usage: $0 BUILD_DIR CYCLES DOMAIN [PINNED_ID]" >&2; exit 2; }
@@ -17,17 +18,7 @@ trap - ERR
 set +e
 GROUP="$CONFIGS/groups/five_main.yaml"
 service_config "$WORK/service.yaml" "$GROUP" 1000 200
-cat >"$WORK/scenario.yaml" <<YAML
-scenario:
-  name: restart-cycles
-  duration_s: 3600
-  real_time: true
-  start_delay_s: 0
-  seed: 7
-  trajectory: {constant_deg_s: [0.1, 0.2, 0.3]}
-  groups:
-    - {id: gyro, config: $GROUP}
-YAML
+steady_scenario "$WORK/scenario.yaml" restart-cycles 3600 7 "$GROUP"
 profile=()
 if [ -n "$pinned" ]; then
   cat >"$WORK/pinned.xml" <<XML
@@ -69,20 +60,8 @@ done
 stop monitor
 stop service
 clean_domain_shm
-printf '%s\n' "${times[@]}" | python3 -c '
-import sys, math
-t = sorted(int(x) for x in sys.stdin.read().split())
-n_lost, n = int(sys.argv[1]), int(sys.argv[2])
-def q(p): return t[min(len(t) - 1, int(round(p * (len(t) - 1))))] if t else float("nan")
-def cdf(k, n, p): return sum(math.comb(n, i) * p**i * (1 - p)**(n - i) for i in range(k + 1))
-def solve(f, target):  # f increasing in p on [0, 1]
-    lo, hi = 0.0, 1.0
-    for _ in range(60):
-        mid = (lo + hi) / 2
-        lo, hi = (mid, hi) if f(mid) < target else (lo, mid)
-    return (lo + hi) / 2
-lo = 0.0 if n_lost == 0 else solve(lambda p: 1 - cdf(n_lost - 1, n, p), 0.025)
-hi = 1.0 if n_lost == n else solve(lambda p: -cdf(n_lost, n, p), -0.025)
-print(f"restarts: {n}; NOMINAL again: median {q(0.5)} ms, p90 {q(0.9)} ms, max {t[-1] if t else 0} ms")
-print(f"not NOMINAL within 15 s: {n_lost} of {n} = {100 * n_lost / n:.1f} % [95 % CP {100 * lo:.1f}, {100 * hi:.1f}]")
-' "$lost" "$cycles"
+# median / p90 / max of the recovery times (nearest rank), the lost ones with their interval
+printf '%s\n' "${times[@]}" | sort -n | awk -v n="$cycles" 'NF { t[++k] = $1 }
+  END { m = k ? t[int(0.5 * (k - 1) + 1.5)] : "-"; p = k ? t[int(0.9 * (k - 1) + 1.5)] : "-"
+        printf "restarts: %d; NOMINAL again: median %s ms, p90 %s ms, max %s ms\n", n, m, p, k ? t[k] : "-" }'
+echo "not NOMINAL within 15 s: $("$BUILD/simulator/montecarlo/fdi-montecarlo" interval "$lost" "$cycles")"

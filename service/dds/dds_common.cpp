@@ -71,6 +71,8 @@ DataWriterQos recovered_writer_qos() { return reliable_keep_last(DATAWRITER_QOS_
 DataReaderQos recovered_reader_qos() { return reliable_keep_last(DATAREADER_QOS_DEFAULT, VOLATILE_DURABILITY_QOS, 64); }
 
 void load_profiles() {
+  static bool loaded = false;  // the mains load them early (exit 2), create_participant again
+  if (loaded) return;
   DomainParticipantFactory* factory = DomainParticipantFactory::get_instance();
   // Fast DDS only logs a profiles file it cannot parse and goes on without it: a user's
   // transports or interfaces would be silently ignored. So the file is loaded here first.
@@ -81,12 +83,18 @@ void load_profiles() {
                                   "messages above say why)");
   }
   if (factory->load_profiles() != ReturnCode_t::RETCODE_OK) throw std::invalid_argument("cannot load the Fast DDS XML profiles");
+  loaded = true;
 }
 
+namespace {
+/// Participant ids drawn when the XML profile does not fix one: 0..99 (ports 7410 + 250 domain
+/// + 2 id and + 1; Fast DDS moves up to the next id if one is taken, and ids up to 119 stay
+/// inside the domain's port range).
 int fresh_participant_id() {
   std::random_device device;
-  return std::uniform_int_distribution<int>(0, kAutoParticipantIds - 1)(device);
+  return std::uniform_int_distribution<int>(0, 99)(device);
 }
+}  // namespace
 
 DomainParticipant* create_participant(int domain, const std::string& name) {
   DomainParticipantFactory* factory = DomainParticipantFactory::get_instance();

@@ -50,18 +50,12 @@ eprosima::fastdds::dds::DataReaderQos recovered_reader_qos();
 
 /// Loads the Fast DDS XML profiles (the file FASTRTPS_DEFAULT_PROFILES_FILE names, then
 /// DEFAULT_FASTRTPS_PROFILES.xml in the working directory); throws std::invalid_argument naming
-/// the file if it cannot be read or parsed. Called before the participant is made, so that a
-/// bad profile is a configuration error (exit status 2).
+/// the file if it cannot be read or parsed. The mains call it before making the participant,
+/// so that a bad profile is a configuration error (exit status 2); once loaded, it returns.
 void load_profiles();
-/// Participant ids drawn when the XML profile does not fix one: 0..kAutoParticipantIds-1
-/// (ports 7410 + 250 domain + 2 id and + 1; Fast DDS moves up to the next id if one is taken,
-/// and ids up to 119 stay inside the domain's port range).
-inline constexpr int kAutoParticipantIds = 100;
-/// A random id in 0..kAutoParticipantIds-1 (a restarted process seldom takes the dead one's).
-int fresh_participant_id();
 /// A participant on `domain`, from the XML profiles' default participant QoS if there are any,
-/// named `name`, with a fresh_participant_id() unless the profile fixes one or lists initial
-/// peers (then Fast DDS's lowest free id, the one its peer probing expects); throws
+/// named `name`, with a random participant id in 0-99 unless the profile fixes one or lists
+/// initial peers (then Fast DDS's lowest free id, the one its peer probing expects); throws
 /// std::runtime_error naming the domain on failure.
 eprosima::fastdds::dds::DomainParticipant* create_participant(int domain, const std::string& name);
 /// Deletes everything the participant contains, then the participant (safe on nullptr).

@@ -40,6 +40,7 @@ Usage:
   fdi-montecarlo validate FILE [FILE...]
   fdi-montecarlo list
   fdi-montecarlo reliability [--out FILE]
+  fdi-montecarlo interval K N
   fdi-montecarlo --help
 
 Commands:
@@ -73,6 +74,9 @@ Commands:
   list        List the reproducible tables and their protocols.
   reliability Write the reliability curves of sec. 4.7 (R4, R5, R5aux, R5cl, eq. 4.4-4.8)
               against lambda*t as CSV.
+  interval    Print K of N as a rate with its 95 % Clopper-Pearson interval, the one
+              every table uses ("6 of 7 = 85.71 % [42.13, 99.64]"), for rates counted
+              outside the Monte Carlo runs (bench/restart_cycles.sh).
 
 Options:
   --runs N       Monte Carlo runs per row (default 300, as in the thesis)
@@ -429,6 +433,16 @@ int cmd_reliability(const Options& o) {
   return kExitOk;
 }
 
+int cmd_interval(const Options& o) {
+  if (o.positional.size() != 2) usage_error("interval takes K and N (K successes in N trials)");
+  const long n = parse_long("N", o.positional[1], 1, std::numeric_limits<long>::max());
+  const long k = parse_long("K", o.positional[0], 0, n);
+  const Interval ci = clopper_pearson(k, n);
+  std::printf("%ld of %ld = %.2f %% [%.2f, %.2f]\n", k, n, 100.0 * static_cast<double>(k) / static_cast<double>(n),
+              100.0 * ci.low, 100.0 * ci.high);
+  return kExitOk;
+}
+
 int cmd_validate(const Options& o) {
   if (o.positional.empty()) usage_error("validate needs at least one FILE");
   for (const auto& f : o.positional) {
@@ -449,6 +463,7 @@ int main(int argc, char** argv) {
     if (o.command == "validate") return cmd_validate(o);
     if (o.command == "list") return cmd_list();
     if (o.command == "reliability") return cmd_reliability(o);
+    if (o.command == "interval") return cmd_interval(o);
     usage_error(o.command.empty() ? "no command given" : "unknown command '" + o.command + "'");
   } catch (const config::ConfigError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());

@@ -151,6 +151,22 @@ cleanup() {
 }
 trap cleanup EXIT
 
+# steady_scenario FILE NAME DURATION_S SEED GROUP_CONFIG: one group "gyro", real time, a
+# constant turn rate (0.1, 0.2, 0.3) deg/s, no fault
+steady_scenario() {
+  cat >"$1" <<YAML
+scenario:
+  name: $2
+  duration_s: $3
+  real_time: true
+  start_delay_s: 0
+  seed: $4
+  trajectory: {constant_deg_s: [0.1, 0.2, 0.3]}
+  groups:
+    - {id: gyro, config: $5}
+YAML
+}
+
 # service_config FILE GROUP_CONFIG [HEARTBEAT_MS] [DEADLINE_MS]
 service_config() {
   cat >"$1" <<YAML

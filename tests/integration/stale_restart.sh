@@ -12,17 +12,7 @@ source "$(dirname "$0")/lib.sh" "$1" "$2" "$3"
 GROUP="$CONFIGS/groups/five_main.yaml"
 DEADLINE_MS=200
 service_config "$WORK/service.yaml" "$GROUP" 1000 "$DEADLINE_MS"
-cat >"$WORK/scenario.yaml" <<YAML
-scenario:
-  name: stale-restart
-  duration_s: 60
-  real_time: true
-  start_delay_s: 0
-  seed: 7
-  trajectory: {constant_deg_s: [0.1, 0.2, 0.3]}
-  groups:
-    - {id: gyro, config: $GROUP}
-YAML
+steady_scenario "$WORK/scenario.yaml" stale-restart 60 7 "$GROUP"
 start service "$SERVICE" --config "$WORK/service.yaml" --domain "$DOMAIN"
 start monitor "$MONITOR" --domain "$DOMAIN" --json --recovered-every 1000
 wait_for "$WORK/monitor.out" '"type":"health","group":"gyro"' 15

@@ -39,17 +39,7 @@ cat >"$WORK/profile.xml" <<'XML'
   </participant>
 </profiles>
 XML
-cat >"$WORK/scenario.yaml" <<YAML
-scenario:
-  name: xml-profile
-  duration_s: 30
-  real_time: true
-  start_delay_s: 0
-  seed: 3
-  trajectory: {constant_deg_s: [0.1, 0.2, 0.3]}
-  groups:
-    - {id: gyro, config: $GROUP}
-YAML
+steady_scenario "$WORK/scenario.yaml" xml-profile 30 3 "$GROUP"
 export FASTRTPS_DEFAULT_PROFILES_FILE="$WORK/profile.xml"
 start service "$SERVICE" --config "$WORK/service.yaml" --domain "$DOMAIN"
 wait_for "$WORK/service.err" "on domain $DOMAIN \(participant id 37 requested\)" 15
