@@ -7,15 +7,15 @@
 #include <string>
 #include <vector>
 
-#include "fdi/detection.hpp"
-#include "fdi/filters.hpp"
-#include "fdi/geometry.hpp"
-#include "fdi/montecarlo.hpp"
-#include "fdi/rng.hpp"
-#include "fdi/sensor_model.hpp"
-#include "fdi/units.hpp"
+#include "fdi/runtime/detection.hpp"
+#include "fdi/runtime/filters.hpp"
+#include "fdi/model/geometry.hpp"
+#include "fdi/simulation/montecarlo.hpp"
+#include "fdi/simulation/rng.hpp"
+#include "fdi/simulation/sensor_model.hpp"
+#include "fdi/model/units.hpp"
 #include "fdi/config.hpp"
-#include "fdi/pipeline.hpp"
+#include "fdi/runtime/pipeline.hpp"
 #include "fdi/plugin_host.hpp"
 #include "runner.hpp"
 

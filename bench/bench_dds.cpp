@@ -25,7 +25,7 @@
 #include <vector>
 
 #include "dds_common.hpp"
-#include "fdi/rng.hpp"
+#include "fdi/simulation/rng.hpp"
 #include "fdiPubSubTypes.h"
 
 using namespace eprosima::fastdds::dds;

@@ -15,7 +15,7 @@ function(fdi_add_plugin name)
   target_include_directories(fdi_strategy_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/common)
   target_compile_definitions(fdi_strategy_${name} PRIVATE ${P_DEFINES})
   # the static core goes inside the plugin; its symbols stay private to it
-  target_link_libraries(fdi_strategy_${name} PRIVATE fdi_plugin_sdk fdi::core -Wl,--exclude-libs,ALL -Wl,--no-undefined)
+  target_link_libraries(fdi_strategy_${name} PRIVATE fdi_plugin_sdk fdi::runtime -Wl,--exclude-libs,ALL -Wl,--no-undefined)
   fdi_set_warnings(fdi_strategy_${name})
   if(NOT P_NO_INSTALL)
     install(TARGETS fdi_strategy_${name} LIBRARY DESTINATION lib/fdi/plugins)

@@ -8,6 +8,10 @@ packages=(
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   libboost-math-dev   # Beta quantile for Clopper-Pearson intervals (boost::math::quantile)
   gnuplot-nox         # --plot: PNG figures of the reproduced tables
+  libcli11-dev        # command lines of every executable (subcommands, typed options)
+  nlohmann-json3-dev  # JSON output (fdi-monitor --json, reports)
+  libsystemd-dev      # sd_notify: Type=notify readiness and the watchdog of fdi-service
+  dpkg-dev file       # CPack .deb packaging (dpkg-shlibdeps) and its test
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "fdi/isolation.hpp"
+#include "fdi/runtime/isolation.hpp"
 #include "fdi/plugin_sdk.h"
 #include "strategy_params.hpp"
 

@@ -22,8 +22,8 @@
 #include <string>
 #include <vector>
 
-#include "fdi/isolation.hpp"  // Confirmations
-#include "fdi/parity.hpp"
+#include "fdi/runtime/isolation.hpp"  // Confirmations
+#include "fdi/runtime/parity.hpp"
 #include "fdi/plugin_sdk.h"
 #include "strategy_params.hpp"
 

@@ -12,7 +12,7 @@
 
 #include "fdi.h"
 #include "fdi/config.hpp"
-#include "fdi/group_monitor.hpp"
+#include "fdi/runtime/group_monitor.hpp"
 
 namespace fdi::dds {
 

@@ -12,9 +12,9 @@
 #include <set>
 #include <sstream>
 
-#include "fdi/error.hpp"
+#include "fdi/model/error.hpp"
 #include "fdi/plugin_host.hpp"
-#include "fdi/units.hpp"
+#include "fdi/model/units.hpp"
 
 namespace fdi::config {
 

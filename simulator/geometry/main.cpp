@@ -7,11 +7,11 @@
 #include <string>
 
 #include "fdi/config.hpp"
-#include "fdi/error.hpp"
-#include "fdi/geometry.hpp"
-#include "fdi/isolation.hpp"
-#include "fdi/parity.hpp"
-#include "fdi/units.hpp"
+#include "fdi/model/error.hpp"
+#include "fdi/model/geometry.hpp"
+#include "fdi/runtime/isolation.hpp"
+#include "fdi/runtime/parity.hpp"
+#include "fdi/model/units.hpp"
 
 using namespace fdi;
 

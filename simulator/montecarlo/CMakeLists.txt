@@ -5,7 +5,7 @@ fdi_embed_files(${CMAKE_CURRENT_BINARY_DIR}/thesis_tables_embedded.cpp NAMESPACE
 
 add_library(fdi_montecarlo runner.cpp csv.cpp tables.cpp compare.cpp ${CMAKE_CURRENT_BINARY_DIR}/thesis_tables_embedded.cpp)
 target_include_directories(fdi_montecarlo PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(fdi_montecarlo PUBLIC fdi::core fdi::shell Threads::Threads)
+target_link_libraries(fdi_montecarlo PUBLIC fdi::simulation fdi::shell Threads::Threads)
 fdi_set_warnings(fdi_montecarlo)
 
 add_executable(fdi-montecarlo main.cpp)

@@ -12,7 +12,7 @@
 #include <utility>
 
 #include "fdi/plugin_host.hpp"
-#include "fdi/statistics.hpp"
+#include "fdi/simulation/statistics.hpp"
 #include "tables.hpp"
 
 namespace fdi::mc {

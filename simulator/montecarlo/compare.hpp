@@ -8,7 +8,7 @@
 
 #include "csv.hpp"
 #include "fdi/config.hpp"
-#include "fdi/montecarlo.hpp"
+#include "fdi/simulation/montecarlo.hpp"
 #include "runner.hpp"
 
 namespace fdi::mc {

@@ -15,9 +15,9 @@
 #include <vector>
 
 #include "fdi/config.hpp"
-#include "fdi/error.hpp"
+#include "fdi/model/error.hpp"
 #include "fdi/plugin_host.hpp"
-#include "fdi/statistics.hpp"
+#include "fdi/simulation/statistics.hpp"
 #include "runner.hpp"
 #include "compare.hpp"
 #include "tables.hpp"

@@ -6,7 +6,7 @@
 #include <functional>
 #include <vector>
 
-#include "fdi/montecarlo.hpp"
+#include "fdi/simulation/montecarlo.hpp"
 
 namespace fdi::mc {
 

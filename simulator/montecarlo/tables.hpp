@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "csv.hpp"
-#include "fdi/montecarlo.hpp"
+#include "fdi/simulation/montecarlo.hpp"
 #include "runner.hpp"
 
 namespace fdi::mc {

@@ -19,10 +19,10 @@
 
 #include "dds_common.hpp"
 #include "default_paths.hpp"
-#include "fdi/faults.hpp"
-#include "fdi/montecarlo.hpp"
-#include "fdi/rng.hpp"
-#include "fdi/sensor_model.hpp"
+#include "fdi/simulation/faults.hpp"
+#include "fdi/simulation/montecarlo.hpp"
+#include "fdi/simulation/rng.hpp"
+#include "fdi/simulation/sensor_model.hpp"
 #include "fdiPubSubTypes.h"
 
 using namespace eprosima::fastdds::dds;

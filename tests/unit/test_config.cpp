@@ -2,7 +2,7 @@
 #include <string>
 
 #include "fdi/config.hpp"
-#include "fdi/units.hpp"
+#include "fdi/model/units.hpp"
 
 using namespace fdi;
 using namespace fdi::config;

@@ -2,8 +2,8 @@
 #include <cmath>
 #include <vector>
 
-#include "fdi/detection.hpp"
-#include "fdi/error.hpp"
+#include "fdi/runtime/detection.hpp"
+#include "fdi/model/error.hpp"
 
 using namespace fdi;
 

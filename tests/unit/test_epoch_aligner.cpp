@@ -2,7 +2,7 @@
 #include <cmath>
 #include <limits>
 
-#include "fdi/epoch_aligner.hpp"
+#include "fdi/runtime/epoch_aligner.hpp"
 
 using namespace fdi;
 

@@ -2,9 +2,9 @@
 #include <cmath>
 #include <vector>
 
-#include "fdi/error.hpp"
-#include "fdi/faults.hpp"
-#include "fdi/statistics.hpp"
+#include "fdi/model/error.hpp"
+#include "fdi/simulation/faults.hpp"
+#include "fdi/simulation/statistics.hpp"
 
 using namespace fdi;
 

@@ -3,7 +3,7 @@
 #include <complex>
 #include <vector>
 
-#include "fdi/filters.hpp"
+#include "fdi/runtime/filters.hpp"
 
 using namespace fdi;
 

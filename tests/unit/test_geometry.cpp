@@ -1,8 +1,8 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
-#include "fdi/error.hpp"
-#include "fdi/geometry.hpp"
+#include "fdi/model/error.hpp"
+#include "fdi/model/geometry.hpp"
 
 using namespace fdi;
 using Catch::Matchers::Contains;

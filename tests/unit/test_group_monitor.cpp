@@ -4,9 +4,9 @@
 #include <string>
 
 #include "fdi/config.hpp"
-#include "fdi/group_monitor.hpp"
+#include "fdi/runtime/group_monitor.hpp"
 #include "fdi/plugin_host.hpp"
-#include "fdi/sensor_model.hpp"
+#include "fdi/simulation/sensor_model.hpp"
 
 using namespace fdi;
 

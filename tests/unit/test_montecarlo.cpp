@@ -1,7 +1,7 @@
 #include <catch2/catch.hpp>
 
 #include "fdi/config.hpp"
-#include "fdi/montecarlo.hpp"
+#include "fdi/simulation/montecarlo.hpp"
 #include "runner.hpp"
 
 using namespace fdi;

@@ -2,10 +2,10 @@
 #include <cmath>
 #include <string>
 
-#include "fdi/error.hpp"
-#include "fdi/parity.hpp"
-#include "fdi/rng.hpp"
-#include "fdi/statistics.hpp"
+#include "fdi/model/error.hpp"
+#include "fdi/runtime/parity.hpp"
+#include "fdi/simulation/rng.hpp"
+#include "fdi/simulation/statistics.hpp"
 
 using namespace fdi;
 

@@ -2,10 +2,10 @@
 #include <string>
 
 #include "fdi/config.hpp"
-#include "fdi/montecarlo.hpp"
-#include "fdi/pipeline.hpp"
+#include "fdi/simulation/montecarlo.hpp"
+#include "fdi/runtime/pipeline.hpp"
 #include "fdi/plugin_host.hpp"
-#include "fdi/sensor_model.hpp"
+#include "fdi/simulation/sensor_model.hpp"
 
 using namespace fdi;
 

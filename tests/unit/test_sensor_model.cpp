@@ -2,11 +2,11 @@
 #include <cmath>
 #include <vector>
 
-#include "fdi/error.hpp"
-#include "fdi/sensor_model.hpp"
-#include "fdi/statistics.hpp"
-#include "fdi/trajectory.hpp"
-#include "fdi/units.hpp"
+#include "fdi/model/error.hpp"
+#include "fdi/simulation/sensor_model.hpp"
+#include "fdi/simulation/statistics.hpp"
+#include "fdi/simulation/trajectory.hpp"
+#include "fdi/model/units.hpp"
 
 using namespace fdi;
 

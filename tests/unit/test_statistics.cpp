@@ -1,7 +1,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
-#include "fdi/statistics.hpp"
+#include "fdi/simulation/statistics.hpp"
 
 using namespace fdi;
 

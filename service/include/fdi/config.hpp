@@ -7,11 +7,11 @@
 #include <string>
 #include <vector>
 
-#include "fdi/epoch_aligner.hpp"
-#include "fdi/faults.hpp"
-#include "fdi/montecarlo.hpp"
-#include "fdi/sensor_model.hpp"
-#include "fdi/trajectory.hpp"
+#include "fdi/runtime/epoch_aligner.hpp"
+#include "fdi/simulation/faults.hpp"
+#include "fdi/simulation/montecarlo.hpp"
+#include "fdi/simulation/sensor_model.hpp"
+#include "fdi/simulation/trajectory.hpp"
 
 namespace fdi::config {
 

@@ -8,8 +8,8 @@
 #include <utility>
 #include <vector>
 
-#include "fdi/isolation.hpp"
-#include "fdi/montecarlo.hpp"
+#include "fdi/runtime/isolation.hpp"
+#include "fdi/simulation/montecarlo.hpp"
 
 struct fdi_plugin_descriptor;
 struct fdi_strategy;

@@ -1,0 +1,155 @@
+#pragma once
+// One sensor group as the service runs it, pure: samples and the receiver's clock go in,
+// recovered estimates and a health report come out. The service (DDS), the tests and the
+// benchmarks drive this same class.
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "fdi/runtime/epoch_aligner.hpp"
+#include "fdi/runtime/pipeline.hpp"
+
+namespace fdi {
+
+enum class GroupState : std::uint8_t { nominal, fault_detected, isolated, degraded, stale };
+enum class ChannelState : std::uint8_t { ok, suspect, isolated, stale };
+const char* to_string(GroupState s);
+const char* to_string(ChannelState s);
+
+/// Reason bits of a channel's status (same values as the IDL's REASON_* constants).
+namespace reason {
+constexpr std::uint32_t timeout = 1;
+constexpr std::uint32_t deadline_missed = 2;
+constexpr std::uint32_t not_alive = 4;
+constexpr std::uint32_t nan = 8;
+constexpr std::uint32_t inf = 16;
+constexpr std::uint32_t out_of_range = 32;
+constexpr std::uint32_t duplicate = 64;
+constexpr std::uint32_t out_of_order = 128;
+constexpr std::uint32_t accused = 256;
+constexpr std::uint32_t isolated = 512;
+constexpr std::uint32_t helper_fault = 1024;
+constexpr std::uint32_t warming_up = 2048;
+/// The reasons that say why a channel was lost, reported by DDS (not by our own timers).
+constexpr std::uint32_t lost_bits = deadline_missed | not_alive;
+}  // namespace reason
+
+struct ChannelHealth {
+  ChannelState state = ChannelState::stale;
+  std::uint32_t reasons = 0;
+  std::uint64_t rejected = 0;
+  std::uint64_t last_epoch = 0;
+};
+
+struct RejectCounters {
+  std::uint64_t nan = 0, inf = 0, out_of_range = 0, duplicate = 0, out_of_order = 0, unknown_channel = 0;
+  std::uint64_t incomplete_epochs = 0;
+  std::uint64_t total() const { return nan + inf + out_of_range + duplicate + out_of_order + unknown_channel; }
+};
+
+struct GroupHealth {
+  GroupState state = GroupState::stale;
+  double statistic = 0.0;   // unit of the group (deg/s for gyros)
+  double threshold = 0.0;
+  bool can_detect = false;
+  int isolated_channel = -1;
+  std::vector<int> isolated_channels;
+  double isolation_delay_s = -1.0;  // first alarm -> isolation, of the last isolation
+  std::uint64_t detection_epoch = 0;
+  std::uint64_t last_epoch = 0;
+  std::string strategy;
+  bool strategy_disabled = false;
+  std::string strategy_error;
+  std::vector<ChannelHealth> channels;
+  RejectCounters rejected;
+  double gdop = 0.0;
+  bool helper_fault = false;
+  /// The strategy's fault estimate (channel -1: none): the current fault's while detected,
+  /// then the last one (as it was at its isolation) until the next detection.
+  struct Fault {
+    int channel = -1;
+    FaultClass kind = FaultClass::none;
+    std::uint64_t onset_epoch = 0;
+    std::int64_t onset_timestamp_ns = 0;  // sample time of the estimating epoch minus the epochs since
+    double magnitude = 0.0;     // unit of the group
+    double slope_per_s = 0.0;
+  } fault;
+};
+
+struct RecoveredEstimate {
+  std::uint64_t epoch = 0;        // the epoch the filtered estimate belongs to
+  std::uint64_t input_epoch = 0;  // newest epoch consumed
+  std::int64_t source_timestamp_ns = 0;
+  Eigen::Vector3d estimate = Eigen::Vector3d::Zero();
+  std::uint64_t used_mask = 0;
+  double gdop = 0.0;
+  GroupState state = GroupState::nominal;
+};
+
+/// What a published health said, to tell changes apart (and log them).
+struct PublishedState {
+  bool valid = false;  // false before the first publication
+  GroupState state = GroupState::stale;
+  std::vector<ChannelState> channels;
+  /// Per channel, its reasons & reason::lost_bits: why a channel is lost is news when it becomes
+  /// known (a DDS deadline or liveliness event can arrive after the alignment timeout already
+  /// made the channel STALE), while reasons that can change at the epoch rate (accused, a
+  /// missed epoch, a rejected sample) are not.
+  std::vector<std::uint32_t> lost_reasons;
+  std::size_t isolations = 0;
+  bool strategy_disabled = false;
+  bool helper_fault = false;
+};
+
+class GroupMonitor {
+ public:
+  GroupMonitor(std::string id, const GroupModel& group, std::unique_ptr<IsolationStrategy> strategy,
+               AlignerConfig aligner);
+
+  const std::string& id() const { return id_; }
+  int channels() const { return aligner_.channels(); }
+  /// One sample off the wire; the verdict is counted (never thrown).
+  SampleVerdict on_sample(int channel, std::uint64_t epoch, double value, std::int64_t timestamp_ns,
+                          std::int64_t now_ns);
+  /// A DDS deadline missed (reason::deadline_missed) or a writer lost (reason::not_alive).
+  void on_channel_lost(int channel, std::uint32_t why, std::int64_t now_ns);
+  /// Processes every epoch ready at now_ns; returns how many estimates were appended to out.
+  int process(std::int64_t now_ns, std::vector<RecoveredEstimate>& out);
+  /// The current health (recomputed at now_ns, so staleness shows without new samples).
+  const GroupHealth& health(std::int64_t now_ns);
+  /// True when the state, an isolation, any channel's state or why a channel is lost
+  /// (reason::lost_bits) changed since the last call that returned true (the service publishes
+  /// health then).
+  bool changed_since_published(std::int64_t now_ns);
+  /// The report as last computed by health() or changed_since_published() (no recompute).
+  const GroupHealth& last_health() const { return health_; }
+  /// The published state just before the latest change (what a log line says it came from).
+  const PublishedState& previous_published() const { return previous_; }
+  const FdiPipeline& pipeline() const { return pipeline_; }
+  /// Deadline misses ignored because the channel was heard from within half the deadline.
+  std::uint64_t spurious_deadlines() const { return spurious_deadlines_; }
+
+ private:
+  void count(int channel, SampleVerdict v, std::int64_t now_ns);
+  std::string id_;
+  GroupModel group_;
+  int n_main_;
+  std::string strategy_name_;  // before pipeline_: its initializer sets it
+  EpochAligner aligner_;
+  FdiPipeline pipeline_;
+  AlignerConfig cfg_;
+  GroupHealth health_;
+  std::vector<std::uint32_t> last_reject_reason_;
+  std::vector<std::int64_t> last_reject_ns_;
+  std::vector<std::uint32_t> lost_reason_;
+  bool detection_open_ = false;
+  std::uint64_t spurious_deadlines_ = 0;
+  std::uint64_t detection_epoch_ = 0;
+  AlignedEpoch scratch_;
+  std::vector<double> main_raw_, helper_raw_;
+  PublishedState published_;  // what was last published, to detect changes
+  PublishedState previous_;   // and before that
+};
+
+}  // namespace fdi

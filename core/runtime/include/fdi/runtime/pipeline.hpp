@@ -1,0 +1,78 @@
+#pragma once
+// The streaming FDI chain for one group, as the service and the Monte Carlo runner drive it:
+// filters -> detection -> isolation (only after detection) -> recovery (sec. 3.5).
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "fdi/runtime/detection.hpp"
+#include "fdi/runtime/filters.hpp"
+#include "fdi/runtime/isolation.hpp"
+#include "fdi/model/group_model.hpp"
+
+namespace fdi {
+
+struct PipelineOutput {
+  bool ready = false;               // filters warmed up: the fields below are valid
+  long filtered_k = -1;             // epoch the filtered values belong to (k - delay)
+  double statistic_deg_s = 0.0;     // detection statistic (the strategy's own if it owns detection)
+  double threshold = 0.0;           // what the statistic is compared with (tau, or the strategy's)
+  bool alarm = false;               // statistic > tau this epoch
+  bool detected = false;            // latched since the last isolation
+  int isolated_now = -1;            // channel isolated on this epoch
+  std::vector<int> isolated;        // all channels isolated so far, in order
+  bool can_detect = true;           // >= 4 usable mains (active, present, filters warm)
+  int usable_mains = 0;             // mains in this epoch's estimate
+  std::uint64_t used_mask = 0;      // bit i: main i is in the estimate
+  bool isolation_paused = false;    // a helper channel was missing: isolation not evaluated
+  Eigen::Vector3d estimate_deg_s = Eigen::Vector3d::Zero();  // least squares on the active mains
+  double gdop = 0.0;                // of the active mains
+  IsolationOutput isolation;        // the strategy's last answer
+  bool strategy_disabled = false;
+  std::string strategy_error;       // why it was disabled
+};
+
+class FdiPipeline {
+ public:
+  /// strategy may be null (detection and estimation only).
+  FdiPipeline(const GroupModel& group, std::unique_ptr<IsolationStrategy> strategy);
+  /// One epoch: n_main raw main samples and helper_count raw helper samples.
+  /// present (optional, n_main + helper_count flags): a channel whose sample is missing or was
+  /// rejected this epoch. It leaves the estimate and detection until its filter, restarted,
+  /// is warm again; its value is not read.
+  const PipelineOutput& step(long k, const double* main_raw, const double* helper_raw,
+                             const std::uint8_t* present = nullptr);
+  /// Restarts every filter and the strategy (a publisher restart: the aligner resynced; the
+  /// assembly may have new turn-on biases); isolations are kept.
+  void restart_filters();
+  int main_count() const { return n_; }
+  const PipelineOutput& output() const { return out_; }
+  /// Whether channel i's filter (mains, then helpers) gave an output on the last epoch: false
+  /// at start-up and while it refills after a gap, whether or not the pipeline is ready.
+  bool filter_warm(int i) const { return warm_[static_cast<std::size_t>(i)] != 0; }
+  int filter_delay_samples() const { return delay_; }
+  void reset();
+
+ private:
+  void rebuild();  // detector and estimator for the usable set (sec. 3.5)
+  GroupModel group_;
+  std::unique_ptr<IsolationStrategy> strategy_;
+  int n_;
+  int delay_;
+  std::vector<ChannelFilter> main_filters_;
+  std::vector<ChannelFilter> helper_filters_;
+  std::vector<double> main_f_;
+  std::vector<double> helper_f_;
+  std::vector<std::uint8_t> active_;   // not isolated
+  std::vector<std::uint8_t> usable_;   // active and with a warm filter this epoch
+  std::vector<std::uint8_t> built_;    // the usable set the detector/estimator were built for
+  std::vector<std::uint8_t> warm_;     // per channel (mains, then helpers): filter output valid
+  std::vector<std::uint8_t> restart_;  // per channel: filter must restart at the next sample
+  bool helper_isolated_ = false;       // by a strategy that owns detection: it goes on without it
+  std::unique_ptr<GroupDetector> detector_;
+  Eigen::Matrix<double, 3, Eigen::Dynamic> estimator_;
+  PipelineOutput out_;
+};
+
+}  // namespace fdi

@@ -1,0 +1,255 @@
+#include "fdi/runtime/group_monitor.hpp"
+
+#include <cmath>
+
+namespace fdi {
+
+const char* to_string(GroupState s) {
+  switch (s) {
+    case GroupState::nominal: return "NOMINAL";
+    case GroupState::fault_detected: return "FAULT_DETECTED";
+    case GroupState::isolated: return "ISOLATED";
+    case GroupState::degraded: return "DEGRADED";
+    case GroupState::stale: return "STALE";
+  }
+  return "UNKNOWN";
+}
+
+const char* to_string(ChannelState s) {
+  switch (s) {
+    case ChannelState::ok: return "OK";
+    case ChannelState::suspect: return "SUSPECT";
+    case ChannelState::isolated: return "ISOLATED";
+    case ChannelState::stale: return "STALE";
+  }
+  return "UNKNOWN";
+}
+
+namespace {
+
+std::vector<double> ranges_of(const GroupModel& g) {
+  std::vector<double> r;
+  for (const auto& s : g.sensors) r.push_back(s.range_deg_s);
+  for (int i = 0; i < g.helper_count; ++i) r.push_back(g.helper_spec.range_deg_s);
+  return r;
+}
+
+std::uint32_t reason_of(SampleVerdict v) {
+  switch (v) {
+    case SampleVerdict::nan: return reason::nan;
+    case SampleVerdict::inf: return reason::inf;
+    case SampleVerdict::out_of_range: return reason::out_of_range;
+    case SampleVerdict::duplicate: return reason::duplicate;
+    case SampleVerdict::out_of_order: return reason::out_of_order;
+    default: return 0;
+  }
+}
+
+}  // namespace
+
+GroupMonitor::GroupMonitor(std::string id, const GroupModel& group, std::unique_ptr<IsolationStrategy> strategy,
+                           AlignerConfig aligner)
+    : id_(std::move(id)),
+      group_(group),
+      n_main_(static_cast<int>(group.h.rows())),
+      aligner_(ranges_of(group), aligner),
+      pipeline_(group, [&] {
+        strategy_name_ = strategy ? strategy->name() : std::string();
+        return std::move(strategy);
+      }()),
+      cfg_(aligner) {
+  const auto n = static_cast<std::size_t>(aligner_.channels());
+  health_.channels.assign(n, ChannelHealth{});
+  health_.threshold = group_.tau_deg_s;
+  health_.strategy = strategy_name_;
+  last_reject_reason_.assign(n, 0);
+  last_reject_ns_.assign(n, 0);
+  lost_reason_.assign(n, 0);
+  main_raw_.assign(static_cast<std::size_t>(n_main_), 0.0);
+  helper_raw_.assign(static_cast<std::size_t>(group_.helper_count), 0.0);
+}
+
+void GroupMonitor::count(int channel, SampleVerdict v, std::int64_t now_ns) {
+  RejectCounters& r = health_.rejected;
+  switch (v) {
+    case SampleVerdict::accepted: return;
+    case SampleVerdict::nan: ++r.nan; break;
+    case SampleVerdict::inf: ++r.inf; break;
+    case SampleVerdict::out_of_range: ++r.out_of_range; break;
+    case SampleVerdict::duplicate: ++r.duplicate; break;
+    case SampleVerdict::out_of_order: ++r.out_of_order; break;
+    case SampleVerdict::unknown_channel: ++r.unknown_channel; return;  // no channel to blame
+  }
+  const auto c = static_cast<std::size_t>(channel);
+  ++health_.channels[c].rejected;
+  last_reject_reason_[c] = reason_of(v);
+  last_reject_ns_[c] = now_ns;
+}
+
+SampleVerdict GroupMonitor::on_sample(int channel, std::uint64_t epoch, double value, std::int64_t timestamp_ns,
+                                      std::int64_t now_ns) {
+  const SampleVerdict v = aligner_.push(channel, epoch, value, timestamp_ns, now_ns);
+  count(channel, v, now_ns);
+  if (v == SampleVerdict::accepted) lost_reason_[static_cast<std::size_t>(channel)] = 0;
+  return v;
+}
+
+void GroupMonitor::on_channel_lost(int channel, std::uint32_t why, std::int64_t now_ns) {
+  if (channel < 0 || channel >= aligner_.channels()) return;
+  // A deadline miss for a channel heard from within half the deadline cannot be true (Fast DDS
+  // 2.9 reports other instances of a keyed topic once one of them misses): ignored.
+  if (why == reason::deadline_missed && aligner_.has_data(channel) &&
+      now_ns - aligner_.last_arrival_ns(channel) < aligner_.config().stale_ns / 2) {
+    ++spurious_deadlines_;
+    return;
+  }
+  aligner_.mark_stale(channel, now_ns);
+  lost_reason_[static_cast<std::size_t>(channel)] |= why;
+}
+
+int GroupMonitor::process(std::int64_t now_ns, std::vector<RecoveredEstimate>& out) {
+  int produced = 0;
+  while (aligner_.pop(scratch_, now_ns)) {
+    if (scratch_.resynced) pipeline_.restart_filters();
+    if (!scratch_.complete) ++health_.rejected.incomplete_epochs;
+    for (int i = 0; i < n_main_; ++i) main_raw_[static_cast<std::size_t>(i)] = scratch_.values[static_cast<std::size_t>(i)];
+    for (int i = 0; i < group_.helper_count; ++i)
+      helper_raw_[static_cast<std::size_t>(i)] = scratch_.values[static_cast<std::size_t>(n_main_ + i)];
+    const long k = static_cast<long>(scratch_.epoch);
+    const PipelineOutput& o = pipeline_.step(k, main_raw_.data(), helper_raw_.data(), scratch_.present.data());
+    health_.last_epoch = scratch_.epoch;
+    if (!o.ready) continue;
+    if (o.detected && !detection_open_) {
+      detection_open_ = true;
+      detection_epoch_ = scratch_.epoch;
+      health_.detection_epoch = detection_epoch_;
+    }
+    // the estimate follows the fault while it is open, and stays as it was at the isolation
+    if ((o.detected || o.isolated_now >= 0) && o.isolation.fault_channel >= 0 &&
+        o.isolation.fault_class != FaultClass::none) {
+      GroupHealth::Fault& f = health_.fault;
+      f.channel = o.isolation.fault_channel;
+      f.kind = o.isolation.fault_class;
+      f.onset_epoch = o.isolation.fault_onset_k >= 0 ? static_cast<std::uint64_t>(o.isolation.fault_onset_k) : 0;
+      const double since_s = static_cast<double>(k - static_cast<long>(f.onset_epoch)) * group_.dt_s();
+      f.onset_timestamp_ns = scratch_.newest_timestamp_ns - static_cast<std::int64_t>(std::llround(since_s * 1e9));
+      f.magnitude = o.isolation.magnitude_deg_s;
+      f.slope_per_s = o.isolation.fault_slope_deg_s2;
+    }
+    if (o.isolated_now >= 0 && o.isolated_now < n_main_) {
+      health_.isolation_delay_s = static_cast<double>(scratch_.epoch - detection_epoch_) * group_.dt_s();
+      detection_open_ = false;
+    }
+    RecoveredEstimate e;
+    e.epoch = static_cast<std::uint64_t>(o.filtered_k < 0 ? 0 : o.filtered_k);
+    e.input_epoch = scratch_.epoch;
+    e.source_timestamp_ns = scratch_.newest_timestamp_ns;
+    e.estimate = o.estimate_deg_s;
+    e.used_mask = o.used_mask;
+    e.gdop = o.gdop;
+    out.push_back(e);
+    ++produced;
+  }
+  if (produced > 0) {
+    const GroupState s = health(now_ns).state;
+    for (int i = 0; i < produced; ++i) out[out.size() - 1 - static_cast<std::size_t>(i)].state = s;
+  }
+  return produced;
+}
+
+const GroupHealth& GroupMonitor::health(std::int64_t now_ns) {
+  const PipelineOutput& o = pipeline_.output();
+  GroupHealth& h = health_;
+  h.statistic = o.statistic_deg_s;
+  if (o.ready) h.threshold = o.threshold;
+  h.can_detect = o.ready && o.can_detect;
+  h.isolated_channels = o.isolated;
+  h.isolated_channel = o.isolated.empty() ? -1 : o.isolated.back();
+  h.strategy_disabled = o.strategy_disabled;
+  h.strategy_error = o.strategy_error;
+  h.gdop = o.gdop;
+  h.helper_fault = o.isolation.helper_fault || (!o.isolated.empty() && o.isolated.back() == n_main_);
+  int live_mains = 0;
+  bool any_stale = false;
+  bool any_member_out = false;
+  for (int c = 0; c < aligner_.channels(); ++c) {
+    const auto u = static_cast<std::size_t>(c);
+    ChannelHealth& ch = h.channels[u];
+    ch.last_epoch = aligner_.last_epoch(c);
+    ch.reasons = 0;
+    const bool is_helper = c >= n_main_;
+    bool isolated = false;
+    for (int i : o.isolated) isolated = isolated || i == c || (is_helper && i == n_main_);
+    // a cluster member the strategy excluded for good (its bit cleared in the mask)
+    const bool member_out = is_helper && o.isolation.members_excluded && c - n_main_ < 64 &&
+                            !((o.isolation.helper_good_mask >> (c - n_main_)) & 1U);
+    isolated = isolated || member_out;
+    if (member_out) any_member_out = true;
+    const bool stale = aligner_.stale(c, now_ns);
+    const bool recent_reject = last_reject_ns_[u] != 0 && now_ns - last_reject_ns_[u] <= cfg_.stale_ns;
+    if (recent_reject) ch.reasons |= last_reject_reason_[u];
+    if (stale) ch.reasons |= lost_reason_[u] ? lost_reason_[u] : reason::timeout;
+    // missing from the last epoch processed, which the alignment timeout closed without it
+    // (a source that died mid-epoch, a lost sample): said before the channel is stale. A
+    // sample rejected on arrival leaves the epoch too, but its own reason says why.
+    // (scratch_ keeps the last epoch popped: pop() leaves it alone when it has none)
+    const bool missed = u < scratch_.present.size() && !scratch_.present[u];
+    if (!stale && missed && !isolated && !recent_reject) ch.reasons |= reason::timeout;
+    if (isolated) ch.reasons |= is_helper ? reason::helper_fault : reason::isolated;
+    if (is_helper && h.helper_fault) ch.reasons |= reason::helper_fault;
+    const bool accused = o.detected && o.isolation.accused == c && !isolated;
+    if (accused) ch.reasons |= reason::accused;
+    // filters refilling (at start-up or after a gap): also while the pipeline is not ready,
+    // which is then why the group is STALE
+    const bool warming = !stale && !is_helper && !isolated && !missed && !pipeline_.filter_warm(c);
+    if (warming) ch.reasons |= reason::warming_up;
+    if (isolated) ch.state = ChannelState::isolated;
+    else if (stale) ch.state = ChannelState::stale;
+    else if (accused || recent_reject || (is_helper && h.helper_fault)) ch.state = ChannelState::suspect;
+    else ch.state = ChannelState::ok;
+    if (!is_helper && !isolated && !stale) ++live_mains;
+    if (stale && !isolated) any_stale = true;
+  }
+  if (live_mains < 3 || !o.ready) h.state = GroupState::stale;
+  else if (o.detected) h.state = GroupState::fault_detected;
+  else if (any_stale || o.strategy_disabled || h.helper_fault || any_member_out || o.usable_mains < live_mains)
+    h.state = GroupState::degraded;
+  else if (!o.isolated.empty()) h.state = GroupState::isolated;
+  else h.state = GroupState::nominal;
+  return h;
+}
+
+namespace {
+/// Whether a health report says what was published: compared field by field, so that the
+/// service loop's call (every few ms) allocates nothing unless something changed.
+bool says_the_same(const PublishedState& was, const GroupHealth& h) {
+  if (!was.valid || h.state != was.state || h.isolated_channels.size() != was.isolations ||
+      h.strategy_disabled != was.strategy_disabled || h.helper_fault != was.helper_fault ||
+      h.channels.size() != was.channels.size())
+    return false;
+  for (std::size_t c = 0; c < h.channels.size(); ++c)
+    if (h.channels[c].state != was.channels[c] || (h.channels[c].reasons & reason::lost_bits) != was.lost_reasons[c])
+      return false;
+  return true;
+}
+}  // namespace
+
+bool GroupMonitor::changed_since_published(std::int64_t now_ns) {
+  const GroupHealth& h = health(now_ns);
+  if (says_the_same(published_, h)) return false;
+  PublishedState now;
+  now.valid = true;
+  now.state = h.state;
+  for (const auto& c : h.channels) {
+    now.channels.push_back(c.state);
+    now.lost_reasons.push_back(c.reasons & reason::lost_bits);
+  }
+  now.isolations = h.isolated_channels.size();
+  now.strategy_disabled = h.strategy_disabled;
+  now.helper_fault = h.helper_fault;
+  previous_ = std::move(published_);
+  published_ = std::move(now);
+  return true;
+}
+
+}  // namespace fdi
