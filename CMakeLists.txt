@@ -24,6 +24,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(Boost 1.74 REQUIRED)   # header-only Boost.Math: Beta quantile for Clopper-Pearson
 find_package(Threads REQUIRED)
 
+add_subdirectory(cli)
 add_subdirectory(core)
 add_subdirectory(idl)
 add_subdirectory(plugins)
