@@ -1,6 +1,29 @@
-# fdi::cli: CLI11 plus the project's command-line conventions (fdi/cli.hpp), for every executable.
+# What every executable shares at its edge:
+#   fdi::cli    CLI11 plus the project's command-line conventions (fdi/cli.hpp);
+#   fdi::paths  where plugins and configs are found, relative to the executable (fdi/paths.hpp).
 find_package(CLI11 2 REQUIRED)
 add_library(fdi_cli INTERFACE)
 add_library(fdi::cli ALIAS fdi_cli)
 target_include_directories(fdi_cli INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(fdi_cli INTERFACE CLI11::CLI11)
+
+# The build tree mirrors the install layout (bin/, lib/fdi/plugins, share/fdi/configs), so the
+# same relative lookups serve both; only FDI_DEV_PATHS adds absolute build/source directories.
+option(FDI_DEV_PATHS "Also search the build tree's plugins and the source tree's configs (developers only; never for a package)" OFF)
+file(RELATIVE_PATH FDI_REL_BIN_TO_PLUGINS ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_PREFIX}/${FDI_PLUGIN_INSTALL_DIR})
+file(RELATIVE_PATH FDI_REL_BIN_TO_CONFIGS ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_DATADIR}/fdi/configs)
+if(IS_ABSOLUTE ${CMAKE_INSTALL_SYSCONFDIR})
+  set(FDI_SYSCONF_DIR ${CMAKE_INSTALL_SYSCONFDIR})   # /etc for a /usr install
+else()
+  file(RELATIVE_PATH FDI_SYSCONF_DIR ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_SYSCONFDIR})
+endif()
+add_library(fdi_paths STATIC src/paths.cpp)
+add_library(fdi::paths ALIAS fdi_paths)
+target_include_directories(fdi_paths PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_compile_definitions(fdi_paths PRIVATE FDI_REL_BIN_TO_PLUGINS="${FDI_REL_BIN_TO_PLUGINS}"
+  FDI_REL_BIN_TO_CONFIGS="${FDI_REL_BIN_TO_CONFIGS}" FDI_SYSCONF_DIR="${FDI_SYSCONF_DIR}")
+if(FDI_DEV_PATHS)
+  target_compile_definitions(fdi_paths PRIVATE FDI_DEV_PLUGIN_DIR="${PROJECT_BINARY_DIR}/${FDI_PLUGIN_INSTALL_DIR}"
+    FDI_DEV_CONFIG_DIR="${PROJECT_SOURCE_DIR}/configs")
+endif()
+fdi_set_warnings(fdi_paths)

@@ -1,25 +1,21 @@
-# Isolation strategies, one shared library each, loaded at run time through plugins/sdk.
+# Isolation strategies, one shared library each, loaded at run time through the plugin SDK.
 set(FDI_PLUGIN_OUTPUT_DIR ${PROJECT_BINARY_DIR}/plugins CACHE INTERNAL "where plugins are built")
 
+# The SDK: the C ABI header and the C++ settings helper (installed; see cmake/fdi-config.cmake.in).
 add_library(fdi_plugin_sdk INTERFACE)
-target_include_directories(fdi_plugin_sdk INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/sdk/include)
+add_library(fdi::plugin_sdk ALIAS fdi_plugin_sdk)
+set_target_properties(fdi_plugin_sdk PROPERTIES EXPORT_NAME plugin_sdk)
+target_include_directories(fdi_plugin_sdk INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/sdk/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+install(FILES sdk/include/fdi/plugin_sdk.h sdk/include/fdi/plugin_params.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/fdi)
 
-# fdi_add_plugin(<strategy name> SOURCES ... [DEFINES ...] [NO_INSTALL])
+include(FdiStrategyPlugin)
+# This project's plugins: the same helper as third parties', plus the toolkit and our warnings.
 function(fdi_add_plugin name)
-  cmake_parse_arguments(P "NO_INSTALL" "" "SOURCES;DEFINES" ${ARGN})
-  add_library(fdi_strategy_${name} MODULE ${P_SOURCES})
-  set_target_properties(fdi_strategy_${name} PROPERTIES
-    PREFIX "" OUTPUT_NAME fdi_strategy_${name}
-    LIBRARY_OUTPUT_DIRECTORY ${FDI_PLUGIN_OUTPUT_DIR}
-    CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+  fdi_add_strategy_plugin(${name} OUTPUT_DIRECTORY ${FDI_PLUGIN_OUTPUT_DIR} ${ARGN})
   target_include_directories(fdi_strategy_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/common)
-  target_compile_definitions(fdi_strategy_${name} PRIVATE ${P_DEFINES})
-  # the static core goes inside the plugin; its symbols stay private to it
-  target_link_libraries(fdi_strategy_${name} PRIVATE fdi_plugin_sdk fdi::runtime -Wl,--exclude-libs,ALL -Wl,--no-undefined)
+  target_link_libraries(fdi_strategy_${name} PRIVATE fdi::runtime)
   fdi_set_warnings(fdi_strategy_${name})
-  if(NOT P_NO_INSTALL)
-    install(TARGETS fdi_strategy_${name} LIBRARY DESTINATION lib/fdi/plugins)
-  endif()
 endfunction()
 
 fdi_add_plugin(aux_sensor SOURCES aux_sensor/aux_sensor.cpp)
@@ -34,4 +30,7 @@ if(FDI_BUILD_TESTS)
   fdi_add_plugin(fixture_init_fails SOURCES fixtures/fixtures.cpp DEFINES FIXTURE_INIT_FAILS FIXTURE_NAME="fixture_init_fails" NO_INSTALL)
   fdi_add_plugin(fixture_evaluate_throws SOURCES fixtures/fixtures.cpp DEFINES FIXTURE_EVALUATE_THROWS FIXTURE_NAME="fixture_evaluate_throws" NO_INSTALL)
   fdi_add_plugin(fixture_wrong_name SOURCES fixtures/fixtures.cpp DEFINES FIXTURE_NAME="something_else" NO_INSTALL)
+  # built against the frozen ABI 4.0 header: a plugin of an older minor must keep loading
+  fdi_add_plugin(fixture_abi_4_0 SOURCES fixtures/fixtures.cpp DEFINES FIXTURE_NAME="fixture_abi_4_0" NO_INSTALL)
+  target_include_directories(fdi_strategy_fixture_abi_4_0 BEFORE PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/abi_4_0)
 endif()

@@ -25,7 +25,7 @@
 #include "fdi/runtime/isolation.hpp"  // Confirmations
 #include "fdi/runtime/parity.hpp"
 #include "fdi/plugin_sdk.h"
-#include "strategy_params.hpp"
+#include "fdi/plugin_params.hpp"
 
 namespace {
 
@@ -118,50 +118,50 @@ class ClusterMembers {
 
 class ParityGlr {
  public:
-  std::string initialize(const fdi_group_info& g) {
-    fdi_plugins::Params p(g);
+  fdi_sdk::Error initialize(const fdi_group_info& g) {
+    const fdi_sdk::Params p(g);
     if (auto e = p.unknown_keys({"false_alarms_per_hour", "window_s", "calibration_s", "tracking_s", "margin", "confirm_epochs",
                                     "stuck_epochs"});
-        !e.empty())
+        e.failed())
       return e;
-    if (auto e = p.number("tracking_s", tracking_s_, 1, 1e6, false); !e.empty()) return e;
+    if (auto e = p.number("tracking_s", tracking_s_, 1, 1e6, false); e.failed()) return e;
     double confirm = 10;
-    if (auto e = p.number("false_alarms_per_hour", fa_per_hour_, 1e-9, 1e6, false); !e.empty()) return e;
-    if (auto e = p.number("window_s", window_s_, 1e-3, 3600, false); !e.empty()) return e;
-    if (auto e = p.number("calibration_s", calibration_s_, 0.1, 3600, false); !e.empty()) return e;
-    if (auto e = p.number("margin", margin_, 0, 1e6, false); !e.empty()) return e;
-    if (auto e = p.number("confirm_epochs", confirm, 1, 100000, false); !e.empty()) return e;
+    if (auto e = p.number("false_alarms_per_hour", fa_per_hour_, 1e-9, 1e6, false); e.failed()) return e;
+    if (auto e = p.number("window_s", window_s_, 1e-3, 3600, false); e.failed()) return e;
+    if (auto e = p.number("calibration_s", calibration_s_, 0.1, 3600, false); e.failed()) return e;
+    if (auto e = p.number("margin", margin_, 0, 1e6, false); e.failed()) return e;
+    if (auto e = p.number("confirm_epochs", confirm, 1, 100000, false); e.failed()) return e;
     confirm_ = static_cast<unsigned>(confirm);
     double stuck = static_cast<double>(stuck_epochs_);
-    if (auto e = p.number("stuck_epochs", stuck, 2, 1e6, false); !e.empty()) return e;
+    if (auto e = p.number("stuck_epochs", stuck, 2, 1e6, false); e.failed()) return e;
     stuck_epochs_ = static_cast<long>(stuck);
     n_main_ = static_cast<int>(g.n_main);
     n_helper_ = static_cast<int>(g.n_helper);
-    if (n_main_ < 4 && n_helper_ == 0) return "needs at least 4 channels (mains + helper)";
-    if (n_helper_ > 0 && !g.helper_axis) return "no helper axis given";
+    if (n_main_ < 4 && n_helper_ == 0) return fdi_sdk::error("needs at least 4 channels (mains + helper)");
+    if (n_helper_ > 0 && !g.helper_axis) return fdi_sdk::error("no helper axis given");
     h_main_.resize(n_main_, 3);
     for (int i = 0; i < n_main_; ++i)
       for (int j = 0; j < 3; ++j) h_main_(i, j) = g.h_main[3 * i + j];
     sigma_main_.assign(g.main_noise_sigma_deg_s, g.main_noise_sigma_deg_s + n_main_);
     for (double s : sigma_main_)
-      if (!(s > 0)) return "every main sensor needs a noise sigma > 0 (the whitening divides by it)";
+      if (!(s > 0)) return fdi_sdk::error("every main sensor needs a noise sigma > 0 (the whitening divides by it)");
     if (n_helper_ > 0) {
       axis_ = Eigen::Vector3d(g.helper_axis[0], g.helper_axis[1], g.helper_axis[2]);
       sigma_member_ = g.helper_noise_sigma_deg_s;
-      if (!(sigma_member_ > 0)) return "the helper needs a noise sigma > 0";
+      if (!(sigma_member_ > 0)) return fdi_sdk::error("the helper needs a noise sigma > 0");
     }
     rate_hz_ = g.sample_rate_hz;
     window_ = std::max(1, static_cast<int>(std::lround(window_s_ * rate_hz_)));
     calib_n_ = std::max(1L, std::lround(calibration_s_ * rate_hz_));
     per_test_ = fdi::per_test_probability(fa_per_hour_, rate_hz_);
-    if (!(per_test_ < 0.5)) return "key 'false_alarms_per_hour': the budget is larger than one alarm every two epochs";
+    if (!(per_test_ < 0.5)) return fdi_sdk::setting_error("false_alarms_per_hour", "the budget is larger than one alarm every two epochs");
     if (n_helper_ > 1)  // the members share the budget (one test each per epoch)
       member_threshold_ = fdi::chi_square_threshold(1, per_test_ / n_helper_);
     last_.assign(static_cast<std::size_t>(n_main_ + 1), 0.0);
     have_last_.assign(static_cast<std::size_t>(n_main_ + 1), 0);
     repeats_.assign(static_cast<std::size_t>(n_main_ + 1), 0);
     reset();
-    return "";
+    return fdi_sdk::ok();
   }
 
   void reset() {
@@ -279,11 +279,11 @@ class ParityGlr {
       const bool transient = det_->statistic() < threshold_;
       const bool stuck = repeats_[static_cast<std::size_t>(c)] + 1 >= stuck_epochs_;
       const fdi::FaultEstimate est = evidence_.classify(ps_->signatures().col(best), transient, stuck);
-      d.fault_channel = c;
-      d.fault_class = static_cast<std::uint32_t>(est.kind);
-      d.fault_onset_k = est.onset_k;
-      d.fault_magnitude_deg_s = est.magnitude;
-      d.fault_slope_deg_s2 = est.slope_per_s;
+      d.fault.channel = c;
+      d.fault.fault_class = static_cast<std::uint32_t>(est.kind);
+      d.fault.onset_k = est.onset_k;
+      d.fault.magnitude_deg_s = est.magnitude;
+      d.fault.slope_deg_s2 = est.slope_per_s;
     }
     // a cluster whose member is failing its own test is not isolated as a whole: that member
     // is about to be excluded, and the cluster kept

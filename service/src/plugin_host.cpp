@@ -2,6 +2,7 @@
 
 #include <dlfcn.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -23,8 +24,8 @@ static_assert(FDI_FAULT_NONE == static_cast<unsigned>(FaultClass::none) &&
 
 namespace fs = std::filesystem;
 
-LoadedPlugin::LoadedPlugin(void* handle, const fdi_plugin_descriptor* d, std::string path)
-    : handle_(handle), desc_(d), path_(std::move(path)), name_(d->name ? d->name : "") {}
+LoadedPlugin::LoadedPlugin(void* handle, const fdi_plugin_descriptor& d, std::string path)
+    : handle_(handle), desc_(std::make_unique<fdi_plugin_descriptor>(d)), path_(std::move(path)), name_(d.name ? d.name : "") {}
 
 LoadedPlugin::~LoadedPlugin() {
   if (handle_) dlclose(handle_);
@@ -77,17 +78,23 @@ std::shared_ptr<LoadedPlugin> load_plugin_file(const std::string& path, const st
     throw PluginError(who + ": " + msg);
   };
   if (!d) fail("entry point returned no descriptor");
-  if (d->abi_major != FDI_PLUGIN_ABI_MAJOR)
+  if (d->abi_major != FDI_PLUGIN_ABI_MAJOR)  // abi_major is the first field in every major
     fail("ABI mismatch: plugin built for ABI " + std::to_string(d->abi_major) + ", host speaks ABI " +
-         std::to_string(FDI_PLUGIN_ABI_MAJOR) + "; rebuild the plugin against this SDK");
-  if (d->struct_size < sizeof(fdi_plugin_descriptor))
-    fail("ABI mismatch: descriptor of " + std::to_string(d->struct_size) + " bytes, host needs " +
-         std::to_string(sizeof(fdi_plugin_descriptor)));
-  if (!d->name || !d->create || !d->destroy || !d->initialize || !d->evaluate || !d->reset)
+         std::to_string(FDI_PLUGIN_ABI_MAJOR) + "." + std::to_string(FDI_PLUGIN_ABI_MINOR) +
+         "; rebuild the plugin against this SDK");
+  if (d->struct_size < FDI_DESCRIPTOR_MIN_SIZE)
+    fail("ABI mismatch: descriptor of " + std::to_string(d->struct_size) + " bytes, ABI " +
+         std::to_string(FDI_PLUGIN_ABI_MAJOR) + " needs at least " + std::to_string(FDI_DESCRIPTOR_MIN_SIZE));
+  // The fields this host knows; a newer minor's extra fields are not read, an older one's
+  // missing fields stay zero.
+  fdi_plugin_descriptor full;
+  std::memset(&full, 0, sizeof full);
+  std::memcpy(&full, d, std::min<std::size_t>(d->struct_size, sizeof full));
+  if (!full.name || !full.create || !full.destroy || !full.initialize || !full.evaluate || !full.reset)
     fail("descriptor is incomplete (name, create, destroy, initialize, evaluate and reset are required)");
-  if (!expected_name.empty() && expected_name != d->name)
-    fail("file holds strategy '" + std::string(d->name) + "', not '" + expected_name + "'");
-  return std::make_shared<LoadedPlugin>(h, d, path);
+  if (!expected_name.empty() && expected_name != full.name)
+    fail("file holds strategy '" + std::string(full.name) + "', not '" + expected_name + "'");
+  return std::make_shared<LoadedPlugin>(h, full, path);
 }
 
 std::shared_ptr<LoadedPlugin> load_plugin(const std::string& name) {
@@ -127,6 +134,9 @@ PluginStrategy::PluginStrategy(std::shared_ptr<LoadedPlugin> plugin, const Group
   std::vector<fdi_param> params;
   for (const auto& [k, v] : group.isolation.params) params.push_back({k.c_str(), v.c_str()});
   fdi_group_info info{};
+  info.struct_size = sizeof info;
+  info.group_name = group.name.c_str();
+  info.unit = group.sensors.empty() ? nullptr : group.sensors.front().unit.c_str();
   info.n_main = static_cast<uint32_t>(n_main_);
   info.h_main = h.data();
   info.n_helper = static_cast<uint32_t>(group.helper_count);
@@ -137,17 +147,15 @@ PluginStrategy::PluginStrategy(std::shared_ptr<LoadedPlugin> plugin, const Group
   info.tau_deg_s = group.tau_deg_s;
   info.n_params = params.size();
   info.params = params.data();
-  char err[512] = "";
-  if (d.initialize(instance_, &info, err, sizeof err) != 0) {
+  fdi_error err{};
+  err.struct_size = sizeof err;
+  if (d.initialize(instance_, &info, &err) != 0) {
     d.destroy(instance_);
     instance_ = nullptr;
-    // A message naming one of the settings ("key 'eps_deg_s': ...") points at that setting.
-    const std::string msg = err[0] ? err : "no message";
-    std::string key;
-    if (msg.rfind("key '", 0) == 0) {
-      const auto end = msg.find('\'', 5);
-      if (end != std::string::npos) key = msg.substr(5, end - 5);
-    }
+    // An error about one of the settings points at that setting's line.
+    const std::string key(err.key, strnlen(err.key, sizeof err.key));
+    const std::string text(err.message, strnlen(err.message, sizeof err.message));
+    const std::string msg = (key.empty() ? "" : "key '" + key + "': ") + (text.empty() ? "no message" : text);
     const std::string& at = key.empty() ? group.isolation.source : group.isolation.source_of(key);
     const std::string where = at.empty() ? "" : " (configured at " + at + ")";
     throw PluginError(who + ": initialize failed: " + msg + where, key);
@@ -160,6 +168,7 @@ PluginStrategy::~PluginStrategy() {
 
 bool PluginStrategy::evaluate(const IsolationEpoch& e, IsolationOutput& out, std::string& error) {
   fdi_epoch ep{};
+  ep.struct_size = sizeof ep;
   ep.k = static_cast<uint64_t>(e.k);
   ep.main_deg_s = e.main;
   ep.main_active = e.active;
@@ -169,23 +178,26 @@ bool PluginStrategy::evaluate(const IsolationEpoch& e, IsolationOutput& out, std
   ep.main_raw_deg_s = e.main_raw;
   ep.helper_raw_deg_s = e.helper_raw;
   fdi_decision d{};
+  d.struct_size = sizeof d;
   d.accused = -1;
   d.isolated = -1;
-  d.fault_channel = -1;
-  d.fault_onset_k = -1;
-  char err[256] = "";
-  if (plugin_->descriptor().evaluate(instance_, &ep, &d, err, sizeof err) != 0) {
-    error = err[0] ? err : "evaluate failed without a message";
+  d.fault.channel = -1;
+  d.fault.onset_k = -1;
+  fdi_error err{};
+  err.struct_size = sizeof err;
+  if (plugin_->descriptor().evaluate(instance_, &ep, &d, &err) != 0) {
+    const std::string text(err.message, strnlen(err.message, sizeof err.message));
+    error = text.empty() ? "evaluate failed without a message" : text;
     return false;
   }
-  if (d.isolated < -1 || d.isolated > n_main_ || d.accused < -1 || d.accused > n_main_ || d.fault_channel < -1 ||
-      d.fault_channel > n_main_) {
+  if (d.isolated < -1 || d.isolated > n_main_ || d.accused < -1 || d.accused > n_main_ || d.fault.channel < -1 ||
+      d.fault.channel > n_main_) {
     error = "returned channel out of range (accused " + std::to_string(d.accused) + ", isolated " +
-            std::to_string(d.isolated) + ", fault estimate " + std::to_string(d.fault_channel) + ")";
+            std::to_string(d.isolated) + ", fault estimate " + std::to_string(d.fault.channel) + ")";
     return false;
   }
-  if (d.fault_class > FDI_FAULT_NOISE_INCREASE) {
-    error = "returned an unknown fault class " + std::to_string(d.fault_class);
+  if (d.fault.fault_class > FDI_FAULT_NOISE_INCREASE) {
+    error = "returned an unknown fault class " + std::to_string(d.fault.fault_class);
     return false;
   }
   out.accused = d.accused;
@@ -199,11 +211,11 @@ bool PluginStrategy::evaluate(const IsolationEpoch& e, IsolationOutput& out, std
   out.fault_detected = d.fault_detected != 0;
   out.statistic = d.detection_statistic;
   out.threshold = d.detection_threshold;
-  out.magnitude_deg_s = d.fault_magnitude_deg_s;
-  out.fault_channel = d.fault_channel;
-  out.fault_class = static_cast<FaultClass>(d.fault_class);
-  out.fault_onset_k = static_cast<long>(d.fault_onset_k);
-  out.fault_slope_deg_s2 = d.fault_slope_deg_s2;
+  out.fault.channel = d.fault.channel;
+  out.fault.kind = static_cast<FaultClass>(d.fault.fault_class);
+  out.fault.onset_k = static_cast<long>(d.fault.onset_k);
+  out.fault.magnitude = d.fault.magnitude_deg_s;
+  out.fault.slope_per_s = d.fault.slope_deg_s2;
   return true;
 }
 

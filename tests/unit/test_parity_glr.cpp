@@ -1,7 +1,7 @@
 #include <catch2/catch.hpp>
 #include <string>
 
-#include "fdi/config.hpp"
+#include "fdi/config/group_config.hpp"
 #include "fdi/simulation/montecarlo.hpp"
 #include "fdi/runtime/pipeline.hpp"
 #include "fdi/plugin_host.hpp"
@@ -87,10 +87,10 @@ TEST_CASE("parity_glr isolates a 2.8e-4 deg/s step in each main with the aux sen
     CHECK(r.isolated_at < 2000 + 600);  // within 6 s (1.2-1.8 s on average; docs/parity.md)
     CHECK(r.all.size() == 1);
     // the fault estimate that goes into health: a step, in that sensor, from the onset, its size
-    CHECK(r.at_isolation.fault_channel == ch);
-    CHECK(r.at_isolation.fault_class == FaultClass::step);
-    CHECK(std::abs(r.at_isolation.fault_onset_k - 2000) <= 2);
-    CHECK(r.at_isolation.magnitude_deg_s == Approx(2.8e-4).epsilon(0.1));
+    CHECK(r.at_isolation.fault.channel == ch);
+    CHECK(r.at_isolation.fault.kind == FaultClass::step);
+    CHECK(std::abs(r.at_isolation.fault.onset_k - 2000) <= 2);
+    CHECK(r.at_isolation.fault.magnitude == Approx(2.8e-4).epsilon(0.1));
   }
 }
 
@@ -100,10 +100,10 @@ TEST_CASE("parity_glr estimates a ramp as a ramp, with its slope and onset", "[p
   const GroupModel g = glr_group();
   const Run r = run(g, 2, 0.0, 41, 5e-4);
   REQUIRE(r.isolated == 2);
-  CHECK(r.at_isolation.fault_class == FaultClass::ramp);
-  CHECK(r.at_isolation.fault_slope_deg_s2 == Approx(5e-4).epsilon(0.25));
-  CHECK(r.at_isolation.fault_onset_k >= 2000);
-  CHECK(r.at_isolation.fault_onset_k <= 2050);
+  CHECK(r.at_isolation.fault.kind == FaultClass::ramp);
+  CHECK(r.at_isolation.fault.slope_per_s == Approx(5e-4).epsilon(0.25));
+  CHECK(r.at_isolation.fault.onset_k >= 2000);
+  CHECK(r.at_isolation.fault.onset_k <= 2050);
 }
 
 // GIVEN a 0.01 deg/s step in the aux sensor itself, THEN it is reported as a helper fault and

@@ -2,9 +2,11 @@
 #include <cstdlib>
 #include <string>
 
-#include "fdi/config.hpp"
+#include "fdi/config/group_config.hpp"
 #include "fdi/runtime/pipeline.hpp"
 #include "fdi/plugin_host.hpp"
+#include "fdi/simulation/montecarlo.hpp"
+#include "fdi/plugin_sdk.h"
 #include "fdi/simulation/sensor_model.hpp"
 
 using namespace fdi;
@@ -39,7 +41,7 @@ TEST_CASE("plugin loading failures name the plugin and the path", "[plugins]") {
   }
   SECTION("ABI mismatch") {
     const auto msg = plugin_error([] { load_plugin_file(fixture("fixture_bad_abi")); });
-    CHECK_THAT(msg, Contains("fixture_bad_abi.so") && Contains("ABI mismatch") && Contains("ABI 101") && Contains("host speaks ABI 3"));
+    CHECK_THAT(msg, Contains("fixture_bad_abi.so") && Contains("ABI mismatch") && Contains("ABI 102") && Contains("host speaks ABI 4.1"));
   }
   SECTION("a file holding another strategy") {
     const auto msg = plugin_error([] { load_plugin_file(fixture("fixture_wrong_name"), "fixture_wrong_name"); });
@@ -57,7 +59,7 @@ TEST_CASE("plugin loading failures name the plugin and the path", "[plugins]") {
   SECTION("the real strategies reject bad settings in initialize") {
     GroupModel g = group("aux_sensor");
     g.isolation.params.emplace_back("colour", "blue");
-    CHECK_THAT(plugin_error([&] { make_strategy_factory(g); }), Contains("unknown key 'colour'"));
+    CHECK_THAT(plugin_error([&] { make_strategy_factory(g); }), Contains("key 'colour': unknown setting"));
     g = group("aux_sensor");
     for (auto& [k, v] : g.isolation.params)
       if (k == "eps_deg_s") v = "-1";
@@ -68,7 +70,7 @@ TEST_CASE("plugin loading failures name the plugin and the path", "[plugins]") {
     CHECK_THAT(plugin_error([&] { make_strategy_factory(g); }), Contains("exactly one helper"));
     g = group("aux_sensor");  // the helper-tie channel is five_principal's setting only
     g.isolation.params.emplace_back("helper_tie_channel", "5");
-    CHECK_THAT(plugin_error([&] { make_strategy_factory(g); }), Contains("unknown key 'helper_tie_channel'"));
+    CHECK_THAT(plugin_error([&] { make_strategy_factory(g); }), Contains("key 'helper_tie_channel': unknown setting"));
     for (const char* bad : {"6", "2.5", "five"}) {
       g = group("five_principal");
       g.isolation.params.emplace_back("helper_tie_channel", bad);
@@ -149,8 +151,45 @@ TEST_CASE("plugin loading failures name the plugin and the path", "[plugins]") {
     other.isolation.params = {{"eps_deg_s", "0.0001"}, {"phi_deg_s", "0.0005"}, {"colour", "blue"}};
     other.isolation.param_sources.clear();
     CHECK_THAT(plugin_error([&] { make_strategy_factory(other); }),
-               Contains("unknown key 'colour'") && Contains("(configured at bad.yaml:6)"));
+               Contains("key 'colour': unknown setting") && Contains("(configured at bad.yaml:6)"));
   }
+}
+
+TEST_CASE("a plugin built against an older minor of the ABI keeps loading and working", "[plugins]") {
+  // GIVEN a plugin built with the frozen 4.0 header (its fdi_group_info lacks 4.1's fields)
+  auto p = load_plugin_file(fixture("fixture_abi_4_0"), "fixture_abi_4_0");
+  REQUIRE(p->descriptor().abi_major == FDI_PLUGIN_ABI_MAJOR);
+  CHECK(p->descriptor().abi_minor == 0u);
+  CHECK(FDI_PLUGIN_ABI_MINOR > 0u);
+  // WHEN this host (4.1) initialises it and runs epochs through it
+  GroupModel g = group("four_main");
+  g.isolation.plugin = "fixture_abi_4_0";
+  PluginStrategy s(p, g);
+  double m[4] = {0, 0, 0, 0};
+  std::uint8_t act[4] = {1, 1, 1, 1};
+  IsolationEpoch e;
+  e.main = m;
+  e.active = act;
+  IsolationOutput out;
+  std::string err;
+  // THEN every decision field it writes arrives (the fixture's fixed answer), nothing else
+  for (long k = 0; k <= 3; ++k) {
+    e.k = k;
+    REQUIRE(s.evaluate(e, out, err));
+  }
+  CHECK(out.accused == 3);
+  CHECK(out.isolated == 3);
+  CHECK(out.confirmations == 3u);
+  CHECK(out.fault.channel == 3);
+  CHECK(out.fault.kind == FaultClass::step);
+  CHECK(out.fault.onset_k == 1);
+  CHECK(out.fault.magnitude == 0.5);
+  CHECK(out.helper_good_mask == 0u);
+}
+
+TEST_CASE("a descriptor shorter than the ABI's first layout is refused", "[plugins]") {
+  CHECK(FDI_DESCRIPTOR_MIN_SIZE == sizeof(fdi_plugin_descriptor));  // 4.x has not grown it yet
+  CHECK(FDI_DESCRIPTOR_MIN_SIZE > offsetof(fdi_plugin_descriptor, evaluate));
 }
 
 TEST_CASE("plugins are found through FDI_PLUGIN_PATH and stay loaded while instances live", "[plugins]") {

@@ -121,8 +121,8 @@ IsolationOutcome run_isolation_trial(const IsolationTrial& trial, IsolationStrat
     if (!o.ready) continue;
     if (out.detect_k < 0 && o.alarm) out.detect_k = k;
     auto keep_estimate = [&] {
-      out.estimated_class = o.isolation.fault_class;
-      out.estimated_onset_k = o.isolation.fault_onset_k;
+      out.estimated_class = o.isolation.fault.kind;
+      out.estimated_onset_k = o.isolation.fault.onset_k;
     };
     // cluster members excluded by the strategy (their bits cleared): the faulty one is a
     // helper report, any other a false exclusion

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "fdi/runtime/isolation.hpp"
-#include "fdi/simulation/montecarlo.hpp"
+#include "fdi/model/group_model.hpp"
 
 struct fdi_plugin_descriptor;
 struct fdi_strategy;
@@ -20,7 +20,7 @@ namespace fdi {
 class PluginError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
-  /// An initialize error whose message names one of the strategy's settings ("key 'name': ...").
+  /// An initialize error about one of the strategy's settings (fdi_error.key).
   PluginError(const std::string& what, std::string setting) : std::runtime_error(what), setting_(std::move(setting)) {}
   /// That setting's name, or "" (the error is not about one setting).
   const std::string& setting() const { return setting_; }
@@ -31,17 +31,18 @@ class PluginError : public std::runtime_error {
 
 class LoadedPlugin {
  public:
-  LoadedPlugin(void* handle, const fdi_plugin_descriptor* d, std::string path);
+  LoadedPlugin(void* handle, const fdi_plugin_descriptor& d, std::string path);
   ~LoadedPlugin();
   LoadedPlugin(const LoadedPlugin&) = delete;
   LoadedPlugin& operator=(const LoadedPlugin&) = delete;
+  /// The descriptor as this host reads it (a copy: fields of an older minor are zero).
   const fdi_plugin_descriptor& descriptor() const { return *desc_; }
   const std::string& path() const { return path_; }
   const std::string& name() const { return name_; }
 
  private:
   void* handle_;
-  const fdi_plugin_descriptor* desc_;
+  std::unique_ptr<fdi_plugin_descriptor> desc_;  // a copy, host-sized
   std::string path_;
   std::string name_;
 };

@@ -39,13 +39,8 @@ struct IsolationOutput {
   bool fault_detected = false;
   double statistic = 0.0;   // the strategy's own test statistic (e.g. chi-square)
   double threshold = 0.0;
-  double magnitude_deg_s = 0.0;  // estimated fault size of the accused channel
-  // The strategy's fault estimate (parity_glr makes one): channel (n_main = the helper),
-  // class, onset epoch, size (magnitude_deg_s above) and ramp slope.
-  int fault_channel = -1;
-  FaultClass fault_class = FaultClass::none;
-  long fault_onset_k = -1;
-  double fault_slope_deg_s2 = 0.0;
+  // The strategy's fault estimate (parity_glr makes one), channel n_main = the helper.
+  FaultEstimate fault;
 };
 
 /// What the core needs from a strategy. Implemented over the plugin C ABI by the shell.

@@ -1,0 +1,34 @@
+# The installed service's config and the .deb.
+#
+# <sysconfdir>/fdi/service.yaml: configs/service.yaml with its group paths pointed at the
+# installed configs (relative to the file, so a moved prefix keeps working). For a /usr install
+# (the .deb) that is /etc/fdi/service.yaml, a conffile, which the installed service reads when
+# started without --config.
+file(READ ${PROJECT_SOURCE_DIR}/configs/service.yaml fdi_service_yaml)
+file(RELATIVE_PATH fdi_etc_to_configs ${CMAKE_INSTALL_FULL_SYSCONFDIR}/fdi ${CMAKE_INSTALL_FULL_DATADIR}/fdi/configs)
+string(REGEX REPLACE "config: groups/" "config: ${fdi_etc_to_configs}/groups/" fdi_service_yaml "${fdi_service_yaml}")
+string(REPLACE "# The FDI service's default config" "# The installed FDI service's config (from configs/service.yaml; edit freely)" fdi_service_yaml "${fdi_service_yaml}")
+file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/etc/service.yaml CONTENT "${fdi_service_yaml}")
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/etc/service.yaml DESTINATION ${CMAKE_INSTALL_SYSCONFDIR}/fdi)
+
+# cpack -G DEB in a build configured with -DCMAKE_INSTALL_PREFIX=/usr (scripts/make-deb.sh).
+set(CPACK_PACKAGE_NAME fdi)
+set(CPACK_PACKAGE_VENDOR "fdi_redundant_inertial")
+set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "Fault detection and isolation service for redundant inertial sensors (Fast DDS)")
+set(CPACK_PACKAGE_DESCRIPTION "fdi-service watches redundant gyros and accelerometers over DDS, isolates a faulty channel with a plugin strategy and publishes health and recovered measurements; with fdi-sim, fdi-monitor, fdi-montecarlo, fdi-geometry, the strategy plugins and the plugin SDK (find_package(fdi)).")
+set(CPACK_DEBIAN_PACKAGE_MAINTAINER "fdi developers <fdi@localhost>")
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)   # the runtime libraries (Fast DDS, yaml-cpp, ...) as Depends
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "adduser")
+set(CPACK_DEBIAN_PACKAGE_SUGGESTS "gnuplot-nox, libeigen3-dev, libboost-dev")  # plots; building plugins
+configure_file(debian/conffiles.in ${CMAKE_CURRENT_BINARY_DIR}/debian/conffiles @ONLY)
+configure_file(debian/postinst.in ${CMAKE_CURRENT_BINARY_DIR}/debian/postinst @ONLY)
+configure_file(debian/prerm.in ${CMAKE_CURRENT_BINARY_DIR}/debian/prerm @ONLY)
+configure_file(debian/postrm.in ${CMAKE_CURRENT_BINARY_DIR}/debian/postrm @ONLY)
+set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA ${CMAKE_CURRENT_BINARY_DIR}/debian/conffiles ${CMAKE_CURRENT_BINARY_DIR}/debian/postinst
+  ${CMAKE_CURRENT_BINARY_DIR}/debian/prerm ${CMAKE_CURRENT_BINARY_DIR}/debian/postrm)
+set(CPACK_DEBIAN_PACKAGE_CONTROL_STRICT_PERMISSION ON)
+set(CPACK_GENERATOR DEB)
+include(CPack)
