@@ -1,0 +1,58 @@
+#!/usr/bin/env bash
+# GIVEN a .deb built by CPack from a /usr build of this tree (scripts/make-deb.sh),
+# WHEN it is installed with dpkg -i,
+# THEN the dedicated user exists, the unit verifies, the installed fdi-service started without
+# arguments reads /etc/fdi/service.yaml, and with the installed fdi-sim (its default scenario)
+# and fdi-monitor it isolates gyro sensor 2; dpkg --purge then leaves nothing behind (files,
+# config, user).
+# Needs root and dpkg; refuses to run over an fdi package someone else installed.
+# usage: deb_package.sh SOURCE_DIR DOMAIN WORK_BUILD_DIR
+SRC=$(cd "$1" && pwd)
+source "$SRC/tests/integration/lib.sh" "$SRC" "$SRC/configs" "$2"
+DEBBUILD=$3
+[ "$(id -u)" = 0 ] || fail "needs root (dpkg -i)"
+dpkg-query -W -f='${Status}' fdi 2>/dev/null | grep -q 'install ok installed' &&
+  fail "a package 'fdi' is already installed on this machine; not touching it"
+purge() { dpkg --purge fdi >"$WORK/purge.out" 2>&1 || true; }
+trap 'purge' EXIT
+bash "$SRC/scripts/make-deb.sh" "$DEBBUILD" >"$WORK/make-deb.out" 2>&1 || fail "make-deb.sh failed: $(tail -20 "$WORK/make-deb.out")"
+DEB=$(ls "$DEBBUILD"/fdi_*.deb | head -n 1)
+[ -f "$DEB" ] || fail "no .deb in $DEBBUILD"
+dpkg-deb -I "$DEB" >"$WORK/deb-info.out"
+grep -q 'Depends:.*libfastrtps' "$WORK/deb-info.out" || fail "the package does not depend on Fast DDS: $(cat "$WORK/deb-info.out")"
+dpkg-deb -c "$DEB" | grep -q './etc/fdi/service.yaml' || fail "no /etc/fdi/service.yaml in the package"
+dpkg -i "$DEB" >"$WORK/dpkg-i.out" 2>&1 || fail "dpkg -i failed: $(tail -10 "$WORK/dpkg-i.out")"
+getent passwd fdi >/dev/null || fail "no user fdi after install"
+grep -qx '/etc/fdi/service.yaml' /var/lib/dpkg/info/fdi.conffiles || fail "/etc/fdi/service.yaml is not a conffile"
+UNIT=/usr/lib/systemd/system/fdi-service.service
+[ -f "$UNIT" ] || fail "no unit at $UNIT"
+if command -v systemd-analyze >/dev/null; then
+  systemd-analyze verify "$UNIT" >"$WORK/verify.out" 2>&1 || fail "systemd-analyze verify: $(cat "$WORK/verify.out")"
+  [ -s "$WORK/verify.out" ] && fail "systemd-analyze verify printed: $(cat "$WORK/verify.out")"
+fi
+/usr/bin/fdi-montecarlo validate /etc/fdi/service.yaml >"$WORK/validate.out" 2>&1 || fail "installed config invalid: $(cat "$WORK/validate.out")"
+
+# the installed tools, each with its defaults (no --config, no --scenario)
+SERVICE=/usr/bin/fdi-service SIM=/usr/bin/fdi-sim MONITOR=/usr/bin/fdi-monitor
+start service "$SERVICE" --domain "$DOMAIN"
+start monitor "$MONITOR" --domain "$DOMAIN" --json
+wait_for "$WORK/monitor.out" '"type":"health","group":"gyro"' 15
+start sim "$SIM" --domain "$DOMAIN" --wait-readers 1 --quiet
+wait_exit sim 40
+[ "$STOP_STATUS" = 0 ] || fail "installed fdi-sim exited with $STOP_STATUS"
+wait_for "$WORK/monitor.out" '"type":"health","group":"gyro","state":"ISOLATED"' 5
+stop monitor
+stop service
+[ "$STOP_STATUS" = 0 ] || fail "installed fdi-service exited with $STOP_STATUS"
+grep -q '/etc/fdi/service.yaml' "$WORK/service.err" || fail "the service's log does not say it read /etc/fdi/service.yaml"
+iso=$(grep -m1 '"type":"health","group":"gyro","state":"ISOLATED"' "$WORK/monitor.out")
+[ "$(field "$iso" isolated_channel)" = 1 ] || fail "isolated channel $(field "$iso" isolated_channel), expected 1: $iso"
+
+trap - EXIT
+dpkg --purge fdi >"$WORK/purge.out" 2>&1 || fail "dpkg --purge failed: $(cat "$WORK/purge.out")"
+dpkg-query -W fdi >/dev/null 2>&1 && dpkg-query -W -f='${Status}' fdi | grep -q installed && fail "still installed after purge"
+for f in /usr/bin/fdi-service /usr/lib/fdi /etc/fdi "$UNIT" /usr/include/fdi /usr/lib/cmake/fdi /usr/share/fdi; do
+  [ -e "$f" ] && fail "$f left after purge"
+done
+getent passwd fdi >/dev/null && fail "user fdi left after purge"
+log "PASS: $(basename "$DEB") installed, ran (sensor 2 isolated, /etc/fdi/service.yaml), purged clean"
