@@ -5,5 +5,5 @@ add_dependencies(fdi-bench fdi_strategy_aux_sensor fdi_strategy_knn_cluster fdi_
 fdi_set_warnings(fdi-bench)
 
 add_executable(fdi-bench-dds bench_dds.cpp)
-target_link_libraries(fdi-bench-dds PRIVATE fdi_dds Threads::Threads)
+target_link_libraries(fdi-bench-dds PRIVATE fdi_dds_wire fdi::cli fdi::simulation Threads::Threads)
 fdi_set_warnings(fdi-bench-dds)

@@ -6,13 +6,7 @@
 //   fdi-bench-dds drive --domain N --rate HZ --duration S [--group ID] [--channels 5]
 //       publishes epochs of C channels at HZ for S seconds and receives fdi/recovered from
 //       whichever is running (fdi-service or the relay): prints one line of results.
-#include <fastdds/dds/publisher/DataWriter.hpp>
-#include <fastdds/dds/publisher/Publisher.hpp>
-#include <fastdds/dds/subscriber/DataReader.hpp>
-#include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
-#include <fastdds/dds/subscriber/Subscriber.hpp>
-#include <fastdds/dds/topic/TypeSupport.hpp>
 
 #include <algorithm>
 #include <atomic>
@@ -24,9 +18,9 @@
 #include <thread>
 #include <vector>
 
-#include "dds_common.hpp"
+#include "dds_cli.hpp"
+#include "domain.hpp"
 #include "fdi/simulation/rng.hpp"
-#include "fdiPubSubTypes.h"
 
 using namespace eprosima::fastdds::dds;
 namespace fd = fdi::dds;
@@ -35,28 +29,6 @@ namespace {
 
 std::atomic<bool> g_stop{false};
 void on_signal(int) { g_stop.store(true); }
-
-struct Entities {
-  DomainParticipant* p = nullptr;
-  TypeSupport st, rt;
-  Topic* ts = nullptr;
-  Topic* tr = nullptr;
-  Publisher* pub = nullptr;
-  Subscriber* sub = nullptr;
-  explicit Entities(int domain, const char* name) {
-    p = fd::create_participant(domain, name);
-    st = TypeSupport(new fdi::msg::SamplePubSubType());
-    rt = TypeSupport(new fdi::msg::RecoveredPubSubType());
-    st.register_type(p);
-    rt.register_type(p);
-    ts = p->create_topic(fd::kSampleTopic, st.get_type_name(), TOPIC_QOS_DEFAULT);
-    tr = p->create_topic(fd::kRecoveredTopic, rt.get_type_name(), TOPIC_QOS_DEFAULT);
-    pub = p->create_publisher(PUBLISHER_QOS_DEFAULT);
-    sub = p->create_subscriber(SUBSCRIBER_QOS_DEFAULT);
-    if (!ts || !tr || !pub || !sub) throw std::runtime_error("cannot create DDS entities");
-  }
-  ~Entities() { fd::destroy_participant(p); }
-};
 
 fd::SampleQos bench_sample_qos() {
   fd::SampleQos q;
@@ -68,10 +40,11 @@ fd::SampleQos bench_sample_qos() {
 class Relay : public DataReaderListener {
  public:
   Relay(int domain, int channels) : e_(domain, "fdi-bench-relay"), channels_(channels) {
-    writer_ = e_.pub->create_datawriter(e_.tr, fd::recovered_writer_qos());
-    reader_ = e_.sub->create_datareader(e_.ts, fd::sample_reader_qos(bench_sample_qos()), this, StatusMask::data_available());
-    if (!writer_ || !reader_) throw std::runtime_error("cannot create the relay's reader/writer");
+    writer_ = e_.make_recovered_writer();
+    reader_ = e_.make_sample_reader(bench_sample_qos(), this, StatusMask::data_available());
   }
+  Relay(const Relay&) = delete;
+  Relay& operator=(const Relay&) = delete;
   ~Relay() override { reader_->set_listener(nullptr); }
   void on_data_available(DataReader* r) override {
     fdi::msg::Sample s;
@@ -100,7 +73,7 @@ class Relay : public DataReaderListener {
   }
 
  private:
-  Entities e_;
+  fd::Domain e_;
   int channels_;
   DataWriter* writer_ = nullptr;
   DataReader* reader_ = nullptr;
@@ -110,11 +83,12 @@ class Relay : public DataReaderListener {
 class Driver : public DataReaderListener {
  public:
   Driver(int domain, std::string group) : e_(domain, "fdi-bench-driver"), group_(std::move(group)) {
-    writer_ = e_.pub->create_datawriter(e_.ts, fd::sample_writer_qos(bench_sample_qos()));
-    reader_ = e_.sub->create_datareader(e_.tr, fd::recovered_reader_qos(), this, StatusMask::data_available());
-    if (!writer_ || !reader_) throw std::runtime_error("cannot create the driver's reader/writer");
+    writer_ = e_.make_sample_writer(bench_sample_qos());
+    reader_ = e_.make_recovered_reader(this, StatusMask::data_available());
     lat_ns_.reserve(1 << 22);
   }
+  Driver(const Driver&) = delete;
+  Driver& operator=(const Driver&) = delete;
   ~Driver() override { reader_->set_listener(nullptr); }
 
   void on_data_available(DataReader* r) override {
@@ -191,7 +165,7 @@ class Driver : public DataReaderListener {
   }
 
  private:
-  Entities e_;
+  fd::Domain e_;
   std::string group_;
   DataWriter* writer_ = nullptr;
   DataReader* reader_ = nullptr;
@@ -203,54 +177,51 @@ class Driver : public DataReaderListener {
   std::uint64_t measure_from_ = ~0ULL;
 };
 
-const char* kUsage =
-    "usage: fdi-bench-dds relay --domain N [--channels C]\n"
-    "       fdi-bench-dds drive --domain N --rate HZ --duration S [--group ID] [--channels C]\n";
-
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h") {
-    std::cout << kUsage;
-    return argc < 2 ? 2 : 0;
-  }
-  const std::string mode = argv[1];
+  CLI::App cli("End-to-end latency and sustained rate over Fast DDS (bench/run_dds_bench.sh runs it).", "fdi-bench-dds");
+  fdi::cli::conventions(cli);
+  cli.require_subcommand(1);
   int domain = 0, channels = 5;
   double rate = 1000, duration = 10;
   std::string group = "bench";
-  try {
-    for (int i = 2; i < argc; ++i) {
-      const std::string a = argv[i];
-      if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
-      const std::string v = argv[++i];
-      if (a == "--domain") domain = fd::parse_domain(v);
-      else if (a == "--rate") rate = fd::parse_positive(a, v);
-      else if (a == "--duration") duration = fd::parse_positive(a, v);
-      else if (a == "--channels") channels = std::stoi(v);
-      else if (a == "--group") group = v;
-      else throw std::invalid_argument("unknown argument '" + a + "'");
-    }
-    if (!(rate > 0) || !(duration > 0) || channels < 1 || channels > 64) throw std::invalid_argument("rate, duration > 0; 1..64 channels");
-  } catch (const std::exception& e) {
-    std::cerr << "fdi-bench-dds: " << e.what() << "\n" << kUsage;
-    return 2;
+  CLI::App* relay = cli.add_subcommand(
+      "relay",
+      "the baseline: a raw two-hop relay with the same wire pattern as the service (it takes the channel samples\n"
+      "of an epoch and, once all have arrived, writes one fdi/recovered), but no FDI work");
+  CLI::App* drive = cli.add_subcommand(
+      "drive",
+      "publishes epochs of C channels at HZ for S seconds and receives fdi/recovered from whichever is running\n"
+      "(fdi-service or the relay): prints one line of results");
+  for (CLI::App* sub : {relay, drive}) {
+    fd::add_domain_option(*sub, domain, "DDS domain id 0..232 (default 0)");
+    sub->add_option("--channels", channels, "channels per epoch (default 5)")
+        ->type_name("C")
+        ->check(fd::whole_number(1, 64, "a whole number of channels from 1 to 64"));
   }
+  drive->add_option("--rate", rate, "epochs per second (default 1000)")->type_name("HZ")->check(fd::positive_number());
+  drive->add_option("--duration", duration, "seconds of sending (default 10)")->type_name("S")->check(fd::positive_number());
+  drive->add_option("--group", group, "group id of the samples (default bench)")->type_name("ID");
+  if (int rc = fdi::cli::parse(cli, argc, argv); rc >= 0) return rc;
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   try {
-    if (mode == "relay") {
+    fd::load_profiles();
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "fdi-bench-dds: " << e.what() << "\n";
+    return 2;
+  }
+  try {
+    if (relay->parsed()) {
       Relay r(domain, channels);
       r.run();
       return 0;
     }
-    if (mode == "drive") {
-      Driver d(domain, group);
-      return d.run(rate, duration, channels);
-    }
+    Driver d(domain, group);
+    return d.run(rate, duration, channels);
   } catch (const std::exception& e) {
     std::cerr << "fdi-bench-dds: " << e.what() << "\n";
     return 1;
   }
-  std::cerr << "fdi-bench-dds: unknown mode '" << mode << "'\n" << kUsage;
-  return 2;
 }

@@ -1,11 +1,9 @@
 // fdi-monitor: subscribes to fdi/health and fdi/recovered and shows a live table per group,
 // or (--json) prints one JSON object per received message, for scripts.
-#include <fastdds/dds/subscriber/DataReader.hpp>
-#include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
-#include <fastdds/dds/subscriber/Subscriber.hpp>
-#include <fastdds/dds/topic/TypeSupport.hpp>
 #include <unistd.h>
+
+#include <nlohmann/json.hpp>
 
 #include <atomic>
 #include <cmath>
@@ -18,8 +16,8 @@
 #include <sstream>
 #include <thread>
 
-#include "dds_common.hpp"
-#include "fdiPubSubTypes.h"
+#include "dds_cli.hpp"
+#include "domain.hpp"
 
 using namespace eprosima::fastdds::dds;
 namespace fd = fdi::dds;
@@ -44,54 +42,69 @@ std::string num(double v) {
   return b;
 }
 
-std::string quoted(const std::string& s) {
-  std::string o = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') o += '\\';
-    if (static_cast<unsigned char>(c) < 0x20) continue;
-    o += c;
-  }
-  return o + "\"";
-}
+/// A JSON number, or null for NaN/Inf (JSON has neither).
+nlohmann::ordered_json jnum(double v) { return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr); }
 
 std::string health_json(const fdi::msg::Health& h, std::int64_t rx_ns) {
-  std::ostringstream o;
-  o << "{\"type\":\"health\",\"group\":" << quoted(h.group_id().to_string()) << ",\"state\":\"" << fd::to_string(h.state())
-    << "\",\"seq\":" << h.message_seq() << ",\"timestamp_ns\":" << h.timestamp_ns() << ",\"received_ns\":" << rx_ns
-    << ",\"quantity\":\"" << fd::to_string(h.quantity()) << "\",\"statistic\":" << num(h.statistic())
-    << ",\"threshold\":" << num(h.threshold()) << ",\"can_detect\":" << (h.can_detect() ? "true" : "false")
-    << ",\"isolated_channel\":" << h.isolated_channel() << ",\"isolated_channels\":[";
-  for (std::size_t i = 0; i < h.isolated_channels().size(); ++i) o << (i ? "," : "") << h.isolated_channels()[i];
-  o << "],\"isolation_delay_s\":" << num(h.isolation_delay_s()) << ",\"detection_epoch\":" << h.detection_epoch()
-    << ",\"last_epoch\":" << h.last_epoch() << ",\"strategy\":" << quoted(h.strategy().to_string())
-    << ",\"strategy_disabled\":" << (h.strategy_disabled() ? "true" : "false")
-    << ",\"strategy_error\":" << quoted(h.strategy_error().to_string()) << ",\"gdop\":" << num(h.gdop()) << ",\"channels\":[";
-  for (std::size_t i = 0; i < h.channels().size(); ++i) {
-    const auto& c = h.channels()[i];
-    o << (i ? "," : "") << "{\"id\":" << c.channel_id() << ",\"state\":\"" << fd::to_string(c.state())
-      << "\",\"reasons\":" << c.reason_mask() << ",\"rejected\":" << c.rejected_samples() << ",\"last_epoch\":" << c.last_epoch() << "}";
-  }
+  nlohmann::ordered_json channels = nlohmann::ordered_json::array();
+  for (const auto& c : h.channels())
+    channels.push_back({{"id", c.channel_id()}, {"state", fd::to_string(c.state())}, {"reasons", c.reason_mask()},
+                        {"rejected", c.rejected_samples()}, {"last_epoch", c.last_epoch()}});
   const auto& r = h.rejected();
-  o << "],\"rejected\":{\"nan\":" << r.nan() << ",\"inf\":" << r.inf() << ",\"out_of_range\":" << r.out_of_range()
-    << ",\"duplicate\":" << r.duplicate() << ",\"out_of_order\":" << r.out_of_order() << ",\"unknown_channel\":"
-    << r.unknown_channel() << ",\"unknown_group\":" << r.unknown_group() << ",\"incomplete_epochs\":" << r.incomplete_epochs() << ",\"queue_overrun\":" << r.queue_overrun() << "}";
   const auto& f = h.fault();
-  o << ",\"fault\":{\"channel\":" << f.channel_id() << ",\"class\":\"" << fd::to_string(f.fault_class())
-    << "\",\"onset_epoch\":" << f.onset_epoch() << ",\"onset_timestamp_ns\":" << f.onset_timestamp_ns()
-    << ",\"magnitude\":" << num(f.magnitude())
-    << ",\"slope_per_s\":" << num(f.slope_per_s()) << "}}";
-  return o.str();
+  // ordered_json: the fields in the order the scripts and the docs show them
+  nlohmann::ordered_json o;
+  o["type"] = "health";
+  o["group"] = h.group_id().to_string();
+  o["state"] = fd::to_string(h.state());
+  o["seq"] = h.message_seq();
+  o["timestamp_ns"] = h.timestamp_ns();
+  o["received_ns"] = rx_ns;
+  o["quantity"] = fd::to_string(h.quantity());
+  o["statistic"] = jnum(h.statistic());
+  o["threshold"] = jnum(h.threshold());
+  o["can_detect"] = h.can_detect();
+  o["isolated_channel"] = h.isolated_channel();
+  o["isolated_channels"] = h.isolated_channels();
+  o["isolation_delay_s"] = jnum(h.isolation_delay_s());
+  o["detection_epoch"] = h.detection_epoch();
+  o["last_epoch"] = h.last_epoch();
+  o["strategy"] = h.strategy().to_string();
+  o["strategy_disabled"] = h.strategy_disabled();
+  o["strategy_error"] = h.strategy_error().to_string();
+  o["gdop"] = jnum(h.gdop());
+  o["channels"] = channels;
+  o["rejected"] = {{"nan", r.nan()}, {"inf", r.inf()}, {"out_of_range", r.out_of_range()}, {"duplicate", r.duplicate()},
+                   {"out_of_order", r.out_of_order()}, {"unknown_channel", r.unknown_channel()},
+                   {"unknown_group", r.unknown_group()}, {"incomplete_epochs", r.incomplete_epochs()},
+                   {"queue_overrun", r.queue_overrun()}};
+  nlohmann::ordered_json fault;
+  fault["channel"] = f.channel_id();
+  fault["class"] = fd::to_string(f.fault_class());
+  fault["onset_epoch"] = f.onset_epoch();
+  fault["onset_timestamp_ns"] = f.onset_timestamp_ns();
+  fault["magnitude"] = jnum(f.magnitude());
+  fault["slope_per_s"] = jnum(f.slope_per_s());
+  o["fault"] = fault;
+  // replace: a string that is not valid UTF-8 (a foreign writer's group id) never throws
+  return o.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
 }
 
 std::string recovered_json(const fdi::msg::Recovered& m, std::int64_t rx_ns) {
-  std::ostringstream o;
-  o << "{\"type\":\"recovered\",\"group\":" << quoted(m.group_id().to_string()) << ",\"epoch\":" << m.epoch()
-    << ",\"input_epoch\":" << m.input_epoch() << ",\"state\":\"" << fd::to_string(m.state()) << "\",\"quantity\":\""
-    << fd::to_string(m.quantity()) << "\",\"estimate\":[" << num(m.estimate()[0]) << "," << num(m.estimate()[1]) << ","
-    << num(m.estimate()[2]) << "],\"channels_used_mask\":" << m.channels_used_mask() << ",\"gdop\":" << num(m.gdop())
-    << ",\"source_timestamp_ns\":" << m.source_timestamp_ns() << ",\"latency_ns\":" << m.latency_ns()
-    << ",\"end_to_end_ns\":" << rx_ns - m.source_timestamp_ns() << "}";
-  return o.str();
+  nlohmann::ordered_json o;
+  o["type"] = "recovered";
+  o["group"] = m.group_id().to_string();
+  o["epoch"] = m.epoch();
+  o["input_epoch"] = m.input_epoch();
+  o["state"] = fd::to_string(m.state());
+  o["quantity"] = fd::to_string(m.quantity());
+  o["estimate"] = {jnum(m.estimate()[0]), jnum(m.estimate()[1]), jnum(m.estimate()[2])};
+  o["channels_used_mask"] = m.channels_used_mask();
+  o["gdop"] = jnum(m.gdop());
+  o["source_timestamp_ns"] = m.source_timestamp_ns();
+  o["latency_ns"] = m.latency_ns();
+  o["end_to_end_ns"] = rx_ns - m.source_timestamp_ns();
+  return o.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
 }
 
 struct GroupView {
@@ -106,30 +119,16 @@ struct GroupView {
 
 class MonitorApp : public DataReaderListener {
  public:
-  explicit MonitorApp(Options opt) : opt_(std::move(opt)) {
-    participant_ = fd::create_participant(opt_.domain, "fdi-monitor");
-    try {
-      ht_ = TypeSupport(new fdi::msg::HealthPubSubType());
-      rt_ = TypeSupport(new fdi::msg::RecoveredPubSubType());
-      ht_.register_type(participant_);
-      rt_.register_type(participant_);
-      Topic* th = participant_->create_topic(fd::kHealthTopic, ht_.get_type_name(), TOPIC_QOS_DEFAULT);
-      Topic* tr = participant_->create_topic(fd::kRecoveredTopic, rt_.get_type_name(), TOPIC_QOS_DEFAULT);
-      Subscriber* sub = participant_->create_subscriber(SUBSCRIBER_QOS_DEFAULT);
-      if (!th || !tr || !sub) throw std::runtime_error("cannot create the DDS topics/subscriber");
-      health_reader_ = sub->create_datareader(th, fd::health_reader_qos(), this, StatusMask::data_available());
-      rec_reader_ = sub->create_datareader(tr, fd::recovered_reader_qos(), this, StatusMask::data_available());
-      if (!health_reader_ || !rec_reader_) throw std::runtime_error("cannot create the DDS readers");
-    } catch (...) {
-      fd::destroy_participant(participant_);
-      throw;
-    }
+  explicit MonitorApp(Options opt) : opt_(std::move(opt)), domain_(opt_.domain, "fdi-monitor") {
+    health_reader_ = domain_.make_health_reader(this, StatusMask::data_available());
+    rec_reader_ = domain_.make_recovered_reader(this, StatusMask::data_available());
   }
   ~MonitorApp() override {
     if (health_reader_) health_reader_->set_listener(nullptr);
     if (rec_reader_) rec_reader_->set_listener(nullptr);
-    fd::destroy_participant(participant_);
   }
+  MonitorApp(const MonitorApp&) = delete;
+  MonitorApp& operator=(const MonitorApp&) = delete;
 
   void on_data_available(DataReader* reader) override {
     SampleInfo info;
@@ -260,8 +259,7 @@ class MonitorApp : public DataReaderListener {
   }
 
   Options opt_;
-  DomainParticipant* participant_ = nullptr;
-  TypeSupport ht_, rt_;
+  fd::Domain domain_;
   DataReader* health_reader_ = nullptr;
   DataReader* rec_reader_ = nullptr;
   std::mutex mu_;
@@ -269,47 +267,25 @@ class MonitorApp : public DataReaderListener {
   std::deque<std::string> lines_, events_;
 };
 
-const char* kUsage =
-    "usage: fdi-monitor [--domain N] [--json] [--duration S] [--group ID] [--recovered-every N]\n"
-    "\n"
-    "Subscribes to fdi/health and fdi/recovered and shows a live table per group (sensor numbers\n"
-    "are 1-based: sensor = channel_id + 1). A late joiner gets each group's current health at once.\n"
-    "\n"
-    "  --domain N           DDS domain id 0..232 (default 0)\n"
-    "  --json               one JSON object per received message, one per line, instead of the table\n"
-    "  --duration S         exit after S seconds (default: run until SIGINT/SIGTERM)\n"
-    "  --group ID           only this group\n"
-    "  --recovered-every N  with --json, print every Nth recovered message of a group (default 1)\n"
-    "  -h, --help           this text\n";
-
 }  // namespace
 
 int main(int argc, char** argv) {
+  CLI::App cli(
+      "Subscribes to fdi/health and fdi/recovered and shows a live table per group (sensor numbers\n"
+      "are 1-based: sensor = channel_id + 1). A late joiner gets each group's current health at once.",
+      "fdi-monitor");
+  fdi::cli::conventions(cli);
   Options opt;
-  try {
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      auto value = [&]() -> std::string {
-        if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
-        return argv[++i];
-      };
-      if (a == "-h" || a == "--help") {
-        std::cout << kUsage;
-        return 0;
-      } else if (a == "--domain") opt.domain = fd::parse_domain(value());
-      else if (a == "--json") opt.json = true;
-      else if (a == "--duration") opt.duration_s = fd::parse_positive(a, value(), "seconds > 0");
-      else if (a == "--group") opt.group = value();
-      else if (a == "--recovered-every") {
-        const std::string v = value();
-        opt.recovered_every = std::atol(v.c_str());
-        if (opt.recovered_every < 1) throw std::invalid_argument("--recovered-every: expected a whole number >= 1, got '" + v + "'");
-      } else throw std::invalid_argument("unknown argument '" + a + "'");
-    }
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "fdi-monitor: " << e.what() << "\n" << kUsage;
-    return 2;
-  }
+  fd::add_domain_option(cli, opt.domain, "DDS domain id 0..232 (default 0)");
+  cli.add_flag("--json", opt.json, "one JSON object per received message, one per line, instead of the table");
+  cli.add_option("--duration", opt.duration_s, "exit after S seconds (default: run until SIGINT/SIGTERM)")
+      ->type_name("S")
+      ->check(fd::positive_number("seconds > 0"));
+  cli.add_option("--group", opt.group, "only this group")->type_name("ID");
+  cli.add_option("--recovered-every", opt.recovered_every, "with --json, print every Nth recovered message of a group (default 1)")
+      ->type_name("N")
+      ->check(fd::whole_number(1, 1000000000, "a whole number >= 1"));
+  if (int rc = fdi::cli::parse(cli, argc, argv); rc >= 0) return rc;
   try {
     fd::load_profiles();
   } catch (const std::invalid_argument& e) {

@@ -8,19 +8,44 @@ target_compile_definitions(fdi_shell PRIVATE
   FDI_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/lib/fdi/plugins")
 fdi_set_warnings(fdi_shell)
 
-# The DDS side: shared wire helpers and the service executable.
-add_library(fdi_dds dds/dds_common.cpp)
-target_include_directories(fdi_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/dds)
-target_link_libraries(fdi_dds PUBLIC fdi::idl fdi::simulation fdi::shell)
+# The DDS side. fdi_dds_wire: what every DDS tool shares (topics, QoS, the participant and its
+# entities, the IDL's names): only the IDL types and Fast DDS, so fdi-monitor links no FDI
+# pipeline. fdi_dds: the core <-> IDL conversions, for the service and the simulator.
+# fdi_service_engine: the service's engine, no DDS. fdi_service_dds: its ingest and publisher.
+add_library(fdi_dds_wire dds/wire.cpp dds/domain.cpp)
+target_include_directories(fdi_dds_wire PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/dds)
+target_link_libraries(fdi_dds_wire PUBLIC fdi::idl fdi::cli)
+fdi_set_warnings(fdi_dds_wire)
+
+add_library(fdi_dds dds/convert.cpp)
+target_link_libraries(fdi_dds PUBLIC fdi_dds_wire fdi::config fdi::runtime)
 target_compile_definitions(fdi_dds PUBLIC
   FDI_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/configs"
   FDI_INSTALL_CONFIG_DIR="${CMAKE_INSTALL_PREFIX}/share/fdi/configs")
 fdi_set_warnings(fdi_dds)
 
 find_package(spdlog REQUIRED)
+add_library(fdi_service_engine dds/engine.cpp)
+target_include_directories(fdi_service_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/dds)
+target_link_libraries(fdi_service_engine PUBLIC fdi::runtime fdi::shell PRIVATE spdlog::spdlog)
+fdi_set_warnings(fdi_service_engine)
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBSYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
+add_library(fdi_service_dds dds/ingest.cpp dds/publisher.cpp dds/systemd_notify.cpp dds/service_app.cpp)
+target_link_libraries(fdi_service_dds PUBLIC fdi_dds fdi_service_engine spdlog::spdlog Threads::Threads
+  PRIVATE PkgConfig::LIBSYSTEMD)
+fdi_set_warnings(fdi_service_dds)
+
 add_executable(fdi-service dds/service_main.cpp)
-target_link_libraries(fdi-service PRIVATE fdi_dds spdlog::spdlog Threads::Threads)
+target_link_libraries(fdi-service PRIVATE fdi_service_dds)
 fdi_set_warnings(fdi-service)
 # the service loads these at run time
 add_dependencies(fdi-service fdi_strategy_aux_sensor fdi_strategy_knn_cluster fdi_strategy_five_principal fdi_strategy_parity_glr)
 install(TARGETS fdi-service RUNTIME DESTINATION bin)
+
+# The systemd unit (Type=notify, watchdog), configured with the install paths.
+include(GNUInstallDirs)
+configure_file(${PROJECT_SOURCE_DIR}/packaging/systemd/fdi-service.service.in
+  ${CMAKE_CURRENT_BINARY_DIR}/fdi-service.service @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/fdi-service.service DESTINATION lib/systemd/system)

@@ -1,4 +1,4 @@
-#include "dds_common.hpp"
+#include "wire.hpp"
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
@@ -122,109 +122,43 @@ void destroy_participant(DomainParticipant* p) {
   DomainParticipantFactory::get_instance()->delete_participant(p);
 }
 
-fdi::msg::Quantity to_msg(config::Quantity q) {
-  return q == config::Quantity::angular_rate ? fdi::msg::ANGULAR_RATE_DEG_S : fdi::msg::SPECIFIC_FORCE_M_S2;
+// Written out here so that a reader needs no FDI library; test_service_wire.cpp checks them
+// against the core's to_string, enumerator by enumerator.
+const char* to_string(fdi::msg::GroupState s) {
+  switch (s) {
+    case fdi::msg::NOMINAL: return "NOMINAL";
+    case fdi::msg::FAULT_DETECTED: return "FAULT_DETECTED";
+    case fdi::msg::ISOLATED: return "ISOLATED";
+    case fdi::msg::DEGRADED: return "DEGRADED";
+    case fdi::msg::STALE: return "STALE";
+  }
+  return "UNKNOWN";
 }
 
-fdi::msg::GroupState to_msg(GroupState s) { return static_cast<fdi::msg::GroupState>(s); }
-fdi::msg::ChannelState to_msg(ChannelState s) { return static_cast<fdi::msg::ChannelState>(s); }
+const char* to_string(fdi::msg::ChannelState s) {
+  switch (s) {
+    case fdi::msg::CHANNEL_OK: return "OK";
+    case fdi::msg::CHANNEL_SUSPECT: return "SUSPECT";
+    case fdi::msg::CHANNEL_ISOLATED: return "ISOLATED";
+    case fdi::msg::CHANNEL_STALE: return "STALE";
+  }
+  return "UNKNOWN";
+}
 
-// The IDL's enumerators are the core's, in the same order (checked at build time): the names
-// come from the core, once.
-static_assert(fdi::msg::NOMINAL == static_cast<int>(GroupState::nominal) &&
-              fdi::msg::FAULT_DETECTED == static_cast<int>(GroupState::fault_detected) &&
-              fdi::msg::ISOLATED == static_cast<int>(GroupState::isolated) &&
-              fdi::msg::DEGRADED == static_cast<int>(GroupState::degraded) &&
-              fdi::msg::STALE == static_cast<int>(GroupState::stale));
-static_assert(fdi::msg::CHANNEL_OK == static_cast<int>(ChannelState::ok) &&
-              fdi::msg::CHANNEL_SUSPECT == static_cast<int>(ChannelState::suspect) &&
-              fdi::msg::CHANNEL_ISOLATED == static_cast<int>(ChannelState::isolated) &&
-              fdi::msg::CHANNEL_STALE == static_cast<int>(ChannelState::stale));
-static_assert(fdi::msg::FAULT_NONE == static_cast<int>(FaultClass::none) &&
-              fdi::msg::FAULT_STEP == static_cast<int>(FaultClass::step) &&
-              fdi::msg::FAULT_RAMP == static_cast<int>(FaultClass::ramp) &&
-              fdi::msg::FAULT_STUCK == static_cast<int>(FaultClass::stuck) &&
-              fdi::msg::FAULT_SPIKE == static_cast<int>(FaultClass::spike) &&
-              fdi::msg::FAULT_NOISE_INCREASE == static_cast<int>(FaultClass::noise_increase));
-const char* to_string(fdi::msg::FaultClass c) { return fdi::to_string(static_cast<FaultClass>(c)); }
-const char* to_string(fdi::msg::GroupState s) { return fdi::to_string(static_cast<GroupState>(s)); }
-const char* to_string(fdi::msg::ChannelState s) { return fdi::to_string(static_cast<ChannelState>(s)); }
+const char* to_string(fdi::msg::FaultClass c) {
+  switch (c) {
+    case fdi::msg::FAULT_NONE: return "none";
+    case fdi::msg::FAULT_STEP: return "step";
+    case fdi::msg::FAULT_RAMP: return "ramp";
+    case fdi::msg::FAULT_STUCK: return "stuck";
+    case fdi::msg::FAULT_SPIKE: return "spike";
+    case fdi::msg::FAULT_NOISE_INCREASE: return "noise_increase";
+  }
+  return "?";
+}
 
 const char* to_string(fdi::msg::Quantity q) {
   return q == fdi::msg::ANGULAR_RATE_DEG_S ? "angular_rate_deg_s" : "specific_force_m_s2";
-}
-
-void fill_health(fdi::msg::Health& m, const std::string& group_id, config::Quantity q, const GroupHealth& h,
-                 std::uint64_t unknown_group, std::uint64_t seq) {
-  m.group_id(group_id);
-  m.message_seq(seq);
-  m.timestamp_ns(wall_ns());
-  m.state(to_msg(h.state));
-  m.quantity(to_msg(q));
-  m.statistic(h.statistic);
-  m.threshold(h.threshold);
-  m.can_detect(h.can_detect);
-  m.isolated_channel(static_cast<std::int16_t>(h.isolated_channel));
-  std::vector<std::uint16_t> iso;
-  for (int c : h.isolated_channels) iso.push_back(static_cast<std::uint16_t>(c));
-  m.isolated_channels(iso);
-  m.isolation_delay_s(h.isolation_delay_s);
-  m.detection_epoch(h.detection_epoch);
-  m.last_epoch(h.last_epoch);
-  m.strategy(h.strategy.substr(0, 31));
-  m.strategy_disabled(h.strategy_disabled);
-  m.strategy_error(h.strategy_error.substr(0, 127));
-  std::vector<fdi::msg::ChannelStatus> chans;
-  for (std::size_t c = 0; c < h.channels.size(); ++c) {
-    fdi::msg::ChannelStatus cs;
-    cs.channel_id(static_cast<std::uint16_t>(c));
-    cs.state(to_msg(h.channels[c].state));
-    cs.reason_mask(h.channels[c].reasons);
-    cs.rejected_samples(h.channels[c].rejected);
-    cs.last_epoch(h.channels[c].last_epoch);
-    chans.push_back(cs);
-  }
-  m.channels(chans);
-  fdi::msg::RejectCounts r;
-  r.nan(h.rejected.nan);
-  r.inf(h.rejected.inf);
-  r.out_of_range(h.rejected.out_of_range);
-  r.duplicate(h.rejected.duplicate);
-  r.out_of_order(h.rejected.out_of_order);
-  r.unknown_channel(h.rejected.unknown_channel);
-  r.unknown_group(unknown_group);
-  r.incomplete_epochs(h.rejected.incomplete_epochs);
-  m.rejected(r);
-  m.gdop(h.gdop);
-  fdi::msg::FaultEstimate f;
-  f.channel_id(static_cast<std::int16_t>(h.fault.channel));
-  f.fault_class(static_cast<fdi::msg::FaultClass>(h.fault.kind));
-  f.onset_epoch(h.fault.onset_epoch);
-  f.onset_timestamp_ns(h.fault.onset_timestamp_ns);
-  f.magnitude(h.fault.magnitude);
-  f.slope_per_s(h.fault.slope_per_s);
-  m.fault(f);
-}
-
-double parse_positive(const std::string& option, const std::string& text, const char* expected) {
-  char* end = nullptr;
-  const double x = std::strtod(text.c_str(), &end);
-  if (end == text.c_str() || *end != '\0' || !(x > 0) || !std::isfinite(x))
-    throw std::invalid_argument(option + ": expected " + expected + ", got '" + text + "'");
-  return x;
-}
-
-int parse_domain(const std::string& text) {
-  std::size_t used = 0;
-  long v = -1;
-  try {
-    v = std::stol(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != text.size() || v < 0 || v > 232)
-    throw std::invalid_argument("--domain: expected a DDS domain id from 0 to 232, got '" + text + "'");
-  return static_cast<int>(v);
 }
 
 }  // namespace fdi::dds

@@ -1,6 +1,7 @@
 #pragma once
-// What the service, the simulator and the monitor share on the wire: topic names, QoS, clocks
-// and conversions between the core's types and the IDL's (docs/wire-contract.md).
+// What the service, the simulator, the monitor and the benchmark share on the wire: topic
+// names, QoS, clocks, the participant and the IDL enumerators' names (docs/wire-contract.md).
+// Only the IDL types and Fast DDS: no FDI pipeline (conversions from the core: convert.hpp).
 #include <fastdds/dds/core/status/StatusMask.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
@@ -11,8 +12,6 @@
 #include <string>
 
 #include "fdi.h"
-#include "fdi/config.hpp"
-#include "fdi/runtime/group_monitor.hpp"
 
 namespace fdi::dds {
 
@@ -61,21 +60,10 @@ eprosima::fastdds::dds::DomainParticipant* create_participant(int domain, const 
 /// Deletes everything the participant contains, then the participant (safe on nullptr).
 void destroy_participant(eprosima::fastdds::dds::DomainParticipant* p);
 
-fdi::msg::Quantity to_msg(config::Quantity q);
-fdi::msg::GroupState to_msg(GroupState s);
-fdi::msg::ChannelState to_msg(ChannelState s);
+/// The IDL enumerators' names: the core's names for the same values (checked by the unit tests).
 const char* to_string(fdi::msg::GroupState s);
 const char* to_string(fdi::msg::ChannelState s);
 const char* to_string(fdi::msg::Quantity q);
 const char* to_string(fdi::msg::FaultClass c);
-
-/// Fills a Health message from the core's report.
-void fill_health(fdi::msg::Health& m, const std::string& group_id, config::Quantity q, const GroupHealth& h,
-                 std::uint64_t unknown_group, std::uint64_t seq);
-
-/// Parses a domain id argument (0..232); throws std::invalid_argument with a clear message.
-int parse_domain(const std::string& text);
-/// Parses a command-line number > 0; throws std::invalid_argument naming the option.
-double parse_positive(const std::string& option, const std::string& text, const char* expected = "a positive number");
 
 }  // namespace fdi::dds

@@ -1,10 +1,6 @@
 // fdi-sim: publishes the channels of one or more sensor groups as fdi/sample, one sample per
 // channel per epoch, from a scenario (sensor set, trajectory, fault schedule) or from a
 // recorded 3-axis IMU log converted to the group's geometry (sec. 4.8).
-#include <fastdds/dds/publisher/DataWriter.hpp>
-#include <fastdds/dds/publisher/DataWriterListener.hpp>
-#include <fastdds/dds/publisher/Publisher.hpp>
-#include <fastdds/dds/topic/TypeSupport.hpp>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
@@ -17,13 +13,15 @@
 #include <sstream>
 #include <thread>
 
-#include "dds_common.hpp"
+#include "convert.hpp"
+#include "dds_cli.hpp"
 #include "default_paths.hpp"
+#include "domain.hpp"
 #include "fdi/simulation/faults.hpp"
 #include "fdi/simulation/montecarlo.hpp"
 #include "fdi/simulation/rng.hpp"
 #include "fdi/simulation/sensor_model.hpp"
-#include "fdiPubSubTypes.h"
+#include "scenario_config.hpp"
 
 using namespace eprosima::fastdds::dds;
 namespace fd = fdi::dds;
@@ -37,7 +35,6 @@ void on_signal(int) { g_stop.store(true); }
 struct Options {
   std::string scenario;
   int domain = 0;
-  bool domain_set = false;
   bool fast = false;        // as fast as possible (overrides the scenario's real_time)
   double rate_hz = 0.0;     // overrides the scenario's rate
   double duration_s = 0.0;  // overrides the scenario's duration
@@ -152,28 +149,21 @@ class GroupSource {
 
 class SimApp : public DataWriterListener {
  public:
-  SimApp(fdi::config::ScenarioConfig sc, Options opt) : sc_(std::move(sc)), opt_(std::move(opt)) {
-    participant_ = fd::create_participant(opt_.domain, "fdi-sim");
-    try {
-      type_ = TypeSupport(new fdi::msg::SamplePubSubType());
-      type_.register_type(participant_);
-      Topic* t = participant_->create_topic(fd::kSampleTopic, type_.get_type_name(), TOPIC_QOS_DEFAULT);
-      Publisher* pub = participant_->create_publisher(PUBLISHER_QOS_DEFAULT);
-      fd::SampleQos q;
-      q.deadline_ms = opt_.deadline_ms;
-      q.liveliness_lease_ms = opt_.lease_ms;
-      q.depth = 256;
-      q.keep_all = opt_.fast || !sc_.real_time;  // as fast as possible, but never faster than the readers
-      writer_ = t && pub ? pub->create_datawriter(t, fd::sample_writer_qos(q), this, StatusMask::publication_matched()) : nullptr;
-      if (!writer_) throw std::runtime_error("cannot create the sample writer");
-    } catch (...) {
-      fd::destroy_participant(participant_);
-      throw;
-    }
-    spdlog::info("fdi-sim on domain {} (participant id {} requested)", opt_.domain,
-                 participant_->get_qos().wire_protocol().participant_id);
+  SimApp(fdi::config::ScenarioConfig sc, Options opt)
+      : sc_(std::move(sc)), opt_(std::move(opt)), domain_(opt_.domain, "fdi-sim") {
+    fd::SampleQos q;
+    q.deadline_ms = opt_.deadline_ms;
+    q.liveliness_lease_ms = opt_.lease_ms;
+    q.depth = 256;
+    q.keep_all = opt_.fast || !sc_.real_time;  // as fast as possible, but never faster than the readers
+    writer_ = domain_.make_sample_writer(q, this, StatusMask::publication_matched());
+    spdlog::info("fdi-sim on domain {} (participant id {} requested)", opt_.domain, domain_.requested_participant_id());
   }
-  ~SimApp() override { fd::destroy_participant(participant_); }
+  ~SimApp() override {
+    if (writer_) writer_->set_listener(nullptr);
+  }
+  SimApp(const SimApp&) = delete;
+  SimApp& operator=(const SimApp&) = delete;
 
   void on_publication_matched(DataWriter*, const PublicationMatchedStatus& s) override {
     matched_.store(s.current_count);
@@ -269,62 +259,38 @@ class SimApp : public DataWriterListener {
 
   fdi::config::ScenarioConfig sc_;
   Options opt_;
-  DomainParticipant* participant_ = nullptr;
-  TypeSupport type_;
+  fd::Domain domain_;
   DataWriter* writer_ = nullptr;
   std::atomic<int> matched_{0};
   std::uint64_t write_failures_ = 0;
 };
 
-const char* kUsage =
-    "usage: fdi-sim [--scenario FILE] [--domain N] [--fast] [--rate HZ] [--duration S]\n"
-    "               [--wait-readers N] [--deadline-ms MS] [--quiet]\n"
-    "\n"
-    "Publishes one fdi/sample per channel per epoch for every group of a scenario: simulated\n"
-    "sensors on a trajectory with a fault schedule, or a replayed 3-axis IMU log (sec. 4.8).\n"
-    "\n"
-    "  --scenario FILE   scenario YAML (default: configs/scenarios/step_fault_demo.yaml)\n"
-    "  --domain N        DDS domain id 0..232 (default 0)\n"
-    "  --fast            publish as fast as possible instead of in real time\n"
-    "  --rate HZ         epoch rate (default: the groups' sample rate)\n"
-    "  --duration S      stop after S seconds of scenario time (default: the scenario's)\n"
-    "  --wait-readers N  start once N sample readers matched (at most 10 s) instead of start_delay_s\n"
-    "  --deadline-ms MS  offered DDS deadline (default 100; must be <= the service's deadline_ms)\n"
-    "  --quiet           no progress lines\n"
-    "  -h, --help        this text\n"
-    "\n"
-    "Exit status: 0 ok, 1 runtime failure, 2 bad arguments or scenario.\n";
-
 }  // namespace
 
 int main(int argc, char** argv) {
+  CLI::App cli(
+      "Publishes one fdi/sample per channel per epoch for every group of a scenario: simulated\n"
+      "sensors on a trajectory with a fault schedule, or a replayed 3-axis IMU log (sec. 4.8).",
+      "fdi-sim");
+  fdi::cli::conventions(cli);
   Options opt;
+  cli.add_option("--scenario", opt.scenario, "scenario YAML (default: configs/scenarios/step_fault_demo.yaml)")->type_name("FILE");
+  fd::add_domain_option(cli, opt.domain, "DDS domain id 0..232 (default 0)");
+  cli.add_flag("--fast", opt.fast, "publish as fast as possible instead of in real time");
+  cli.add_option("--rate", opt.rate_hz, "epoch rate (default: the groups' sample rate)")->type_name("HZ")->check(fd::positive_number());
+  cli.add_option("--duration", opt.duration_s, "stop after S seconds of scenario time (default: the scenario's)")
+      ->type_name("S")
+      ->check(fd::positive_number());
+  cli.add_option("--wait-readers", opt.wait_readers, "start once N sample readers matched (at most 10 s) instead of start_delay_s")
+      ->type_name("N")
+      ->check(fd::whole_number(1, 1000, "a whole number of readers >= 1"));
+  cli.add_option("--deadline-ms", opt.deadline_ms, "offered DDS deadline (default 100; must be <= the service's deadline_ms)")
+      ->type_name("MS")
+      ->check(fd::whole_number(1, 3600000, "a whole number of ms >= 1"));
+  cli.add_flag("--quiet", opt.quiet, "no progress lines");
+  if (int rc = fdi::cli::parse(cli, argc, argv); rc >= 0) return rc;
   spdlog::set_default_logger(spdlog::stderr_color_mt("fdi-sim"));  // logs on stderr, like any daemon
   spdlog::set_pattern("[%Y-%m-%d %H:%M:%S.%e] [fdi-sim] [%^%l%$] %v");
-  try {
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      auto value = [&]() -> std::string {
-        if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
-        return argv[++i];
-      };
-      if (a == "-h" || a == "--help") {
-        std::cout << kUsage;
-        return 0;
-      } else if (a == "--scenario") opt.scenario = value();
-      else if (a == "--domain") opt.domain = fd::parse_domain(value()), opt.domain_set = true;
-      else if (a == "--fast") opt.fast = true;
-      else if (a == "--rate") opt.rate_hz = fd::parse_positive(a, value());
-      else if (a == "--duration") opt.duration_s = fd::parse_positive(a, value());
-      else if (a == "--wait-readers") opt.wait_readers = static_cast<int>(fd::parse_positive(a, value()));
-      else if (a == "--deadline-ms") opt.deadline_ms = static_cast<long>(fd::parse_positive(a, value()));
-      else if (a == "--quiet") opt.quiet = true;
-      else throw std::invalid_argument("unknown argument '" + a + "'");
-    }
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "fdi-sim: " << e.what() << "\n" << kUsage;
-    return 2;
-  }
   fdi::config::ScenarioConfig sc;
   try {
     if (opt.scenario.empty()) opt.scenario = fdi::paths::default_config("scenarios/step_fault_demo.yaml");

@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
-# fdi-service, fdi-sim and fdi-monitor: --help, bad arguments and bad config files give a
-# clear one-line error and exit status 2 (config errors name file:line and key).
+# fdi-service, fdi-sim, fdi-monitor and fdi-bench-dds: --help exits 0, an unknown option or a
+# number that does not parse whole exits 2 with one error line (and the hint to --help); bad
+# config files give a one-line error and exit status 2 (config errors name file:line and key).
 # usage: dds_tools_cli.sh BUILD_DIR CONFIG_DIR
 set -euo pipefail
 B=$1
 C=$(cd "$2" && pwd)
-SERVICE=$B/service/fdi-service SIM=$B/simulator/fdi-sim MONITOR=$B/monitor/fdi-monitor
+SERVICE=$B/service/fdi-service SIM=$B/simulator/fdi-sim MONITOR=$B/monitor/fdi-monitor BENCH=$B/bench/fdi-bench-dds
 W=$(mktemp -d)
 trap 'rm -rf "$W"' EXIT
 fail() { echo "FAIL: $*"; exit 1; }
@@ -16,11 +17,36 @@ expect_status() {  # expect_status STATUS PATTERN CMD...
   [ "$got" = "$want" ] || fail "'$*' exited $got, expected $want: $(head -c 400 "$W/out")"
   grep -Eq -- "$pattern" "$W/out" || fail "'$*' output lacks /$pattern/: $(head -c 400 "$W/out")"
 }
+usage_error() {  # usage_error PATTERN CMD...: exit 2, the error on the first line, the --help hint on the second
+  local pattern=$1
+  shift
+  expect_status 2 "$pattern" "$@"
+  head -n 1 "$W/out" | grep -Eq -- "$pattern" || fail "'$*': the first line lacks /$pattern/: $(head -c 400 "$W/out")"
+  [ "$(wc -l <"$W/out")" = 2 ] || fail "'$*' printed more than the error and the hint: $(cat "$W/out")"
+}
 for t in "$SERVICE" "$SIM" "$MONITOR"; do
-  expect_status 0 "^usage: $(basename "$t")" "$t" --help
-  expect_status 2 "unknown argument '--bogus'" "$t" --bogus
-  expect_status 2 "domain id from 0 to 232, got '999'" "$t" --domain 999
+  expect_status 0 "Usage: $(basename "$t") \[OPTIONS\]" "$t" --help
+  grep -q -- "--domain N" "$W/out" || fail "$(basename "$t") --help does not describe --domain"
+  usage_error "not expected: --bogus" "$t" --bogus
+  usage_error "domain id from 0 to 232, got '999'" "$t" --domain 999
+  usage_error "domain id from 0 to 232, got '4x'" "$t" --domain 4x
+  usage_error "--domain" "$t" --domain
 done
+expect_status 0 "Usage: fdi-bench-dds \[OPTIONS\] SUBCOMMAND" "$BENCH" --help
+grep -q "relay" "$W/out" && grep -q "drive" "$W/out" || fail "fdi-bench-dds --help does not name its modes"
+expect_status 0 "--rate HZ" "$BENCH" drive --help
+usage_error "A subcommand is required" "$BENCH"
+usage_error "not expected: --bogus" "$BENCH" drive --bogus
+usage_error "not expected: 10 --rate" "$BENCH" relay --rate 10   # an option of drive only
+usage_error "--rate: expected a positive number, got '1x'" "$BENCH" drive --rate 1x
+usage_error "--channels: expected a whole number of channels from 1 to 64, got '2.5'" "$BENCH" drive --channels 2.5
+usage_error "domain id from 0 to 232, got '4x'" "$BENCH" relay --domain 4x
+# malformed numbers: the whole value must parse
+usage_error "--wait-readers: expected a whole number of readers >= 1, got '2.5'" "$SIM" --wait-readers 2.5
+usage_error "--deadline-ms: expected a whole number of ms >= 1, got '100ms'" "$SIM" --deadline-ms 100ms
+usage_error "--rate: expected a positive number, got '50x'" "$SIM" --rate 50x
+usage_error "--recovered-every: expected a whole number >= 1, got '1.5'" "$MONITOR" --recovered-every 1.5
+usage_error "--duration: expected seconds > 0, got '3s'" "$MONITOR" --duration 3s
 cat >"$W/bad_key.yaml" <<'YAML'
 service:
   groups:
@@ -54,6 +80,6 @@ scenario:
       faults: [{type: step, channel: 9, onset_s: 1, magnitude_deg_s: 0.1}]
 YAML
 expect_status 2 "bad_scenario.yaml:7: key 'scenario.groups\[0\].faults\[0\].channel': must be between 1 and 4" "$SIM" --scenario "$W/bad_scenario.yaml"
-expect_status 2 "expected a positive number" "$SIM" --rate -3
-expect_status 2 "expected seconds > 0" "$MONITOR" --duration abc
+usage_error "expected a positive number, got '-3'" "$SIM" --rate -3
+usage_error "expected seconds > 0, got 'abc'" "$MONITOR" --duration abc
 echo "PASS: dds tools CLI"

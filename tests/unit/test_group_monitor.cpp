@@ -260,13 +260,10 @@ TEST_CASE("silent channels turn STALE, never block, and a restarted source bring
   CHECK(m.health(t).can_detect);  // 4 mains still detect
   CHECK(out.size() - before >= 95);  // the others were not held up
   CHECK(out.back().used_mask == 0xF);
-  m.on_channel_lost(2, reason::deadline_missed, t);  // channel 3 spoke 10 ms ago: not believed
-  CHECK(m.health(t).channels[2].state == ChannelState::ok);
-  CHECK(m.spurious_deadlines() == 1);
-  t += 150 * ms;  // later than half the deadline: believed
-  m.on_channel_lost(3, reason::deadline_missed, t);  // as the DDS deadline listener reports
+  t += 150 * ms;
+  m.on_channel_lost(3, reason::lost_timeout, t);  // as the transport reports (it filters its false ones)
   CHECK(m.health(t).channels[3].state == ChannelState::stale);
-  CHECK((m.health(t).channels[3].reasons & reason::deadline_missed) != 0);
+  CHECK((m.health(t).channels[3].reasons & reason::lost_timeout) != 0);
   t += 500 * ms;  // everything silent
   m.process(t, out);
   CHECK(m.health(t).state == GroupState::stale);
@@ -294,19 +291,19 @@ TEST_CASE("a deadline miss or lost writer reported after the channel is STALE is
   for (const auto& ch : m.last_health().channels) REQUIRE(ch.reasons == reason::timeout);
   CHECK_FALSE(m.changed_since_published(t + 5 * ms));
   t += 5 * ms;  // then the DDS deadline listener, channel by channel
-  m.on_channel_lost(0, reason::deadline_missed, t);
+  m.on_channel_lost(0, reason::lost_timeout, t);
   CHECK(m.changed_since_published(t));
   CHECK(m.last_health().state == GroupState::stale);
-  CHECK(m.last_health().channels[0].reasons == reason::deadline_missed);
+  CHECK(m.last_health().channels[0].reasons == reason::lost_timeout);
   CHECK(m.last_health().channels[1].reasons == reason::timeout);
-  m.on_channel_lost(0, reason::deadline_missed, t + ms);  // the same news again
+  m.on_channel_lost(0, reason::lost_timeout, t + ms);  // the same news again
   CHECK_FALSE(m.changed_since_published(t + ms));
-  for (int c = 1; c < 5; ++c) m.on_channel_lost(c, reason::deadline_missed, t + 2 * ms);
+  for (int c = 1; c < 5; ++c) m.on_channel_lost(c, reason::lost_timeout, t + 2 * ms);
   CHECK(m.changed_since_published(t + 2 * ms));
   t += 800 * ms;  // the writer's liveliness lease ends
-  for (int c = 0; c < 5; ++c) m.on_channel_lost(c, reason::not_alive, t);
+  for (int c = 0; c < 5; ++c) m.on_channel_lost(c, reason::writer_gone, t);
   CHECK(m.changed_since_published(t));
-  for (const auto& ch : m.last_health().channels) CHECK(ch.reasons == (reason::deadline_missed | reason::not_alive));
+  for (const auto& ch : m.last_health().channels) CHECK(ch.reasons == (reason::lost_timeout | reason::writer_gone));
   CHECK_FALSE(m.changed_since_published(t + 100 * ms));
   // the source restarts: the lost reasons clear with the first sample of each channel
   for (long k = 0; k < 100; ++k) feed(m, r.src, k, t += 10 * ms, r.out);

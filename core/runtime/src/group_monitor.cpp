@@ -96,13 +96,6 @@ SampleVerdict GroupMonitor::on_sample(int channel, std::uint64_t epoch, double v
 
 void GroupMonitor::on_channel_lost(int channel, std::uint32_t why, std::int64_t now_ns) {
   if (channel < 0 || channel >= aligner_.channels()) return;
-  // A deadline miss for a channel heard from within half the deadline cannot be true (Fast DDS
-  // 2.9 reports other instances of a keyed topic once one of them misses): ignored.
-  if (why == reason::deadline_missed && aligner_.has_data(channel) &&
-      now_ns - aligner_.last_arrival_ns(channel) < aligner_.config().stale_ns / 2) {
-    ++spurious_deadlines_;
-    return;
-  }
   aligner_.mark_stale(channel, now_ns);
   lost_reason_[static_cast<std::size_t>(channel)] |= why;
 }

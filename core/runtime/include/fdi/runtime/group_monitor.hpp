@@ -20,8 +20,8 @@ const char* to_string(ChannelState s);
 /// Reason bits of a channel's status (same values as the IDL's REASON_* constants).
 namespace reason {
 constexpr std::uint32_t timeout = 1;
-constexpr std::uint32_t deadline_missed = 2;
-constexpr std::uint32_t not_alive = 4;
+constexpr std::uint32_t lost_timeout = 2;  // the transport says the channel's source is overdue
+constexpr std::uint32_t writer_gone = 4;   // the transport says the channel's writer is gone
 constexpr std::uint32_t nan = 8;
 constexpr std::uint32_t inf = 16;
 constexpr std::uint32_t out_of_range = 32;
@@ -31,8 +31,8 @@ constexpr std::uint32_t accused = 256;
 constexpr std::uint32_t isolated = 512;
 constexpr std::uint32_t helper_fault = 1024;
 constexpr std::uint32_t warming_up = 2048;
-/// The reasons that say why a channel was lost, reported by DDS (not by our own timers).
-constexpr std::uint32_t lost_bits = deadline_missed | not_alive;
+/// The reasons that say why a channel was lost, reported by the transport (not by our own timers).
+constexpr std::uint32_t lost_bits = lost_timeout | writer_gone;
 }  // namespace reason
 
 struct ChannelHealth {
@@ -93,7 +93,7 @@ struct PublishedState {
   GroupState state = GroupState::stale;
   std::vector<ChannelState> channels;
   /// Per channel, its reasons & reason::lost_bits: why a channel is lost is news when it becomes
-  /// known (a DDS deadline or liveliness event can arrive after the alignment timeout already
+  /// known (a transport's loss event can arrive after the alignment timeout already
   /// made the channel STALE), while reasons that can change at the epoch rate (accused, a
   /// missed epoch, a rejected sample) are not.
   std::vector<std::uint32_t> lost_reasons;
@@ -112,7 +112,9 @@ class GroupMonitor {
   /// One sample off the wire; the verdict is counted (never thrown).
   SampleVerdict on_sample(int channel, std::uint64_t epoch, double value, std::int64_t timestamp_ns,
                           std::int64_t now_ns);
-  /// A DDS deadline missed (reason::deadline_missed) or a writer lost (reason::not_alive).
+  /// The transport lost the channel (reason::lost_timeout or reason::writer_gone): it is STALE
+  /// at once, with that reason, until its next accepted sample. Taken as true: the transport
+  /// filters its own false reports.
   void on_channel_lost(int channel, std::uint32_t why, std::int64_t now_ns);
   /// Processes every epoch ready at now_ns; returns how many estimates were appended to out.
   int process(std::int64_t now_ns, std::vector<RecoveredEstimate>& out);
@@ -127,8 +129,6 @@ class GroupMonitor {
   /// The published state just before the latest change (what a log line says it came from).
   const PublishedState& previous_published() const { return previous_; }
   const FdiPipeline& pipeline() const { return pipeline_; }
-  /// Deadline misses ignored because the channel was heard from within half the deadline.
-  std::uint64_t spurious_deadlines() const { return spurious_deadlines_; }
 
  private:
   void count(int channel, SampleVerdict v, std::int64_t now_ns);
@@ -144,7 +144,6 @@ class GroupMonitor {
   std::vector<std::int64_t> last_reject_ns_;
   std::vector<std::uint32_t> lost_reason_;
   bool detection_open_ = false;
-  std::uint64_t spurious_deadlines_ = 0;
   std::uint64_t detection_epoch_ = 0;
   AlignedEpoch scratch_;
   std::vector<double> main_raw_, helper_raw_;

@@ -1,0 +1,23 @@
+#pragma once
+// Conversions between the core's types and the IDL's: what the service (and the simulator)
+// put on the wire. The one part of service/dds that sees the FDI libraries.
+#include <cstdint>
+#include <string>
+
+#include "fdi.h"
+#include "fdi/config/wire_group.hpp"
+#include "fdi/runtime/group_monitor.hpp"
+
+namespace fdi::dds {
+
+fdi::msg::Quantity to_msg(config::Quantity q);
+fdi::msg::GroupState to_msg(GroupState s);
+fdi::msg::ChannelState to_msg(ChannelState s);
+
+/// Fills a Health message from the core's report (timestamp: the wall clock now).
+void fill_health(fdi::msg::Health& m, const std::string& group_id, config::Quantity q, const GroupHealth& h,
+                 std::uint64_t unknown_group, std::uint64_t seq);
+/// Fills a Recovered message from the core's estimate (timestamp and latency: the wall clock now).
+void fill_recovered(fdi::msg::Recovered& m, const std::string& group_id, config::Quantity q, const RecoveredEstimate& e);
+
+}  // namespace fdi::dds

@@ -1,0 +1,62 @@
+#include "domain.hpp"
+
+#include <stdexcept>
+
+#include "fdiPubSubTypes.h"
+
+namespace fdi::dds {
+
+using namespace eprosima::fastdds::dds;
+
+namespace {
+template <class T>
+T* required(T* entity, const char* what) {
+  if (!entity) throw std::runtime_error(std::string("cannot create the DDS ") + what);
+  return entity;
+}
+}  // namespace
+
+Domain::Domain(int domain, const std::string& participant_name) : domain_(domain) {
+  participant_ = create_participant(domain, participant_name);
+  try {
+    sample_type_ = TypeSupport(new fdi::msg::SamplePubSubType());
+    health_type_ = TypeSupport(new fdi::msg::HealthPubSubType());
+    recovered_type_ = TypeSupport(new fdi::msg::RecoveredPubSubType());
+    for (TypeSupport* t : {&sample_type_, &health_type_, &recovered_type_})
+      if (t->register_type(participant_) != ReturnCode_t::RETCODE_OK) throw std::runtime_error("cannot register the DDS types");
+    sample_topic_ = required(participant_->create_topic(kSampleTopic, sample_type_.get_type_name(), TOPIC_QOS_DEFAULT), "topic fdi/sample");
+    health_topic_ = required(participant_->create_topic(kHealthTopic, health_type_.get_type_name(), TOPIC_QOS_DEFAULT), "topic fdi/health");
+    recovered_topic_ =
+        required(participant_->create_topic(kRecoveredTopic, recovered_type_.get_type_name(), TOPIC_QOS_DEFAULT), "topic fdi/recovered");
+    publisher_ = required(participant_->create_publisher(PUBLISHER_QOS_DEFAULT), "publisher");
+    subscriber_ = required(participant_->create_subscriber(SUBSCRIBER_QOS_DEFAULT), "subscriber");
+  } catch (...) {
+    destroy_participant(participant_);
+    throw;
+  }
+}
+
+Domain::~Domain() { destroy_participant(participant_); }
+
+int Domain::requested_participant_id() const { return participant_->get_qos().wire_protocol().participant_id; }
+
+DataReader* Domain::make_sample_reader(const SampleQos& q, DataReaderListener* listener, const StatusMask& mask) {
+  return required(subscriber_->create_datareader(sample_topic_, sample_reader_qos(q), listener, mask), "sample reader");
+}
+DataWriter* Domain::make_sample_writer(const SampleQos& q, DataWriterListener* listener, const StatusMask& mask) {
+  return required(publisher_->create_datawriter(sample_topic_, sample_writer_qos(q), listener, mask), "sample writer");
+}
+DataReader* Domain::make_health_reader(DataReaderListener* listener, const StatusMask& mask) {
+  return required(subscriber_->create_datareader(health_topic_, health_reader_qos(), listener, mask), "health reader");
+}
+DataWriter* Domain::make_health_writer() {
+  return required(publisher_->create_datawriter(health_topic_, health_writer_qos()), "health writer");
+}
+DataReader* Domain::make_recovered_reader(DataReaderListener* listener, const StatusMask& mask) {
+  return required(subscriber_->create_datareader(recovered_topic_, recovered_reader_qos(), listener, mask), "recovered reader");
+}
+DataWriter* Domain::make_recovered_writer() {
+  return required(publisher_->create_datawriter(recovered_topic_, recovered_writer_qos()), "recovered writer");
+}
+
+}  // namespace fdi::dds

@@ -1,0 +1,65 @@
+#pragma once
+// The DDS entities every tool starts from, written once: a participant with the three FDI
+// types registered and the three topics made, and one helper per reader/writer kind with the
+// QoS of docs/wire-contract.md. fdi-service, fdi-sim, fdi-monitor and fdi-bench-dds use it.
+#include <fastdds/dds/core/status/StatusMask.hpp>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include <string>
+
+#include "wire.hpp"
+
+namespace fdi::dds {
+
+/// A participant on one domain with fdi/sample, fdi/health and fdi/recovered ready, and one
+/// publisher and one subscriber. The destructor deletes everything it contains (readers and
+/// writers made by the helpers below included). Throws std::runtime_error on failure.
+class Domain {
+ public:
+  Domain(int domain, const std::string& participant_name);
+  ~Domain();
+  Domain(const Domain&) = delete;
+  Domain& operator=(const Domain&) = delete;
+
+  int id() const { return domain_; }
+  eprosima::fastdds::dds::DomainParticipant& participant() { return *participant_; }
+  /// The participant id asked for (-1: Fast DDS's lowest free one), for the start-up log line.
+  int requested_participant_id() const;
+
+  /// Readers and writers with the contract's QoS; each throws std::runtime_error naming it.
+  /// The listener, if any, must outlive the entity or be removed first (set_listener(nullptr)).
+  eprosima::fastdds::dds::DataReader* make_sample_reader(
+      const SampleQos& q, eprosima::fastdds::dds::DataReaderListener* listener = nullptr,
+      const eprosima::fastdds::dds::StatusMask& mask = eprosima::fastdds::dds::StatusMask::all());
+  eprosima::fastdds::dds::DataWriter* make_sample_writer(
+      const SampleQos& q, eprosima::fastdds::dds::DataWriterListener* listener = nullptr,
+      const eprosima::fastdds::dds::StatusMask& mask = eprosima::fastdds::dds::StatusMask::all());
+  eprosima::fastdds::dds::DataReader* make_health_reader(
+      eprosima::fastdds::dds::DataReaderListener* listener = nullptr,
+      const eprosima::fastdds::dds::StatusMask& mask = eprosima::fastdds::dds::StatusMask::all());
+  eprosima::fastdds::dds::DataWriter* make_health_writer();
+  eprosima::fastdds::dds::DataReader* make_recovered_reader(
+      eprosima::fastdds::dds::DataReaderListener* listener = nullptr,
+      const eprosima::fastdds::dds::StatusMask& mask = eprosima::fastdds::dds::StatusMask::all());
+  eprosima::fastdds::dds::DataWriter* make_recovered_writer();
+
+ private:
+  int domain_;
+  eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
+  eprosima::fastdds::dds::TypeSupport sample_type_, health_type_, recovered_type_;
+  eprosima::fastdds::dds::Topic* sample_topic_ = nullptr;
+  eprosima::fastdds::dds::Topic* health_topic_ = nullptr;
+  eprosima::fastdds::dds::Topic* recovered_topic_ = nullptr;
+  eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
+  eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
+};
+
+}  // namespace fdi::dds

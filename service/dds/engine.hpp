@@ -1,0 +1,106 @@
+#pragma once
+// The service's engine: no DDS, no clock read inside (now_ns comes in). It owns one
+// GroupMonitor per configured group, consumes transport-neutral events (a sample, a channel
+// lost), and produces what the publisher writes (recovered estimates every epoch, health on
+// change and at the heartbeat) and what the service logs (one line per change, rejected
+// samples and dropped events at most once per second).
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "fdi/service_config.hpp"
+#include "fdi/runtime/group_monitor.hpp"
+
+namespace fdi::service {
+
+/// One item from the ingest: a sample off the wire, or the transport's news that a channel is
+/// lost (reason::lost_timeout, reason::writer_gone). arrival_ns is the receiver's steady clock.
+struct Event {
+  enum class Kind { sample, lost } kind = Kind::sample;
+  int group = -1;  // index into the config's groups
+  int channel = -1;
+  std::uint64_t epoch = 0;
+  double value = 0.0;
+  std::int64_t timestamp_ns = 0;
+  std::int64_t arrival_ns = 0;
+  std::uint32_t reason = 0;
+};
+
+/// What the ingest counted so far (totals since start), reported with each step.
+struct IngestCounters {
+  std::uint64_t unknown_group = 0;  // samples for a group id this service does not run
+  std::uint64_t overrun = 0;        // samples dropped by the bounded queue
+  std::string last_unknown_group;
+};
+
+enum class LogLevel { debug, info, warn, error };
+struct LogLine {
+  LogLevel level = LogLevel::info;
+  std::string text;
+};
+
+struct HealthOut {
+  std::size_t group = 0;
+  GroupHealth health;
+  std::uint64_t seq = 0;  // 1, 2, ... per group
+  std::uint64_t unknown_group = 0;
+  std::uint64_t queue_overrun = 0;
+};
+
+struct RecoveredOut {
+  std::size_t group = 0;
+  RecoveredEstimate estimate;
+};
+
+/// One step's outputs; the caller clears it (capacity is kept: no allocation per step).
+struct EngineOutput {
+  std::vector<RecoveredOut> recovered;
+  std::vector<HealthOut> health;
+  std::vector<LogLine> logs;
+  void clear() {
+    recovered.clear();
+    health.clear();
+    logs.clear();
+  }
+};
+
+class Engine {
+ public:
+  /// Loads each group's isolation plugin (throws PluginError).
+  explicit Engine(const config::ServiceConfig& cfg);
+
+  const config::ServiceConfig& config() const { return cfg_; }
+  std::size_t groups() const { return groups_.size(); }
+  /// The index of a group id, -1 if this service does not run it.
+  int group_index(const std::string& id) const;
+  const GroupMonitor& monitor(std::size_t group) const { return *groups_[group].mon; }
+
+  /// Hands one event to its group's monitor (an out-of-range group or channel is ignored).
+  void consume(const Event& e);
+  /// Processes every ready epoch of every group at now_ns and appends the outputs.
+  void step(std::int64_t now_ns, const IngestCounters& counters, EngineOutput& out);
+
+ private:
+  struct Group {
+    config::ServiceGroup cfg;
+    std::unique_ptr<GroupMonitor> mon;
+    bool published = false;
+    std::int64_t last_health_ns = 0;
+    std::uint64_t health_seq = 0;
+    std::uint64_t rejected_since_log = 0;
+    bool reject_logged = false;
+    std::int64_t last_reject_log_ns = 0;
+  };
+  void log_changes(const Group& g, const GroupHealth& h, std::vector<LogLine>& logs) const;
+
+  config::ServiceConfig cfg_;
+  std::vector<Group> groups_;
+  std::vector<RecoveredEstimate> scratch_;
+  std::uint64_t overrun_logged_ = 0;
+  std::uint64_t unknown_logged_ = 0;
+  bool unknown_ever_logged_ = false;
+  std::int64_t last_unknown_log_ns_ = 0;
+};
+
+}  // namespace fdi::service

@@ -1,0 +1,82 @@
+#pragma once
+// The service's ingest (DDS): the fdi/sample reader and its listener. Samples become Events
+// for the engine; the reader's deadline and liveliness statuses become loss Events
+// (reason::lost_timeout, reason::writer_gone) once they pass believable_loss (the false ones
+// Fast DDS 2.9 reports are dropped here, counted and debug-logged). The listener runs on
+// Fast DDS's threads: short, no entity creation.
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+
+#include <atomic>
+#include <cstring>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "domain.hpp"
+#include "ingest_queue.hpp"
+
+namespace fdi::service {
+
+class Ingest : public eprosima::fastdds::dds::DataReaderListener {
+ public:
+  static constexpr int kMaxChannels = 64;               // per group, for the handle maps
+  static constexpr std::size_t kMaxQueue = 1 << 18;     // samples between listener and worker
+
+  /// Makes the sample reader on `domain` (QoS from q: deadline, lease, depth) for these group ids.
+  Ingest(dds::Domain& domain, std::vector<std::string> group_ids, const dds::SampleQos& q);
+  ~Ingest() override;
+  Ingest(const Ingest&) = delete;
+  Ingest& operator=(const Ingest&) = delete;
+
+  /// The worker's side: every event since the last call (waits up to `wait` for one).
+  void drain(std::vector<Event>& out, std::chrono::milliseconds wait) { queue_.drain(out, wait); }
+  IngestCounters counters() const;
+  /// Deadline misses dropped as false (see believable_loss).
+  std::uint64_t spurious_deadlines() const { return spurious_.load(); }
+
+  void on_data_available(eprosima::fastdds::dds::DataReader* reader) override;
+  void on_requested_deadline_missed(eprosima::fastdds::dds::DataReader*,
+                                    const eprosima::fastdds::dds::RequestedDeadlineMissedStatus& status) override;
+  void on_liveliness_changed(eprosima::fastdds::dds::DataReader*,
+                             const eprosima::fastdds::dds::LivelinessChangedStatus& status) override;
+  void on_requested_incompatible_qos(eprosima::fastdds::dds::DataReader*,
+                                     const eprosima::fastdds::dds::RequestedIncompatibleQosStatus& status) override;
+  void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
+                               const eprosima::fastdds::dds::SubscriptionMatchedStatus& status) override;
+
+ private:
+  struct HandleLess {
+    bool operator()(const eprosima::fastdds::dds::InstanceHandle_t& a, const eprosima::fastdds::dds::InstanceHandle_t& b) const {
+      return std::memcmp(a.value, b.value, sizeof(a.value)) < 0;
+    }
+  };
+  struct Known {
+    bool seen = false;
+    eprosima::fastdds::dds::InstanceHandle_t writer;
+  };
+  int group_index(const std::string& id) const;
+  void remember(const eprosima::fastdds::dds::InstanceHandle_t& inst, const eprosima::fastdds::dds::InstanceHandle_t& writer,
+                int g, int c, std::int64_t arrival_ns);
+  void push_lost(int g, int c, std::uint32_t why);
+
+  std::vector<std::string> ids_;
+  dds::SampleQos qos_;
+  EventQueue queue_{kMaxQueue};
+  std::vector<Known> known_;  // per (group, channel), listener's data thread only
+  // per (group, channel): the steady clock of its last sample (0: never), read by the status thread
+  std::unique_ptr<std::atomic<std::int64_t>[]> last_arrival_ns_;
+  std::mutex handle_mu_;
+  std::map<eprosima::fastdds::dds::InstanceHandle_t, std::pair<int, int>, HandleLess> instances_;
+  std::map<eprosima::fastdds::dds::InstanceHandle_t, std::set<std::pair<int, int>>, HandleLess> writers_;
+  std::atomic<std::uint64_t> unknown_group_{0};
+  std::atomic<std::uint64_t> spurious_{0};
+  mutable std::mutex name_mu_;
+  std::string last_unknown_;
+  eprosima::fastdds::dds::DataReader* reader_ = nullptr;  // last: the listener is ready when it exists
+};
+
+}  // namespace fdi::service

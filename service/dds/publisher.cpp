@@ -1,0 +1,24 @@
+#include "publisher.hpp"
+
+#include "convert.hpp"
+
+namespace fdi::service {
+
+HealthPublisher::HealthPublisher(dds::Domain& domain, const config::ServiceConfig& cfg)
+    : cfg_(cfg), health_writer_(domain.make_health_writer()), recovered_writer_(domain.make_recovered_writer()) {}
+
+void HealthPublisher::publish(const EngineOutput& out) {
+  for (const RecoveredOut& r : out.recovered) {
+    const auto& g = cfg_.groups[r.group];
+    dds::fill_recovered(rec_, g.id, g.quantity, r.estimate);
+    recovered_writer_->write(&rec_);
+  }
+  for (const HealthOut& h : out.health) {
+    const auto& g = cfg_.groups[h.group];
+    dds::fill_health(health_, g.id, g.quantity, h.health, h.unknown_group, h.seq);
+    health_.rejected().queue_overrun(h.queue_overrun);
+    health_writer_->write(&health_);
+  }
+}
+
+}  // namespace fdi::service

@@ -1,0 +1,41 @@
+#pragma once
+// fdi-service as an Application: ingest (DDS reader) -> engine (pure) -> publisher (DDS
+// writers), one worker thread (run()) between them, and systemd's notify protocol.
+#include <atomic>
+#include <cstdint>
+
+#include "domain.hpp"
+#include "engine.hpp"
+#include "fdi/service_config.hpp"
+#include "ingest.hpp"
+#include "publisher.hpp"
+#include "systemd_notify.hpp"
+
+namespace fdi::service {
+
+class ServiceApp {
+ public:
+  /// Loads the plugins (throws PluginError), then makes the DDS entities (throws
+  /// std::runtime_error); READY=1 is sent once all of them exist.
+  ServiceApp(const config::ServiceConfig& cfg, int domain);
+  ~ServiceApp();
+  ServiceApp(const ServiceApp&) = delete;
+  ServiceApp& operator=(const ServiceApp&) = delete;
+
+  /// The worker loop, until stop(): events -> engine -> publisher, the watchdog fed each pass.
+  void run();
+  /// Async-signal-safe.
+  void stop() { stop_.store(true); }
+
+ private:
+  config::ServiceConfig cfg_;
+  Engine engine_;
+  dds::Domain domain_;
+  HealthPublisher publisher_;
+  Ingest ingest_;  // last: its listener hands events over as soon as the reader exists
+  SystemdNotifier notifier_;
+  std::atomic<bool> stop_{false};
+  std::int64_t hang_after_ns_ = -1;  // test hook FDI_TEST_HANG_WORKER_AFTER_MS (-1: off)
+};
+
+}  // namespace fdi::service
