@@ -26,6 +26,7 @@ find_package(Threads REQUIRED)
 
 add_subdirectory(cli)
 add_subdirectory(core)
+add_subdirectory(config)
 add_subdirectory(idl)
 add_subdirectory(plugins)
 add_subdirectory(service)

@@ -14,7 +14,7 @@
 #include "fdi/simulation/rng.hpp"
 #include "fdi/simulation/sensor_model.hpp"
 #include "fdi/model/units.hpp"
-#include "fdi/config.hpp"
+#include "fdi/config/group_config.hpp"
 #include "fdi/runtime/pipeline.hpp"
 #include "fdi/plugin_host.hpp"
 #include "runner.hpp"

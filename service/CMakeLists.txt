@@ -1,12 +1,24 @@
-# The shell library: configuration loading (yaml-cpp stays inside it) and the plugin host.
-add_library(fdi_shell src/config.cpp src/plugin_host.cpp)
-add_library(fdi::shell ALIAS fdi_shell)
-target_include_directories(fdi_shell PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(fdi_shell PUBLIC fdi::simulation PRIVATE yaml-cpp fdi_plugin_sdk ${CMAKE_DL_LIBS})
-target_compile_definitions(fdi_shell PRIVATE
+# The plugin host (fdi/plugin_host.hpp): loads isolation-strategy plugins; the only user of libdl.
+add_library(fdi_plugin_host src/plugin_host.cpp)
+add_library(fdi::plugin_host ALIAS fdi_plugin_host)
+target_include_directories(fdi_plugin_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(fdi_plugin_host PUBLIC fdi::runtime PRIVATE fdi_plugin_sdk ${CMAKE_DL_LIBS})
+target_compile_definitions(fdi_plugin_host PRIVATE
   FDI_BUILD_PLUGIN_DIR="${FDI_PLUGIN_OUTPUT_DIR}"
   FDI_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/lib/fdi/plugins")
-fdi_set_warnings(fdi_shell)
+fdi_set_warnings(fdi_plugin_host)
+
+# The service's config schema (fdi/service_config.hpp), through the generic reader fdi::config.
+add_library(fdi_service_config src/service_config.cpp)
+add_library(fdi::service_config ALIAS fdi_service_config)
+target_include_directories(fdi_service_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(fdi_service_config PUBLIC fdi::config fdi::runtime)
+fdi_set_warnings(fdi_service_config)
+
+# What the service's side links: its schema and the plugin host (no experiment or scenario schema).
+add_library(fdi_shell INTERFACE)
+add_library(fdi::shell ALIAS fdi_shell)
+target_link_libraries(fdi_shell INTERFACE fdi::service_config fdi::plugin_host)
 
 # The DDS side. fdi_dds_wire: what every DDS tool shares (topics, QoS, the participant and its
 # entities, the IDL's names): only the IDL types and Fast DDS, so fdi-monitor links no FDI

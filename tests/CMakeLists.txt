@@ -8,7 +8,7 @@ add_executable(fdi-unit-tests
   unit/test_geometry.cpp unit/test_sensor_model.cpp unit/test_faults.cpp unit/test_filters.cpp
   unit/test_detection.cpp unit/test_statistics.cpp unit/test_config.cpp unit/test_montecarlo.cpp
   unit/test_tables.cpp unit/test_plugins.cpp unit/test_epoch_aligner.cpp unit/test_group_monitor.cpp unit/test_parity.cpp unit/test_parity_glr.cpp)
-target_link_libraries(fdi-unit-tests PRIVATE fdi_test_main fdi::simulation fdi::shell fdi_montecarlo Catch2::Catch2)
+target_link_libraries(fdi-unit-tests PRIVATE fdi_test_main fdi::simulation fdi::config fdi_config_validate fdi::plugin_host fdi_montecarlo Catch2::Catch2)
 target_compile_definitions(fdi-unit-tests PRIVATE
   FDI_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FDI_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   FDI_TEST_PLUGIN_DIR="${FDI_PLUGIN_OUTPUT_DIR}")
@@ -35,6 +35,8 @@ add_test(NAME cli.validate_bad_configs
 add_test(NAME cli.validate_project_configs
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/validate_project_configs.sh $<TARGET_FILE:fdi-montecarlo>
           ${PROJECT_SOURCE_DIR}/configs)
+# Library boundaries: what each layer may include (core pure, config without DDS or plugin host).
+add_test(NAME cli.layers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/layers.sh ${PROJECT_SOURCE_DIR})
 add_test(NAME cli.usage_and_help
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/usage_and_help.sh $<TARGET_FILE:fdi-montecarlo>)
 add_test(NAME cli.reproduce_4_1_csv_and_plot

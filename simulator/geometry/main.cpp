@@ -6,7 +6,7 @@
 #include <cstring>
 #include <string>
 
-#include "fdi/config.hpp"
+#include "fdi/config/group_config.hpp"
 #include "fdi/model/error.hpp"
 #include "fdi/model/geometry.hpp"
 #include "fdi/runtime/isolation.hpp"

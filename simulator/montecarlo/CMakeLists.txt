@@ -3,13 +3,25 @@ file(GLOB FDI_THESIS_CSV ${PROJECT_SOURCE_DIR}/tests/data/thesis/*.csv)
 list(SORT FDI_THESIS_CSV)
 fdi_embed_files(${CMAKE_CURRENT_BINARY_DIR}/thesis_tables_embedded.cpp NAMESPACE fdi::mc::embedded FILES ${FDI_THESIS_CSV})
 
+# The experiment schema (experiment_config.hpp), through the generic reader.
+add_library(fdi_experiment_config experiment_config.cpp)
+target_include_directories(fdi_experiment_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(fdi_experiment_config PUBLIC fdi::config fdi::simulation)
+fdi_set_warnings(fdi_experiment_config)
+
 add_library(fdi_montecarlo runner.cpp csv.cpp tables.cpp compare.cpp ${CMAKE_CURRENT_BINARY_DIR}/thesis_tables_embedded.cpp)
 target_include_directories(fdi_montecarlo PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(fdi_montecarlo PUBLIC fdi::simulation fdi::shell Threads::Threads)
+target_link_libraries(fdi_montecarlo PUBLIC fdi::simulation fdi_experiment_config fdi::plugin_host Threads::Threads)
 fdi_set_warnings(fdi_montecarlo)
 
+# `validate`: every schema and the plugin host (kept out of fdi::config).
+add_library(fdi_config_validate validate_config.cpp)
+target_link_libraries(fdi_config_validate PUBLIC fdi_experiment_config fdi_scenario_config fdi::service_config
+  PRIVATE fdi::plugin_host)
+fdi_set_warnings(fdi_config_validate)
+
 add_executable(fdi-montecarlo main.cpp)
-target_link_libraries(fdi-montecarlo PRIVATE fdi_montecarlo fdi::shell)
+target_link_libraries(fdi-montecarlo PRIVATE fdi_montecarlo fdi_config_validate)
 target_compile_definitions(fdi-montecarlo PRIVATE FDI_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/configs")
 fdi_set_warnings(fdi-montecarlo)
 install(TARGETS fdi-montecarlo RUNTIME DESTINATION bin)

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "csv.hpp"
-#include "fdi/config.hpp"
+#include "experiment_config.hpp"
 #include "fdi/simulation/montecarlo.hpp"
 #include "runner.hpp"
 

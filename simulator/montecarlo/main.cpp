@@ -14,7 +14,8 @@
 #include <thread>
 #include <vector>
 
-#include "fdi/config.hpp"
+#include "experiment_config.hpp"
+#include "validate_config.hpp"
 #include "fdi/model/error.hpp"
 #include "fdi/plugin_host.hpp"
 #include "fdi/simulation/statistics.hpp"

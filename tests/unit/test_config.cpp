@@ -1,7 +1,12 @@
 #include <catch2/catch.hpp>
 #include <string>
 
-#include "fdi/config.hpp"
+#include "experiment_config.hpp"
+#include "fdi/config/group_config.hpp"
+#include "fdi/config/reader.hpp"
+#include "fdi/service_config.hpp"
+#include "scenario_config.hpp"
+#include "validate_config.hpp"
 #include "fdi/model/units.hpp"
 
 using namespace fdi;
@@ -265,4 +270,58 @@ TEST_CASE("scenario faults and bad samples parse, with accelerometer units accep
       quantity: specific_force
       config: ../groups/four_main.yaml
 )", "u.yaml", dir), Catch::Contains("u.yaml:7: key 'scenario.groups[0].config'") && Catch::Contains("not in m/s^2"));
+}
+
+TEST_CASE("the generic reader: typed getters, unknown keys, references, paths, plugin settings", "[config][reader]") {
+  const Document doc = Document::parse(R"(thing:
+  count: 7
+  ratio: -0.5
+  flag: no
+  name: [not, text]
+  where: sub/file.csv
+  plugin_settings:
+    plugin: x
+    eps_deg_s: 0.1
+    weights: [1, 2]
+    nested: {a: 3}
+)", "t.yaml", "/base/dir");
+  const Node t = doc.top("thing");
+  CHECK(t.key() == "thing");
+  CHECK(t.at("count").integer(0, 10) == 7);
+  CHECK_THROWS_WITH(t.at("count").integer(0, 5), "t.yaml:2: key 'thing.count': must be between 0 and 5");
+  CHECK(t.at("ratio").number() == -0.5);
+  CHECK_THROWS_WITH(t.at("ratio").non_negative(), "t.yaml:3: key 'thing.ratio': must be >= 0, got -0.5");
+  CHECK_THROWS_WITH(t.at("ratio").positive(), "t.yaml:3: key 'thing.ratio': must be > 0, got -0.5");
+  CHECK_FALSE(t.at("flag").boolean());
+  CHECK_THROWS_WITH(t.at("count").boolean(), "t.yaml:2: key 'thing.count': expected true or false");
+  CHECK_THROWS_WITH(t.at("name").text(), "t.yaml:5: key 'thing.name': expected a text value");
+  CHECK_THROWS_WITH(t.at("missing"), "t.yaml:2: key 'thing.missing': missing required key");
+  CHECK_FALSE(t.opt("missing").has_value());
+  CHECK_THROWS_WITH(t.allow_only({"count", "ratio", "flag", "name", "plugin_settings"}),
+                    "t.yaml:6: key 'thing.where': unknown key (expected one of: count, flag, name, plugin_settings, ratio)");
+  CHECK(t.at("where").resolve(t.at("where").text()) == "/base/dir/sub/file.csv");
+  CHECK(t.at("where").resolve("/abs/x.csv") == "/abs/x.csv");
+  CHECK_THROWS_WITH(t.at("where").file_reference("log"),
+                    "t.yaml:6: key 'thing.where': log file 'sub/file.csv' not found (looked for /base/dir/sub/file.csv)");
+  CHECK_FALSE(t.at("plugin_settings").file_reference("log").has_value());  // inline mapping
+  const auto flat = t.at("plugin_settings").flatten({"plugin"});
+  REQUIRE(flat.size() == 4);
+  CHECK(flat[0].key == "eps_deg_s");
+  CHECK(flat[0].value == "0.1");
+  CHECK(flat[0].source == "t.yaml:9");
+  CHECK(flat[1].key == "weights[0]");
+  CHECK(flat[2].key == "weights[1]");
+  CHECK(flat[3].key == "nested.a");
+  CHECK(flat[3].source == "t.yaml:11");
+  const auto items = t.at("name").items();
+  REQUIRE(items.size() == 2);
+  CHECK(items[1].key() == "thing.name[1]");
+  CHECK_THROWS_WITH(Document::parse("thing: 1\nother: 2\n", "two.yaml").top("thing"),
+                    "two.yaml:1: a thing file holds exactly one top-level key 'thing'");
+  CHECK_THROWS_WITH(Document::load("/nonexistent/x.yaml"), "/nonexistent/x.yaml: cannot open file (missing or unreadable)");
+  // a group may be a file reference (resolved against the referring file) or inline
+  const ExperimentConfig e = parse_experiment(
+      "experiment:\n  name: e\n  group: ../groups/four_main.yaml\n  protocol: false_alarm\n  duration_s: 60\n", "e.yaml",
+      std::string(FDI_SOURCE_DIR) + "/configs/experiments");
+  CHECK(e.group.h.rows() == 4);
 }

@@ -3,9 +3,10 @@
 #include <limits>
 #include <string>
 
-#include "fdi/config.hpp"
+#include "fdi/config/group_config.hpp"
 #include "fdi/runtime/group_monitor.hpp"
 #include "fdi/plugin_host.hpp"
+#include "fdi/simulation/montecarlo.hpp"
 #include "fdi/simulation/sensor_model.hpp"
 
 using namespace fdi;

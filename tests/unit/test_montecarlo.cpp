@@ -1,6 +1,6 @@
 #include <catch2/catch.hpp>
 
-#include "fdi/config.hpp"
+#include "fdi/config/group_config.hpp"
 #include "fdi/simulation/montecarlo.hpp"
 #include "runner.hpp"
 

@@ -1,7 +1,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
-#include "fdi/config.hpp"
+#include "fdi/config/group_config.hpp"
 #include "tables.hpp"
 
 using namespace fdi;

@@ -1,0 +1,38 @@
+#pragma once
+// The service's config schema (configs/service.yaml), through the generic reader.
+#include <string>
+#include <vector>
+
+#include "fdi/config/reader.hpp"
+#include "fdi/config/wire_group.hpp"
+#include "fdi/model/group_model.hpp"
+#include "fdi/runtime/epoch_aligner.hpp"
+
+namespace fdi::config {
+
+/// One group the service runs: a wire id, the quantity and its group model (with plugin).
+struct ServiceGroup {
+  std::string id;
+  Quantity quantity = Quantity::angular_rate;
+  GroupModel group;
+  std::string source;  // "file:line" of the entry
+};
+
+/// configs/service.yaml
+struct ServiceConfig {
+  std::string name = "fdi-service";
+  int domain_id = 0;
+  std::string log_level = "info";
+  long heartbeat_ms = 1000;        // health is also published at this period
+  long deadline_ms = 200;          // DDS deadline per sample instance; also the stale timeout
+  long liveliness_lease_ms = 1000; // writers of samples assert liveliness within this lease
+  AlignerConfig alignment;         // buffer_epochs, timeout (stale_ns follows deadline_ms)
+  std::vector<ServiceGroup> groups;
+};
+
+/// The value of a `service:` key.
+ServiceConfig service_from(const Node& c);
+ServiceConfig load_service(const std::string& path);
+ServiceConfig parse_service(const std::string& yaml, const std::string& file, const std::string& base_dir = ".");
+
+}  // namespace fdi::config

@@ -1,0 +1,46 @@
+#include "fdi/service_config.hpp"
+
+#include <set>
+
+namespace fdi::config {
+
+ServiceConfig service_from(const Node& c) {
+  c.allow_only({"name", "domain_id", "log_level", "heartbeat_ms", "deadline_ms", "liveliness_lease_ms",
+                "alignment", "groups"});
+  ServiceConfig s;
+  if (auto n = c.opt("name")) s.name = n->text();
+  if (auto d = c.opt("domain_id")) s.domain_id = static_cast<int>(d->integer(0, 232));
+  if (auto l = c.opt("log_level")) {
+    s.log_level = l->text();
+    static const std::set<std::string> levels{"trace", "debug", "info", "warn", "error", "critical", "off"};
+    if (!levels.count(s.log_level)) l->fail("unknown level '" + s.log_level + "' (expected trace, debug, info, warn, error, critical or off)");
+  }
+  if (auto h = c.opt("heartbeat_ms")) s.heartbeat_ms = h->integer(10, 3600000);
+  if (auto d = c.opt("deadline_ms")) s.deadline_ms = d->integer(1, 3600000);
+  if (auto l = c.opt("liveliness_lease_ms")) s.liveliness_lease_ms = l->integer(10, 3600000);
+  if (auto a = c.opt("alignment")) {
+    a->allow_only({"buffer_epochs", "timeout_ms", "max_ahead_epochs"});
+    if (auto b = a->opt("buffer_epochs")) s.alignment.buffer_epochs = static_cast<int>(b->integer(1, 100000));
+    if (auto t = a->opt("timeout_ms")) s.alignment.timeout_ns = t->integer(0, 3600000) * 1'000'000;
+    if (auto m = a->opt("max_ahead_epochs")) s.alignment.max_ahead_epochs = m->integer(1, 1000000000);
+  }
+  s.alignment.stale_ns = s.deadline_ms * 1'000'000;
+  const Node groups = c.at("groups");
+  std::set<std::string> ids;
+  for (const auto& item : groups.items()) {
+    item.allow_only({"id", "quantity", "config"});
+    ServiceGroup g;
+    wire_group_from(item, ids, g);
+    g.source = item.source().file + ":" + std::to_string(item.line());
+    s.groups.push_back(std::move(g));
+  }
+  if (s.groups.empty()) groups.fail("the service needs at least one group");
+  return s;
+}
+
+ServiceConfig parse_service(const std::string& yaml, const std::string& file, const std::string& base_dir) {
+  return service_from(Document::parse(yaml, file, base_dir).top("service"));
+}
+ServiceConfig load_service(const std::string& path) { return service_from(Document::load(path).top("service")); }
+
+}  // namespace fdi::config
