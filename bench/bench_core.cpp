@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "fdi/cli.hpp"
 #include "fdi/runtime/detection.hpp"
 #include "fdi/runtime/filters.hpp"
 #include "fdi/model/geometry.hpp"
@@ -18,6 +19,7 @@
 #include "fdi/runtime/pipeline.hpp"
 #include "fdi/plugin_host.hpp"
 #include "runner.hpp"
+#include "whole_number.hpp"
 
 using namespace fdi;
 
@@ -187,7 +189,12 @@ double ns_per_epoch_pipeline(const GroupModel& g, bool strategy, long epochs, in
 
 int main(int argc, char** argv) {
   int reps = 7;
-  if (argc > 1) reps = std::max(1, std::atoi(argv[1]));
+  CLI::App app("fdi-bench - per-epoch cost of the FDI core stages, Monte Carlo throughput, and the isolation\n"
+               "strategies' added cost per epoch: medians over REPS repetitions (see BENCHMARKS.md)\n",
+               "fdi-bench");
+  fdi::cli::conventions(app);
+  app.add_option("REPS", reps, "repetitions per measurement (default 7)")->transform(mc::whole_number(1, 1000));
+  if (int rc = fdi::cli::parse(app, argc, argv); rc >= 0) return rc;
   const long epochs = 2'000'000;
   std::printf("fdi-bench: medians over %d repetitions\n\n", reps);
   std::printf("%-44s %12s %12s\n", "per-epoch cost (one core)", "4 channels", "5 channels");

@@ -1,7 +1,7 @@
 add_subdirectory(montecarlo)
 
 add_executable(fdi-geometry geometry/main.cpp)
-target_link_libraries(fdi-geometry PRIVATE fdi::simulation fdi::config)
+target_link_libraries(fdi-geometry PRIVATE fdi::simulation fdi::config fdi::cli)
 fdi_set_warnings(fdi-geometry)
 install(TARGETS fdi-geometry RUNTIME DESTINATION bin)
 

@@ -39,6 +39,10 @@ add_test(NAME cli.validate_project_configs
 add_test(NAME cli.layers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/layers.sh ${PROJECT_SOURCE_DIR})
 add_test(NAME cli.usage_and_help
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/usage_and_help.sh $<TARGET_FILE:fdi-montecarlo>)
+# every subcommand of fdi-montecarlo, fdi-geometry and fdi-bench: --help 0, usage errors 2
+add_test(NAME cli.usage_errors
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/usage_errors.sh $<TARGET_FILE:fdi-montecarlo> $<TARGET_FILE:fdi-geometry>
+          $<TARGET_FILE:fdi-bench> ${PROJECT_SOURCE_DIR}/configs)
 add_test(NAME cli.reproduce_4_1_csv_and_plot
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/reproduce_csv_and_plot.sh $<TARGET_FILE:fdi-montecarlo>
           ${CMAKE_CURRENT_SOURCE_DIR}/data/thesis)

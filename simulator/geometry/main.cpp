@@ -6,6 +6,7 @@
 #include <cstring>
 #include <string>
 
+#include "fdi/cli.hpp"
 #include "fdi/config/group_config.hpp"
 #include "fdi/model/error.hpp"
 #include "fdi/model/geometry.hpp"
@@ -18,8 +19,6 @@ using namespace fdi;
 namespace {
 const char* kHelp = R"(fdi-geometry - geometry report of a sensor group
 
-Usage: fdi-geometry --config GROUP.yaml [--suggest-axis]
-
 Prints H, GDOP (mains), WGDOP (mains + helper, weights 1/sigma^2), the condition number of
 every triad, any coplanarity problem, and, with 5 channels (4 mains + helper, or 5 mains),
 the isolability of each single-sensor fault under the triad rule (eq. 3.6-3.7): for a unit
@@ -31,11 +30,6 @@ With at least 5 channels it also prints, for the noise-weighted parity strategy 
 docs/parity.md), how far each main's fault lies from the closest other hypothesis in the
 parity space whitened by the specs' noise: d^2 = |s_i|^2 (1 - cos^2(s_i, s_j)) per sample, so
 that a step of size b is told from it after about margin / (d^2 b^2) samples.
-
---suggest-axis  proposes the 5th axis that minimises the worst triad condition number, and
-                the one that minimises the helper-noise gain of eq. 3.6 (what a noisy
-                helper such as a MEMS cluster needs; see docs/isolation.md).
-Exit status: 0, or 2 on a bad config.
 )";
 
 std::string label(int accused, int faulty, bool has_helper) {
@@ -53,24 +47,15 @@ void print_row(const char* label, const Eigen::RowVector3d& r) {
 int main(int argc, char** argv) {
   std::string cfg;
   bool suggest = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--help" || a == "-h") {
-      std::fputs(kHelp, stdout);
-      return 0;
-    } else if (a == "--config" && i + 1 < argc) {
-      cfg = argv[++i];
-    } else if (a == "--suggest-axis") {
-      suggest = true;
-    } else {
-      std::fprintf(stderr, "fdi-geometry: unknown argument '%s'\nTry 'fdi-geometry --help'.\n", a.c_str());
-      return 2;
-    }
-  }
-  if (cfg.empty()) {
-    std::fprintf(stderr, "fdi-geometry: --config GROUP.yaml is required\nTry 'fdi-geometry --help'.\n");
-    return 2;
-  }
+  CLI::App app(kHelp, "fdi-geometry");
+  fdi::cli::conventions(app);
+  app.add_option("--config", cfg, "the group file")->type_name("GROUP.yaml")->required();
+  app.add_flag("--suggest-axis", suggest,
+               "propose the 5th axis that minimises the worst triad condition\n"
+               "number, and the one that minimises the helper-noise gain of\n"
+               "eq. 3.6 (what a noisy helper such as a MEMS cluster needs;\n"
+               "see docs/isolation.md)");
+  if (int rc = fdi::cli::parse(app, argc, argv); rc >= 0) return rc;
   try {
     const GroupModel g = config::load_group(cfg);
     const MatrixX3 all = g.h_with_helper();

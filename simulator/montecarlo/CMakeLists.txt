@@ -9,7 +9,7 @@ target_include_directories(fdi_experiment_config PUBLIC ${CMAKE_CURRENT_SOURCE_D
 target_link_libraries(fdi_experiment_config PUBLIC fdi::config fdi::simulation)
 fdi_set_warnings(fdi_experiment_config)
 
-add_library(fdi_montecarlo runner.cpp csv.cpp tables.cpp compare.cpp ${CMAKE_CURRENT_BINARY_DIR}/thesis_tables_embedded.cpp)
+add_library(fdi_montecarlo runner.cpp csv.cpp tables.cpp compare.cpp gnuplot.cpp ${CMAKE_CURRENT_BINARY_DIR}/thesis_tables_embedded.cpp)
 target_include_directories(fdi_montecarlo PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fdi_montecarlo PUBLIC fdi::simulation fdi_experiment_config fdi::plugin_host Threads::Threads)
 fdi_set_warnings(fdi_montecarlo)
@@ -20,8 +20,8 @@ target_link_libraries(fdi_config_validate PUBLIC fdi_experiment_config fdi_scena
   PRIVATE fdi::plugin_host)
 fdi_set_warnings(fdi_config_validate)
 
-add_executable(fdi-montecarlo main.cpp)
-target_link_libraries(fdi-montecarlo PRIVATE fdi_montecarlo fdi_config_validate)
+add_executable(fdi-montecarlo main.cpp commands.cpp)
+target_link_libraries(fdi-montecarlo PRIVATE fdi_montecarlo fdi_config_validate fdi::cli)
 target_compile_definitions(fdi-montecarlo PRIVATE FDI_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/configs")
 fdi_set_warnings(fdi-montecarlo)
 install(TARGETS fdi-montecarlo RUNTIME DESTINATION bin)

@@ -1,18 +1,16 @@
 #include "compare.hpp"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <sstream>
 #include <utility>
 
 #include "fdi/plugin_host.hpp"
 #include "fdi/simulation/statistics.hpp"
+#include "gnuplot.hpp"
 #include "tables.hpp"
 
 namespace fdi::mc {
@@ -128,18 +126,18 @@ std::vector<std::string> plot_compare(const std::vector<CompareRow>& rows, const
   std::vector<std::string> written;
   const char* colors[] = {"#1060c0", "#d04010", "#209030", "#8030a0", "#c09000", "#008080", "#a02060", "#505050"};
   for (const auto& [key, list] : by_plot) {
-    const fs::path scratch = fs::temp_directory_path() / ("fdi-compare-" + std::to_string(::getpid()) + "-" + key);
-    fs::create_directories(scratch);
     std::vector<std::string> series;  // experiment names, in order of appearance
     for (const auto* r : list)
       if (std::find(series.begin(), series.end(), r->experiment) == series.end()) series.push_back(r->experiment);
     std::string xlabel;
+    std::ostringstream g;  // the series go inline as datablocks $s0, $s1, ...
+    std::ostringstream data;
     for (std::size_t i = 0; i < series.size(); ++i) {
       std::vector<const CompareRow*> pts;
       for (const auto* r : list)
         if (r->experiment == series[i]) pts.push_back(r);
       std::sort(pts.begin(), pts.end(), [](const CompareRow* a, const CompareRow* b) { return a->value < b->value; });
-      std::ofstream d(scratch / (std::to_string(i) + ".dat"));
+      std::ostringstream d;
       for (const auto* r : pts) {
         const auto& s = r->summary;
         d << r->value << ' ' << pct(s.correct, s.runs) << ' ' << 100.0 * s.cp_correct.low << ' ' << 100.0 * s.cp_correct.high
@@ -148,53 +146,50 @@ std::vector<std::string> plot_compare(const std::vector<CompareRow>& rows, const
         else d << "NaN\n";
         xlabel = r->swept_parameter;
       }
+      data << "$s" << i << " << EOD\n" << d.str() << "EOD\n";
     }
     const std::string png = (fs::path(dir) / ("compare_" + key + ".png")).string();
-    const fs::path script = scratch / "plot.gp";
-    {
-      std::ofstream g(script);
-      const bool helper = list.front()->helper_fault;
-      std::string type = list.front()->fault_type;
-      std::replace(type.begin(), type.end(), '_', ' ');
-      const std::string title = type + (helper ? " in the helper: reported, no main isolated" : " in a main sensor");
-      std::string xl = xlabel;  // magnitude_deg_s -> magnitude (deg/s)
-      for (const auto& [suffix, unit] : {std::pair<std::string, std::string>{"_deg_s2", " (deg/s^2)"}, {"_deg_s", " (deg/s)"}})
-        if (xl.size() > suffix.size() && xl.compare(xl.size() - suffix.size(), suffix.size(), suffix) == 0) {
-          xl = xl.substr(0, xl.size() - suffix.size()) + unit;
-          break;
-        }
-      std::replace(xl.begin(), xl.end(), '_', ' ');
-      g << "set terminal pngcairo size 1200,650 enhanced font 'sans,11'\nset output '" << png << "'\n";
-      g << "set grid\nset key outside right top noenhanced\nset logscale x\nset format x '10^{%L}'\n";
-      g << "set title '" << title << " - correct % (solid, 95% CP band), wrong % (dashed); " << list.front()->summary.runs
-        << " runs, same seeds'\n";
-      g << "set xlabel '" << xl << "'\nset ylabel 'isolations (%)'\nset yrange [-2:102]\n";
-      g << "plot ";
-      for (std::size_t i = 0; i < series.size(); ++i) {
-        const std::string f = (scratch / (std::to_string(i) + ".dat")).string();
-        const char* c = colors[i % (sizeof colors / sizeof *colors)];
-        if (i) g << ", \\\n  ";
-        g << "'" << f << "' using 1:3:4 with filledcurves lc rgb '" << c << "' fs transparent solid 0.15 notitle, \\\n  '"
-          << f << "' using 1:2 with linespoints lw 2 pt 7 lc rgb '" << c << "' title '" << series[i] << "', \\\n  '"
-          << f << "' using 1:5 with linespoints lw 1 dt 2 pt 6 lc rgb '" << c << "' notitle";
+    const std::string delay_png = (fs::path(dir) / ("compare_" + key + "_delay.png")).string();
+    const bool helper = list.front()->helper_fault;
+    std::string type = list.front()->fault_type;
+    std::replace(type.begin(), type.end(), '_', ' ');
+    const std::string title = type + (helper ? " in the helper: reported, no main isolated" : " in a main sensor");
+    std::string xl = xlabel;  // magnitude_deg_s -> magnitude (deg/s)
+    for (const auto& [suffix, unit] : {std::pair<std::string, std::string>{"_deg_s2", " (deg/s^2)"}, {"_deg_s", " (deg/s)"}})
+      if (xl.size() > suffix.size() && xl.compare(xl.size() - suffix.size(), suffix.size(), suffix) == 0) {
+        xl = xl.substr(0, xl.size() - suffix.size()) + unit;
+        break;
       }
-      g << "\n";
-      // and the mean delay of the correct isolations, on a second image
-      const std::string delay_png = (fs::path(dir) / ("compare_" + key + "_delay.png")).string();
-      g << "set output '" << delay_png << "'\nset logscale y\nset autoscale y\nset format y '%g'\n";
-      g << "set title '" << title << " - mean delay of the correct isolations, from the onset; "
-        << list.front()->summary.runs << " runs, same seeds'\n";
-      g << "set ylabel 'mean delay (s)'\nplot ";
-      for (std::size_t i = 0; i < series.size(); ++i) {
-        const std::string f = (scratch / (std::to_string(i) + ".dat")).string();
-        const char* c = colors[i % (sizeof colors / sizeof *colors)];
-        if (i) g << ", \\\n  ";
-        g << "'" << f << "' using 1:6 with linespoints lw 2 pt 7 lc rgb '" << c << "' title '" << series[i] << "'";
-      }
-      g << "\n";
-      written.push_back(delay_png);
+    std::replace(xl.begin(), xl.end(), '_', ' ');
+    g << "set terminal pngcairo size 1200,650 enhanced font 'sans,11'\nset output " << gnuplot_output(png) << "\n";
+    g << data.str();
+    g << "set grid\nset key outside right top noenhanced\nset logscale x\nset format x '10^{%L}'\n";
+    g << "set title " << gnuplot_quote(title + " - correct % (solid, 95% CP band), wrong % (dashed); " +
+                                       std::to_string(list.front()->summary.runs) + " runs, same seeds") << "\n";
+    g << "set xlabel " << gnuplot_quote(xl) << "\nset ylabel 'isolations (%)'\nset yrange [-2:102]\n";
+    g << "plot ";
+    for (std::size_t i = 0; i < series.size(); ++i) {
+      const std::string f = "$s" + std::to_string(i);
+      const char* c = colors[i % (sizeof colors / sizeof *colors)];
+      if (i) g << ", \\\n  ";
+      g << f << " using 1:3:4 with filledcurves lc rgb '" << c << "' fs transparent solid 0.15 notitle, \\\n  "
+        << f << " using 1:2 with linespoints lw 2 pt 7 lc rgb '" << c << "' title " << gnuplot_quote(series[i]) << ", \\\n  "
+        << f << " using 1:5 with linespoints lw 1 dt 2 pt 6 lc rgb '" << c << "' notitle";
     }
-    run_gnuplot(script.string(), scratch.string(), png);
+    g << "\n";
+    // and the mean delay of the correct isolations, on a second image
+    g << "set output " << gnuplot_output(delay_png) << "\nset logscale y\nset autoscale y\nset format y '%g'\n";
+    g << "set title " << gnuplot_quote(title + " - mean delay of the correct isolations, from the onset; " +
+                                       std::to_string(list.front()->summary.runs) + " runs, same seeds") << "\n";
+    g << "set ylabel 'mean delay (s)'\nplot ";
+    for (std::size_t i = 0; i < series.size(); ++i) {
+      const char* c = colors[i % (sizeof colors / sizeof *colors)];
+      if (i) g << ", \\\n  ";
+      g << "$s" << i << " using 1:6 with linespoints lw 2 pt 7 lc rgb '" << c << "' title " << gnuplot_quote(series[i]);
+    }
+    g << "\n";
+    run_gnuplot(g.str(), png + " and " + delay_png);
+    written.push_back(delay_png);
     written.push_back(png);
   }
   return written;

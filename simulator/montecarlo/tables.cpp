@@ -1,18 +1,15 @@
 #include "tables.hpp"
 
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <map>
 #include <cstdlib>
+#include <sstream>
 #include <stdexcept>
 
 #include "fdi/plugin_host.hpp"
+#include "gnuplot.hpp"
 
 namespace fdi::mc {
 
@@ -416,12 +413,6 @@ void print_comparison(const Reproduction& rep, std::FILE* out) {
 }
 
 void plot_reproduction(const Reproduction& rep, const std::string& png_path) {
-  namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / ("fdi-plot-" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  const fs::path ours = dir / "ours.dat";
-  const fs::path thesis = dir / "thesis.dat";
-  const fs::path script = dir / "plot.gp";
   const auto& spec = rep.spec;
   const bool fa = spec.kind == TableKind::false_alarm;
   const bool ramp = spec.kind == TableKind::ramp_detection;
@@ -431,8 +422,8 @@ void plot_reproduction(const Reproduction& rep, const std::string& png_path) {
                         : (ramp || spec.kind == TableKind::ramp_isolation) ? "ramp_slope_deg_s2" : "fault_magnitude_deg_s";
   std::string group = spec.group;  // '_' would be a subscript in gnuplot's enhanced text
   std::replace(group.begin(), group.end(), '_', '-');
+  std::ostringstream o, t;  // the points, inline in the script as datablocks $ours and $thesis
   {
-    std::ofstream o(ours), t(thesis);
     std::vector<std::size_t> idx(rep.rows.size());
     for (std::size_t i = 0; i < idx.size(); ++i) idx[i] = i;
     std::sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) {
@@ -464,49 +455,38 @@ void plot_reproduction(const Reproduction& rep, const std::string& png_path) {
         t << x << ' ' << r.thesis_pct << ' ' << r.thesis_lo << ' ' << r.thesis_hi << '\n';
       }
     }
-    std::ofstream g(script);
-    g << "set terminal pngcairo size 900,600 enhanced font 'sans,11'\n";
-    g << "set output '" << png_path << "'\n";
-    g << "set grid\nset key top left\n";
-    if (iso) {
-      const char* what = wi ? "wrong isolations" : "correct isolations";
-      g << "set title 'Table " << spec.id << ": " << what << " (" << group << ", " << rep.runs << " runs)'\n";
-      if (wi) g << "set xlabel 'phi (deg/s)'\n";
-      else g << "set logscale x\nset format x '10^{%L}'\nset xlabel '" << (spec.kind == TableKind::ramp_isolation ? "ramp slope (deg/s^2)" : "step magnitude (deg/s)") << "'\n";
-      g << "set ylabel '" << what << " (%)'\nset yrange [-2:102]\nset key " << (wi ? "top right" : "bottom right") << "\n";
-    } else if (fa) {
-      g << "set title 'Table " << spec.id << ": false-alarm rate vs tolerance (" << group << ", " << rep.runs << " runs)'\n";
-      g << "set xlabel 'tau x 10^5 (deg/s)'\nset ylabel 'false alarms (%)'\nset yrange [-2:102]\nset key top right\n";
-    } else if (ramp) {
-      g << "set title 'Table " << spec.id << ": ramp magnitude at detection (" << group << ", " << rep.runs << " runs)'\n";
-      g << "set logscale xy\nset format x '10^{%L}'\nset format y '10^{%L}'\nset xlabel 'ramp slope (deg/s^2)'\nset ylabel 'fault magnitude at detection (deg/s)'\n";
-    } else {
-      g << "set title 'Table " << spec.id << ": step detection rate (" << group << ", " << rep.runs << " runs)'\n";
-      g << "set logscale x\nset format x '10^{%L}'\nset xlabel 'step magnitude (deg/s)'\nset ylabel 'detected (%)'\nset yrange [-2:102]\n";
-    }
-    const char* band = ramp ? "ours +- 1 std" : "ours 95% Clopper-Pearson";
-    const char* style = wi ? "points pt 7" : "linespoints lw 2 pt 7";
-    const char* pts = ramp ? "thesis +- 1 std" : "thesis with its 95% interval";
-    if (wi)  // a grid of (eps, phi): points with their intervals, no band
-      g << "plot '" << ours.string() << "' using 1:2:3:4 with yerrorbars lc rgb '#1060c0' pt 7 title 'ours with its 95% interval', \\\n  '"
-        << thesis.string();
-    else
-      g << "plot '" << ours.string() << "' using 1:3:4 with filledcurves lc rgb '#a0c8f0' fs transparent solid 0.5 title '" << band
-        << "', \\\n  '' using 1:2 with " << style << " lc rgb '#1060c0' title 'ours', \\\n  '" << thesis.string();
-    g << "' using 1:2:3:4 with yerrorbars lc rgb '#d04010' pt 5 title '" << pts << "'\n";
   }
-  run_gnuplot(script.string(), dir.string(), png_path);
-}
-
-void run_gnuplot(const std::string& script, const std::string& scratch_dir, const std::string& png_path) {
-  const std::string cmd = "gnuplot '" + script + "' 2>&1";
-  const int rc = std::system(cmd.c_str());
-  std::error_code ec;
-  std::filesystem::remove_all(scratch_dir, ec);
-  if (rc != 0) {
-    throw std::runtime_error("gnuplot failed (exit " + std::to_string(WIFEXITED(rc) ? WEXITSTATUS(rc) : rc) +
-                             ") while writing " + png_path + "; is the gnuplot-nox package installed?");
+  std::ostringstream g;
+  g << "set terminal pngcairo size 900,600 enhanced font 'sans,11'\n";
+  g << "set output " << gnuplot_output(png_path) << "\n";
+  g << "$ours << EOD\n" << o.str() << "EOD\n$thesis << EOD\n" << t.str() << "EOD\n";
+  g << "set grid\nset key top left\n";
+  if (iso) {
+    const char* what = wi ? "wrong isolations" : "correct isolations";
+    g << "set title 'Table " << spec.id << ": " << what << " (" << group << ", " << rep.runs << " runs)'\n";
+    if (wi) g << "set xlabel 'phi (deg/s)'\n";
+    else g << "set logscale x\nset format x '10^{%L}'\nset xlabel '" << (spec.kind == TableKind::ramp_isolation ? "ramp slope (deg/s^2)" : "step magnitude (deg/s)") << "'\n";
+    g << "set ylabel '" << what << " (%)'\nset yrange [-2:102]\nset key " << (wi ? "top right" : "bottom right") << "\n";
+  } else if (fa) {
+    g << "set title 'Table " << spec.id << ": false-alarm rate vs tolerance (" << group << ", " << rep.runs << " runs)'\n";
+    g << "set xlabel 'tau x 10^5 (deg/s)'\nset ylabel 'false alarms (%)'\nset yrange [-2:102]\nset key top right\n";
+  } else if (ramp) {
+    g << "set title 'Table " << spec.id << ": ramp magnitude at detection (" << group << ", " << rep.runs << " runs)'\n";
+    g << "set logscale xy\nset format x '10^{%L}'\nset format y '10^{%L}'\nset xlabel 'ramp slope (deg/s^2)'\nset ylabel 'fault magnitude at detection (deg/s)'\n";
+  } else {
+    g << "set title 'Table " << spec.id << ": step detection rate (" << group << ", " << rep.runs << " runs)'\n";
+    g << "set logscale x\nset format x '10^{%L}'\nset xlabel 'step magnitude (deg/s)'\nset ylabel 'detected (%)'\nset yrange [-2:102]\n";
   }
+  const char* band = ramp ? "ours +- 1 std" : "ours 95% Clopper-Pearson";
+  const char* style = wi ? "points pt 7" : "linespoints lw 2 pt 7";
+  const char* pts = ramp ? "thesis +- 1 std" : "thesis with its 95% interval";
+  if (wi)  // a grid of (eps, phi): points with their intervals, no band
+    g << "plot $ours using 1:2:3:4 with yerrorbars lc rgb '#1060c0' pt 7 title 'ours with its 95% interval', \\\n  ";
+  else
+    g << "plot $ours using 1:3:4 with filledcurves lc rgb '#a0c8f0' fs transparent solid 0.5 title '" << band
+      << "', \\\n  $ours using 1:2 with " << style << " lc rgb '#1060c0' title 'ours', \\\n  ";
+  g << "$thesis using 1:2:3:4 with yerrorbars lc rgb '#d04010' pt 5 title '" << pts << "'\n";
+  run_gnuplot(g.str(), png_path);
 }
 
 }  // namespace fdi::mc

@@ -86,9 +86,6 @@ double delay_tolerance_s(double thesis_mean_s, double thesis_std_s, double thesi
 /// Side-by-side table on a FILE (stderr in the CLI).
 void print_comparison(const Reproduction& rep, std::FILE* out);
 
-/// Runs gnuplot on a script (which writes png_path), then removes scratch_dir. Throws with
-/// the exit status when gnuplot fails.
-void run_gnuplot(const std::string& script, const std::string& scratch_dir, const std::string& png_path);
 /// Draws ours (line + interval band) over the thesis's points with gnuplot. Throws on failure.
 void plot_reproduction(const Reproduction& rep, const std::string& png_path);
 

@@ -10,17 +10,18 @@ E=$configs/experiments
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 fail=0
-"$exe" compare --runs 20 --threads 2 --out-dir "$tmp/out" "$E/aux_sensor_step_isolation.yaml" \
+out="$tmp/out dir 'q'"  # a space and a single quote: gnuplot must get the names quoted
+"$exe" compare --runs 20 --threads 2 --out-dir "$out" "$E/aux_sensor_step_isolation.yaml" \
   "$E/parity_glr_step_isolation.yaml" "$E/parity_glr_aux_fault.yaml" 2> "$tmp/err" || { cat "$tmp/err"; exit 1; }
-csv=$tmp/out/compare.csv
+csv=$out/compare.csv
 [ "$(head -1 "$csv" | cut -d, -f1-5)" = "experiment,strategy,group,fault_type,fault_channel" ] || { echo "FAIL header: $(head -1 "$csv")"; fail=1; }
 # 8 + 5 + 4 swept values, one row each, plus the header
 [ "$(wc -l < "$csv")" -eq 18 ] || { echo "FAIL rows: $(wc -l < "$csv")"; fail=1; }
 grep -q '^parity_glr_aux_fault,parity_glr,parity_glr,step,5,helper,magnitude_deg_s,0.01,20,20,100.00,' "$csv" ||
   { echo "FAIL aux-fault row"; grep aux_fault "$csv"; fail=1; }
-grep -q '| parity_glr | parity_glr | step | 1 | 0.00028 | 100.0' "$tmp/out/compare.md" || { echo "FAIL markdown"; fail=1; }
+grep -q '| parity_glr | parity_glr | step | 1 | 0.00028 | 100.0' "$out/compare.md" || { echo "FAIL markdown"; fail=1; }
 for png in compare_step.png compare_step_helper.png compare_step_delay.png; do
-  [ "$(head -c 4 "$tmp/out/$png" | od -An -c | tr -d ' ')" = '211PNG' ] || { echo "FAIL no $png"; fail=1; }
+  [ "$(head -c 4 "$out/$png" | od -An -c | tr -d ' ')" = '211PNG' ] || { echo "FAIL no $png"; fail=1; }
 done
 # the same numbers as `run` (same seed and runs), and with one thread as with two
 "$exe" run --config "$E/parity_glr_step_isolation.yaml" --runs 20 --threads 1 --quiet --out "$tmp/run.csv"

@@ -16,15 +16,16 @@ check 0 "reproduce <table-id>" --help
 check 0 "Clopper-Pearson" help
 check 0 "A.43" list
 check 2 "no command given"
-check 2 "unknown command 'frobnicate'" frobnicate
+check 0 "--trajectory" help reproduce
+check 2 "not expected: frobnicate" frobnicate
 check 2 "unknown table '9.9'" reproduce 9.9
-check 2 "--runs expects a whole number" reproduce 4.1 --runs many
-check 2 "--runs expects a whole number" reproduce 4.1 --runs 0
-check 2 "unknown option '--colour'" reproduce 4.1 --colour
-check 2 "run needs --config FILE" run
-check 2 "--threads needs a value" reproduce 4.1 --threads
+check 2 "--runs: expects a whole number" reproduce 4.1 --runs many
+check 2 "--runs: expects a whole number" reproduce 4.1 --runs 0
+check 2 "not expected: --colour" reproduce 4.1 --colour
+check 2 "--config is required" run
+check 2 "--threads: 1 required N missing" reproduce 4.1 --threads
 check 0 "6 of 7 = 85.71 % [42.13, 99.64]" interval 6 7
 check 0 "0 of 20 = 0.00 % [0.00, 16.84]" interval 0 20
 check 2 "K expects a whole number between 0 and 3" interval 4 3
-check 2 "interval takes K and N" interval 4
+check 2 "N is required" interval 4
 exit $fail
