@@ -18,6 +18,7 @@ include(FdiWarnings)
 include(FdiSanitizers)
 include(FdiEmbed)
 include(GNUInstallDirs)
+set(FDI_PLUGIN_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/fdi/plugins)  # one place: plugins, the SDK package, the lookups
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
@@ -33,6 +34,8 @@ add_subdirectory(service)
 add_subdirectory(simulator)
 add_subdirectory(monitor)
 add_subdirectory(bench)
+include(FdiInstall)
+add_subdirectory(packaging)
 
 if(FDI_BUILD_TESTS)
   enable_testing()

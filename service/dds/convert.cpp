@@ -81,8 +81,8 @@ void fill_health(fdi::msg::Health& m, const std::string& group_id, config::Quant
   fdi::msg::FaultEstimate f;
   f.channel_id(static_cast<std::int16_t>(h.fault.channel));
   f.fault_class(static_cast<fdi::msg::FaultClass>(h.fault.kind));
-  f.onset_epoch(h.fault.onset_epoch);
-  f.onset_timestamp_ns(h.fault.onset_timestamp_ns);
+  f.onset_epoch(static_cast<std::uint64_t>(h.fault.onset_k < 0 ? 0 : h.fault.onset_k));
+  f.onset_timestamp_ns(h.fault_onset_timestamp_ns);
   f.magnitude(h.fault.magnitude);
   f.slope_per_s(h.fault.slope_per_s);
   m.fault(f);

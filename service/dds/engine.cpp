@@ -109,7 +109,7 @@ void Engine::log_changes(const Group& g, const GroupHealth& h, std::vector<LogLi
     if (h.fault.channel >= 0)
       add(logs, LogLevel::info,
           fmt::format("group {}: fault estimate: {} in channel_id {} from epoch {}, size {:.4g}, slope {:.4g} per s", id,
-                      to_string(h.fault.kind), h.fault.channel, h.fault.onset_epoch, h.fault.magnitude, h.fault.slope_per_s));
+                      to_string(h.fault.kind), h.fault.channel, h.fault.onset_k, h.fault.magnitude, h.fault.slope_per_s));
   }
   if (was.valid) {
     for (std::size_t c = 0; c < h.channels.size() && c < was.channels.size(); ++c) {

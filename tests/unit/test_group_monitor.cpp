@@ -370,8 +370,8 @@ TEST_CASE("health carries the strategy's fault estimate, onset time included", "
   CHECK(h.isolated_channel == 1);
   CHECK(h.fault.channel == 1);
   CHECK(h.fault.kind == FaultClass::step);
-  CHECK(h.fault.onset_epoch >= 799);
-  CHECK(h.fault.onset_epoch <= 801);
-  CHECK(std::abs(h.fault.onset_timestamp_ns - (t0 + 800 * 10 * ms)) <= 10 * ms);
+  CHECK(h.fault.onset_k >= 799);
+  CHECK(h.fault.onset_k <= 801);
+  CHECK(std::abs(h.fault_onset_timestamp_ns - (t0 + 800 * 10 * ms)) <= 10 * ms);
   CHECK(h.fault.magnitude == Approx(0.0075).epsilon(0.05));
 }

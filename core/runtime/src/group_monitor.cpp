@@ -118,16 +118,13 @@ int GroupMonitor::process(std::int64_t now_ns, std::vector<RecoveredEstimate>& o
       health_.detection_epoch = detection_epoch_;
     }
     // the estimate follows the fault while it is open, and stays as it was at the isolation
-    if ((o.detected || o.isolated_now >= 0) && o.isolation.fault_channel >= 0 &&
-        o.isolation.fault_class != FaultClass::none) {
-      GroupHealth::Fault& f = health_.fault;
-      f.channel = o.isolation.fault_channel;
-      f.kind = o.isolation.fault_class;
-      f.onset_epoch = o.isolation.fault_onset_k >= 0 ? static_cast<std::uint64_t>(o.isolation.fault_onset_k) : 0;
-      const double since_s = static_cast<double>(k - static_cast<long>(f.onset_epoch)) * group_.dt_s();
-      f.onset_timestamp_ns = scratch_.newest_timestamp_ns - static_cast<std::int64_t>(std::llround(since_s * 1e9));
-      f.magnitude = o.isolation.magnitude_deg_s;
-      f.slope_per_s = o.isolation.fault_slope_deg_s2;
+    if ((o.detected || o.isolated_now >= 0) && o.isolation.fault.channel >= 0 &&
+        o.isolation.fault.kind != FaultClass::none) {
+      FaultEstimate& f = health_.fault;
+      f = o.isolation.fault;
+      if (f.onset_k < 0) f.onset_k = 0;
+      const double since_s = static_cast<double>(k - f.onset_k) * group_.dt_s();
+      health_.fault_onset_timestamp_ns = scratch_.newest_timestamp_ns - static_cast<std::int64_t>(std::llround(since_s * 1e9));
     }
     if (o.isolated_now >= 0 && o.isolated_now < n_main_) {
       health_.isolation_delay_s = static_cast<double>(scratch_.epoch - detection_epoch_) * group_.dt_s();

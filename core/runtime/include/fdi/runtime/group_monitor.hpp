@@ -67,14 +67,10 @@ struct GroupHealth {
   bool helper_fault = false;
   /// The strategy's fault estimate (channel -1: none): the current fault's while detected,
   /// then the last one (as it was at its isolation) until the next detection.
-  struct Fault {
-    int channel = -1;
-    FaultClass kind = FaultClass::none;
-    std::uint64_t onset_epoch = 0;
-    std::int64_t onset_timestamp_ns = 0;  // sample time of the estimating epoch minus the epochs since
-    double magnitude = 0.0;     // unit of the group
-    double slope_per_s = 0.0;
-  } fault;
+  FaultEstimate fault;  // onset_k >= 0 once an estimate exists
+  /// Sample time [ns] of fault.onset_k: the estimating epoch's newest sample time minus the
+  /// epochs since the onset.
+  std::int64_t fault_onset_timestamp_ns = 0;
 };
 
 struct RecoveredEstimate {
