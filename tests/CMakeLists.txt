@@ -8,14 +8,14 @@ add_executable(fdi-unit-tests
   unit/test_geometry.cpp unit/test_sensor_model.cpp unit/test_faults.cpp unit/test_filters.cpp
   unit/test_detection.cpp unit/test_statistics.cpp unit/test_config.cpp unit/test_montecarlo.cpp
   unit/test_tables.cpp unit/test_plugins.cpp unit/test_epoch_aligner.cpp unit/test_group_monitor.cpp unit/test_parity.cpp unit/test_parity_glr.cpp)
-target_link_libraries(fdi-unit-tests PRIVATE fdi_test_main fdi::simulation fdi::config fdi_config_validate fdi::plugin_host fdi_montecarlo Catch2::Catch2)
+target_link_libraries(fdi-unit-tests PRIVATE fdi_test_main fdi::simulation fdi::config fdi_config_validate fdi::plugin_host fdi_montecarlo fdi::plugin_sdk Catch2::Catch2)
 target_compile_definitions(fdi-unit-tests PRIVATE
   FDI_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FDI_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   FDI_TEST_PLUGIN_DIR="${FDI_PLUGIN_OUTPUT_DIR}")
 # the tests load these plugins at run time
 add_dependencies(fdi-unit-tests fdi_strategy_aux_sensor fdi_strategy_knn_cluster fdi_strategy_five_principal
   fdi_strategy_fixture_ok fdi_strategy_fixture_bad_abi fdi_strategy_fixture_no_entry fdi_strategy_fixture_init_fails
-  fdi_strategy_fixture_evaluate_throws fdi_strategy_fixture_wrong_name fdi_strategy_parity_glr)
+  fdi_strategy_fixture_evaluate_throws fdi_strategy_fixture_wrong_name fdi_strategy_parity_glr fdi_strategy_fixture_abi_4_0)
 fdi_set_warnings(fdi-unit-tests)
 # Each TEST_CASE becomes one CTest test; the slow reproduction tests carry the [slow] tag.
 catch_discover_tests(fdi-unit-tests PROPERTIES TIMEOUT 900)
