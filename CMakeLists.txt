@@ -19,6 +19,14 @@ include(FdiSanitizers)
 include(FdiEmbed)
 include(GNUInstallDirs)
 set(FDI_PLUGIN_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/fdi/plugins)  # one place: plugins, the SDK package, the lookups
+# The build tree has the install tree's layout (bin/, lib/fdi/plugins/, share/fdi/configs ->
+# the source configs), so the executables find plugins and configs the same way in both,
+# relative to themselves, with no build or source path compiled in (cli/: fdi::paths).
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_BINDIR})
+file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_DATADIR}/fdi)
+if(NOT EXISTS ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_DATADIR}/fdi/configs)
+  file(CREATE_LINK ${PROJECT_SOURCE_DIR}/configs ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_DATADIR}/fdi/configs SYMBOLIC)
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)

@@ -19,7 +19,7 @@
 #include "fdi/runtime/pipeline.hpp"
 #include "fdi/plugin_host.hpp"
 #include "runner.hpp"
-#include "whole_number.hpp"
+#include "fdi/cli.hpp"
 
 using namespace fdi;
 
@@ -193,7 +193,7 @@ int main(int argc, char** argv) {
                "strategies' added cost per epoch: medians over REPS repetitions (see BENCHMARKS.md)\n",
                "fdi-bench");
   fdi::cli::conventions(app);
-  app.add_option("REPS", reps, "repetitions per measurement (default 7)")->transform(mc::whole_number(1, 1000));
+  app.add_option("REPS", reps, "repetitions per measurement (default 7)")->transform(cli::whole_number(1, 1000));
   if (int rc = fdi::cli::parse(app, argc, argv); rc >= 0) return rc;
   const long epochs = 2'000'000;
   std::printf("fdi-bench: medians over %d repetitions\n\n", reps);

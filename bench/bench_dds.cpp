@@ -198,7 +198,7 @@ int main(int argc, char** argv) {
     fd::add_domain_option(*sub, domain, "DDS domain id 0..232 (default 0)");
     sub->add_option("--channels", channels, "channels per epoch (default 5)")
         ->type_name("C")
-        ->check(fd::whole_number(1, 64, "a whole number of channels from 1 to 64"));
+        ->transform(fd::whole_number(1, 64, "a whole number of channels from 1 to 64"));
   }
   drive->add_option("--rate", rate, "epochs per second (default 1000)")->type_name("HZ")->check(fd::positive_number());
   drive->add_option("--duration", duration, "seconds of sending (default 10)")->type_name("S")->check(fd::positive_number());

@@ -64,4 +64,4 @@ clean_domain_shm
 printf '%s\n' "${times[@]}" | sort -n | awk -v n="$cycles" 'NF { t[++k] = $1 }
   END { m = k ? t[int(0.5 * (k - 1) + 1.5)] : "-"; p = k ? t[int(0.9 * (k - 1) + 1.5)] : "-"
         printf "restarts: %d; NOMINAL again: median %s ms, p90 %s ms, max %s ms\n", n, m, p, k ? t[k] : "-" }'
-echo "not NOMINAL within 15 s: $("$BUILD/simulator/montecarlo/fdi-montecarlo" interval "$lost" "$cycles")"
+echo "not NOMINAL within 15 s: $("$BUILD/bin/fdi-montecarlo" interval "$lost" "$cycles")"

@@ -24,8 +24,8 @@ service:
     - {id: bench, quantity: angular_rate, config: $root/configs/groups/five_principal.yaml}
 YAML
 start_target() {  # service | relay
-  if [ "$1" = service ]; then "$B/service/fdi-service" --config "$W/service.yaml" --domain "$DOMAIN" 2>"$W/service.log" &
-  else "$B/bench/fdi-bench-dds" relay --domain "$DOMAIN" --channels 5 &
+  if [ "$1" = service ]; then "$B/bin/fdi-service" --config "$W/service.yaml" --domain "$DOMAIN" 2>"$W/service.log" &
+  else "$B/bin/fdi-bench-dds" relay --domain "$DOMAIN" --channels 5 &
   fi
   pid=$!
   sleep 1
@@ -33,7 +33,7 @@ start_target() {  # service | relay
 stop_target() { kill -INT "$pid"; wait "$pid" || true; pid=""; }
 run() {  # TARGET RATE DURATION
   start_target "$1"
-  echo "$1 $("$B/bench/fdi-bench-dds" drive --domain "$DOMAIN" --rate "$2" --duration "$3" --channels 5)"
+  echo "$1 $("$B/bin/fdi-bench-dds" drive --domain "$DOMAIN" --rate "$2" --duration "$3" --channels 5)"
   stop_target
 }
 echo "# latency (20 s each), then sustained rate ($SUSTAIN s each); $(nproc) cores, $(date -u +%F)"

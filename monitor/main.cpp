@@ -284,7 +284,7 @@ int main(int argc, char** argv) {
   cli.add_option("--group", opt.group, "only this group")->type_name("ID");
   cli.add_option("--recovered-every", opt.recovered_every, "with --json, print every Nth recovered message of a group (default 1)")
       ->type_name("N")
-      ->check(fd::whole_number(1, 1000000000, "a whole number >= 1"));
+      ->transform(fd::whole_number(1, 1000000000, "a whole number >= 1"));
   if (int rc = fdi::cli::parse(cli, argc, argv); rc >= 0) return rc;
   try {
     fd::load_profiles();

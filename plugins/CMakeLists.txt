@@ -1,5 +1,5 @@
 # Isolation strategies, one shared library each, loaded at run time through the plugin SDK.
-set(FDI_PLUGIN_OUTPUT_DIR ${PROJECT_BINARY_DIR}/plugins CACHE INTERNAL "where plugins are built")
+set(FDI_PLUGIN_OUTPUT_DIR ${PROJECT_BINARY_DIR}/${FDI_PLUGIN_INSTALL_DIR} CACHE INTERNAL "where plugins are built (the install layout)")
 
 # The SDK: the C ABI header and the C++ settings helper (installed; see cmake/fdi-config.cmake.in).
 add_library(fdi_plugin_sdk INTERFACE)

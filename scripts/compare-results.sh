@@ -9,7 +9,7 @@ root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=${1:-$root/build/ci}
 shift || true
 E=$root/configs/experiments
-"$build/simulator/montecarlo/fdi-montecarlo" compare --out-dir "$root/docs/results/compare" "$@" \
+"$build/bin/fdi-montecarlo" compare --out-dir "$root/docs/results/compare" "$@" \
   "$E/aux_sensor_step_isolation.yaml" "$E/parity_glr_step_isolation.yaml" \
   "$E/knn_cluster_step_isolation.yaml" "$E/parity_glr_cluster_step_isolation.yaml" \
   "$E/five_principal_step_isolation.yaml" "$E/parity_glr_five_main_step_isolation.yaml" \

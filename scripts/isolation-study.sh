@@ -10,7 +10,7 @@ set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=${1:-$root/build/ci}
 out=${2:-$root/build/isolation-study}
-mc="$build/simulator/montecarlo/fdi-montecarlo"
+mc="$build/bin/fdi-montecarlo"
 [ -x "$mc" ] || { echo "isolation-study: no $mc; build first (bash scripts/run-tests.sh)" >&2; exit 2; }
 mkdir -p "$out"
 sensors="$root/configs/sensors"

@@ -9,7 +9,7 @@ set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=${1:-$root/build/ci}
 out=${2:-$root/docs/results}
-mc="$build/simulator/montecarlo/fdi-montecarlo"
+mc="$build/bin/fdi-montecarlo"
 [ -x "$mc" ] || { echo "knife-edge: no $mc; build first (bash scripts/run-tests.sh)" >&2; exit 2; }
 exp="$root/configs/experiments/five_principal_knife_edge.yaml"
 mkdir -p "$out"

@@ -31,16 +31,16 @@ stop() {  # stop PID: SIGINT, wait; the exit status goes to $status
 }
 
 echo "run-main: domain $domain; logs in build/demo/" >&2
-"$build/service/fdi-service" --domain "$domain" 2>"$out/service.log" &
+"$build/bin/fdi-service" --domain "$domain" 2>"$out/service.log" &
 svc=$!
 pids+=("$svc")
-"$build/monitor/fdi-monitor" --domain "$domain" --json >"$out/monitor.jsonl" 2>&1 &
+"$build/bin/fdi-monitor" --domain "$domain" --json >"$out/monitor.jsonl" 2>&1 &
 json=$!
 pids+=("$json")
-"$build/monitor/fdi-monitor" --domain "$domain" &
+"$build/bin/fdi-monitor" --domain "$domain" &
 mon=$!
 pids+=("$mon")
-"$build/simulator/fdi-sim" --domain "$domain" --wait-readers 1 --quiet 2>"$out/sim.log" || {
+"$build/bin/fdi-sim" --domain "$domain" --wait-readers 1 --quiet 2>"$out/sim.log" || {
   echo "run-main: the simulator failed:" >&2
   cat "$out/sim.log" >&2
   exit 1

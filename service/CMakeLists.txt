@@ -2,10 +2,7 @@
 add_library(fdi_plugin_host src/plugin_host.cpp)
 add_library(fdi::plugin_host ALIAS fdi_plugin_host)
 target_include_directories(fdi_plugin_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(fdi_plugin_host PUBLIC fdi::runtime PRIVATE fdi_plugin_sdk ${CMAKE_DL_LIBS})
-target_compile_definitions(fdi_plugin_host PRIVATE
-  FDI_BUILD_PLUGIN_DIR="${FDI_PLUGIN_OUTPUT_DIR}"
-  FDI_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/lib/fdi/plugins")
+target_link_libraries(fdi_plugin_host PUBLIC fdi::runtime PRIVATE fdi_plugin_sdk fdi::paths ${CMAKE_DL_LIBS})
 fdi_set_warnings(fdi_plugin_host)
 
 # The service's config schema (fdi/service_config.hpp), through the generic reader fdi::config.
@@ -15,10 +12,6 @@ target_include_directories(fdi_service_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 target_link_libraries(fdi_service_config PUBLIC fdi::config fdi::runtime)
 fdi_set_warnings(fdi_service_config)
 
-# What the service's side links: its schema and the plugin host (no experiment or scenario schema).
-add_library(fdi_shell INTERFACE)
-add_library(fdi::shell ALIAS fdi_shell)
-target_link_libraries(fdi_shell INTERFACE fdi::service_config fdi::plugin_host)
 
 # The DDS side. fdi_dds_wire: what every DDS tool shares (topics, QoS, the participant and its
 # entities, the IDL's names): only the IDL types and Fast DDS, so fdi-monitor links no FDI
@@ -30,16 +23,13 @@ target_link_libraries(fdi_dds_wire PUBLIC fdi::idl fdi::cli)
 fdi_set_warnings(fdi_dds_wire)
 
 add_library(fdi_dds dds/convert.cpp)
-target_link_libraries(fdi_dds PUBLIC fdi_dds_wire fdi::config fdi::runtime)
-target_compile_definitions(fdi_dds PUBLIC
-  FDI_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/configs"
-  FDI_INSTALL_CONFIG_DIR="${CMAKE_INSTALL_PREFIX}/share/fdi/configs")
+target_link_libraries(fdi_dds PUBLIC fdi_dds_wire fdi::config fdi::runtime fdi::paths)
 fdi_set_warnings(fdi_dds)
 
 find_package(spdlog REQUIRED)
 add_library(fdi_service_engine dds/engine.cpp)
 target_include_directories(fdi_service_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/dds)
-target_link_libraries(fdi_service_engine PUBLIC fdi::runtime fdi::shell PRIVATE spdlog::spdlog)
+target_link_libraries(fdi_service_engine PUBLIC fdi::runtime fdi::service_config fdi::plugin_host PRIVATE spdlog::spdlog)
 fdi_set_warnings(fdi_service_engine)
 
 find_package(PkgConfig REQUIRED)
@@ -54,10 +44,9 @@ target_link_libraries(fdi-service PRIVATE fdi_service_dds)
 fdi_set_warnings(fdi-service)
 # the service loads these at run time
 add_dependencies(fdi-service fdi_strategy_aux_sensor fdi_strategy_knn_cluster fdi_strategy_five_principal fdi_strategy_parity_glr)
-install(TARGETS fdi-service RUNTIME DESTINATION bin)
+install(TARGETS fdi-service RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # The systemd unit (Type=notify, watchdog), configured with the install paths.
-include(GNUInstallDirs)
 configure_file(${PROJECT_SOURCE_DIR}/packaging/systemd/fdi-service.service.in
   ${CMAKE_CURRENT_BINARY_DIR}/fdi-service.service @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/fdi-service.service DESTINATION lib/systemd/system)

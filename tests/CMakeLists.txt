@@ -98,3 +98,14 @@ list(APPEND fdi_dds_tests dds.late_joiner_gets_current_health dds.killed_simulat
 set_tests_properties(${fdi_dds_tests} PROPERTIES RESOURCE_LOCK fdi_dds TIMEOUT 240)
 # the tools these tests run
 add_custom_target(fdi_dds_tools ALL DEPENDS fdi-service fdi-sim fdi-monitor)
+
+# Install and package. Not in the sanitizer build: the example plugin links the installed static
+# toolkit, built there with the sanitizer runtime, which a plain third-party build lacks.
+if(NOT FDI_SANITIZE)
+  add_test(NAME install.tree_moved_and_example_plugin
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_tree.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 180)
+  add_test(NAME install.deb_installs_runs_purges
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/deb_package.sh ${PROJECT_SOURCE_DIR} 181 ${PROJECT_BINARY_DIR}/deb)
+  set_tests_properties(install.tree_moved_and_example_plugin install.deb_installs_runs_purges PROPERTIES
+    RESOURCE_LOCK fdi_dds TIMEOUT 1200)
+endif()

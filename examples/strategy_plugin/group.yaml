@@ -20,4 +20,4 @@ group:
   isolation:
     plugin: parity_vote
     kappa: 10
-    margin: 4
+    margin: 1.2            # the best GLR must beat the runner-up by 20 % (five signatures in a plane: 36 deg apart)

@@ -91,7 +91,7 @@ class ParityVote {
   Eigen::VectorXd stat_, size_;
   std::vector<double> m_;
   unsigned kappa_ = 10;
-  double margin_ = 4.0;
+  double margin_ = 1.2;
   int n_main_ = 0;
   int n_helper_ = 0;
 };

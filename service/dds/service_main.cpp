@@ -9,7 +9,7 @@
 #include <iostream>
 
 #include "dds_cli.hpp"
-#include "default_paths.hpp"
+#include "fdi/paths.hpp"
 #include "fdi/plugin_host.hpp"
 #include "service_app.hpp"
 
@@ -33,7 +33,7 @@ int main(int argc, char** argv) {
   fdi::cli::conventions(cli);
   std::string config_path, level_arg;
   int domain_arg = -1;
-  cli.add_option("--config", config_path, "service config (default: configs/service.yaml)")->type_name("FILE");
+  cli.add_option("--config", config_path, "service config (default: /etc/fdi/service.yaml when installed as a package,\nelse share/fdi/configs/service.yaml beside bin/)")->type_name("FILE");
   fdi::dds::add_domain_option(cli, domain_arg, "DDS domain id 0..232 (default: the config's domain_id, else 0)");
   cli.add_option("--log-level", level_arg, "trace, debug, info, warn, error, critical, off (default: the config's)")
       ->type_name("LEVEL");
@@ -44,13 +44,14 @@ int main(int argc, char** argv) {
   fdi::config::ServiceConfig cfg;
   int domain = 0;
   try {
-    if (config_path.empty()) config_path = fdi::paths::default_config("service.yaml");
+    if (config_path.empty()) config_path = fdi::paths::service_config();
     cfg = fdi::config::load_service(config_path);
     domain = domain_arg < 0 ? cfg.domain_id : domain_arg;
     const std::string level = level_arg.empty() ? cfg.log_level : level_arg;
     const auto lv = spdlog::level::from_str(level);
     if (lv == spdlog::level::off && level != "off") throw std::invalid_argument("--log-level: unknown level '" + level + "'");
     spdlog::set_level(lv);
+    spdlog::info("config: {}", config_path);
     fdi::dds::load_profiles();
   } catch (const fdi::config::ConfigError& e) {
     std::cerr << "fdi-service: " << e.what() << "\n";

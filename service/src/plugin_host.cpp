@@ -10,6 +10,7 @@
 #include <mutex>
 #include <sstream>
 
+#include "fdi/paths.hpp"
 #include "fdi/plugin_sdk.h"
 
 namespace fdi {
@@ -33,25 +34,7 @@ LoadedPlugin::~LoadedPlugin() {
 
 std::string plugin_file_name(const std::string& name) { return "fdi_strategy_" + name + ".so"; }
 
-std::vector<std::string> plugin_search_dirs() {
-  std::vector<std::string> dirs;
-  if (const char* env = std::getenv("FDI_PLUGIN_PATH")) {
-    std::stringstream ss(env);
-    std::string d;
-    while (std::getline(ss, d, ':'))
-      if (!d.empty()) dirs.push_back(d);
-  }
-#ifdef FDI_BUILD_PLUGIN_DIR
-  dirs.emplace_back(FDI_BUILD_PLUGIN_DIR);
-#endif
-#ifdef FDI_INSTALL_PLUGIN_DIR
-  dirs.emplace_back(FDI_INSTALL_PLUGIN_DIR);
-#endif
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) dirs.push_back((exe.parent_path() / ".." / "lib" / "fdi" / "plugins").lexically_normal().string());
-  return dirs;
-}
+std::vector<std::string> plugin_search_dirs() { return paths::plugin_dirs(); }
 
 std::shared_ptr<LoadedPlugin> load_plugin_file(const std::string& path, const std::string& expected_name) {
   const std::string who = "plugin '" + (expected_name.empty() ? path : expected_name) + "' (" + path + ")";

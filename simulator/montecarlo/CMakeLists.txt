@@ -21,10 +21,9 @@ target_link_libraries(fdi_config_validate PUBLIC fdi_experiment_config fdi_scena
 fdi_set_warnings(fdi_config_validate)
 
 add_executable(fdi-montecarlo main.cpp commands.cpp)
-target_link_libraries(fdi-montecarlo PRIVATE fdi_montecarlo fdi_config_validate fdi::cli)
-target_compile_definitions(fdi-montecarlo PRIVATE FDI_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/configs")
+target_link_libraries(fdi-montecarlo PRIVATE fdi_montecarlo fdi_config_validate fdi::cli fdi::paths)
 fdi_set_warnings(fdi-montecarlo)
-install(TARGETS fdi-montecarlo RUNTIME DESTINATION bin)
-install(DIRECTORY ${PROJECT_SOURCE_DIR}/configs/ DESTINATION share/fdi/configs)
+install(TARGETS fdi-montecarlo RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/configs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/fdi/configs)
 # the strategies it loads at run time are built with it
 add_dependencies(fdi-montecarlo fdi_strategy_aux_sensor fdi_strategy_knn_cluster fdi_strategy_five_principal fdi_strategy_parity_glr)

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "compare.hpp"
+#include "fdi/paths.hpp"
 #include "experiment_config.hpp"
 #include "validate_config.hpp"
 #include "fdi/simulation/statistics.hpp"
@@ -27,24 +28,18 @@ namespace fs = std::filesystem;
 constexpr int kExitOk = 0;
 constexpr int kExitFailure = 1;  // run-time failure, or --check found a mismatch
 
-std::string exe_dir() {
-  std::error_code ec;
-  const fs::path p = fs::read_symlink("/proc/self/exe", ec);
-  return ec ? std::string(".") : p.parent_path().string();
-}
-
 std::string find_configs_dir(const Options& o) {
   std::vector<std::string> candidates;
   if (!o.configs.empty()) candidates.push_back(o.configs);
-  if (const char* env = std::getenv("FDI_CONFIG_DIR")) candidates.emplace_back(env);
-  candidates.push_back(exe_dir() + "/../share/fdi/configs");
-  candidates.emplace_back(FDI_SOURCE_CONFIG_DIR);
+  for (const auto& d : fdi::paths::config_dirs()) candidates.push_back(d);  // $FDI_CONFIG_DIR, then beside the executable
+  std::string looked;
   for (const auto& c : candidates) {
     std::error_code ec;
     if (fs::is_directory(fs::path(c) / "groups", ec)) return c;
+    looked += (looked.empty() ? "" : ", ") + c;
   }
-  throw UsageError("cannot find the configs directory (looked in --configs, $FDI_CONFIG_DIR, the install prefix and " +
-                   std::string(FDI_SOURCE_CONFIG_DIR) + ")");
+  throw UsageError("cannot find the configs directory (looked in " + (looked.empty() ? std::string("nothing") : looked) +
+                   "; give --configs DIR or set FDI_CONFIG_DIR)");
 }
 
 void write_output(const std::string& path, const std::string& text) {

@@ -13,7 +13,7 @@
 #include "fdi/config/reader.hpp"
 #include "fdi/model/error.hpp"
 #include "fdi/plugin_host.hpp"
-#include "whole_number.hpp"
+#include "fdi/cli.hpp"
 
 using namespace fdi;
 
@@ -76,12 +76,12 @@ outside the Monte Carlo runs (bench/restart_cycles.sh).
 /// The options every Monte Carlo command takes: runs, seed, threads, CSV file, quiet.
 void add_run_options(CLI::App& sub, mc::Options& o) {
   sub.add_option("--runs", o.runs, "Monte Carlo runs per row (default 300, as in the thesis;\nrun and compare: the file's)")
-      ->type_name("N")->transform(mc::whole_number(1, 10000000));
+      ->type_name("N")->transform(cli::whole_number(1, 10000000));
   sub.add_option("--seed", o.seed, "master seed (default 1; run and compare: the file's). Run r of\n"
                                    "every row uses a stream derived from (S, r) only: same seed,\n"
                                    "same numbers, whatever the thread count")
-      ->type_name("S")->transform(mc::whole_number(0, kMaxLong));
-  sub.add_option("--threads", o.threads, "worker threads (default: all cores)")->type_name("N")->transform(mc::whole_number(1, 1024));
+      ->type_name("S")->transform(cli::whole_number(0, kMaxLong));
+  sub.add_option("--threads", o.threads, "worker threads (default: all cores)")->type_name("N")->transform(cli::whole_number(1, 1024));
   sub.add_option("--out", o.out, "write the CSV here instead of stdout")->type_name("FILE");
   sub.add_flag("--quiet", o.quiet, "no comparison table or summary on stderr");
 }
@@ -124,8 +124,8 @@ int main(int argc, char** argv) {
       ->type_name("DIR");
   reproduce->add_flag("--check", o.check, "exit 1 if any row disagrees with the thesis and no known\nthesis anomaly explains it");
   reproduce->add_option("--configs", o.configs, "where configs/groups/*.yaml live (default: $FDI_CONFIG_DIR,\n"
-                                                "then the install prefix's share/fdi/configs, then the\n"
-                                                "source tree)")
+                                                "then share/fdi/configs beside this executable's bin/:\n"
+                                                "the install prefix's, or the build tree's)")
       ->type_name("DIR");
   reproduce->add_option("--group", o.group, "use this group file instead of the table's default")->type_name("FILE");
   reproduce->add_option("--trajectory", o.trajectory, "true rate for the fault tables: zero (the default, which\n"
@@ -153,8 +153,8 @@ int main(int argc, char** argv) {
   reliability->add_flag("--quiet", o.quiet, "no summary on stderr");
 
   CLI::App* interval = app.add_subcommand("interval", kInterval);
-  interval->add_option("K", k, "successes")->required()->transform(mc::whole_number(0, kMaxLong));
-  interval->add_option("N", n, "trials")->required()->transform(mc::whole_number(1, kMaxLong));
+  interval->add_option("K", k, "successes")->required()->transform(cli::whole_number(0, kMaxLong));
+  interval->add_option("N", n, "trials")->required()->transform(cli::whole_number(1, kMaxLong));
 
   if (int rc = fdi::cli::parse(app, static_cast<int>(args.size()), args.data()); rc >= 0) return rc;
   for (const CLI::App* sub : {reproduce, run, compare}) {

@@ -15,7 +15,7 @@
 
 #include "convert.hpp"
 #include "dds_cli.hpp"
-#include "default_paths.hpp"
+#include "fdi/paths.hpp"
 #include "domain.hpp"
 #include "fdi/simulation/faults.hpp"
 #include "fdi/simulation/montecarlo.hpp"
@@ -283,17 +283,17 @@ int main(int argc, char** argv) {
       ->check(fd::positive_number());
   cli.add_option("--wait-readers", opt.wait_readers, "start once N sample readers matched (at most 10 s) instead of start_delay_s")
       ->type_name("N")
-      ->check(fd::whole_number(1, 1000, "a whole number of readers >= 1"));
+      ->transform(fd::whole_number(1, 1000, "a whole number of readers >= 1"));
   cli.add_option("--deadline-ms", opt.deadline_ms, "offered DDS deadline (default 100; must be <= the service's deadline_ms)")
       ->type_name("MS")
-      ->check(fd::whole_number(1, 3600000, "a whole number of ms >= 1"));
+      ->transform(fd::whole_number(1, 3600000, "a whole number of ms >= 1"));
   cli.add_flag("--quiet", opt.quiet, "no progress lines");
   if (int rc = fdi::cli::parse(cli, argc, argv); rc >= 0) return rc;
   spdlog::set_default_logger(spdlog::stderr_color_mt("fdi-sim"));  // logs on stderr, like any daemon
   spdlog::set_pattern("[%Y-%m-%d %H:%M:%S.%e] [fdi-sim] [%^%l%$] %v");
   fdi::config::ScenarioConfig sc;
   try {
-    if (opt.scenario.empty()) opt.scenario = fdi::paths::default_config("scenarios/step_fault_demo.yaml");
+    if (opt.scenario.empty()) opt.scenario = fdi::paths::find_config("scenarios/step_fault_demo.yaml");
     sc = fdi::config::load_scenario(opt.scenario);
     fd::load_profiles();
   } catch (const fdi::config::ConfigError& e) {

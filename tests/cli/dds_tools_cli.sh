@@ -6,7 +6,7 @@
 set -euo pipefail
 B=$1
 C=$(cd "$2" && pwd)
-SERVICE=$B/service/fdi-service SIM=$B/simulator/fdi-sim MONITOR=$B/monitor/fdi-monitor BENCH=$B/bench/fdi-bench-dds
+SERVICE=$B/bin/fdi-service SIM=$B/bin/fdi-sim MONITOR=$B/bin/fdi-monitor BENCH=$B/bin/fdi-bench-dds
 W=$(mktemp -d)
 trap 'rm -rf "$W"' EXIT
 fail() { echo "FAIL: $*"; exit 1; }

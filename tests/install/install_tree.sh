@@ -46,7 +46,7 @@ GROUP="$WORK/parity_vote_group.yaml"
 cp "$SRC/examples/strategy_plugin/group.yaml" "$GROUP"
 "$P2/bin/fdi-montecarlo" validate "$GROUP" >"$WORK/validate_ex.out" 2>&1 || fail "the example's group does not validate: $(cat "$WORK/validate_ex.out")"
 # its own setting errors point at the line, through the SDK's key + message
-sed 's/margin: 4/margin: 0.5/' "$GROUP" >"$WORK/bad_group.yaml"
+sed 's/margin: 1.2 /margin: 0.5 /' "$GROUP" >"$WORK/bad_group.yaml"
 set +e; "$P2/bin/fdi-montecarlo" validate "$WORK/bad_group.yaml" >"$WORK/validate_bad.out" 2>&1; rc=$?; set -e
 [ "$rc" = 2 ] || fail "a bad setting of the example gave exit $rc"
 grep -q "bad_group.yaml:[0-9]*: key 'group.isolation.margin'" "$WORK/validate_bad.out" || fail "the example's error does not point at margin: $(cat "$WORK/validate_bad.out")"

@@ -15,9 +15,9 @@ if [ -n "${ASAN_OPTIONS:-}" ]; then
   export ASAN_OPTIONS="$ASAN_OPTIONS:new_delete_type_mismatch=0"
   export LSAN_OPTIONS="${LSAN_OPTIONS:+$LSAN_OPTIONS:}suppressions=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)/lsan_fastdds.supp"
 fi
-SERVICE="$BUILD/service/fdi-service"
-SIM="$BUILD/simulator/fdi-sim"
-MONITOR="$BUILD/monitor/fdi-monitor"
+SERVICE="$BUILD/bin/fdi-service"
+SIM="$BUILD/bin/fdi-sim"
+MONITOR="$BUILD/bin/fdi-monitor"
 WORK=$(mktemp -d "${TMPDIR:-/tmp}/fdi-it.XXXXXX")
 declare -A PIDS=()
 # Segments of processes killed earlier (SIGKILL, by this suite's restart test or by anyone)

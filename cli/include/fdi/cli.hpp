@@ -5,6 +5,9 @@
 // exits 2, like a configuration error.
 #include <CLI/CLI.hpp>
 
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
 #include <iostream>
 #include <string>
 
@@ -37,6 +40,41 @@ inline int parse(CLI::App& app, int argc, char** argv) {
 inline void conventions(CLI::App& app) {
   app.set_help_flag("-h,--help", "print this help and exit");
   app.footer("Exit status: 0 ok, 1 runtime failure, 2 bad arguments or configuration.");
+}
+
+/// A whole number in [lo, hi], for Option::transform (not check, which would discard the edit):
+/// only decimal digits pass (CLI11 alone reads "010" as octal and "0x10" as hex), leading zeros
+/// dropped. The error: "expected <what>, got '<text>'", or without `what` "expects a whole
+/// number between lo and hi, got '<text>'".
+inline CLI::Validator whole_number(long lo, long hi, const std::string& what = "") {
+  return CLI::Validator(
+      [lo, hi, what](std::string& v) -> std::string {
+        const std::string bad = what.empty() ? "expects a whole number between " + std::to_string(lo) + " and " +
+                                                   std::to_string(hi) + ", got '" + v + "'"
+                                             : "expected " + what + ", got '" + v + "'";
+        const bool negative = !v.empty() && v[0] == '-';
+        const std::size_t first = negative ? 1 : 0;
+        if (v.size() == first || v.find_first_not_of("0123456789", first) != std::string::npos) return bad;
+        errno = 0;
+        const long long x = std::strtoll(v.c_str(), nullptr, 10);
+        if (errno != 0 || x < lo || x > hi) return bad;
+        v = std::to_string(x);  // what CLI11 converts next, in base 0: no leading zero left
+        return "";
+      },
+      "");  // no description: the help's type name and text say it
+}
+
+/// A finite number > 0, or "expected <what>, got '<text>'".
+inline CLI::Validator positive_number(const std::string& what = "a positive number") {
+  return CLI::Validator(
+      [what](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double x = std::strtod(text.c_str(), &end);
+        if (text.empty() || end == text.c_str() || *end != '\0' || !(x > 0) || !std::isfinite(x))
+          return "expected " + what + ", got '" + text + "'";
+        return "";
+      },
+      "");
 }
 
 }  // namespace fdi::cli

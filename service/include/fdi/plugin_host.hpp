@@ -47,8 +47,8 @@ class LoadedPlugin {
   std::string name_;
 };
 
-/// Directories searched, in order: $FDI_PLUGIN_PATH (colon-separated), the build tree, the
-/// install prefix (lib/fdi/plugins), and the directory of the running executable's ../lib/fdi/plugins.
+/// Directories searched, in order: fdi::paths::plugin_dirs() ($FDI_PLUGIN_PATH, then lib/fdi/plugins
+/// beside the running executable's prefix).
 std::vector<std::string> plugin_search_dirs();
 /// The file a plugin called `name` lives in: fdi_strategy_<name>.so.
 std::string plugin_file_name(const std::string& name);
