@@ -33,25 +33,27 @@ fs::path executable_dir() {
   return ec ? fs::path() : exe.parent_path();
 }
 
-std::vector<std::string> plugin_dirs() {
+namespace {
+/// $env entries, then <exe>/relative, then (developer builds only) dev_dir.
+std::vector<std::string> search_dirs(const char* env, const char* relative, const char* dev_dir) {
   std::vector<std::string> dirs;
-  split_env("FDI_PLUGIN_PATH", dirs);
-  if (auto d = from_exe(FDI_REL_BIN_TO_PLUGINS); !d.empty()) dirs.push_back(d);
-#ifdef FDI_DEV_PLUGIN_DIR
-  dirs.emplace_back(FDI_DEV_PLUGIN_DIR);
-#endif
+  split_env(env, dirs);
+  if (auto d = from_exe(relative); !d.empty()) dirs.push_back(d);
+  if (dev_dir) dirs.emplace_back(dev_dir);
   return dirs;
 }
+}  // namespace
 
-std::vector<std::string> config_dirs() {
-  std::vector<std::string> dirs;
-  split_env("FDI_CONFIG_DIR", dirs);
-  if (auto d = from_exe(FDI_REL_BIN_TO_CONFIGS); !d.empty()) dirs.push_back(d);
-#ifdef FDI_DEV_CONFIG_DIR
-  dirs.emplace_back(FDI_DEV_CONFIG_DIR);
+#ifndef FDI_DEV_PLUGIN_DIR
+#define FDI_DEV_PLUGIN_DIR nullptr
 #endif
-  return dirs;
-}
+#ifndef FDI_DEV_CONFIG_DIR
+#define FDI_DEV_CONFIG_DIR nullptr
+#endif
+
+std::vector<std::string> plugin_dirs() { return search_dirs("FDI_PLUGIN_PATH", FDI_REL_BIN_TO_PLUGINS, FDI_DEV_PLUGIN_DIR); }
+
+std::vector<std::string> config_dirs() { return search_dirs("FDI_CONFIG_DIR", FDI_REL_BIN_TO_CONFIGS, FDI_DEV_CONFIG_DIR); }
 
 std::string find_config(const std::string& relative) {
   const auto dirs = config_dirs();
