@@ -12,8 +12,8 @@ target_link_libraries(fdi_cli INTERFACE CLI11::CLI11)
 option(FDI_DEV_PATHS "Also search the build tree's plugins and the source tree's configs (developers only; never for a package)" OFF)
 file(RELATIVE_PATH FDI_REL_BIN_TO_PLUGINS ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_PREFIX}/${FDI_PLUGIN_INSTALL_DIR})
 file(RELATIVE_PATH FDI_REL_BIN_TO_CONFIGS ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_DATADIR}/fdi/configs)
-if(IS_ABSOLUTE ${CMAKE_INSTALL_SYSCONFDIR})
-  set(FDI_SYSCONF_DIR ${CMAKE_INSTALL_SYSCONFDIR})   # /etc for a /usr install
+if(CMAKE_INSTALL_FULL_SYSCONFDIR STREQUAL "/etc")
+  set(FDI_SYSCONF_DIR /etc)   # a /usr install (the .deb): the system's /etc, not one beside bin/
 else()
   file(RELATIVE_PATH FDI_SYSCONF_DIR ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_SYSCONFDIR})
 endif()

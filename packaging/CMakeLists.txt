@@ -9,7 +9,14 @@ file(RELATIVE_PATH fdi_etc_to_configs ${CMAKE_INSTALL_FULL_SYSCONFDIR}/fdi ${CMA
 string(REGEX REPLACE "config: groups/" "config: ${fdi_etc_to_configs}/groups/" fdi_service_yaml "${fdi_service_yaml}")
 string(REPLACE "# The FDI service's default config" "# The installed FDI service's config (from configs/service.yaml; edit freely)" fdi_service_yaml "${fdi_service_yaml}")
 file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/etc/service.yaml CONTENT "${fdi_service_yaml}")
-install(FILES ${CMAKE_CURRENT_BINARY_DIR}/etc/service.yaml DESTINATION ${CMAKE_INSTALL_SYSCONFDIR}/fdi)
+# GNUInstallDirs makes only the FULL variable /etc for a /usr prefix: install there then, and
+# relative to the prefix otherwise (so that cmake --install --prefix P stays inside P).
+if(CMAKE_INSTALL_FULL_SYSCONFDIR STREQUAL "/etc")
+  set(fdi_etc_destination /etc/fdi)
+else()
+  set(fdi_etc_destination ${CMAKE_INSTALL_SYSCONFDIR}/fdi)
+endif()
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/etc/service.yaml DESTINATION ${fdi_etc_destination})
 
 # cpack -G DEB in a build configured with -DCMAKE_INSTALL_PREFIX=/usr (scripts/make-deb.sh).
 set(CPACK_PACKAGE_NAME fdi)

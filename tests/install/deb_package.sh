@@ -20,7 +20,12 @@ DEB=$(ls "$DEBBUILD"/fdi_*.deb | head -n 1)
 [ -f "$DEB" ] || fail "no .deb in $DEBBUILD"
 dpkg-deb -I "$DEB" >"$WORK/deb-info.out"
 grep -q 'Depends:.*libfastrtps' "$WORK/deb-info.out" || fail "the package does not depend on Fast DDS: $(cat "$WORK/deb-info.out")"
-dpkg-deb -c "$DEB" | grep -q './etc/fdi/service.yaml' || fail "no /etc/fdi/service.yaml in the package"
+dpkg-deb -c "$DEB" >"$WORK/deb-contents.out"
+grep -q ' \./etc/fdi/service\.yaml$' "$WORK/deb-contents.out" || fail "no /etc/fdi/service.yaml in the package"
+LIBDIR=$(dpkg-architecture -qDEB_HOST_MULTIARCH 2>/dev/null || true)
+LIBDIR=/usr/lib${LIBDIR:+/$LIBDIR}   # GNUInstallDirs' multiarch libdir for a /usr install
+grep -q " \.$LIBDIR/fdi/plugins/fdi_strategy_aux_sensor\.so\$" "$WORK/deb-contents.out" || fail "no plugins in $LIBDIR/fdi/plugins"
+grep -q 'fixture' "$WORK/deb-contents.out" && fail "test fixtures in the package"
 dpkg -i "$DEB" >"$WORK/dpkg-i.out" 2>&1 || fail "dpkg -i failed: $(tail -10 "$WORK/dpkg-i.out")"
 getent passwd fdi >/dev/null || fail "no user fdi after install"
 grep -qx '/etc/fdi/service.yaml' /var/lib/dpkg/info/fdi.conffiles || fail "/etc/fdi/service.yaml is not a conffile"
@@ -51,7 +56,7 @@ iso=$(grep -m1 '"type":"health","group":"gyro","state":"ISOLATED"' "$WORK/monito
 trap - EXIT
 dpkg --purge fdi >"$WORK/purge.out" 2>&1 || fail "dpkg --purge failed: $(cat "$WORK/purge.out")"
 dpkg-query -W fdi >/dev/null 2>&1 && dpkg-query -W -f='${Status}' fdi | grep -q installed && fail "still installed after purge"
-for f in /usr/bin/fdi-service /usr/lib/fdi /etc/fdi "$UNIT" /usr/include/fdi /usr/lib/cmake/fdi /usr/share/fdi; do
+for f in /usr/bin/fdi-service "$LIBDIR/fdi" /etc/fdi "$UNIT" /usr/include/fdi "$LIBDIR/cmake/fdi" /usr/share/fdi /var/lib/fdi; do
   [ -e "$f" ] && fail "$f left after purge"
 done
 getent passwd fdi >/dev/null && fail "user fdi left after purge"
