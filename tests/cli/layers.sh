@@ -42,6 +42,9 @@ forbid config -- 'fastdds/|fastrtps/|fastcdr/' "config/ includes no Fast DDS"
 forbid config -- 'fdi/plugin_host|dlfcn\.h>' "config/ includes no plugin host and no <dlfcn.h>"
 forbid config/include cli core service simulator monitor bench plugins -- 'yaml-cpp/' \
   "yaml-cpp only inside config/src"
+forbid plugins examples -- 'fdi/(simulation|config|plugin_host|service_config|paths|cli)' \
+  "plugins use only what the installed SDK offers (fdi/plugin_*, fdi/runtime, fdi/model)"
+forbid monitor -- 'fdi/(runtime|simulation|config|plugin_host)' "fdi-monitor includes nothing of the pipeline"
 forbid service -- '(experiment|scenario|validate)_config\.hpp' "service/ includes no other program's schema"
 forbid simulator/sim -- '(experiment|validate)_config\.hpp|fdi/service_config' "simulator/sim includes no other program's schema"
 
