@@ -51,7 +51,6 @@ int main(int argc, char** argv) {
     const auto lv = spdlog::level::from_str(level);
     if (lv == spdlog::level::off && level != "off") throw std::invalid_argument("--log-level: unknown level '" + level + "'");
     spdlog::set_level(lv);
-    spdlog::info("config: {}", config_path);
     fdi::dds::load_profiles();
   } catch (const fdi::config::ConfigError& e) {
     std::cerr << "fdi-service: " << e.what() << "\n";
@@ -64,6 +63,7 @@ int main(int argc, char** argv) {
   std::signal(SIGTERM, on_signal);
   try {
     fdi::service::ServiceApp app(cfg, domain);
+    spdlog::info("config: {}", config_path);  // after set-up: a set-up error stays one line
     g_app.store(&app);
     if (g_stop.load()) app.stop();
     app.run();
