@@ -18,6 +18,11 @@ else()
 endif()
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/etc/service.yaml DESTINATION ${fdi_etc_destination})
 
+# The user documentation the unit's Documentation= points at.
+install(FILES ${PROJECT_SOURCE_DIR}/README.md ${PROJECT_SOURCE_DIR}/docs/service.md ${PROJECT_SOURCE_DIR}/docs/wire-contract.md
+  ${PROJECT_SOURCE_DIR}/docs/sdk.md ${PROJECT_SOURCE_DIR}/docs/parity.md ${PROJECT_SOURCE_DIR}/docs/isolation.md
+  ${PROJECT_SOURCE_DIR}/docs/reproduction.md DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/fdi)
+
 # cpack -G DEB in a build configured with -DCMAKE_INSTALL_PREFIX=/usr (scripts/make-deb.sh).
 set(CPACK_PACKAGE_NAME fdi)
 set(CPACK_PACKAGE_VENDOR "fdi_redundant_inertial")

@@ -14,7 +14,7 @@ cmake --install "$BUILD" --prefix "$P1" >"$WORK/install.out" 2>&1 || fail "cmake
 for f in bin/fdi-service bin/fdi-sim bin/fdi-monitor bin/fdi-montecarlo bin/fdi-geometry include/fdi/plugin_sdk.h \
          include/fdi/plugin_params.hpp include/fdi/runtime/parity.hpp lib/cmake/fdi/fdi-config.cmake \
          lib/cmake/fdi/FdiStrategyPlugin.cmake lib/fdi/plugins/fdi_strategy_parity_glr.so share/fdi/configs/service.yaml \
-         share/fdi/idl/fdi.idl etc/fdi/service.yaml lib/systemd/system/fdi-service.service; do
+         share/fdi/idl/fdi.idl share/doc/fdi/service.md share/doc/fdi/sdk.md etc/fdi/service.yaml lib/systemd/system/fdi-service.service; do
   [ -e "$P1/$f" ] || fail "not installed: $f"
 done
 ls "$P1"/lib/fdi/plugins | grep -q fixture && fail "test fixtures were installed"
