@@ -22,7 +22,8 @@ catch_discover_tests(fdi-unit-tests PROPERTIES TIMEOUT 900)
 
 # The service's pieces alone: engine (no DDS), ingest (its queue and rules; one case over DDS
 # in this process, domain 170), the wire's names.
-add_executable(fdi-service-tests unit/test_service_engine.cpp unit/test_service_ingest.cpp unit/test_service_wire.cpp)
+add_executable(fdi-service-tests unit/test_service_engine.cpp unit/test_service_ingest.cpp unit/test_service_wire.cpp
+  unit/sanitizer_fastdds.cpp)
 target_link_libraries(fdi-service-tests PRIVATE fdi_test_main fdi_service_dds Catch2::Catch2)
 target_compile_definitions(fdi-service-tests PRIVATE FDI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 fdi_set_warnings(fdi-service-tests)
