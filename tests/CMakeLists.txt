@@ -15,7 +15,8 @@ target_compile_definitions(fdi-unit-tests PRIVATE
 # the tests load these plugins at run time
 add_dependencies(fdi-unit-tests fdi_strategy_aux_sensor fdi_strategy_knn_cluster fdi_strategy_five_principal
   fdi_strategy_fixture_ok fdi_strategy_fixture_bad_abi fdi_strategy_fixture_no_entry fdi_strategy_fixture_init_fails
-  fdi_strategy_fixture_evaluate_throws fdi_strategy_fixture_wrong_name fdi_strategy_parity_glr fdi_strategy_fixture_abi_4_0)
+  fdi_strategy_fixture_evaluate_throws fdi_strategy_fixture_wrong_name fdi_strategy_parity_glr fdi_strategy_fixture_abi_4_0
+  fdi_strategy_fixture_short_descriptor)
 fdi_set_warnings(fdi-unit-tests)
 # Each TEST_CASE becomes one CTest test; the slow reproduction tests carry the [slow] tag.
 catch_discover_tests(fdi-unit-tests PROPERTIES TIMEOUT 900)

@@ -190,6 +190,10 @@ TEST_CASE("a plugin built against an older minor of the ABI keeps loading and wo
 TEST_CASE("a descriptor shorter than the ABI's first layout is refused", "[plugins]") {
   CHECK(FDI_DESCRIPTOR_MIN_SIZE == sizeof(fdi_plugin_descriptor));  // 4.x has not grown it yet
   CHECK(FDI_DESCRIPTOR_MIN_SIZE > offsetof(fdi_plugin_descriptor, evaluate));
+  // the right major, a descriptor that ends before evaluate: refused, not read past its end
+  const auto msg = plugin_error([] { load_plugin_file(fixture("fixture_short_descriptor")); });
+  CHECK_THAT(msg, Contains("fixture_short_descriptor.so") && Contains("ABI mismatch: descriptor of") &&
+                      Contains("needs at least " + std::to_string(FDI_DESCRIPTOR_MIN_SIZE)));
 }
 
 TEST_CASE("plugins are found through FDI_PLUGIN_PATH and stay loaded while instances live", "[plugins]") {
