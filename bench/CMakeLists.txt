@@ -1,6 +1,5 @@
 add_executable(fdi-bench bench_core.cpp)
-target_link_libraries(fdi-bench PRIVATE fdi::simulation fdi::config fdi::plugin_host fdi_montecarlo fdi::cli)
-target_compile_definitions(fdi-bench PRIVATE FDI_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/configs")
+target_link_libraries(fdi-bench PRIVATE fdi::simulation fdi::config fdi::plugin_host fdi_montecarlo fdi::cli fdi::paths)
 add_dependencies(fdi-bench fdi_strategy_aux_sensor fdi_strategy_knn_cluster fdi_strategy_five_principal fdi_strategy_parity_glr)
 fdi_set_warnings(fdi-bench)
 

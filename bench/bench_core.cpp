@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "fdi/cli.hpp"
+#include "fdi/paths.hpp"
 #include "fdi/runtime/detection.hpp"
 #include "fdi/runtime/filters.hpp"
 #include "fdi/model/geometry.hpp"
@@ -20,6 +21,7 @@
 #include "fdi/plugin_host.hpp"
 #include "runner.hpp"
 #include "fdi/cli.hpp"
+#include "fdi/paths.hpp"
 
 using namespace fdi;
 
@@ -234,7 +236,7 @@ int main(int argc, char** argv) {
 
   std::printf("\n%-44s %14s %14s %8s\n", "per-epoch cost with isolation active", "pipeline", "no strategy", "added");
   for (const char* name : {"aux_sensor", "five_principal", "knn_cluster"}) {
-    const GroupModel g = config::load_group(std::string(FDI_SOURCE_CONFIG_DIR) + "/groups/" + name + ".yaml");
+    const GroupModel g = config::load_group(paths::find_config(std::string("groups/") + name + ".yaml"));
     std::vector<double> with, without;
     for (int r = 0; r < reps; ++r) {
       with.push_back(ns_per_epoch_pipeline(g, true, 300000));
@@ -249,7 +251,7 @@ int main(int argc, char** argv) {
   // commit: the GLR and the fault estimate run every epoch; 'fault' = share of epochs detected)
   std::printf("%-44s %14s %14s %8s %6s\n", "", "", "", "", "fault");
   for (const char* name : {"parity_glr", "parity_glr_cluster"}) {
-    const GroupModel g = config::load_group(std::string(FDI_SOURCE_CONFIG_DIR) + "/groups/" + name + ".yaml");
+    const GroupModel g = config::load_group(paths::find_config(std::string("groups/") + name + ".yaml"));
     const double small = g.helper_count > 1 ? 2e-3 : 3e-5;
     for (const double mag : {0.0, small}) {
       std::vector<double> with, without;
