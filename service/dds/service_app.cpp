@@ -35,24 +35,23 @@ spdlog::level::level_enum level_of(LogLevel l) {
 }  // namespace
 
 ServiceApp::ServiceApp(const config::ServiceConfig& cfg, int domain)
-    : cfg_(cfg),
-      engine_(cfg_),
-      domain_(domain, cfg_.name),
+    : engine_(cfg),
+      domain_(domain, engine_.config().name),
       publisher_(domain_, engine_.config()),
-      ingest_(domain_, ids_of(cfg_), sample_qos(cfg_)) {
+      ingest_(domain_, ids_of(engine_.config()), sample_qos(engine_.config())) {
   // Test hook (tests/integration/systemd_notify.sh): the worker loop stalls after this many
   // ms, as a hung worker would, so that the watchdog's silence can be checked. Not for use.
   if (const char* h = std::getenv("FDI_TEST_HANG_WORKER_AFTER_MS"); h && *h)
     hang_after_ns_ = std::strtoll(h, nullptr, 10) * 1'000'000;
   spdlog::info("fdi-service '{}' on domain {} (participant id {} requested): {} group(s), deadline {} ms, heartbeat {} ms",
-               cfg_.name, domain, domain_.requested_participant_id(), cfg_.groups.size(), cfg_.deadline_ms, cfg_.heartbeat_ms);
-  for (const auto& g : cfg_.groups)
+               cfg.name, domain, domain_.requested_participant_id(), cfg.groups.size(), cfg.deadline_ms, cfg.heartbeat_ms);
+  for (const auto& g : cfg.groups)
     spdlog::info("group {}: {} mains + {} helper(s), {} ({}), strategy {}", g.id, g.group.h.rows(), g.group.helper_count,
                  config::to_string(g.quantity), config::unit_of(g.quantity),
                  g.group.isolation.plugin.empty() ? "none" : g.group.isolation.plugin);
   if (notifier_.watchdog_enabled())
     spdlog::info("systemd watchdog: fed every {} ms", notifier_.watchdog_period_ns() / 1'000'000);
-  notifier_.ready(std::to_string(cfg_.groups.size()) + " group(s) on domain " + std::to_string(domain));
+  notifier_.ready(std::to_string(cfg.groups.size()) + " group(s) on domain " + std::to_string(domain));
 }
 
 ServiceApp::~ServiceApp() = default;

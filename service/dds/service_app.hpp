@@ -28,8 +28,7 @@ class ServiceApp {
   void stop() { stop_.store(true); }
 
  private:
-  config::ServiceConfig cfg_;
-  Engine engine_;
+  Engine engine_;  // first: it owns the config (engine_.config()) the others are made from
   dds::Domain domain_;
   HealthPublisher publisher_;
   Ingest ingest_;  // last: its listener hands events over as soon as the reader exists
