@@ -1,7 +1,11 @@
 #include "fdi/config/group_config.hpp"
 
 #include <cmath>
+#include <set>
 #include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
 
 #include "fdi/model/geometry.hpp"
 #include "fdi/model/units.hpp"
@@ -105,13 +109,135 @@ SensorSpec sensor_model_ref(const Node& c) {
   return sensor_model_from(c);
 }
 
+namespace {
+MatrixX3 explicit_rows_from(const Node& c);
+Eigen::Matrix3d rotation_from(const Node& u);
+void units_from(const Node& list, GroupModel& g);
+void sensors_from(const Node& s, GroupModel& g);
+void helper_from(const Node& hc, GroupModel& g);
+}  // namespace
+
 GroupModel group_from(const Node& c) {
-  c.allow_only({"name", "sample_rate_hz", "geometry", "sensors", "filters", "detection", "helper", "isolation"});
+  c.allow_only({"name", "sample_rate_hz", "geometry", "sensors", "units", "filters", "detection", "helper", "isolation"});
   GroupModel g;
   g.name = c.at("name").text();
   if (auto r = c.opt("sample_rate_hz")) g.sample_rate_hz = r->positive();
-  g.h = geometry_from(c.at("geometry"));
-  const Node s = c.at("sensors");
+  const auto units = c.opt("units");
+  if (!units || c.has("geometry")) {
+    // with units the single-axis sensors are judged with them (isolability_problems below)
+    g.h = units ? explicit_rows_from(c.at("geometry")) : geometry_from(c.at("geometry"));
+    sensors_from(c.at("sensors"), g);
+  } else if (c.has("sensors")) {
+    c.at("sensors").fail("'sensors' gives the specs of the geometry's single-axis sensors: add 'geometry', or give each unit its 'model'");
+  }
+  if (units) units_from(*units, g);
+  if (auto f = c.opt("filters")) g.filters = filters_from(*f);
+  if (auto d = c.opt("detection")) {
+    d->allow_only({"tau_deg_s"});
+    if (auto t = d->opt("tau_deg_s")) g.tau_deg_s = t->positive();
+  }
+  if (g.h.rows() < 4) (units ? *units : c.at("geometry")).fail("detection needs at least 4 channels");
+  if (units) {
+    std::vector<std::string> names;
+    for (int i = 0; i < g.h.rows(); ++i) names.push_back(channel_name(g, i));
+    const auto problems = isolability_problems(g.h, names);
+    if (!problems.empty()) units->fail(problems.front().message);
+  }
+  if (auto hc = c.opt("helper")) {
+    if (units) hc->fail("a helper (aux sensor or cluster) goes with single-axis groups; list a low-grade unit under 'units' instead");
+    helper_from(*hc, g);
+  }
+  if (auto iso = c.opt("isolation")) {
+    iso->require_map();
+    g.isolation.plugin = iso->at("plugin").text();
+    g.isolation.source = iso->source().file + ":" + std::to_string(iso->line());
+    // the plugin validates its own settings; it gets them flattened, each with its file:line
+    for (auto& setting : iso->flatten({"plugin"})) {
+      g.isolation.params.emplace_back(std::move(setting.key), std::move(setting.value));
+      g.isolation.param_sources.push_back(std::move(setting.source));
+    }
+  }
+  return g;
+}
+
+namespace {
+
+MatrixX3 explicit_rows_from(const Node& c) {
+  c.allow_only({"preset", "n", "rows"});
+  MatrixX3 h;
+  if (!c.has("rows")) c.fail("with units, the single-axis sensors are given as explicit 'rows'");
+  const auto rows = c.at("rows").items();
+  h.resize(static_cast<long>(rows.size()), 3);
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const auto v = rows[i].items();
+    if (v.size() != 3) rows[i].fail("each row holds 3 direction cosines");
+    for (int j = 0; j < 3; ++j) h(static_cast<long>(i), j) = v[static_cast<std::size_t>(j)].number();
+    if (std::abs(h.row(static_cast<long>(i)).norm() - 1.0) > 1e-6) rows[i].fail("the axis must be a unit vector");
+  }
+  return h;
+}
+
+/// rotation_deg: [roll, pitch, yaw] of the unit's frame in the body frame (z-y-x Euler
+/// angles: body_from_unit = Rz(yaw) Ry(pitch) Rx(roll)); or matrix: 3 rows (body_from_unit).
+Eigen::Matrix3d rotation_from(const Node& u) {
+  const bool euler = u.has("rotation_deg");
+  const bool matrix = u.has("body_from_unit");
+  if (euler && matrix) u.at("body_from_unit").fail("give one of rotation_deg or body_from_unit");
+  if (matrix) {
+    const Node m = u.at("body_from_unit");
+    const auto rows = m.items();
+    if (rows.size() != 3) m.fail("expected 3 rows of 3 numbers");
+    Eigen::Matrix3d r;
+    for (int i = 0; i < 3; ++i) {
+      const auto v = rows[static_cast<std::size_t>(i)].items();
+      if (v.size() != 3) rows[static_cast<std::size_t>(i)].fail("each row holds 3 numbers");
+      for (int j = 0; j < 3; ++j) r(i, j) = v[static_cast<std::size_t>(j)].number();
+    }
+    if (!(r.transpose() * r).isIdentity(1e-6) || r.determinant() < 0)
+      m.fail("not a rotation matrix (orthonormal, determinant +1)");
+    return r;
+  }
+  if (!euler) return Eigen::Matrix3d::Identity();
+  const Node e = u.at("rotation_deg");
+  const auto v = e.items();
+  if (v.size() != 3) e.fail("expected [roll, pitch, yaw] in degrees");
+  const double d2r = 3.14159265358979323846 / 180.0;
+  const Eigen::Matrix3d r = (Eigen::AngleAxisd(v[2].number() * d2r, Eigen::Vector3d::UnitZ()) *
+                             Eigen::AngleAxisd(v[1].number() * d2r, Eigen::Vector3d::UnitY()) *
+                             Eigen::AngleAxisd(v[0].number() * d2r, Eigen::Vector3d::UnitX()))
+                                .toRotationMatrix();
+  return r;
+}
+
+void units_from(const Node& list, GroupModel& g) {
+  if (!list.is_seq()) list.fail("expected a list of units, each {name, model, rotation_deg}");
+  std::set<std::string> names;
+  if (g.channel_unit.empty()) {
+    g.channel_unit.assign(static_cast<std::size_t>(g.h.rows()), -1);
+    g.channel_axis.assign(static_cast<std::size_t>(g.h.rows()), -1);
+  }
+  for (const auto& item : list.items()) {
+    item.allow_only({"name", "model", "models", "rotation_deg", "body_from_unit"});
+    UnitSpec u;
+    u.name = item.at("name").text();
+    if (!names.insert(u.name).second) item.at("name").fail("duplicate unit name '" + u.name + "'");
+    const bool one = item.has("model");
+    if (one == item.has("models")) item.fail("give 'model' (the same spec for the 3 axes) or 'models' (one per axis x, y, z)");
+    if (one) {
+      u.axes.fill(sensor_model_ref(item.at("model")));
+    } else {
+      const Node ms = item.at("models");
+      const auto v = ms.items();
+      if (v.size() != 3) ms.fail("expected 3 models, for the x, y and z axes");
+      for (std::size_t a = 0; a < 3; ++a) u.axes[a] = sensor_model_ref(v[a]);
+    }
+    u.body_from_unit = rotation_from(item);
+    g.add_unit(std::move(u));
+  }
+  if (g.units.empty()) list.fail("lists no unit");
+}
+
+void sensors_from(const Node& s, GroupModel& g) {
   if (s.is_map()) {
     s.allow_only({"model"});
     g.sensors.assign(static_cast<std::size_t>(g.h.rows()), sensor_model_ref(s.at("model")));
@@ -126,13 +252,11 @@ GroupModel group_from(const Node& c) {
   } else {
     s.fail("expected {model: ...} for every channel, or a list with one {model: ...} per channel");
   }
-  if (auto f = c.opt("filters")) g.filters = filters_from(*f);
-  if (auto d = c.opt("detection")) {
-    d->allow_only({"tau_deg_s"});
-    if (auto t = d->opt("tau_deg_s")) g.tau_deg_s = t->positive();
-  }
-  if (g.h.rows() < 4) c.at("geometry").fail("detection needs at least 4 channels");
-  if (auto hc = c.opt("helper")) {
+}
+
+void helper_from(const Node& hc_node, GroupModel& g) {
+  {
+    const Node* hc = &hc_node;
     hc->allow_only({"count", "axis", "model"});
     g.helper_count = static_cast<int>(hc->at("count").integer(1, 63));
     const Node ax = hc->at("axis");
@@ -150,18 +274,9 @@ GroupModel group_from(const Node& c) {
     const auto problems = geometry_problems(g.h_with_helper());
     if (!problems.empty()) ax.fail("with the helper as sensor " + std::to_string(g.h.rows() + 1) + ": " + problems.front().message);
   }
-  if (auto iso = c.opt("isolation")) {
-    iso->require_map();
-    g.isolation.plugin = iso->at("plugin").text();
-    g.isolation.source = iso->source().file + ":" + std::to_string(iso->line());
-    // the plugin validates its own settings; it gets them flattened, each with its file:line
-    for (auto& setting : iso->flatten({"plugin"})) {
-      g.isolation.params.emplace_back(std::move(setting.key), std::move(setting.value));
-      g.isolation.param_sources.push_back(std::move(setting.source));
-    }
-  }
-  return g;
 }
+
+}  // namespace
 
 GroupModel group_ref(const Node& c) {
   if (auto path = c.file_reference("group")) return load_group(*path);
