@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "fdi/model/geometry.hpp"
+#include "fdi/model/calibration.hpp"
 #include "fdi/model/fault_estimate.hpp"
 
 namespace fdi {
@@ -41,6 +42,13 @@ struct IsolationOutput {
   double threshold = 0.0;
   // The strategy's fault estimate (parity_glr makes one), channel n_main = the helper.
   FaultEstimate fault;
+  // Channels committed together this epoch (a whole unit that failed: its three axes); 0 =
+  // only `isolated`. When set, `isolated` is the lowest channel in it.
+  std::uint64_t isolated_mask = 0;
+  // The strategy's own fused rate from the channels it trusts, calibrated (time offsets,
+  // biases); when set, the pipeline's estimate is this instead of least squares on the mains.
+  bool has_estimate = false;
+  Eigen::Vector3d estimate = Eigen::Vector3d::Zero();
 };
 
 /// What the core needs from a strategy. Implemented over the plugin C ABI by the shell.
@@ -54,6 +62,8 @@ class IsolationStrategy {
   /// true: evaluate() runs on every epoch and its fault_detected replaces the group's
   /// detection test (the thesis's tau); false: it runs only after that test fired.
   virtual bool owns_detection() const { return false; }
+  /// The strategy's calibration estimates now; false when it makes none.
+  virtual bool report(CalibrationReport& /*out*/) { return false; }
 };
 using StrategyFactory = std::function<std::unique_ptr<IsolationStrategy>()>;
 

@@ -52,6 +52,8 @@ class FdiPipeline {
   /// at start-up and while it refills after a gap, whether or not the pipeline is ready.
   bool filter_warm(int i) const { return warm_[static_cast<std::size_t>(i)] != 0; }
   int filter_delay_samples() const { return delay_; }
+  /// The strategy's calibration estimates (false: it makes none, or there is no strategy).
+  bool calibration(CalibrationReport& out) { return strategy_ && strategy_->report(out); }
   void reset();
 
  private:
