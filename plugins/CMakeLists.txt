@@ -22,6 +22,7 @@ fdi_add_plugin(aux_sensor SOURCES aux_sensor/aux_sensor.cpp)
 fdi_add_plugin(knn_cluster SOURCES knn_cluster/knn_cluster.cpp)
 fdi_add_plugin(five_principal SOURCES five_principal/five_principal.cpp)
 fdi_add_plugin(parity_glr SOURCES parity_glr/parity_glr.cpp)
+fdi_add_plugin(imu_array SOURCES imu_array/imu_array.cpp)
 
 if(FDI_BUILD_TESTS)
   fdi_add_plugin(fixture_ok SOURCES fixtures/fixtures.cpp DEFINES FIXTURE_NAME="fixture_ok" NO_INSTALL)

@@ -22,6 +22,11 @@ static_assert(FDI_FAULT_NONE == static_cast<unsigned>(FaultClass::none) &&
                   FDI_FAULT_SPIKE == static_cast<unsigned>(FaultClass::spike) &&
                   FDI_FAULT_NOISE_INCREASE == static_cast<unsigned>(FaultClass::noise_increase),
               "the ABI's fault classes and the core's must agree");
+static_assert(FDI_CALIBRATION_NONE == static_cast<unsigned>(CalibrationState::none) &&
+                  FDI_CALIBRATION_CALIBRATING == static_cast<unsigned>(CalibrationState::calibrating) &&
+                  FDI_CALIBRATION_TRACKING == static_cast<unsigned>(CalibrationState::tracking) &&
+                  FDI_CALIBRATION_FROZEN == static_cast<unsigned>(CalibrationState::frozen),
+              "the ABI's calibration states and the core's must agree");
 
 namespace fs = std::filesystem;
 
@@ -130,6 +135,11 @@ PluginStrategy::PluginStrategy(std::shared_ptr<LoadedPlugin> plugin, const Group
   info.tau_deg_s = group.tau_deg_s;
   info.n_params = params.size();
   info.params = params.data();
+  std::vector<int32_t> unit_of(group.channel_unit.begin(), group.channel_unit.end());
+  std::vector<int32_t> axis_of(group.channel_axis.begin(), group.channel_axis.end());
+  info.n_units = static_cast<uint32_t>(group.units.size());
+  info.channel_unit = group.units.empty() ? nullptr : unit_of.data();
+  info.channel_axis = group.units.empty() ? nullptr : axis_of.data();
   fdi_error err{};
   err.struct_size = sizeof err;
   if (d.initialize(instance_, &info, &err) != 0) {
@@ -199,6 +209,40 @@ bool PluginStrategy::evaluate(const IsolationEpoch& e, IsolationOutput& out, std
   out.fault.onset_k = static_cast<long>(d.fault.onset_k);
   out.fault.magnitude = d.fault.magnitude_deg_s;
   out.fault.slope_per_s = d.fault.slope_deg_s2;
+  const std::uint64_t all = n_main_ >= 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << n_main_) - 1;
+  if ((d.isolated_mask & ~all) != 0 ||
+      (d.isolated_mask != 0 && (d.isolated < 0 || (d.isolated_mask & (std::uint64_t{1} << d.isolated)) == 0 ||
+                                (d.isolated_mask & ((std::uint64_t{1} << d.isolated) - 1)) != 0))) {
+    error = "returned an isolated_mask that is not the mains' channels with `isolated` its lowest";
+    return false;
+  }
+  out.isolated_mask = d.isolated_mask;
+  out.has_estimate = d.has_estimate != 0;
+  if (out.has_estimate) {
+    out.estimate = Eigen::Vector3d(d.estimate_deg_s[0], d.estimate_deg_s[1], d.estimate_deg_s[2]);
+    if (!out.estimate.allFinite()) {
+      error = "returned a non-finite estimate";
+      return false;
+    }
+  }
+  return true;
+}
+
+bool PluginStrategy::report(CalibrationReport& out) {
+  const auto& d = plugin_->descriptor();
+  if (!d.report) return false;
+  std::vector<fdi_report_entry> buf(256);  // called at a low rate (the service: once a second)
+  fdi_report r{};
+  r.struct_size = sizeof r;
+  r.capacity = static_cast<uint32_t>(buf.size());
+  r.entries = buf.data();
+  if (d.report(instance_, &r) != 0) return false;
+  out.state = r.state <= FDI_CALIBRATION_FROZEN ? static_cast<CalibrationState>(r.state) : CalibrationState::none;
+  out.entries.clear();
+  for (uint32_t i = 0; i < r.count && i < r.capacity; ++i) {
+    const auto& e = buf[i];
+    out.entries.push_back({std::string(e.name, strnlen(e.name, sizeof e.name)), e.unit, e.channel, e.value, e.sigma});
+  }
   return true;
 }
 

@@ -164,15 +164,24 @@ const PipelineOutput& FdiPipeline::step(long k, const double* main_raw, const do
         out_.strategy_disabled = true;
         out_.strategy_error = strategy_->name() + ": helper isolated as faulty; no isolation possible";
       } else if (c >= 0 && c < n_ && usable_[static_cast<std::size_t>(c)]) {
-        active_[static_cast<std::size_t>(c)] = 0;  // recovery: drop the channel (sec. 3.5)
-        usable_[static_cast<std::size_t>(c)] = 0;
+        // recovery: drop the channel (sec. 3.5), or every channel of a unit committed at once
+        const std::uint64_t mask = iso.isolated_mask ? iso.isolated_mask : std::uint64_t{1} << c;
+        for (int i = 0; i < n_; ++i) {
+          const auto u = static_cast<std::size_t>(i);
+          if (!((mask >> i) & 1U) || !active_[u]) continue;
+          active_[u] = 0;
+          usable_[u] = 0;
+          out_.isolated.push_back(i);
+        }
         out_.isolated_now = c;
-        out_.isolated.push_back(c);
         out_.detected = false;
         if (!owned) strategy_->reset();  // an owning strategy sees the channel set in main_active
         rebuild();
         out_.estimate_deg_s = estimator_ * Eigen::Map<const Eigen::VectorXd>(main_f_.data(), n_);
       }
+      // a strategy that calibrates its channels (imu_array: time offsets, biases) fuses them
+      // better than least squares on the raw values
+      if (iso.has_estimate) out_.estimate_deg_s = iso.estimate;
     }
   }
   return out_;

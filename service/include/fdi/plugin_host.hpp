@@ -68,6 +68,7 @@ class PluginStrategy final : public IsolationStrategy {
   void reset() override;
   const std::string& name() const override { return plugin_->name(); }
   bool owns_detection() const override;
+  bool report(CalibrationReport& out) override;
 
  private:
   std::shared_ptr<LoadedPlugin> plugin_;

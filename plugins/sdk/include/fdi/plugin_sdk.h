@@ -25,7 +25,10 @@
  * works for accelerometers in m/s^2: fdi_group_info.unit says which).
  *
  * History: 1-3 had no struct sizes (every additive change was a new major); 4.0 sized every
- * struct and returns errors as key + message; 4.1 appended fdi_group_info.group_name and .unit.
+ * struct and returns errors as key + message; 4.1 appended fdi_group_info.group_name and .unit;
+ * 4.2 appended groups of 3-axis units (fdi_group_info.n_units, channel_unit, channel_axis), a
+ * decision that commits several channels at once (a unit) and carries the strategy's own fused
+ * estimate, and the optional report() of a strategy's calibration estimates.
  */
 #ifndef FDI_PLUGIN_SDK_H
 #define FDI_PLUGIN_SDK_H
@@ -38,7 +41,7 @@ extern "C" {
 #endif
 
 #define FDI_PLUGIN_ABI_MAJOR 4u
-#define FDI_PLUGIN_ABI_MINOR 1u
+#define FDI_PLUGIN_ABI_MINOR 2u
 #define FDI_PLUGIN_ENTRY_SYMBOL "fdi_plugin_entry"
 #if defined(__GNUC__)
 #define FDI_PLUGIN_EXPORT __attribute__((visibility("default")))
@@ -79,6 +82,11 @@ typedef struct fdi_group_info {
   /* 4.1 */
   const char* group_name;                 /* the group's name (for messages), or NULL */
   const char* unit;                       /* "deg_s" (gyros) or "m_s2" (accelerometers), or NULL */
+  /* 4.2: groups of 3-axis units (a MEMS IMU's triad). Channels are the single-axis sensors
+   * first, then each unit's x, y, z; h_main holds every channel's axis in the body frame. */
+  uint32_t n_units;                       /* 3-axis units (0: single-axis sensors only) */
+  const int32_t* channel_unit;            /* n_main: the channel's unit (0-based), or -1; NULL if n_units = 0 */
+  const int32_t* channel_axis;            /* n_main: 0, 1, 2 (x, y, z of its unit), or -1 */
 } fdi_group_info;
 
 /* One epoch of filtered measurements, given to evaluate(). */
@@ -138,6 +146,11 @@ typedef struct fdi_decision {
   double detection_statistic;
   double detection_threshold;
   fdi_fault_estimate fault;
+  /* 4.2 */
+  uint64_t isolated_mask;      /* channels committed together this epoch (a unit's axes); 0 = only
+                                * `isolated`, which must then be the lowest channel of the mask */
+  uint8_t has_estimate;        /* 1: estimate_deg_s is the strategy's fused rate (its calibrated */
+  double estimate_deg_s[3];    /*    channels): the host reports it instead of its least squares */
 } fdi_decision;
 
 /* Why initialize() or evaluate() failed. The host sets struct_size and empties both strings. */
@@ -148,6 +161,29 @@ typedef struct fdi_error {
   char key[FDI_ERROR_KEY_SIZE];          /* the setting the error is about ("k_neighbors"), or "" */
   char message[FDI_ERROR_MESSAGE_SIZE];  /* what is wrong, without the key */
 } fdi_error;
+
+/* 4.2: what report() writes: the strategy's calibration estimates, each with its 1-sigma
+ * uncertainty (0: not known). Names say the unit: "time_offset_s", "bias_deg_s",
+ * "noise_sigma_deg_s", "scale_error", "misalignment_rad", ... */
+#define FDI_REPORT_NAME_SIZE 32u
+typedef struct fdi_report_entry {
+  char name[FDI_REPORT_NAME_SIZE];
+  int32_t unit;     /* the unit it is about, or -1 */
+  int32_t channel;  /* the channel it is about, or -1 */
+  double value;
+  double sigma;
+} fdi_report_entry;
+#define FDI_CALIBRATION_NONE 0u
+#define FDI_CALIBRATION_CALIBRATING 1u /* collecting healthy data before the first test */
+#define FDI_CALIBRATION_TRACKING 2u    /* calibrated; following slow changes while healthy */
+#define FDI_CALIBRATION_FROZEN 3u      /* a fault is detected or isolated: estimates held */
+typedef struct fdi_report {
+  uint32_t struct_size;       /* the host's sizeof(fdi_report) */
+  uint32_t state;             /* FDI_CALIBRATION_* */
+  uint32_t capacity;          /* entries the host's array holds */
+  uint32_t count;             /* entries written (<= capacity) */
+  fdi_report_entry* entries;
+} fdi_report;
 
 /* fdi_plugin_descriptor.capabilities bits */
 #define FDI_CAP_OWNS_DETECTION 0x1u /* evaluate() runs every epoch and decides detection too */
@@ -168,6 +204,9 @@ typedef struct fdi_plugin_descriptor {
   /* 0 on success; otherwise the host disables the strategy and reports err. */
   int (*evaluate)(fdi_strategy*, const fdi_epoch* epoch, fdi_decision* out, fdi_error* err);
   void (*reset)(fdi_strategy*);        /* forget all history (new run) */
+  /* 4.2, optional (NULL): the strategy's calibration estimates now; 0 on success. The host
+   * calls it at a low rate (not per epoch), never during evaluate(). */
+  int (*report)(fdi_strategy*, fdi_report* out);
 } fdi_plugin_descriptor;
 
 /* The size of the 4.0 descriptor: the smallest the host accepts. */
@@ -183,6 +222,7 @@ FDI_PLUGIN_EXPORT const fdi_plugin_descriptor* fdi_plugin_entry(void);
  *   fdi_sdk::Error initialize(const fdi_group_info&);  // fdi_sdk::ok() on success
  *   void evaluate(const fdi_epoch&, fdi_decision&);     // may throw: reported, never crosses
  *   void reset();
+ *   void report(fdi_report&);   // optional (4.2): fdi_sdk::add_entry() per estimate
  * and put FDI_DEFINE_PLUGIN(MyClass, "my_name") in one .cpp file. <fdi/plugin_params.hpp> reads
  * the settings with errors that name the key. */
 #include <algorithm>
@@ -191,6 +231,7 @@ FDI_PLUGIN_EXPORT const fdi_plugin_descriptor* fdi_plugin_entry(void);
 #include <exception>
 #include <new>
 #include <string>
+#include <type_traits>
 #include <utility>
 
 namespace fdi_sdk {
@@ -227,7 +268,40 @@ void narrow(const T& full, T* out) {
   std::memcpy(out, &full, std::min<size_t>(host_size, sizeof full));
   out->struct_size = host_size;
 }
+/// report() for a class with `void report(fdi_report&)`, else a null pointer.
+template <typename C, typename = void>
+struct has_report : std::false_type {};
+template <typename C>
+struct has_report<C, decltype(std::declval<C&>().report(std::declval<fdi_report&>()))> : std::true_type {};
+template <typename C>
+int call_report(fdi_strategy* s, fdi_report* out) {
+  try {
+    if (!out || !FDI_HAS_FIELD(out, fdi_report, entries)) return 1;
+    out->count = 0;
+    reinterpret_cast<C*>(s)->report(*out);
+    if (out->count > out->capacity) out->count = out->capacity;
+    return 0;
+  } catch (...) {
+    return 1;
+  }
+}
+template <typename C>
+constexpr int (*report_fn())(fdi_strategy*, fdi_report*) {
+  if constexpr (has_report<C>::value) return &call_report<C>;
+  else return nullptr;
+}
 }  // namespace detail
+
+/// Appends one entry to a report (ignored when the host's array is full).
+inline void add_entry(fdi_report& r, const char* name, int unit, int channel, double value, double sigma) {
+  if (r.count >= r.capacity || !r.entries) return;
+  fdi_report_entry& e = r.entries[r.count++];
+  std::snprintf(e.name, sizeof e.name, "%s", name);
+  e.unit = unit;
+  e.channel = channel;
+  e.value = value;
+  e.sigma = sigma;
+}
 }  // namespace fdi_sdk
 
 #define FDI_DEFINE_PLUGIN(Class, NameLiteral) FDI_DEFINE_PLUGIN_WITH_CAPS(Class, NameLiteral, 0u)
@@ -278,7 +352,8 @@ void narrow(const T& full, T* out) {
     static const fdi_plugin_descriptor d = {FDI_PLUGIN_ABI_MAJOR, sizeof(fdi_plugin_descriptor),     \
                                             FDI_PLUGIN_ABI_MINOR, (Caps),                            \
                                             NameLiteral, fdi_create_, fdi_destroy_, fdi_initialize_, \
-                                            fdi_evaluate_, fdi_reset_};                              \
+                                            fdi_evaluate_, fdi_reset_,                               \
+                                            fdi_sdk::detail::report_fn<Class>()};                    \
     return &d;                                                                                       \
   }                                                                                                  \
   }

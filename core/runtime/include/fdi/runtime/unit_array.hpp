@@ -1,0 +1,151 @@
+#pragma once
+// Fault detection and isolation on an array of 3-axis MEMS IMUs (issue 14; docs/real-data.md),
+// the core of the `imu_array` strategy. Beyond the thesis, which assumes white noise and exact
+// timing: on real units the dominant errors are a time offset between units (1-4 samples in the
+// quadrotor data, > 10 deg/s of disagreement under fast rotation), per-unit offsets of a few
+// deg/s, and vibration that differs between units (2-10 deg/s rms sample to sample).
+//
+//   calibration (healthy data, the first calibration_s):
+//     - each unit's time offset against the first unit: the fractional shift minimising the
+//       disagreement of its body-frame rate with the reference's (grid search, then a parabola);
+//     - each channel's bias relative to the array: the mean least-squares residual
+//       (I - H H+) y of the time-aligned samples (the part common to all units is not
+//       observable without a reference, and does not matter for consistency);
+//     - the noise actually seen: each channel's residual sigma per sample, and for every test
+//       window the spread of the integrated residual (pooled over the channels);
+//     - each unit's relative scale and misalignment (least squares of the others' estimate on
+//       its rate), reported; not applied (6 s fits did not reduce the residuals out of sample).
+//   then, while healthy, the biases and noise follow slowly (tracking_s) and the time offsets are
+//   re-estimated every retime_s; everything is frozen while a fault is detected.
+//   detection: each channel's leave-one-unit-out residual r_c = y_c - h_c . w^(-unit of c), integrated
+//     over windows of 0.25 ... 4 s: the angle (deg) by which the channel disagrees with the other
+//     units over the window. Healthy disagreement comes in short transients (fast manoeuvres), so
+//     its integral, not its mean, is what stays bounded: in the data it stays under ~3.7 deg for
+//     every window from 0.5 to 2 s. A window fires when |integral| > max(angle_tolerance_deg,
+//     z * sigma_window), z from the false-alarm budget (Gaussian, Bonferroni over channels and
+//     windows): the estimated covariance raises the threshold when the vibration seen is larger.
+//   isolation: the channel with the largest score (integral / threshold) when it beats every
+//     channel outside its unit by `margin`, for confirm_s; a unit is isolated whole when another
+//     of its axes also fires, or at once when all its axes stop changing (stuck_epochs identical
+//     raw outputs: a frozen or dead unit).
+//   recovery: least squares on the calibrated (time-aligned, bias-corrected) healthy channels.
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "fdi/model/calibration.hpp"
+#include "fdi/model/fault_estimate.hpp"
+#include "fdi/model/geometry.hpp"
+
+namespace fdi {
+
+struct ArraySettings {
+  double calibration_s = 6.0;           // healthy data before the first test
+  double max_time_offset_s = 0.25;      // searched +- around the reference unit
+  double tracking_s = 30.0;             // bias and noise tracking time constant while healthy
+  double retime_s = 10.0;               // time offsets re-estimated over this much healthy data
+  std::vector<double> windows_s = {0.25, 0.5, 1.0, 2.0, 4.0};
+  double angle_tolerance_deg = 6.0;     // integrated disagreement below which nothing fires
+  double false_alarms_per_hour = 0.01;  // budget for the noise-scaled part of the threshold
+  double confirm_s = 0.05;              // the same clear culprit for this long
+  double margin = 1.5;                  // its score / the best score outside its unit
+  int stuck_epochs = 8;                 // identical raw outputs on every axis: a frozen unit
+  double release_s = 2.0;               // no isolation and quiet this long: the alarm is over
+};
+
+struct ArrayDecision {
+  bool calibrated = false;
+  bool fault_detected = false;
+  double statistic = 0.0;   // best score (integrated residual / its threshold); fires above 1
+  double threshold = 1.0;
+  int accused = -1;
+  unsigned confirmations = 0;
+  double confidence = 0.0;
+  int isolated = -1;               // committed this epoch (lowest channel of the mask)
+  std::uint64_t isolated_mask = 0; // every channel committed this epoch
+  FaultEstimate fault;
+  bool has_estimate = false;
+  Eigen::Vector3d estimate_deg_s = Eigen::Vector3d::Zero();  // at the aligned epoch
+};
+
+class UnitArrayMonitor {
+ public:
+  /// h: n x 3 channel axes (body frame); channel_unit: per channel its unit or -1 (a single-axis
+  /// sensor, its own group). Throws std::invalid_argument on settings that cannot work.
+  UnitArrayMonitor(const MatrixX3& h, std::vector<int> channel_unit, double rate_hz, ArraySettings settings);
+
+  /// One epoch: raw values of every channel, active[c] = 0 when the channel has no sample now
+  /// or is isolated (the monitor keeps its own isolations; a channel it did not isolate that is
+  /// inactive has simply no sample this epoch).
+  const ArrayDecision& step(long k, const double* raw, const std::uint8_t* active);
+  void reset();
+
+  CalibrationState state() const;
+  /// Every estimate with its uncertainty (time offsets, biases, noise, thresholds, scale and
+  /// misalignment), appended to `out`.
+  void report(std::vector<CalibrationEntry>& out) const;
+  int channels() const { return n_; }
+  const ArraySettings& settings() const { return s_; }
+
+ private:
+  struct Estimators {
+    Eigen::MatrixXd all;                 // 3 x n: least squares over the available channels
+    std::vector<Eigen::MatrixXd> others; // per group: 3 x n, without that group's channels
+    std::vector<std::uint8_t> can;       // per group: the others span 3 dimensions
+  };
+  const Estimators& estimators(std::uint64_t mask);
+  double aligned(int c) const;
+  void finish_calibration(long k);
+  void estimate_offsets(const std::vector<std::vector<double>>& x, long count, bool refine_only);
+  void estimate_scale(const std::vector<std::vector<double>>& x, long count);
+  void reset_statistics();
+  void isolate(std::uint64_t mask, long k, FaultClass kind);
+
+  // configuration
+  MatrixX3 h_;
+  std::vector<int> group_;        // per channel: its isolation group (unit, or itself)
+  std::vector<int> group_unit_;   // per group: the unit index, or -1
+  std::vector<std::vector<int>> members_;  // per group: its channels
+  int n_ = 0, groups_ = 0;
+  double rate_hz_ = 0.0, dt_s_ = 0.0;
+  ArraySettings s_;
+  long calib_n_ = 0, retime_n_ = 0, confirm_n_ = 0, release_n_ = 0;
+  int max_back_ = 0;              // ring length - 2
+  std::vector<int> window_n_;
+  double z_ = 0.0;
+  // state
+  long epochs_ = 0;
+  bool calibrated_ = false;
+  bool in_fault_ = false;
+  long quiet_ = 0;
+  std::vector<std::uint8_t> isolated_;          // per channel
+  std::vector<std::vector<double>> ring_;       // per channel: raw values (NaN = none), newest at head_
+  int head_ = 0, ring_len_ = 0;
+  std::vector<std::vector<double>> hist_;       // per channel: healthy history for (re)calibration
+  long hist_count_ = 0;
+  std::vector<double> offset_;      // per group: time offset in samples (vs the reference unit)
+  std::vector<double> offset_sigma_;
+  std::vector<double> back_;        // per group: offset - min offset (>= 0): samples back in the ring
+  double delay_ = 0.0;              // samples the aligned epoch lags the newest
+  std::vector<double> bias_, bias_var_;  // per channel, relative to the array
+  std::vector<double> noise_var_;        // per channel: residual variance per sample
+  long noise_n_ = 0;
+  std::vector<double> window_var_;       // per window: pooled variance of the integrated residual (deg^2)
+  std::vector<double> thresholds_deg_;   // per window
+  std::vector<double> scale_, scale_sigma_, misalign_, misalign_sigma_;  // per unit x axis / per unit
+  std::vector<double> last_raw_;
+  std::vector<long> repeats_;
+  std::vector<std::vector<double>> cum_;  // per channel: ring of the integrated residual (deg)
+  int cum_head_ = 0, cum_len_ = 0;
+  long cum_count_ = 0;
+  std::vector<double> integral_;          // per channel (deg)
+  std::vector<double> y_, r_, score_;
+  std::map<std::uint64_t, Estimators> cache_;
+  long since_retime_ = 0;
+  int accused_ = -1;
+  long confirm_count_ = 0;
+  ArrayDecision out_;
+};
+
+}  // namespace fdi
