@@ -12,6 +12,7 @@ packages=(
   nlohmann-json3-dev  # JSON output (fdi-monitor --json, reports)
   libsystemd-dev      # sd_notify: Type=notify readiness and the watchdog of fdi-service
   dpkg-dev file       # CPack .deb packaging (dpkg-shlibdeps) and its test
+  zlib1g-dev          # gzip-compressed recordings (*.csv.gz) read by fdi_recording
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -1,3 +1,4 @@
+add_subdirectory(recording)
 add_subdirectory(montecarlo)
 
 add_executable(fdi-geometry geometry/main.cpp)

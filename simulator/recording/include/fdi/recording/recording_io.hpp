@@ -16,6 +16,20 @@
 namespace fdi::recording {
 
 /// How the rows of a unit are put on the epoch grid.
+///
+/// row: the units' files start at the same instant, so row i must stay epoch i in all of
+///   them. Only the start-up zero rows every unit has are cut (the least count over the units);
+///   a unit's further leading zero rows stay on the grid as absent (present = 0, counted in its
+///   zero_rows, not as dropped). The grid ends with the shortest unit. A time column, if any,
+///   must not go backwards and must span the rows at the format's rate (within 1 % + half a
+///   period), else the file is not one row per epoch and loading fails.
+/// timestamp: each unit's leading zero rows are not samples; t0 = the latest first sample over
+///   the units; a row at time t takes epoch k = round((t - t0) * rate) if |t - t0 - k / rate| <
+///   0.25 / rate, else it is out of grid; a second row for a taken epoch is a repeat (the first
+///   is kept); the grid ends at the earliest last sample over the units; rows before t0 or
+///   after the end count only as rows. An epoch without a row is dropped (present = 0).
+/// In both, a time column whose values fit a uint32 counter is unwrapped: a fall by more than
+/// 2^31 from the row before is a wrap at 2^32 (Xsens SampleTimeFine, us, every 71.6 min).
 enum class Match {
   row,        // row i is epoch i (after skipped start-up rows); a time column, if any, is checked
   timestamp,  // the time column puts each row on the grid (t - t0) * rate: gaps are dropped
@@ -28,6 +42,7 @@ struct UnitColumns {
   std::string file;                 // file name or glob inside the recording directory ("IMU_1.csv*")
   std::array<std::string, 3> rate;  // column names of x, y, z
   std::string time;                 // time column name, or "" (row matching only)
+  std::string source;               // file:line of the unit's entry in the format (for messages)
 };
 
 /// A recording format (the `recording_format:` top key of a file in configs/recordings/).
