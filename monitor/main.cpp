@@ -1,5 +1,5 @@
-// fdi-monitor: subscribes to fdi/health and fdi/recovered and shows a live table per group,
-// or (--json) prints one JSON object per received message, for scripts.
+// fdi-monitor: subscribes to fdi/health, fdi/recovered and fdi/calibration and shows a live
+// table per group, or (--json) prints one JSON object per received message, for scripts.
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <unistd.h>
 
@@ -107,6 +107,22 @@ std::string recovered_json(const fdi::msg::Recovered& m, std::int64_t rx_ns) {
   return o.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
 }
 
+std::string calibration_json(const fdi::msg::Calibration& c, std::int64_t rx_ns) {
+  nlohmann::ordered_json items = nlohmann::ordered_json::array();
+  for (const auto& i : c.items())
+    items.push_back({{"name", i.name().to_string()}, {"unit_id", i.unit_id()}, {"channel_id", i.channel_id()},
+                     {"value", jnum(i.value())}, {"sigma", jnum(i.sigma())}});
+  nlohmann::ordered_json o;
+  o["type"] = "calibration";
+  o["group"] = c.group_id().to_string();
+  o["state"] = fd::to_string(c.state());
+  o["epoch"] = c.epoch();
+  o["timestamp_ns"] = c.timestamp_ns();
+  o["received_ns"] = rx_ns;
+  o["items"] = items;
+  return o.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
+}
+
 struct GroupView {
   fdi::msg::Health health;
   bool has_health = false;
@@ -115,6 +131,8 @@ struct GroupView {
   long rec_count = 0;
   long rec_count_at_last_draw = 0;
   std::int64_t last_e2e_ns = 0;
+  fdi::msg::Calibration calibration;
+  bool has_calibration = false;
 };
 
 class MonitorApp : public DataReaderListener {
@@ -122,10 +140,11 @@ class MonitorApp : public DataReaderListener {
   explicit MonitorApp(Options opt) : opt_(std::move(opt)), domain_(opt_.domain, "fdi-monitor") {
     health_reader_ = domain_.make_health_reader(this, StatusMask::data_available());
     rec_reader_ = domain_.make_recovered_reader(this, StatusMask::data_available());
+    calibration_reader_ = domain_.make_calibration_reader(this, StatusMask::data_available());
   }
   ~MonitorApp() override {
-    if (health_reader_) health_reader_->set_listener(nullptr);
-    if (rec_reader_) rec_reader_->set_listener(nullptr);
+    for (DataReader* r : {health_reader_, rec_reader_, calibration_reader_})
+      if (r) r->set_listener(nullptr);
   }
   MonitorApp(const MonitorApp&) = delete;
   MonitorApp& operator=(const MonitorApp&) = delete;
@@ -146,6 +165,17 @@ class MonitorApp : public DataReaderListener {
         if (opt_.json) lines_.push_back(health_json(h, rx));
         else if (changed) events_.push_back(event_line(h));
       }
+    } else if (reader == calibration_reader_) {
+      fdi::msg::Calibration c;
+      while (reader->take_next_sample(&c, &info) == ReturnCode_t::RETCODE_OK) {
+        if (!info.valid_data || !wanted(c.group_id().to_string())) continue;
+        GroupView& v = groups_[c.group_id().to_string()];
+        const bool changed = !v.has_calibration || v.calibration.state() != c.state();
+        v.calibration = c;
+        v.has_calibration = true;
+        if (opt_.json) lines_.push_back(calibration_json(c, rx));
+        else if (changed) events_.push_back(calibration_event_line(c));
+      }
     } else {
       fdi::msg::Recovered m;
       while (reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
@@ -164,7 +194,8 @@ class MonitorApp : public DataReaderListener {
     const bool tty = !opt_.json && isatty(STDOUT_FILENO);
     const auto t0 = std::chrono::steady_clock::now();
     auto last_draw = t0 - std::chrono::seconds(10);
-    if (!opt_.json) std::cout << "fdi-monitor: domain " << opt_.domain << ", waiting for fdi/health and fdi/recovered..." << std::endl;
+    if (!opt_.json)
+      std::cout << "fdi-monitor: domain " << opt_.domain << ", waiting for fdi/health, fdi/recovered and fdi/calibration..." << std::endl;
     while (!g_stop.load()) {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
       const auto now = std::chrono::steady_clock::now();
@@ -217,6 +248,32 @@ class MonitorApp : public DataReaderListener {
     return o.str();
   }
 
+  static std::string calibration_event_line(const fdi::msg::Calibration& c) {
+    std::ostringstream o;
+    o << ">> " << c.group_id().to_string() << ": calibration " << fd::to_string(c.state()) << " (epoch " << c.epoch() << ", "
+      << c.items().size() << " estimates)";
+    return o.str();
+  }
+
+  /// The calibration's estimates, one line per unit (or per channel outside a unit).
+  static std::string calibration_text(const fdi::msg::Calibration& c) {
+    std::ostringstream o;
+    o << "\n  calibration: " << fd::to_string(c.state()) << " at epoch " << c.epoch();
+    std::map<std::pair<int, int>, std::string> lines;  // (unit_id, channel_id of a channel outside a unit)
+    for (const auto& i : c.items()) {
+      std::string& l = lines[{i.unit_id(), i.unit_id() >= 0 ? -1 : i.channel_id()}];
+      l += (l.empty() ? "" : ", ") + std::string(i.channel_id() >= 0 && i.unit_id() >= 0 ? "ch " + std::to_string(i.channel_id()) + " " : "") +
+           i.name().to_string() + " " + num(i.value()) + " +- " + num(i.sigma());
+    }
+    for (const auto& [key, text] : lines) {
+      o << "\n    ";
+      if (key.first >= 0) o << "unit_id " << key.first << ": ";
+      else if (key.second >= 0) o << "channel_id " << key.second << ": ";
+      o << text;
+    }
+    return o.str();
+  }
+
   void draw(bool tty, double period_s) {
     std::ostringstream o;
     std::lock_guard<std::mutex> lock(mu_);
@@ -246,6 +303,7 @@ class MonitorApp : public DataReaderListener {
           << static_cast<long>(rate) << " msg/s  latency " << num(static_cast<double>(v.last_e2e_ns) * 1e-6) << " ms";
         v.rec_count_at_last_draw = v.rec_count;
       }
+      if (v.has_calibration) o << calibration_text(v.calibration);
       o << "\n";
     }
     std::cout << o.str() << std::flush;
@@ -262,6 +320,7 @@ class MonitorApp : public DataReaderListener {
   fd::Domain domain_;
   DataReader* health_reader_ = nullptr;
   DataReader* rec_reader_ = nullptr;
+  DataReader* calibration_reader_ = nullptr;
   std::mutex mu_;
   std::map<std::string, GroupView> groups_;
   std::deque<std::string> lines_, events_;
@@ -271,8 +330,9 @@ class MonitorApp : public DataReaderListener {
 
 int main(int argc, char** argv) {
   CLI::App cli(
-      "Subscribes to fdi/health and fdi/recovered and shows a live table per group (sensor numbers\n"
-      "are 1-based: sensor = channel_id + 1). A late joiner gets each group's current health at once.",
+      "Subscribes to fdi/health, fdi/recovered and fdi/calibration and shows a live table per group\n"
+      "(sensor numbers are 1-based: sensor = channel_id + 1). A late joiner gets each group's current\n"
+      "health and calibration at once.",
       "fdi-monitor");
   fdi::cli::conventions(cli);
   Options opt;

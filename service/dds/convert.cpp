@@ -1,5 +1,7 @@
 #include "convert.hpp"
 
+#include <algorithm>
+
 #include "wire.hpp"
 
 namespace fdi::dds {
@@ -35,6 +37,11 @@ static_assert(fdi::msg::FAULT_NONE == static_cast<int>(FaultClass::none) &&
               fdi::msg::FAULT_STUCK == static_cast<int>(FaultClass::stuck) &&
               fdi::msg::FAULT_SPIKE == static_cast<int>(FaultClass::spike) &&
               fdi::msg::FAULT_NOISE_INCREASE == static_cast<int>(FaultClass::noise_increase));
+
+static_assert(fdi::msg::CALIBRATION_NONE == static_cast<int>(CalibrationState::none) &&
+              fdi::msg::CALIBRATING == static_cast<int>(CalibrationState::calibrating) &&
+              fdi::msg::TRACKING == static_cast<int>(CalibrationState::tracking) &&
+              fdi::msg::FROZEN == static_cast<int>(CalibrationState::frozen));
 
 void fill_health(fdi::msg::Health& m, const std::string& group_id, config::Quantity q, const GroupHealth& h,
                  std::uint64_t unknown_group, std::uint64_t seq) {
@@ -101,6 +108,24 @@ void fill_recovered(fdi::msg::Recovered& m, const std::string& group_id, config:
   m.channels_used_mask(e.used_mask);
   m.gdop(e.gdop);
   m.state(to_msg(e.state));
+}
+
+void fill_calibration(fdi::msg::Calibration& m, const std::string& group_id, const CalibrationReport& r) {
+  constexpr std::size_t kMaxItems = 256;  // the IDL's sequence bound
+  m.group_id(group_id);
+  m.epoch(static_cast<std::uint64_t>(r.k < 0 ? 0 : r.k));
+  m.timestamp_ns(wall_ns());
+  m.state(static_cast<fdi::msg::CalibrationState>(r.state));
+  auto& items = m.items();
+  items.resize(std::min(r.entries.size(), kMaxItems));
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    const CalibrationEntry& e = r.entries[i];
+    items[i].name(e.name.substr(0, 31));
+    items[i].unit_id(static_cast<std::int16_t>(e.unit));
+    items[i].channel_id(static_cast<std::int16_t>(e.channel));
+    items[i].value(e.value);
+    items[i].sigma(e.sigma);
+  }
 }
 
 }  // namespace fdi::dds

@@ -6,6 +6,7 @@
 
 #include "fdi.h"
 #include "fdi/config/wire_group.hpp"
+#include "fdi/model/calibration.hpp"
 #include "fdi/runtime/group_monitor.hpp"
 
 namespace fdi::dds {
@@ -17,6 +18,9 @@ fdi::msg::ChannelState to_msg(ChannelState s);
 /// Fills a Health message from the core's report (timestamp: the wall clock now).
 void fill_health(fdi::msg::Health& m, const std::string& group_id, config::Quantity q, const GroupHealth& h,
                  std::uint64_t unknown_group, std::uint64_t seq);
+/// Fills a Calibration message from a strategy's report (timestamp: the wall clock now); entries
+/// past the IDL's bound (256) are left out.
+void fill_calibration(fdi::msg::Calibration& m, const std::string& group_id, const CalibrationReport& r);
 /// Fills a Recovered message from the core's estimate (timestamp and latency: the wall clock now).
 void fill_recovered(fdi::msg::Recovered& m, const std::string& group_id, config::Quantity q, const RecoveredEstimate& e);
 

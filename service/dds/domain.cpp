@@ -20,14 +20,20 @@ Domain::Domain(int domain, const std::string& participant_name) : domain_(domain
   participant_ = create_participant(domain, participant_name);
   try {
     sample_type_ = TypeSupport(new fdi::msg::SamplePubSubType());
+    unit_sample_type_ = TypeSupport(new fdi::msg::UnitSamplePubSubType());
     health_type_ = TypeSupport(new fdi::msg::HealthPubSubType());
     recovered_type_ = TypeSupport(new fdi::msg::RecoveredPubSubType());
-    for (TypeSupport* t : {&sample_type_, &health_type_, &recovered_type_})
+    calibration_type_ = TypeSupport(new fdi::msg::CalibrationPubSubType());
+    for (TypeSupport* t : {&sample_type_, &unit_sample_type_, &health_type_, &recovered_type_, &calibration_type_})
       if (t->register_type(participant_) != ReturnCode_t::RETCODE_OK) throw std::runtime_error("cannot register the DDS types");
-    sample_topic_ = required(participant_->create_topic(kSampleTopic, sample_type_.get_type_name(), TOPIC_QOS_DEFAULT), "topic fdi/sample");
-    health_topic_ = required(participant_->create_topic(kHealthTopic, health_type_.get_type_name(), TOPIC_QOS_DEFAULT), "topic fdi/health");
-    recovered_topic_ =
-        required(participant_->create_topic(kRecoveredTopic, recovered_type_.get_type_name(), TOPIC_QOS_DEFAULT), "topic fdi/recovered");
+    auto topic = [&](const char* name, const TypeSupport& type) {
+      return required(participant_->create_topic(name, type.get_type_name(), TOPIC_QOS_DEFAULT), (std::string("topic ") + name).c_str());
+    };
+    sample_topic_ = topic(kSampleTopic, sample_type_);
+    unit_sample_topic_ = topic(kUnitSampleTopic, unit_sample_type_);
+    health_topic_ = topic(kHealthTopic, health_type_);
+    recovered_topic_ = topic(kRecoveredTopic, recovered_type_);
+    calibration_topic_ = topic(kCalibrationTopic, calibration_type_);
     publisher_ = required(participant_->create_publisher(PUBLISHER_QOS_DEFAULT), "publisher");
     subscriber_ = required(participant_->create_subscriber(SUBSCRIBER_QOS_DEFAULT), "subscriber");
   } catch (...) {
@@ -46,6 +52,12 @@ DataReader* Domain::make_sample_reader(const SampleQos& q, DataReaderListener* l
 DataWriter* Domain::make_sample_writer(const SampleQos& q, DataWriterListener* listener, const StatusMask& mask) {
   return required(publisher_->create_datawriter(sample_topic_, sample_writer_qos(q), listener, mask), "sample writer");
 }
+DataReader* Domain::make_unit_sample_reader(const SampleQos& q, DataReaderListener* listener, const StatusMask& mask) {
+  return required(subscriber_->create_datareader(unit_sample_topic_, sample_reader_qos(q), listener, mask), "unit sample reader");
+}
+DataWriter* Domain::make_unit_sample_writer(const SampleQos& q, DataWriterListener* listener, const StatusMask& mask) {
+  return required(publisher_->create_datawriter(unit_sample_topic_, sample_writer_qos(q), listener, mask), "unit sample writer");
+}
 DataReader* Domain::make_health_reader(DataReaderListener* listener, const StatusMask& mask) {
   return required(subscriber_->create_datareader(health_topic_, health_reader_qos(), listener, mask), "health reader");
 }
@@ -57,6 +69,13 @@ DataReader* Domain::make_recovered_reader(DataReaderListener* listener, const St
 }
 DataWriter* Domain::make_recovered_writer() {
   return required(publisher_->create_datawriter(recovered_topic_, recovered_writer_qos()), "recovered writer");
+}
+
+DataReader* Domain::make_calibration_reader(DataReaderListener* listener, const StatusMask& mask) {
+  return required(subscriber_->create_datareader(calibration_topic_, calibration_reader_qos(), listener, mask), "calibration reader");
+}
+DataWriter* Domain::make_calibration_writer() {
+  return required(publisher_->create_datawriter(calibration_topic_, calibration_writer_qos()), "calibration writer");
 }
 
 }  // namespace fdi::dds

@@ -1,7 +1,7 @@
 #pragma once
-// The DDS entities every tool starts from, written once: a participant with the three FDI
-// types registered and the three topics made, and one helper per reader/writer kind with the
-// QoS of docs/wire-contract.md. fdi-service, fdi-sim, fdi-monitor and fdi-bench-dds use it.
+// The DDS entities every tool starts from, written once: a participant with the FDI types
+// registered and their topics made, and one helper per reader/writer kind with the QoS of
+// docs/wire-contract.md. fdi-service, fdi-sim, fdi-monitor and fdi-bench-dds use it.
 #include <fastdds/dds/core/status/StatusMask.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -19,8 +19,8 @@
 
 namespace fdi::dds {
 
-/// A participant on one domain with fdi/sample, fdi/health and fdi/recovered ready, and one
-/// publisher and one subscriber. The destructor deletes everything it contains (readers and
+/// A participant on one domain with fdi/sample, fdi/unit_sample, fdi/health, fdi/recovered and
+/// fdi/calibration ready, and one publisher and one subscriber. The destructor deletes everything it contains (readers and
 /// writers made by the helpers below included). Throws std::runtime_error on failure.
 class Domain {
  public:
@@ -42,6 +42,13 @@ class Domain {
   eprosima::fastdds::dds::DataWriter* make_sample_writer(
       const SampleQos& q, eprosima::fastdds::dds::DataWriterListener* listener = nullptr,
       const eprosima::fastdds::dds::StatusMask& mask = eprosima::fastdds::dds::StatusMask::all());
+  /// fdi/unit_sample: the same QoS as fdi/sample.
+  eprosima::fastdds::dds::DataReader* make_unit_sample_reader(
+      const SampleQos& q, eprosima::fastdds::dds::DataReaderListener* listener = nullptr,
+      const eprosima::fastdds::dds::StatusMask& mask = eprosima::fastdds::dds::StatusMask::all());
+  eprosima::fastdds::dds::DataWriter* make_unit_sample_writer(
+      const SampleQos& q, eprosima::fastdds::dds::DataWriterListener* listener = nullptr,
+      const eprosima::fastdds::dds::StatusMask& mask = eprosima::fastdds::dds::StatusMask::all());
   eprosima::fastdds::dds::DataReader* make_health_reader(
       eprosima::fastdds::dds::DataReaderListener* listener = nullptr,
       const eprosima::fastdds::dds::StatusMask& mask = eprosima::fastdds::dds::StatusMask::all());
@@ -50,14 +57,20 @@ class Domain {
       eprosima::fastdds::dds::DataReaderListener* listener = nullptr,
       const eprosima::fastdds::dds::StatusMask& mask = eprosima::fastdds::dds::StatusMask::all());
   eprosima::fastdds::dds::DataWriter* make_recovered_writer();
+  eprosima::fastdds::dds::DataReader* make_calibration_reader(
+      eprosima::fastdds::dds::DataReaderListener* listener = nullptr,
+      const eprosima::fastdds::dds::StatusMask& mask = eprosima::fastdds::dds::StatusMask::all());
+  eprosima::fastdds::dds::DataWriter* make_calibration_writer();
 
  private:
   int domain_;
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
-  eprosima::fastdds::dds::TypeSupport sample_type_, health_type_, recovered_type_;
+  eprosima::fastdds::dds::TypeSupport sample_type_, unit_sample_type_, health_type_, recovered_type_, calibration_type_;
   eprosima::fastdds::dds::Topic* sample_topic_ = nullptr;
+  eprosima::fastdds::dds::Topic* unit_sample_topic_ = nullptr;
   eprosima::fastdds::dds::Topic* health_topic_ = nullptr;
   eprosima::fastdds::dds::Topic* recovered_topic_ = nullptr;
+  eprosima::fastdds::dds::Topic* calibration_topic_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
 };

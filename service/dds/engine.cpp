@@ -1,6 +1,9 @@
 #include "engine.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <map>
 
 #include "fdi/plugin_host.hpp"
 
@@ -47,6 +50,7 @@ void Engine::step(std::int64_t now_ns, const IngestCounters& counters, EngineOut
     scratch_.clear();
     g.mon->process(now_ns, scratch_);
     for (const auto& e : scratch_) out.recovered.push_back({gi, e});
+    if (!scratch_.empty()) poll_calibration(g, gi, now_ns, out);  // the strategy moves on epochs only
     const bool changed = g.mon->changed_since_published(now_ns);  // computes the health at now
     const GroupHealth& h = g.mon->last_health();
     if (changed) log_changes(g, h, out.logs);
@@ -80,6 +84,69 @@ void Engine::step(std::int64_t now_ns, const IngestCounters& counters, EngineOut
     unknown_logged_ = counters.unknown_group;
     unknown_ever_logged_ = true;
     last_unknown_log_ns_ = now_ns;
+  }
+}
+
+/// Asks the group's strategy for its calibration report; it goes out on a change of state and
+/// at most once per second otherwise (a strategy that does not calibrate reports nothing).
+void Engine::poll_calibration(Group& g, std::size_t gi, std::int64_t now_ns, EngineOutput& out) const {
+  // The engine owns the monitor (non-const); GroupMonitor hands its pipeline out read-only only
+  // because nothing else of it is for the service to change.
+  auto& pipeline = const_cast<FdiPipeline&>(g.mon->pipeline());
+  if (!pipeline.calibration(g.calibration)) return;
+  const bool changed = !g.calibration_published || g.calibration.state != g.calibration_state;
+  if (!changed && now_ns - g.last_calibration_ns < kLogPeriodNs) return;
+  if (changed) {
+    add(out.logs, LogLevel::info,
+        fmt::format("group {}: calibration {} -> {} (epoch {})", g.cfg.id,
+                    g.calibration_published ? to_string(g.calibration_state) : "none", to_string(g.calibration.state),
+                    g.calibration.k));
+    if (g.calibration.state == CalibrationState::tracking &&
+        (!g.calibration_published || g.calibration_state == CalibrationState::calibrating))
+      log_calibration(g, out.logs);
+  }
+  out.calibration.push_back({gi, g.calibration});
+  g.calibration_published = true;
+  g.calibration_state = g.calibration.state;
+  g.last_calibration_ns = now_ns;
+}
+
+/// The estimates of a completed calibration, value ± sigma in the unit each name gives: one
+/// line per unit (its own estimates, then each axis's), one for the group-wide ones, one per
+/// channel outside the units.
+void Engine::log_calibration(const Group& g, std::vector<LogLine>& logs) const {
+  const GroupModel& model = g.cfg.group;
+  struct Items {
+    std::vector<std::string> own;                        // about the unit (or the group) as a whole
+    std::map<int, std::vector<std::string>> channels;    // about one of its channels
+  };
+  std::map<int, Items> by_unit;  // unit index, or -1: the group and channels outside the units
+  for (const CalibrationEntry& e : g.calibration.entries) {
+    int unit = e.unit;
+    if (unit < 0 && e.channel >= 0 && static_cast<std::size_t>(e.channel) < model.channel_unit.size())
+      unit = model.channel_unit[static_cast<std::size_t>(e.channel)];
+    Items& items = by_unit[unit];
+    std::string text = fmt::format("{} {:.4g} ± {:.2g}", e.name, e.value, e.sigma);
+    if (e.channel >= 0) items.channels[e.channel].push_back(std::move(text));
+    else items.own.push_back(std::move(text));
+  }
+  auto channel_text = [&](int c, const std::vector<std::string>& items) {
+    const bool axis = c >= 0 && static_cast<std::size_t>(c) < model.channel_axis.size() && model.channel_axis[static_cast<std::size_t>(c)] >= 0;
+    return fmt::format("{} (channel_id {}): {}", axis ? std::string(1, "xyz"[model.channel_axis[static_cast<std::size_t>(c)]]) : channel_name(model, c),
+                       c, fmt::join(items, ", "));
+  };
+  for (const auto& [unit, items] : by_unit) {
+    if (unit < 0) {
+      if (!items.own.empty()) add(logs, LogLevel::info, fmt::format("group {}: calibrated the group: {}", g.cfg.id, fmt::join(items.own, ", ")));
+      for (const auto& [c, list] : items.channels)
+        add(logs, LogLevel::info, fmt::format("group {}: calibrated {}", g.cfg.id, channel_text(c, list)));
+      continue;
+    }
+    std::vector<std::string> parts;
+    if (!items.own.empty()) parts.push_back(fmt::format("{}", fmt::join(items.own, ", ")));
+    for (const auto& [c, list] : items.channels) parts.push_back(channel_text(c, list));
+    const std::string name = static_cast<std::size_t>(unit) < model.units.size() ? model.units[static_cast<std::size_t>(unit)].name : "?";
+    add(logs, LogLevel::info, fmt::format("group {}: calibrated unit {} (unit_id {}): {}", g.cfg.id, name, unit, fmt::join(parts, "; ")));
   }
 }
 

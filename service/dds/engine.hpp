@@ -2,13 +2,15 @@
 // The service's engine: no DDS, no clock read inside (now_ns comes in). It owns one
 // GroupMonitor per configured group, consumes transport-neutral events (a sample, a channel
 // lost), and produces what the publisher writes (recovered estimates every epoch, health on
-// change and at the heartbeat) and what the service logs (one line per change, rejected
-// samples and dropped events at most once per second).
+// change and at the heartbeat, a calibrating strategy's estimates once per second and on each
+// change of its state) and what the service logs (one line per change, the estimates when a
+// calibration completes, rejected samples and dropped events at most once per second).
 #include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "fdi/model/calibration.hpp"
 #include "fdi/service_config.hpp"
 #include "fdi/runtime/group_monitor.hpp"
 
@@ -53,14 +55,21 @@ struct RecoveredOut {
   RecoveredEstimate estimate;
 };
 
+struct CalibrationOut {
+  std::size_t group = 0;
+  CalibrationReport report;
+};
+
 /// One step's outputs; the caller clears it (capacity is kept: no allocation per step).
 struct EngineOutput {
   std::vector<RecoveredOut> recovered;
   std::vector<HealthOut> health;
+  std::vector<CalibrationOut> calibration;
   std::vector<LogLine> logs;
   void clear() {
     recovered.clear();
     health.clear();
+    calibration.clear();
     logs.clear();
   }
 };
@@ -91,8 +100,14 @@ class Engine {
     std::uint64_t rejected_since_log = 0;
     bool reject_logged = false;
     std::int64_t last_reject_log_ns = 0;
+    CalibrationReport calibration;  // the strategy's latest report (reused: no allocation per epoch)
+    bool calibration_published = false;
+    CalibrationState calibration_state = CalibrationState::none;  // as last published
+    std::int64_t last_calibration_ns = 0;
   };
   void log_changes(const Group& g, const GroupHealth& h, std::vector<LogLine>& logs) const;
+  void poll_calibration(Group& g, std::size_t gi, std::int64_t now_ns, EngineOutput& out) const;
+  void log_calibration(const Group& g, std::vector<LogLine>& logs) const;
 
   config::ServiceConfig cfg_;
   std::vector<Group> groups_;

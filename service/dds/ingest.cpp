@@ -9,17 +9,22 @@ namespace fdi::service {
 
 using namespace eprosima::fastdds::dds;
 
-Ingest::Ingest(dds::Domain& domain, std::vector<std::string> group_ids, const dds::SampleQos& q)
+Ingest::Ingest(dds::Domain& domain, std::vector<std::string> group_ids, const dds::SampleQos& q, std::vector<UnitLayout> units)
     : ids_(std::move(group_ids)),
+      units_(std::move(units)),
       qos_(q),
       known_(ids_.size() * kMaxChannels),
       last_arrival_ns_(new std::atomic<std::int64_t>[ids_.size() * kMaxChannels]) {
+  units_.resize(ids_.size());
   for (std::size_t i = 0; i < ids_.size() * kMaxChannels; ++i) last_arrival_ns_[i].store(0);
-  reader_ = domain.make_sample_reader(q, this, StatusMask::all());
+  reader_.store(domain.make_sample_reader(q, this, StatusMask::all()));
+  unit_reader_.store(domain.make_unit_sample_reader(q, this, StatusMask::all()));
 }
 
 Ingest::~Ingest() {
-  if (reader_) reader_->set_listener(nullptr);  // the reader itself goes with the Domain
+  // the readers themselves go with the Domain
+  for (auto* r : {unit_reader_.load(), reader_.load()})
+    if (r) r->set_listener(nullptr);
 }
 
 IngestCounters Ingest::counters() const {
@@ -37,17 +42,31 @@ int Ingest::group_index(const std::string& id) const {
   return -1;
 }
 
+const char* Ingest::topic_name(DataReader* reader) const {
+  return reader == unit_reader_.load() ? dds::kUnitSampleTopic : dds::kSampleTopic;
+}
+
+void Ingest::count_unknown_group(const std::string& id) {
+  unknown_group_.fetch_add(1);
+  std::lock_guard<std::mutex> lock(name_mu_);
+  last_unknown_ = id;
+}
+
 void Ingest::on_data_available(DataReader* reader) {
+  std::vector<Event> got;
+  if (reader == unit_reader_.load()) take_unit_samples(reader, got);
+  else take_samples(reader, got);
+  queue_.push(got);
+}
+
+void Ingest::take_samples(DataReader* reader, std::vector<Event>& got) {
   fdi::msg::Sample s;
   SampleInfo info;
-  std::vector<Event> got;
   while (reader->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
     if (!info.valid_data) continue;
     const int gi = group_index(s.group_id().to_string());
     if (gi < 0) {
-      unknown_group_.fetch_add(1);
-      std::lock_guard<std::mutex> lock(name_mu_);
-      last_unknown_ = s.group_id().to_string();
+      count_unknown_group(s.group_id().to_string());
       continue;
     }
     Event e;
@@ -57,30 +76,49 @@ void Ingest::on_data_available(DataReader* reader) {
     e.value = s.value();
     e.timestamp_ns = s.timestamp_ns();
     e.arrival_ns = dds::steady_ns();
-    remember(info.instance_handle, info.publication_handle, gi, e.channel, e.arrival_ns);
+    remember(kChannel, info.instance_handle, info.publication_handle, {gi, e.channel, 1}, e.arrival_ns);
     got.push_back(e);
   }
-  queue_.push(got);
 }
 
-void Ingest::on_requested_deadline_missed(DataReader*, const RequestedDeadlineMissedStatus& status) {
-  std::pair<int, int> key;
+void Ingest::take_unit_samples(DataReader* reader, std::vector<Event>& got) {
+  fdi::msg::UnitSample s;
+  SampleInfo info;
+  while (reader->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
+    if (!info.valid_data) continue;
+    const int gi = group_index(s.group_id().to_string());
+    if (gi < 0) {
+      count_unknown_group(s.group_id().to_string());
+      continue;
+    }
+    const std::int64_t now = dds::steady_ns();
+    const UnitLayout& layout = units_[static_cast<std::size_t>(gi)];
+    append_unit_events(gi, layout, s.unit_id(), s.epoch(), s.value(), s.timestamp_ns(), now, got);
+    if (s.unit_id() < layout.size()) remember(kUnit, info.instance_handle, info.publication_handle, {gi, layout[s.unit_id()], 3}, now);
+  }
+}
+
+void Ingest::on_requested_deadline_missed(DataReader* reader, const RequestedDeadlineMissedStatus& status) {
+  Span span;
   {
     std::lock_guard<std::mutex> lock(handle_mu_);
-    auto it = instances_.find(status.last_instance_handle);
-    if (it == instances_.end()) return;
-    key = it->second;
+    const auto& instances = instances_[reader == unit_reader_.load() ? kUnit : kChannel];
+    auto it = instances.find(status.last_instance_handle);
+    if (it == instances.end()) return;
+    span = it->second;
   }
-  const std::int64_t last = last_arrival_ns_[static_cast<std::size_t>(key.first) * kMaxChannels + static_cast<std::size_t>(key.second)].load();
-  if (!believable_loss(reason::lost_timeout, last != 0, last, dds::steady_ns(), qos_.deadline_ms * 1'000'000)) {
-    spurious_.fetch_add(1);
-    spdlog::debug("deadline miss for group {} channel_id {} dropped: heard from within half the deadline (total {})",
-                  ids_[static_cast<std::size_t>(key.first)], key.second, status.total_count);
-    return;
+  const std::string& id = ids_[static_cast<std::size_t>(span.group)];
+  for (int c = span.first; c < span.first + span.count; ++c) {
+    const std::int64_t last = last_arrival_ns_[static_cast<std::size_t>(span.group) * kMaxChannels + static_cast<std::size_t>(c)].load();
+    if (!believable_loss(reason::lost_timeout, last != 0, last, dds::steady_ns(), qos_.deadline_ms * 1'000'000)) {
+      spurious_.fetch_add(1);
+      spdlog::debug("{} deadline miss for group {} channel_id {} dropped: heard from within half the deadline (total {})",
+                    topic_name(reader), id, c, status.total_count);
+      continue;
+    }
+    spdlog::debug("{} deadline missed: group {} channel_id {} (total {})", topic_name(reader), id, c, status.total_count);
+    push_lost(span.group, c, reason::lost_timeout);
   }
-  spdlog::debug("deadline missed: group {} channel_id {} (total {})", ids_[static_cast<std::size_t>(key.first)], key.second,
-                status.total_count);
-  push_lost(key.first, key.second, reason::lost_timeout);
 }
 
 void Ingest::on_liveliness_changed(DataReader*, const LivelinessChangedStatus& status) {
@@ -95,29 +133,37 @@ void Ingest::on_liveliness_changed(DataReader*, const LivelinessChangedStatus& s
   for (const auto& [g, c] : chans) push_lost(g, c, reason::writer_gone);
 }
 
-void Ingest::on_requested_incompatible_qos(DataReader*, const RequestedIncompatibleQosStatus& status) {
-  spdlog::error("a sample writer has incompatible QoS (policy id {}): its deadline must be <= {} ms and its "
-                "liveliness lease <= {} ms", status.last_policy_id, qos_.deadline_ms, qos_.liveliness_lease_ms);
+void Ingest::on_requested_incompatible_qos(DataReader* reader, const RequestedIncompatibleQosStatus& status) {
+  spdlog::error("a writer of {} has incompatible QoS (policy id {}): its deadline must be <= {} ms and its "
+                "liveliness lease <= {} ms", topic_name(reader), status.last_policy_id, qos_.deadline_ms, qos_.liveliness_lease_ms);
 }
 
-void Ingest::on_subscription_matched(DataReader*, const SubscriptionMatchedStatus& status) {
-  spdlog::info("sample writers matched: {} (change {:+d})", status.current_count, status.current_count_change);
+void Ingest::on_subscription_matched(DataReader* reader, const SubscriptionMatchedStatus& status) {
+  spdlog::info("writers of {} matched: {} (change {:+d})", topic_name(reader), status.current_count, status.current_count_change);
 }
 
 /// Maps instance and writer handles to channels for the deadline/liveliness callbacks. Per
-/// sample this costs one 16-byte compare; the maps are touched only when something is new.
-void Ingest::remember(const InstanceHandle_t& inst, const InstanceHandle_t& writer, int g, int c, std::int64_t arrival_ns) {
-  if (c < 0 || c >= kMaxChannels) return;
-  const std::size_t slot = static_cast<std::size_t>(g) * kMaxChannels + static_cast<std::size_t>(c);
-  last_arrival_ns_[slot].store(arrival_ns);
-  Known& k = known_[slot];
-  if (k.seen && std::memcmp(k.writer.value, writer.value, sizeof(writer.value)) == 0) return;
-  k.seen = true;
-  k.writer = writer;
+/// sample this costs one 16-byte compare per channel; the maps are touched only when
+/// something is new.
+void Ingest::remember(Topic topic, const InstanceHandle_t& inst, const InstanceHandle_t& writer, Span span, std::int64_t arrival_ns) {
+  if (span.first < 0 || span.first + span.count > kMaxChannels) return;
+  bool news = false;
+  for (int c = span.first; c < span.first + span.count; ++c) {
+    const std::size_t slot = static_cast<std::size_t>(span.group) * kMaxChannels + static_cast<std::size_t>(c);
+    last_arrival_ns_[slot].store(arrival_ns);
+    Known& k = known_[slot];
+    if (k.seen && std::memcmp(k.writer.value, writer.value, sizeof(writer.value)) == 0) continue;
+    k.seen = true;
+    k.writer = writer;
+    news = true;
+  }
+  if (!news) return;
   std::lock_guard<std::mutex> lock(handle_mu_);
-  if (instances_.size() < 4096) instances_.emplace(inst, std::make_pair(g, c));
+  auto& instances = instances_[topic];
+  if (instances.size() < 4096) instances.emplace(inst, span);
   auto& set = writers_[writer];
-  if (set.size() < 4096) set.emplace(g, c);
+  for (int c = span.first; c < span.first + span.count; ++c)
+    if (set.size() < 4096) set.emplace(span.group, c);
 }
 
 void Ingest::push_lost(int g, int c, std::uint32_t why) {

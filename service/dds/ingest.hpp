@@ -1,9 +1,10 @@
 #pragma once
-// The service's ingest (DDS): the fdi/sample reader and its listener. Samples become Events
-// for the engine; the reader's deadline and liveliness statuses become loss Events
-// (reason::lost_timeout, reason::writer_gone) once they pass believable_loss (the false ones
-// Fast DDS 2.9 reports are dropped here, counted and debug-logged). The listener runs on
-// Fast DDS's threads: short, no entity creation.
+// The service's ingest (DDS): the fdi/sample and fdi/unit_sample readers and their listener.
+// Samples become Events for the engine (a unit sample three of them, append_unit_events); the
+// readers' deadline and liveliness statuses become loss Events (reason::lost_timeout,
+// reason::writer_gone) of the channels the instance or writer carries, once they pass
+// believable_loss (the false ones Fast DDS 2.9 reports are dropped here, counted and
+// debug-logged). The listener runs on Fast DDS's threads: short, no entity creation.
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 
@@ -26,8 +27,11 @@ class Ingest : public eprosima::fastdds::dds::DataReaderListener {
   static constexpr int kMaxChannels = 64;               // per group, for the handle maps
   static constexpr std::size_t kMaxQueue = 1 << 18;     // samples between listener and worker
 
-  /// Makes the sample reader on `domain` (QoS from q: deadline, lease, depth) for these group ids.
-  Ingest(dds::Domain& domain, std::vector<std::string> group_ids, const dds::SampleQos& q);
+  /// Makes the sample readers on `domain` (QoS from q: deadline, lease, depth) for these group
+  /// ids; units[g] says where group g's 3-axis units are (a group without units, or past the
+  /// end of `units`, counts every unit sample as unknown_channel).
+  Ingest(dds::Domain& domain, std::vector<std::string> group_ids, const dds::SampleQos& q,
+         std::vector<UnitLayout> units = {});
   ~Ingest() override;
   Ingest(const Ingest&) = delete;
   Ingest& operator=(const Ingest&) = delete;
@@ -39,13 +43,13 @@ class Ingest : public eprosima::fastdds::dds::DataReaderListener {
   std::uint64_t spurious_deadlines() const { return spurious_.load(); }
 
   void on_data_available(eprosima::fastdds::dds::DataReader* reader) override;
-  void on_requested_deadline_missed(eprosima::fastdds::dds::DataReader*,
+  void on_requested_deadline_missed(eprosima::fastdds::dds::DataReader* reader,
                                     const eprosima::fastdds::dds::RequestedDeadlineMissedStatus& status) override;
   void on_liveliness_changed(eprosima::fastdds::dds::DataReader*,
                              const eprosima::fastdds::dds::LivelinessChangedStatus& status) override;
-  void on_requested_incompatible_qos(eprosima::fastdds::dds::DataReader*,
+  void on_requested_incompatible_qos(eprosima::fastdds::dds::DataReader* reader,
                                      const eprosima::fastdds::dds::RequestedIncompatibleQosStatus& status) override;
-  void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
+  void on_subscription_matched(eprosima::fastdds::dds::DataReader* reader,
                                const eprosima::fastdds::dds::SubscriptionMatchedStatus& status) override;
 
  private:
@@ -58,25 +62,42 @@ class Ingest : public eprosima::fastdds::dds::DataReaderListener {
     bool seen = false;
     eprosima::fastdds::dds::InstanceHandle_t writer;
   };
+  /// The channels one instance carries: first .. first + count - 1 of group `group`.
+  struct Span {
+    int group = -1;
+    int first = -1;
+    int count = 0;
+  };
+  /// The two sample topics. Their instance handles are separate name spaces: the key
+  /// ("gyro", 1) hashes alike as channel 1 of fdi/sample and unit 1 of fdi/unit_sample.
+  enum Topic { kChannel = 0, kUnit = 1 };
   int group_index(const std::string& id) const;
-  void remember(const eprosima::fastdds::dds::InstanceHandle_t& inst, const eprosima::fastdds::dds::InstanceHandle_t& writer,
-                int g, int c, std::int64_t arrival_ns);
+  void take_samples(eprosima::fastdds::dds::DataReader* reader, std::vector<Event>& got);
+  void take_unit_samples(eprosima::fastdds::dds::DataReader* reader, std::vector<Event>& got);
+  void count_unknown_group(const std::string& id);
+  void remember(Topic topic, const eprosima::fastdds::dds::InstanceHandle_t& inst,
+                const eprosima::fastdds::dds::InstanceHandle_t& writer, Span span, std::int64_t arrival_ns);
   void push_lost(int g, int c, std::uint32_t why);
+  const char* topic_name(eprosima::fastdds::dds::DataReader* reader) const;
 
   std::vector<std::string> ids_;
+  std::vector<UnitLayout> units_;
   dds::SampleQos qos_;
   EventQueue queue_{kMaxQueue};
   std::vector<Known> known_;  // per (group, channel), listener's data thread only
   // per (group, channel): the steady clock of its last sample (0: never), read by the status thread
   std::unique_ptr<std::atomic<std::int64_t>[]> last_arrival_ns_;
   std::mutex handle_mu_;
-  std::map<eprosima::fastdds::dds::InstanceHandle_t, std::pair<int, int>, HandleLess> instances_;
-  std::map<eprosima::fastdds::dds::InstanceHandle_t, std::set<std::pair<int, int>>, HandleLess> writers_;
+  std::map<eprosima::fastdds::dds::InstanceHandle_t, Span, HandleLess> instances_[2];  // per Topic
+  std::map<eprosima::fastdds::dds::InstanceHandle_t, std::set<std::pair<int, int>>, HandleLess> writers_;  // GUIDs: unique
   std::atomic<std::uint64_t> unknown_group_{0};
   std::atomic<std::uint64_t> spurious_{0};
   mutable std::mutex name_mu_;
   std::string last_unknown_;
-  eprosima::fastdds::dds::DataReader* reader_ = nullptr;  // last: the listener is ready when it exists
+  // last: the listener is ready when they exist (atomic: callbacks of the first may run while
+  // the second is made)
+  std::atomic<eprosima::fastdds::dds::DataReader*> reader_{nullptr};
+  std::atomic<eprosima::fastdds::dds::DataReader*> unit_reader_{nullptr};
 };
 
 }  // namespace fdi::service

@@ -3,6 +3,7 @@
 // bounded queue from the listener threads to the worker, and the rule that tells a true loss
 // report from a false one.
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -58,6 +59,34 @@ class EventQueue {
   std::deque<Event> queue_;
   std::atomic<std::uint64_t> overrun_{0};
 };
+
+/// Where a group's 3-axis units are among its channels: per unit (its index in the group's
+/// units), the channel of its x axis (GroupModel's UnitSpec::first_channel; y and z follow).
+using UnitLayout = std::vector<int>;
+
+/// The events of one 3-axis sample (fdi/unit_sample) of group `group`: one sample event per
+/// axis on channel first + axis, so that each value meets the same checks as a per-channel
+/// sample. A unit id the group does not have gives one sample event on channel -1, which the
+/// group counts as unknown_channel (one per message, as for a per-channel sample).
+inline void append_unit_events(int group, const UnitLayout& units, int unit_id, std::uint64_t epoch,
+                               const std::array<double, 3>& value, std::int64_t timestamp_ns, std::int64_t arrival_ns,
+                               std::vector<Event>& out) {
+  Event e;
+  e.group = group;
+  e.epoch = epoch;
+  e.timestamp_ns = timestamp_ns;
+  e.arrival_ns = arrival_ns;
+  if (unit_id < 0 || static_cast<std::size_t>(unit_id) >= units.size()) {
+    e.value = value[0];
+    out.push_back(e);  // channel -1
+    return;
+  }
+  for (int a = 0; a < 3; ++a) {
+    e.channel = units[static_cast<std::size_t>(unit_id)] + a;
+    e.value = value[static_cast<std::size_t>(a)];
+    out.push_back(e);
+  }
+}
 
 /// Whether a transport's loss report can be true. A deadline miss (reason::lost_timeout) for a
 /// channel heard from within half the deadline cannot be: Fast DDS 2.9 reports other instances

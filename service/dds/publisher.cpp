@@ -5,7 +5,10 @@
 namespace fdi::service {
 
 HealthPublisher::HealthPublisher(dds::Domain& domain, const config::ServiceConfig& cfg)
-    : cfg_(cfg), health_writer_(domain.make_health_writer()), recovered_writer_(domain.make_recovered_writer()) {}
+    : cfg_(cfg),
+      health_writer_(domain.make_health_writer()),
+      recovered_writer_(domain.make_recovered_writer()),
+      calibration_writer_(domain.make_calibration_writer()) {}
 
 void HealthPublisher::publish(const EngineOutput& out) {
   for (const RecoveredOut& r : out.recovered) {
@@ -18,6 +21,10 @@ void HealthPublisher::publish(const EngineOutput& out) {
     dds::fill_health(health_, g.id, g.quantity, h.health, h.unknown_group, h.seq);
     health_.rejected().queue_overrun(h.queue_overrun);
     health_writer_->write(&health_);
+  }
+  for (const CalibrationOut& c : out.calibration) {
+    dds::fill_calibration(calibration_, cfg_.groups[c.group].id, c.report);
+    calibration_writer_->write(&calibration_);
   }
 }
 

@@ -1,5 +1,6 @@
 #pragma once
-// The service's publisher (DDS): writes the engine's outputs as fdi/recovered and fdi/health.
+// The service's publisher (DDS): writes the engine's outputs as fdi/recovered, fdi/health and
+// fdi/calibration.
 #include <fastdds/dds/publisher/DataWriter.hpp>
 
 #include "domain.hpp"
@@ -10,17 +11,19 @@ namespace fdi::service {
 
 class HealthPublisher {
  public:
-  /// Makes the health and recovered writers on `domain`; groups come from the engine's config.
+  /// Makes the health, recovered and calibration writers on `domain`; groups come from the engine's config.
   HealthPublisher(dds::Domain& domain, const config::ServiceConfig& cfg);
-  /// Writes every recovered estimate and health report of one engine step.
+  /// Writes every recovered estimate, health and calibration report of one engine step.
   void publish(const EngineOutput& out);
 
  private:
   const config::ServiceConfig& cfg_;
   eprosima::fastdds::dds::DataWriter* health_writer_ = nullptr;
   eprosima::fastdds::dds::DataWriter* recovered_writer_ = nullptr;
+  eprosima::fastdds::dds::DataWriter* calibration_writer_ = nullptr;
   fdi::msg::Recovered rec_;  // reused: no allocation per epoch
   fdi::msg::Health health_;
+  fdi::msg::Calibration calibration_;
 };
 
 }  // namespace fdi::service

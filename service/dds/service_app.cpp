@@ -23,6 +23,17 @@ std::vector<std::string> ids_of(const config::ServiceConfig& cfg) {
   return ids;
 }
 
+/// Per group, where its units' channels are: fdi/unit_sample unit u = channels first + 0..2.
+std::vector<UnitLayout> units_of(const config::ServiceConfig& cfg) {
+  std::vector<UnitLayout> layouts;
+  for (const auto& g : cfg.groups) {
+    UnitLayout l;
+    for (const auto& u : g.group.units) l.push_back(u.first_channel);
+    layouts.push_back(std::move(l));
+  }
+  return layouts;
+}
+
 spdlog::level::level_enum level_of(LogLevel l) {
   switch (l) {
     case LogLevel::debug: return spdlog::level::debug;
@@ -38,7 +49,7 @@ ServiceApp::ServiceApp(const config::ServiceConfig& cfg, int domain)
     : engine_(cfg),
       domain_(domain, engine_.config().name),
       publisher_(domain_, engine_.config()),
-      ingest_(domain_, ids_of(engine_.config()), sample_qos(engine_.config())) {
+      ingest_(domain_, ids_of(engine_.config()), sample_qos(engine_.config()), units_of(engine_.config())) {
   // Test hook (tests/integration/systemd_notify.sh): the worker loop stalls after this many
   // ms, as a hung worker would, so that the watchdog's silence can be checked. Not for use.
   if (const char* h = std::getenv("FDI_TEST_HANG_WORKER_AFTER_MS"); h && *h)
@@ -46,8 +57,9 @@ ServiceApp::ServiceApp(const config::ServiceConfig& cfg, int domain)
   spdlog::info("fdi-service '{}' on domain {} (participant id {} requested): {} group(s), deadline {} ms, heartbeat {} ms",
                cfg.name, domain, domain_.requested_participant_id(), cfg.groups.size(), cfg.deadline_ms, cfg.heartbeat_ms);
   for (const auto& g : cfg.groups)
-    spdlog::info("group {}: {} mains + {} helper(s), {} ({}), strategy {}", g.id, g.group.h.rows(), g.group.helper_count,
-                 config::to_string(g.quantity), config::unit_of(g.quantity),
+    spdlog::info("group {}: {} mains{} + {} helper(s), {} ({}), strategy {}", g.id, g.group.h.rows(),
+                 g.group.units.empty() ? std::string() : fmt::format(" ({} in {} 3-axis units)", 3 * g.group.units.size(), g.group.units.size()),
+                 g.group.helper_count, config::to_string(g.quantity), config::unit_of(g.quantity),
                  g.group.isolation.plugin.empty() ? "none" : g.group.isolation.plugin);
   if (notifier_.watchdog_enabled())
     spdlog::info("systemd watchdog: fed every {} ms", notifier_.watchdog_period_ns() / 1'000'000);

@@ -17,7 +17,8 @@ namespace {
 Duration_t ms(long v) { return Duration_t(static_cast<double>(v) / 1000.0); }
 
 // Fast DDS defaults to 10 instances per reader/writer; every channel of every group is an
-// instance of fdi/sample (and every group one of fdi/health and fdi/recovered).
+// instance of fdi/sample, every unit one of fdi/unit_sample (and every group one of
+// fdi/health, fdi/recovered and fdi/calibration).
 constexpr int kMaxInstances = 1024;
 template <class Qos>
 void limits(Qos& q, int depth) {
@@ -67,6 +68,8 @@ DataReaderQos sample_reader_qos(const SampleQos& q) {
 
 DataWriterQos health_writer_qos() { return reliable_keep_last(DATAWRITER_QOS_DEFAULT, TRANSIENT_LOCAL_DURABILITY_QOS, 1); }
 DataReaderQos health_reader_qos() { return reliable_keep_last(DATAREADER_QOS_DEFAULT, TRANSIENT_LOCAL_DURABILITY_QOS, 1); }
+DataWriterQos calibration_writer_qos() { return health_writer_qos(); }
+DataReaderQos calibration_reader_qos() { return health_reader_qos(); }
 DataWriterQos recovered_writer_qos() { return reliable_keep_last(DATAWRITER_QOS_DEFAULT, VOLATILE_DURABILITY_QOS, 64); }
 DataReaderQos recovered_reader_qos() { return reliable_keep_last(DATAREADER_QOS_DEFAULT, VOLATILE_DURABILITY_QOS, 64); }
 
@@ -153,6 +156,16 @@ const char* to_string(fdi::msg::FaultClass c) {
     case fdi::msg::FAULT_STUCK: return "stuck";
     case fdi::msg::FAULT_SPIKE: return "spike";
     case fdi::msg::FAULT_NOISE_INCREASE: return "noise_increase";
+  }
+  return "?";
+}
+
+const char* to_string(fdi::msg::CalibrationState s) {
+  switch (s) {
+    case fdi::msg::CALIBRATION_NONE: return "none";
+    case fdi::msg::CALIBRATING: return "calibrating";
+    case fdi::msg::TRACKING: return "tracking";
+    case fdi::msg::FROZEN: return "frozen";
   }
   return "?";
 }

@@ -16,8 +16,10 @@
 namespace fdi::dds {
 
 inline constexpr const char* kSampleTopic = "fdi/sample";
+inline constexpr const char* kUnitSampleTopic = "fdi/unit_sample";
 inline constexpr const char* kHealthTopic = "fdi/health";
 inline constexpr const char* kRecoveredTopic = "fdi/recovered";
+inline constexpr const char* kCalibrationTopic = "fdi/calibration";
 
 /// Wall clock [ns since the Unix epoch]: the timestamps on the wire (comparable across processes).
 inline std::int64_t wall_ns() {
@@ -36,13 +38,17 @@ struct SampleQos {
                                    // (lossless bursts; a real-time source never blocks: false)
 };
 
-/// Samples: RELIABLE (a lost epoch costs a filter restart), KEEP_LAST per instance, VOLATILE,
-/// with a deadline and an automatic liveliness lease so a dead publisher is noticed.
+/// Samples (fdi/sample and fdi/unit_sample alike): RELIABLE (a lost epoch costs a filter
+/// restart), KEEP_LAST per instance, VOLATILE, with a deadline and an automatic liveliness
+/// lease so a dead publisher is noticed.
 eprosima::fastdds::dds::DataWriterQos sample_writer_qos(const SampleQos& q);
 eprosima::fastdds::dds::DataReaderQos sample_reader_qos(const SampleQos& q);
 /// Health: RELIABLE + TRANSIENT_LOCAL + KEEP_LAST 1 per group: a late joiner gets the state at once.
 eprosima::fastdds::dds::DataWriterQos health_writer_qos();
 eprosima::fastdds::dds::DataReaderQos health_reader_qos();
+/// Calibration: as health (the current estimates, at once for a late joiner).
+eprosima::fastdds::dds::DataWriterQos calibration_writer_qos();
+eprosima::fastdds::dds::DataReaderQos calibration_reader_qos();
 /// Recovered: RELIABLE, VOLATILE, KEEP_LAST 64 per group.
 eprosima::fastdds::dds::DataWriterQos recovered_writer_qos();
 eprosima::fastdds::dds::DataReaderQos recovered_reader_qos();
@@ -65,5 +71,6 @@ const char* to_string(fdi::msg::GroupState s);
 const char* to_string(fdi::msg::ChannelState s);
 const char* to_string(fdi::msg::Quantity q);
 const char* to_string(fdi::msg::FaultClass c);
+const char* to_string(fdi::msg::CalibrationState s);
 
 }  // namespace fdi::dds
