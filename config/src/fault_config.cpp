@@ -41,6 +41,8 @@ std::string accel_alias(const std::string& k) {
 
 }  // namespace
 
+const std::set<std::string>& fault_parameter_keys(FaultType t) { return fault_keys_for(t); }
+
 bool set_fault_parameter(FaultSpec& f, const std::string& key, double v) {
   if (key == "magnitude_deg_s") f.magnitude_deg_s = v;
   else if (key == "slope_deg_s2") f.slope_deg_s2 = v;

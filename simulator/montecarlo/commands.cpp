@@ -17,6 +17,7 @@
 #include "validate_config.hpp"
 #include "fdi/simulation/statistics.hpp"
 #include "gnuplot.hpp"
+#include "real_runner.hpp"
 #include "runner.hpp"
 #include "tables.hpp"
 
@@ -172,6 +173,7 @@ int cmd_compare(const Options& o) {
   std::vector<config::ExperimentConfig> exps;
   for (const auto& f : o.positional) {
     exps.push_back(config::load_experiment(f));
+    if (exps.back().real_data()) throw UsageError("compare runs simulated experiments; " + f + " replays recordings (use run)");
     if (exps.back().protocol != config::Protocol::isolation)
       throw UsageError("compare runs isolation experiments; " + f + " has another protocol");
   }
@@ -216,6 +218,8 @@ int cmd_compare(const Options& o) {
 int cmd_run(const Options& o) {
   if (o.config.empty()) throw UsageError("run needs --config FILE");
   config::ExperimentConfig e = config::load_experiment(o.config);
+  if (e.real_data()) return cmd_run_real(o, e);  // recordings instead of simulated sensors
+  if (!o.calibration_out.empty()) throw UsageError("--calibration-out goes with a real-data experiment (recordings:)");
   const long runs = o.runs_given ? o.runs : e.runs;
   const std::uint64_t seed = o.seed_given ? o.seed : e.seed;
   std::vector<DetectionTrial> trials;

@@ -17,6 +17,7 @@ struct Options {
   bool seed_given = false;
   int threads = 0;  // 0: all cores
   std::string out, plot, out_dir, configs, group, config, trajectory;
+  std::string calibration_out;  // run, real-data experiments: the strategy's calibration reports
   bool check = false;
   bool quiet = false;
 };

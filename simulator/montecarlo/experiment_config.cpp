@@ -1,27 +1,170 @@
 #include "experiment_config.hpp"
 
+#include <cstdlib>
 #include <limits>
 
 #include "fdi/config/trajectory_config.hpp"
+#include "fdi/model/error.hpp"
 
 namespace fdi::config {
 
+namespace {
+
+/// "file:line" (as RecordingRef::source holds it) as a ConfigError's place.
+[[noreturn]] void fail_at(const std::string& source, const std::string& key, const std::string& message) {
+  const auto colon = source.rfind(':');
+  int line = 0;
+  if (colon != std::string::npos) line = std::atoi(source.c_str() + colon + 1);
+  throw ConfigError(colon != std::string::npos ? source.substr(0, colon) : source, line, key, message);
+}
+
+Protocol protocol_from(const Node& proto) {
+  const std::string p = proto.text();
+  if (p == "false_alarm") return Protocol::false_alarm;
+  if (p == "detection") return Protocol::detection;
+  if (p == "isolation") return Protocol::isolation;
+  proto.fail("unknown protocol '" + p + "' (expected false_alarm, detection or isolation)");
+}
+
+/// `recordings:` beside the group: the replay needs a group of units and recordings with as many.
+void real_data_from(const Node& c, ExperimentConfig& e) {
+  for (const char* k : {"duration_s", "trajectory", "runs", "tau_deg_s"})
+    if (c.has(k))
+      c.at(k).fail("not used by a real-data experiment (recordings:): the recordings give the data and their "
+                   "length; the group gives the detection settings");
+  c.allow_only({"name", "group", "protocol", "seed", "recordings", "recording_format", "runs_per_recording", "fault"});
+  const Node gref = c.at("group");
+  if (e.group.units.empty() || e.group.single_axis_count() > 0 || e.group.helper_count > 0)
+    gref.fail("a real-data experiment replays recordings of 3-axis units: its group must list only 'units' (no "
+              "single-axis sensors, no helper)");
+  if (e.protocol == Protocol::detection)
+    c.at("protocol").fail("a real-data experiment runs protocol false_alarm or isolation");
+  std::optional<recording::RecordingFormat> format;
+  if (auto f = c.opt("recording_format")) format = recording::recording_format_ref(*f);
+  e.recordings = recording::recordings_from(c.at("recordings"), format);
+  for (const auto& r : e.recordings)
+    if (r.format.units.size() != e.group.units.size())
+      fail_at(r.source, c.at("recordings").key(),
+              "recording '" + r.path + "' has " + std::to_string(r.format.units.size()) + " unit(s) (format '" +
+                  r.format.name + "'), group '" + e.group.name + "' " + std::to_string(e.group.units.size()) +
+                  ": the recording's unit u feeds the group's unit u");
+  const auto fault = c.opt("fault");
+  if (e.protocol == Protocol::false_alarm) {
+    if (fault) fault->fail("a false_alarm experiment has no fault");
+    if (auto r = c.opt("runs_per_recording"))
+      r->fail("a false_alarm experiment replays each recording once, as it is");
+    return;
+  }
+  if (auto r = c.opt("runs_per_recording")) e.runs_per_recording = r->integer(1, 1000000);
+  const Node f = c.at("fault");
+  e.recording_fault = recording_fault_from(f, e.group, &e.sweep_parameter, &e.sweep_values);
+  e.fault_source = f.source().file + ":" + std::to_string(f.line());
+}
+
+}  // namespace
+
+RecordingFaultPlan recording_fault_from(const Node& f, const GroupModel& g, std::string* sweep_key,
+                                        std::vector<double>* sweep_values) {
+  f.require_map();
+  RecordingFaultPlan plan;
+  const Node type_c = f.at("type");
+  const std::string tname = type_c.text();
+  plan.dropout = tname == "dropout";
+  if (!plan.dropout) {
+    const auto type = fault_type_from_string(tname);
+    if (!type)
+      type_c.fail("unknown fault type '" + tname +
+                  "' (expected step, ramp, stuck, cyclic, erratic, spike, stuck_variance, saturation or dropout)");
+    plan.spec.type = *type;
+  }
+  std::set<std::string> allowed{"type", "target", "unit", "axis", "onset_window_s", "duration_s"};
+  std::vector<std::string> params{"duration_s"};
+  if (!plan.dropout)
+    for (const auto& k : fault_parameter_keys(plan.spec.type)) {
+      allowed.insert(k);
+      params.push_back(k);
+    }
+  f.allow_only(allowed);
+
+  const Node target = f.at("target");
+  if (target.text() == "axis") plan.target = FaultTarget::axis;
+  else if (target.text() == "unit") plan.target = FaultTarget::unit;
+  else target.fail("unknown target '" + target.text() + "' (expected axis or unit)");
+  const int units = static_cast<int>(g.units.size());
+  if (auto u = f.opt("unit")) {
+    if (!(u->is_scalar() && u->text() == "random")) plan.unit = static_cast<int>(u->integer(1, units)) - 1;
+  }
+  if (auto a = f.opt("axis")) {
+    if (plan.target == FaultTarget::unit) a->fail("a unit fault hits the unit's three axes: give no axis");
+    const std::string t = a->text();
+    if (t == "x") plan.axis = 0;
+    else if (t == "y") plan.axis = 1;
+    else if (t == "z") plan.axis = 2;
+    else if (t != "random") a->fail("unknown axis '" + t + "' (expected random, x, y or z)");
+  }
+
+  const Node win = f.at("onset_window_s");
+  const std::vector<Node> w = win.is_seq() ? win.items() : std::vector<Node>{};
+  if (w.size() != 2)
+    win.fail("expected [start_s, end_margin_s]: the onset is uniform between start_s after the recording's start and "
+             "end_margin_s before its end");
+  plan.onset_start_s = w[0].non_negative();
+  plan.onset_end_margin_s = w[1].non_negative();
+  if (const std::string* cal = g.isolation.find("calibration_s")) {
+    char* end = nullptr;
+    const double cal_s = std::strtod(cal->c_str(), &end);
+    if (end == cal->c_str() || *end != '\0')
+      win.fail("the group's calibration_s ('" + *cal + "', " + g.isolation.source_of("calibration_s") + ") is not a number");
+    if (plan.onset_start_s < cal_s)
+      w[0].fail("the onset window starts at " + w[0].text() + " s, before the strategy's calibration ends (calibration_s: " +
+                *cal + " at " + g.isolation.source_of("calibration_s") +
+                "): a fault injected while it calibrates would be learnt as the unit's normal behaviour");
+  }
+
+  for (const auto& key : params) {
+    auto v = f.opt(key);
+    if (!v) continue;
+    if (v->is_seq() && sweep_key) {
+      if (!sweep_key->empty()) v->fail("only one fault parameter may be a list (already sweeping " + *sweep_key + ")");
+      *sweep_key = key;
+      *sweep_values = v->numbers();
+      set_fault_parameter(plan.spec, key, sweep_values->front());
+    } else {
+      set_fault_parameter(plan.spec, key, v->number());
+    }
+  }
+  try {
+    validate_fault_spec(plan.spec);
+    if (sweep_key)
+      for (double sv : *sweep_values) {
+        FaultSpec probe = plan.spec;
+        set_fault_parameter(probe, *sweep_key, sv);
+        validate_fault_spec(probe);
+      }
+  } catch (const ModelError& err) {
+    f.fail(err.what());
+  }
+  return plan;
+}
+
 ExperimentConfig experiment_from(const Node& c) {
-  c.allow_only({"name", "group", "protocol", "runs", "seed", "duration_s", "trajectory", "tau_deg_s", "fault"});
+  c.require_map();
+  const bool real = c.has("recordings");
+  if (!real)
+    c.allow_only({"name", "group", "protocol", "runs", "seed", "duration_s", "trajectory", "tau_deg_s", "fault"});
   ExperimentConfig e;
   e.name = c.at("name").text();
   const Node gref = c.at("group");
   e.group = group_ref(gref);
-  const Node proto = c.at("protocol");
-  const std::string p = proto.text();
-  if (p == "false_alarm") e.protocol = Protocol::false_alarm;
-  else if (p == "detection") e.protocol = Protocol::detection;
-  else if (p == "isolation") e.protocol = Protocol::isolation;
-  else proto.fail("unknown protocol '" + p + "' (expected false_alarm, detection or isolation)");
+  e.protocol = protocol_from(c.at("protocol"));
   if (e.protocol == Protocol::isolation && e.group.isolation.plugin.empty())
     gref.fail("an isolation experiment needs a group with an 'isolation: {plugin: ...}' section");
-  if (auto r = c.opt("runs")) e.runs = r->integer(1, 10000000);
   if (auto s = c.opt("seed")) e.seed = static_cast<std::uint64_t>(s->integer(0, std::numeric_limits<long>::max()));
+  if (real) {
+    real_data_from(c, e);
+    return e;
+  }
+  if (auto r = c.opt("runs")) e.runs = r->integer(1, 10000000);
   e.duration_s = c.at("duration_s").positive();
   if (auto t = c.opt("trajectory")) e.trajectory = trajectory_from(*t);
   if (auto t = c.opt("tau_deg_s")) {

@@ -52,6 +52,10 @@ const char* kRun = R"(Run an experiment described in a YAML file (see configs/ex
 protocol false_alarm, detection (any fault mode, one swept parameter) or
 isolation (the group's isolation plugin; correct/wrong isolation rates).
 CSV to --out or stdout, a summary on stderr.
+An experiment with recordings: replays real data instead (false_alarm:
+each recording once; isolation: --runs fault runs per recording, default
+the file's runs_per_recording): Markdown tables on stdout, CSV to --out,
+the strategy's calibration report per recording to --calibration-out.
 )";
 
 const char* kCompare = R"(Run isolation experiments (each: a strategy's group, a fault mode and a
@@ -136,6 +140,9 @@ int main(int argc, char** argv) {
   CLI::App* run = app.add_subcommand("run", kRun);
   run->add_option("--config", o.config, "the experiment file")->type_name("FILE")->required();
   add_run_options(*run, o);
+  run->add_option("--calibration-out", o.calibration_out,
+                  "real-data experiments: write each recording's calibration report\n(end of the strategy's calibration, fault-free replay) as CSV")
+      ->type_name("FILE");
 
   CLI::App* compare = app.add_subcommand("compare", kCompare);
   compare->add_option("EXPERIMENT", o.positional, "isolation experiment files")->required();

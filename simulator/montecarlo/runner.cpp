@@ -67,6 +67,11 @@ void run_pool(std::size_t n_trials, long runs, int threads, const ProgressFn& pr
 }
 }  // namespace
 
+void run_jobs(long total, int threads, const ProgressFn& progress, const std::function<void(long)>& job) {
+  if (total <= 0) return;
+  run_pool(1, total, threads, progress, [&](std::size_t, long i) { job(i); });
+}
+
 std::vector<std::vector<TrialOutcome>> run_trials(const std::vector<DetectionTrial>& trials, long runs,
                                                   std::uint64_t seed, int threads, const ProgressFn& progress) {
   std::vector<std::vector<TrialOutcome>> out(trials.size(), std::vector<TrialOutcome>(static_cast<std::size_t>(runs)));

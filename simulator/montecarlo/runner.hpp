@@ -23,6 +23,10 @@ std::vector<std::vector<IsolationOutcome>> run_isolation_trials(const std::vecto
                                                                 std::uint64_t seed, int threads,
                                                                 const ProgressFn& progress = {});
 
+/// Runs job(i) for i in [0, total) on `threads` threads (progress from the calling thread); the
+/// first exception a job throws stops the others and is rethrown here.
+void run_jobs(long total, int threads, const ProgressFn& progress, const std::function<void(long)>& job);
+
 /// A progress bar on stderr when it is a terminal; silent otherwise.
 class ProgressBar {
  public:

@@ -442,6 +442,9 @@ TEST_CASE("recording trial: a recording that does not fit the group is a clear e
   Recording slow = synthetic();
   slow.sample_rate_hz = 100.0;
   CHECK_THROWS_AS(run_recording_trial(g, slow, nullptr, std::nullopt, 1), ModelError);
+  Recording dot_clock = synthetic();
+  dot_clock.sample_rate_hz = 1e6 / 8333.0;  // a clock tolerance is not a misfit
+  CHECK_NOTHROW(run_recording_trial(g, dot_clock, nullptr, std::nullopt, 1));
   CHECK_THROWS_AS(run_recording_trial(g, synthetic(), nullptr, step_fault(FaultTarget::axis, 4, 0, 5.0), 1), ModelError);
   CHECK_THROWS_AS(run_recording_trial(g, synthetic(), nullptr, step_fault(FaultTarget::axis, 0, 3, 5.0), 1), ModelError);
 }

@@ -30,8 +30,10 @@ void check_recording_fits(const GroupModel& g, const Recording& r) {
   if (g.single_axis_count() > 0) bad("the group has single-axis sensors, which a recording of units does not feed");
   if (static_cast<int>(g.units.size()) != r.units)
     bad("the recording has " + std::to_string(r.units) + " unit(s), the group " + std::to_string(g.units.size()));
-  if (!(r.sample_rate_hz > 0.0) || std::abs(r.sample_rate_hz - g.sample_rate_hz) > 1e-9 * g.sample_rate_hz)
-    bad("the recording is at " + std::to_string(r.sample_rate_hz) + " Hz, the group at " + std::to_string(g.sample_rate_hz) + " Hz");
+  // Clock tolerance only: an Xsens DOT ticks every 8333 us (120.0048 Hz) in a 120 Hz group.
+  if (!(r.sample_rate_hz > 0.0) || std::abs(r.sample_rate_hz - g.sample_rate_hz) > 1e-3 * g.sample_rate_hz)
+    bad("the recording is at " + std::to_string(r.sample_rate_hz) + " Hz, the group at " + std::to_string(g.sample_rate_hz) +
+        " Hz (more than 0.1 % apart)");
   const auto cells = static_cast<std::size_t>(r.epochs) * static_cast<std::size_t>(r.units);
   if (r.epochs < 0 || r.rate_deg_s.size() != cells * 3 || r.present.size() != cells)
     bad("its rate and present arrays do not hold epochs x units samples");
@@ -140,6 +142,7 @@ RecordingOutcome run_recording_trial(const GroupModel& g, const Recording& rec, 
         calibration_done = true;  // the strategy does not calibrate
       } else {
         out.has_calibration = true;
+        out.calibration_k = k;
         calibration_done = report.state != CalibrationState::calibrating;
       }
     }

@@ -1,5 +1,6 @@
 #pragma once
 // Fault entries, shared by the Monte Carlo experiments and the simulator's scenarios.
+#include <set>
 #include <string>
 #include <vector>
 
@@ -18,5 +19,8 @@ FaultSpec fault_entry_from(const Node& f, int channels, double run_duration_s, c
 
 /// Sets one numeric fault parameter by its key name; false if the name is unknown.
 bool set_fault_parameter(FaultSpec& fault, const std::string& key, double value);
+
+/// The parameter keys a fault mode takes (besides type, channel, onset_s, duration_s).
+const std::set<std::string>& fault_parameter_keys(FaultType type);
 
 }  // namespace fdi::config

@@ -78,6 +78,7 @@ struct RecordingOutcome {
   std::string error;        // the strategy's message when it failed (it is then disabled)
   bool has_calibration = false;
   CalibrationReport calibration;
+  long calibration_k = -1;  // the epoch it was taken at (its own k may be another, or -1)
   bool faulted() const { return onset_k >= 0; }
   bool wrong() const { return isolate_k >= 0 && !correct; }
   bool missed() const { return isolate_k < 0; }
@@ -86,8 +87,8 @@ struct RecordingOutcome {
 /// Replays `recording` through an FdiPipeline of `group` and `strategy` (may be null: detection
 /// and estimation only). The recording's unit u feeds the group's unit u: its channels
 /// units[u].first_channel + axis; the recording's present flags are honoured. Throws ModelError
-/// when the two do not fit (unit count, sample rate, a group with single-axis sensors or a
-/// helper) or when the fault does not (unit, axis, parameters). The seed drives the fault's
+/// when the two do not fit (unit count, sample rates more than 0.1 % apart, a group with
+/// single-axis sensors or a helper) or when the fault does not (unit, axis, parameters). The seed drives the fault's
 /// noise (erratic) only.
 RecordingOutcome run_recording_trial(const GroupModel& group, const Recording& recording,
                                      std::unique_ptr<IsolationStrategy> strategy,

@@ -1,0 +1,190 @@
+#include "real_runner.hpp"
+
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <stdexcept>
+
+#include "commands.hpp"
+#include "fdi/config/fault_config.hpp"
+#include "fdi/model/error.hpp"
+#include "fdi/plugin_host.hpp"
+#include "fdi/recording/recording_io.hpp"
+#include "real_tables.hpp"
+
+namespace fdi::mc {
+
+namespace {
+
+/// A ConfigError at "file:line" (a RecordingRef's or the fault entry's source).
+[[noreturn]] void fail_at(const std::string& source, const std::string& key, const std::string& message) {
+  const auto colon = source.rfind(':');
+  const int line = colon != std::string::npos ? std::atoi(source.c_str() + colon + 1) : 0;
+  throw config::ConfigError(colon != std::string::npos ? source.substr(0, colon) : source, line, key, message);
+}
+
+double process_cpu_seconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  auto s = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
+  return s(u.ru_utime) + s(u.ru_stime);
+}
+
+std::vector<double> sweep_values(const config::ExperimentConfig& e) {
+  return e.sweep_values.empty() ? std::vector<double>{std::nan("")} : e.sweep_values;
+}
+
+}  // namespace
+
+std::vector<Recording> load_experiment_recordings(const config::ExperimentConfig& e, int threads) {
+  std::vector<Recording> out(e.recordings.size());
+  run_jobs(static_cast<long>(out.size()), threads, {}, [&](long j) {
+    const recording::RecordingRef& ref = e.recordings[static_cast<std::size_t>(j)];
+    Recording r = recording::load_recording(ref.format, ref.path);
+    try {
+      check_recording_fits(e.group, r);
+    } catch (const ModelError& err) {
+      fail_at(ref.source, "recordings", std::string(err.what()) + " (" + ref.path + ")");
+    }
+    if (const auto& f = e.recording_fault; f && !(r.duration_s() - f->onset_end_margin_s >= f->onset_start_s))
+      fail_at(e.fault_source, "fault.onset_window_s",
+              "recording '" + r.name + "' (" + ref.path + ") lasts " + fmt_seconds(r.duration_s()) +
+                  ", too short for onsets from " + fmt_seconds(f->onset_start_s) + " to " +
+                  fmt_seconds(f->onset_end_margin_s) + " before its end");
+    out[static_cast<std::size_t>(j)] = std::move(r);
+  });
+  return out;
+}
+
+RealResult run_real_experiment(const config::ExperimentConfig& e, const std::vector<Recording>& recs,
+                               const StrategyFactory& factory, const RealRunSettings& s, const ProgressFn& progress) {
+  if (!e.real_data()) throw std::invalid_argument("experiment '" + e.name + "' has no recordings");
+  const bool isolation = e.protocol == config::Protocol::isolation;
+  if (isolation && !e.recording_fault) throw std::invalid_argument("experiment '" + e.name + "' has no fault");
+  auto make = [&]() -> std::unique_ptr<IsolationStrategy> { return factory ? factory() : nullptr; };
+  const auto n_rec = static_cast<long>(recs.size());
+  const bool replays = !isolation || s.fault_free_replays;
+  const std::vector<double> values = sweep_values(e);
+  const auto n_val = static_cast<long>(values.size());
+  const long runs = isolation ? s.runs_per_recording : 0;
+  const long n_replay = replays ? n_rec : 0;
+  const long total = n_replay + n_val * n_rec * runs;
+
+  RealResult res;
+  res.threads = std::max(1, s.threads);
+  res.recordings = n_rec;
+  for (const auto& r : recs) res.recorded_s += r.duration_s();
+  res.replays.resize(static_cast<std::size_t>(n_replay));
+  std::vector<RecordingOutcome> outcomes(static_cast<std::size_t>(n_val * n_rec * runs));
+  std::vector<double> replayed_s(static_cast<std::size_t>(total), 0.0);
+
+  const double start = monotonic_seconds();
+  const double cpu_start = process_cpu_seconds();
+  run_jobs(total, s.threads, progress, [&](long job) {
+    if (job < n_replay) {  // fault-free: as it is, to the end, with its calibration report
+      const Recording& r = recs[static_cast<std::size_t>(job)];
+      RecordingTrialOptions opt;
+      opt.stop_at_first_isolation = false;
+      opt.capture_calibration = true;
+      RecordingReplay& rp = res.replays[static_cast<std::size_t>(job)];
+      rp.name = r.name;
+      rp.source = r.source;
+      rp.duration_s = r.duration_s();
+      rp.outcome = run_recording_trial(e.group, r, make(), std::nullopt,
+                                       recording_run_seed(s.seed, static_cast<std::uint64_t>(job), 0), opt);
+      replayed_s[static_cast<std::size_t>(job)] = static_cast<double>(rp.outcome.epochs) / r.sample_rate_hz;
+      return;
+    }
+    const long i = job - n_replay;  // value-major: value v, recording j, run r
+    const long v = i / (n_rec * runs);
+    const long j = (i / runs) % n_rec;
+    const long r = i % runs;
+    const Recording& rec = recs[static_cast<std::size_t>(j)];
+    const std::uint64_t seed = recording_run_seed(s.seed, static_cast<std::uint64_t>(j), static_cast<std::uint64_t>(r));
+    RecordingFault f = draw_recording_fault(*e.recording_fault, rec.units, rec.duration_s(), seed);
+    if (!e.sweep_parameter.empty()) config::set_fault_parameter(f.spec, e.sweep_parameter, values[static_cast<std::size_t>(v)]);
+    RecordingOutcome& o = outcomes[static_cast<std::size_t>(i)];
+    o = run_recording_trial(e.group, rec, make(), f, seed);
+    replayed_s[static_cast<std::size_t>(job)] = static_cast<double>(o.epochs) / rec.sample_rate_hz;
+  });
+  res.wall_s = monotonic_seconds() - start;
+  res.cpu_s = process_cpu_seconds() - cpu_start;
+  res.trials = total;
+  for (double d : replayed_s) res.data_s += d;
+
+  const double dt = e.group.dt_s();
+  for (long v = 0; v < (isolation ? n_val : 0); ++v) {
+    RealIsolationRow row;
+    row.value = values[static_cast<std::size_t>(v)];
+    for (long i = v * n_rec * runs; i < (v + 1) * n_rec * runs; ++i) {
+      const RecordingOutcome& o = outcomes[static_cast<std::size_t>(i)];
+      ++row.runs;
+      if (o.correct) {
+        ++row.correct;
+        row.delays_s.push_back(detection_delay_s(o.isolate_k, o.onset_k, dt));
+      } else if (o.wrong()) {
+        ++row.wrong;
+        if (o.wrong_with_target) ++row.wrong_with_target;
+      } else {
+        ++row.missed;
+      }
+      if (o.false_alarm) ++row.false_alarms;
+      if (o.strategy_error) ++row.strategy_errors;
+    }
+    std::sort(row.delays_s.begin(), row.delays_s.end());
+    res.rows.push_back(std::move(row));
+  }
+  return res;
+}
+
+namespace {
+
+void write_file(const std::string& path, const std::string& text) {
+  namespace fs = std::filesystem;
+  const fs::path p(path);
+  std::error_code ec;
+  if (p.has_parent_path()) fs::create_directories(p.parent_path(), ec);
+  std::ofstream f(path, std::ios::binary);
+  f << text;
+  if (!f) throw std::runtime_error("cannot write " + path);
+}
+
+}  // namespace
+
+int cmd_run_real(const Options& o, const config::ExperimentConfig& e) {
+  RealRunSettings s;
+  s.runs_per_recording = o.runs_given ? o.runs : e.runs_per_recording;
+  s.seed = o.seed_given ? o.seed : e.seed;
+  s.threads = o.threads;
+  s.fault_free_replays = !o.calibration_out.empty();
+  // a strategy that cannot be made fails before the recordings are read
+  const StrategyFactory factory = e.group.isolation.plugin.empty() ? StrategyFactory{} : make_strategy_factory(e.group);
+  const double t0 = monotonic_seconds();
+  const std::vector<Recording> recs = load_experiment_recordings(e, o.threads);
+  if (!o.quiet)
+    std::fprintf(stderr, "experiment %s: %zu recording(s), %.1f min of data, loaded in %.2f s\n", e.name.c_str(),
+                 recs.size(), [&] {
+                   double d = 0.0;
+                   for (const auto& r : recs) d += r.duration_s();
+                   return d / 60.0;
+                 }(), monotonic_seconds() - t0);
+  ProgressBar bar("experiment " + e.name);
+  const RealResult res = run_real_experiment(e, recs, factory, s, std::ref(bar));
+  bar.finish();
+  const bool isolation = e.protocol == config::Protocol::isolation;
+  std::string md = isolation ? real_isolation_markdown(e, res, s) : real_false_alarm_markdown(e, res, s);
+  md += "\n" + real_timing(res) + "\n";
+  std::fwrite(md.data(), 1, md.size(), stdout);
+  std::fflush(stdout);
+  if (!o.out.empty()) write_file(o.out, (isolation ? real_isolation_csv(e, res) : real_false_alarm_csv(e, res)).to_string());
+  if (!o.calibration_out.empty()) write_file(o.calibration_out, real_calibration_csv(e, res).to_string());
+  return 0;
+}
+
+}  // namespace fdi::mc

@@ -1,0 +1,77 @@
+#pragma once
+// The real-data Monte Carlo (`fdi-montecarlo run` on an experiment with `recordings:`): every
+// recording replayed through the group's pipeline (core/simulation/recording_trial.hpp), as it
+// is (protocol false_alarm) or with faults injected (isolation), on a pool of threads. Run r of
+// recording j uses recording_run_seed(seed, j, r) whatever the thread count and the sweep value:
+// every value of a sweep sees the same onsets, units and axes (common random numbers).
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "experiment_config.hpp"
+#include "fdi/runtime/isolation.hpp"
+#include "fdi/simulation/recording.hpp"
+#include "fdi/simulation/recording_trial.hpp"
+#include "runner.hpp"
+
+namespace fdi::mc {
+
+struct Options;
+
+/// The experiment's recordings in memory, in the list's order (loaded on `threads` threads).
+/// Throws a ConfigError naming the list entry when one does not fit the group (units, rate) or
+/// is too short for the fault's onset window; RecordingError on unreadable data.
+std::vector<Recording> load_experiment_recordings(const config::ExperimentConfig& e, int threads);
+
+/// One fault-free replay of a recording (false_alarm protocol; the calibration report).
+struct RecordingReplay {
+  std::string name;
+  std::string source;
+  double duration_s = 0.0;
+  RecordingOutcome outcome;
+};
+
+/// One swept value of the isolation protocol: every run of every recording.
+struct RealIsolationRow {
+  double value = 0.0;  // the swept value (NaN when nothing is swept)
+  long runs = 0;
+  long correct = 0;
+  long wrong = 0;
+  long wrong_with_target = 0;  // wrong first commits that still held a faulty channel
+  long missed = 0;
+  long false_alarms = 0;       // runs with an alarm before the onset
+  long strategy_errors = 0;
+  std::vector<double> delays_s;  // of the correct isolations, ascending (detection_delay_s)
+};
+
+struct RealResult {
+  std::vector<RecordingReplay> replays;  // false_alarm protocol, or asked for (calibration)
+  std::vector<RealIsolationRow> rows;    // isolation protocol
+  double data_s = 0.0;                   // seconds of data replayed, all trials
+  double wall_s = 0.0;
+  double cpu_s = 0.0;  // process CPU time of the runs (all threads): the per-core cost on a shared machine
+  int threads = 1;
+  long trials = 0;
+  long recordings = 0;
+  double recorded_s = 0.0;  // total length of the recordings
+};
+
+struct RealRunSettings {
+  long runs_per_recording = 40;
+  std::uint64_t seed = 1;
+  int threads = 1;
+  /// isolation protocol: also replay each recording once without a fault (for its calibration
+  /// report); the false_alarm protocol always does.
+  bool fault_free_replays = false;
+};
+
+/// Runs the experiment. `factory` makes one strategy per trial (an empty factory: none).
+RealResult run_real_experiment(const config::ExperimentConfig& e, const std::vector<Recording>& recordings,
+                               const StrategyFactory& factory, const RealRunSettings& settings,
+                               const ProgressFn& progress = {});
+
+/// `fdi-montecarlo run` on a real-data experiment: Markdown on stdout (the tables, then the
+/// elapsed time and the real-time factor), CSV to --out, calibration reports to --calibration-out.
+int cmd_run_real(const Options& o, const config::ExperimentConfig& e);
+
+}  // namespace fdi::mc
