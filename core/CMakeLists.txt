@@ -26,7 +26,8 @@ fdi_set_warnings(fdi_runtime)
 
 add_library(fdi_simulation
   simulation/src/sensor_model.cpp simulation/src/trajectory.cpp simulation/src/faults.cpp
-  simulation/src/statistics.cpp simulation/src/montecarlo.cpp simulation/src/recording_trial.cpp)
+  simulation/src/statistics.cpp simulation/src/montecarlo.cpp simulation/src/recording_trial.cpp
+  simulation/src/attitude.cpp)
 add_library(fdi::simulation ALIAS fdi_simulation)
 target_include_directories(fdi_simulation PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/simulation/include>)
 target_link_libraries(fdi_simulation PUBLIC fdi_runtime PRIVATE Boost::headers)  # Beta quantile (eq. 3.9)

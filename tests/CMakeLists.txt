@@ -19,6 +19,7 @@ add_dependencies(fdi-unit-tests fdi_strategy_aux_sensor fdi_strategy_knn_cluster
   fdi_strategy_fixture_evaluate_throws fdi_strategy_fixture_wrong_name fdi_strategy_parity_glr fdi_strategy_fixture_abi_4_0
   fdi_strategy_fixture_short_descriptor)
 fdi_set_warnings(fdi-unit-tests)
+target_sources(fdi-unit-tests PRIVATE unit/test_attitude.cpp)  # attitude from body rates (issue 14)
 # Each TEST_CASE becomes one CTest test; the slow reproduction tests carry the [slow] tag.
 catch_discover_tests(fdi-unit-tests PROPERTIES TIMEOUT 900)
 
