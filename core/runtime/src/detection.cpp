@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include <Eigen/SVD>
+
 #include "fdi/model/error.hpp"
 
 namespace fdi {
@@ -27,7 +29,11 @@ GroupDetector::GroupDetector(const MatrixX3& h, double tau_deg_s, std::vector<bo
       sub.row(r++) = h.row(i);
       cols.push_back(i);
     }
-    validate_geometry(sub);
+    // each left-out group must estimate the vector: rank 3 (for 4 sensors, the triad rule;
+    // co-aligned 3-axis units have coplanar triads and are still fine here)
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(sub);
+    if (svd.singularValues()(2) < 1e-6 * svd.singularValues()(0))
+      throw ModelError("detection: without channel " + std::to_string(out + 1) + " the others do not span 3 dimensions");
     const Eigen::Matrix<double, 3, Eigen::Dynamic> pinv = pseudo_inverse(sub);
     Eigen::Matrix<double, 3, Eigen::Dynamic> full = Eigen::Matrix<double, 3, Eigen::Dynamic>::Zero(3, n_);
     for (int c = 0; c < static_cast<int>(cols.size()); ++c) full.col(cols[c]) = pinv.col(c);

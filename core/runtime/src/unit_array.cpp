@@ -191,7 +191,18 @@ static std::vector<std::vector<double>> ordered(const std::vector<std::vector<do
   return x;
 }
 
-void UnitArrayMonitor::estimate_offsets(const std::vector<std::vector<double>>& x, long count, bool refine_only) {
+void UnitArrayMonitor::estimate_offsets(const std::vector<std::vector<double>>& raw, long count, bool refine_only) {
+  // Low-pass both sides first (a centred 9-sample mean): linear interpolation averages two
+  // noisy samples, so at fractional shifts the raw cost drops by the noise it smooths away and
+  // the estimate is pulled towards half samples; the timing lives in the manoeuvres (< 10 Hz).
+  constexpr long kHalf = 4;
+  std::vector<std::vector<double>> x(raw.size(), std::vector<double>(static_cast<std::size_t>(count), kNaN));
+  for (std::size_t c = 0; c < raw.size(); ++c)
+    for (long t = kHalf; t + kHalf < count; ++t) {
+      double s = 0.0;
+      for (long i = t - kHalf; i <= t + kHalf; ++i) s += raw[c][static_cast<std::size_t>(i)];
+      x[c][static_cast<std::size_t>(t)] = s / static_cast<double>(2 * kHalf + 1);  // NaN spreads: a gap stays a gap
+    }
   // the reference: the first unit's body-frame rate (a group with channels spanning 3 dimensions)
   int ref = -1;
   for (int g = 0; g < groups_ && ref < 0; ++g)
@@ -622,7 +633,8 @@ void UnitArrayMonitor::report(std::vector<CalibrationEntry>& out) const {
   for (int g = 0; g < groups_; ++g) {
     const int unit = group_unit_[static_cast<std::size_t>(g)];
     const int ch = members_[static_cast<std::size_t>(g)].front();
-    out.push_back({"time_offset_s", unit, unit >= 0 ? -1 : ch, offset_[static_cast<std::size_t>(g)] * dt_s_,
+    // reported as how late the unit's samples are against the reference unit's (s)
+    out.push_back({"time_offset_s", unit, unit >= 0 ? -1 : ch, -offset_[static_cast<std::size_t>(g)] * dt_s_,
                    offset_sigma_[static_cast<std::size_t>(g)] * dt_s_});
   }
   for (int c = 0; c < n_; ++c) {
