@@ -7,6 +7,7 @@
 #include "fdi/config/group_config.hpp"
 #include "fdi/config/reader.hpp"
 #include "fdi/plugin_host.hpp"
+#include "fdi/recording/recording_io.hpp"
 #include "fdi/service_config.hpp"
 #include "scenario_config.hpp"
 
@@ -19,6 +20,7 @@ const char* to_string(FileKind kind) {
     case FileKind::experiment: return "experiment";
     case FileKind::service: return "service";
     case FileKind::scenario: return "scenario";
+    case FileKind::recording_format: return "recording_format";
   }
   return "unknown";
 }
@@ -28,7 +30,7 @@ FileKind validate_file(const std::string& path) {
   const Node root = doc.root();
   const std::vector<KeyRef> keys = root.keys();
   if (keys.size() != 1)
-    root.fail("a config file holds exactly one top-level key: sensor_model, group, experiment, service or scenario");
+    root.fail("a config file holds exactly one top-level key: sensor_model, group, experiment, service, scenario or recording_format");
   const std::string& kind = keys.front().name;
   const Node c = root.at(kind);
   if (kind == "sensor_model") {
@@ -69,8 +71,12 @@ FileKind validate_file(const std::string& path) {
     scenario_from(c);
     return FileKind::scenario;
   }
+  if (kind == "recording_format") {
+    recording::recording_format_from(c);
+    return FileKind::recording_format;
+  }
   throw ConfigError(path, keys.front().line, kind,
-                    "unknown top-level key (expected sensor_model, group, experiment, service or scenario)");
+                    "unknown top-level key (expected sensor_model, group, experiment, service, scenario or recording_format)");
 }
 
 }  // namespace fdi::config

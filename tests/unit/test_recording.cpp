@@ -9,6 +9,7 @@
 #include "fdi/config/reader.hpp"
 #include "fdi/model/units.hpp"
 #include "fdi/recording/recording_io.hpp"
+#include "validate_config.hpp"
 
 using namespace fdi;
 using namespace fdi::recording;
@@ -351,6 +352,12 @@ SCENARIO("format errors are ConfigErrors naming file:line and key", "[recording]
         CHECK_THAT(e.key(), Contains(c.key));
         CHECK_THAT(e.what(), Contains(c.message));
       }
+    }
+  }
+  GIVEN("the project's format files") {
+    THEN("fdi-montecarlo validate knows them") {
+      for (const char* name : {"quadrotor_mimu_paths.yaml", "xsens_dot_raw.yaml", "example_wide_csv.yaml"})
+        CHECK(config::validate_file(kFormats + "/" + name) == config::FileKind::recording_format);
     }
   }
   GIVEN("a format file whose top key is not recording_format") {
