@@ -24,4 +24,6 @@ group:
     confirm_s: 0.05
     margin: 1.5
     stuck_epochs: 8             # identical raw outputs on all three axes: a frozen unit
+    noise_window_s: 1           # residual power over 1 s against the channel's own healthy level:
+    noise_ratio: 25             #   noise added (5x the rms) fires
     release_s: 2

@@ -20,7 +20,7 @@ class ImuArray {
     const fdi_sdk::Params p(g);
     std::set<std::string> allowed = {"calibration_s", "max_time_offset_s", "tracking_s", "retime_s",
                                      "angle_tolerance_deg", "false_alarms_per_hour", "confirm_s", "margin",
-                                     "stuck_epochs", "release_s"};
+                                     "stuck_epochs", "release_s", "noise_window_s", "noise_ratio"};
     for (int i = 0; i < 16; ++i) allowed.insert("windows_s[" + std::to_string(i) + "]");
     if (auto e = p.unknown_keys(allowed); e.failed()) return e;
     fdi::ArraySettings s;
@@ -33,6 +33,8 @@ class ImuArray {
     if (auto e = p.number("confirm_s", s.confirm_s, 0, 60, false); e.failed()) return e;
     if (auto e = p.number("margin", s.margin, 1, 1e6, false); e.failed()) return e;
     if (auto e = p.number("release_s", s.release_s, 0, 3600, false); e.failed()) return e;
+    if (auto e = p.number("noise_window_s", s.noise_window_s, 0.05, 3600, false); e.failed()) return e;
+    if (auto e = p.number("noise_ratio", s.noise_ratio, 1.5, 1e9, false); e.failed()) return e;
     double stuck = s.stuck_epochs;
     if (auto e = p.number("stuck_epochs", stuck, 2, 1e6, false); e.failed()) return e;
     s.stuck_epochs = static_cast<int>(stuck);

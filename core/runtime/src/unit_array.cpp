@@ -89,6 +89,8 @@ UnitArrayMonitor::UnitArrayMonitor(const MatrixX3& h, std::vector<int> channel_u
     longest = std::max(longest, wn);
   }
   cum_len_ = longest + 1;
+  noise_n_window_ = std::max(2, static_cast<int>(std::lround(s_.noise_window_s * rate_hz_)));
+  if (!(s_.noise_ratio > 1.0)) throw std::invalid_argument("noise_ratio must be > 1");
   // the budget shared by every channel and window, one test each per epoch, two-sided
   const double tests_per_hour = 3600.0 * rate_hz_ * n_ * static_cast<double>(window_n_.size());
   const double per_test = s_.false_alarms_per_hour / tests_per_hour;
@@ -137,6 +139,11 @@ void UnitArrayMonitor::reset_statistics() {
   cum_head_ = 0;
   cum_count_ = 0;
   integral_.assign(static_cast<std::size_t>(n_), 0.0);
+  sq_.assign(static_cast<std::size_t>(n_), std::vector<double>(static_cast<std::size_t>(noise_n_window_), 0.0));
+  sq_sum_.assign(static_cast<std::size_t>(n_), 0.0);
+  sq_head_ = 0;
+  sq_count_ = 0;
+  power_tmp_.reserve(static_cast<std::size_t>(n_));
   accused_ = -1;
   confirm_count_ = 0;
   quiet_ = 0;
@@ -537,6 +544,24 @@ const ArrayDecision& UnitArrayMonitor::step(long k, const double* raw, const std
       best = std::max(best, std::abs(d) / thresholds_deg_[i]);
     }
     score_[u] = isolated_[u] ? 0.0 : best;
+  }
+  // residual power against the median channel's (noise added to one channel or unit)
+  sq_head_ = (sq_head_ + 1) % noise_n_window_;
+  ++sq_count_;
+  power_tmp_.clear();
+  for (int c = 0; c < n_; ++c) {
+    const auto u = static_cast<std::size_t>(c);
+    const double r2 = r_[u] * r_[u];
+    sq_sum_[u] += r2 - sq_[u][static_cast<std::size_t>(sq_head_)];
+    sq_[u][static_cast<std::size_t>(sq_head_)] = r2;
+    if (!isolated_[u] && ((mask >> c) & 1U)) power_tmp_.push_back(sq_sum_[u]);
+  }
+  if (sq_count_ >= noise_n_window_) {
+    for (int c = 0; c < n_; ++c) {
+      const auto u = static_cast<std::size_t>(c);
+      const double expected = std::max(noise_var_[u], 1e-12) * static_cast<double>(noise_n_window_);
+      if (!isolated_[u]) score_[u] = std::max(score_[u], sq_sum_[u] / expected / s_.noise_ratio);
+    }
   }
   if (!in_fault_) {
     for (std::size_t i = 0; i < nw; ++i) {

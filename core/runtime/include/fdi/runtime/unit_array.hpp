@@ -24,6 +24,8 @@
 //     every window from 0.5 to 2 s. A window fires when |integral| > max(angle_tolerance_deg,
 //     z * sigma_window), z from the false-alarm budget (Gaussian, Bonferroni over channels and
 //     windows): the estimated covariance raises the threshold when the vibration seen is larger.
+//   noise: a channel whose residual power over noise_window_s exceeds noise_ratio times the median
+//     channel's (the vibration all units share cancels in the ratio) fires too.
 //   isolation: the channel with the largest score (integral / threshold) when it beats every
 //     channel outside its unit by `margin`, for confirm_s; a unit is isolated whole when another
 //     of its axes also fires, or at once when all its axes stop changing (stuck_epochs identical
@@ -51,6 +53,8 @@ struct ArraySettings {
   double confirm_s = 0.05;              // the same clear culprit for this long
   double margin = 1.5;                  // its score / the best score outside its unit
   int stuck_epochs = 8;                 // identical raw outputs on every axis: a frozen unit
+  double noise_window_s = 1.0;          // residual power compared over this window
+  double noise_ratio = 25.0;            // a channel's residual power / the median channel's: noise added
   double release_s = 2.0;               // no isolation and quiet this long: the alarm is over
 };
 
@@ -140,6 +144,11 @@ class UnitArrayMonitor {
   int cum_head_ = 0, cum_len_ = 0;
   long cum_count_ = 0;
   std::vector<double> integral_;          // per channel (deg)
+  std::vector<std::vector<double>> sq_;   // per channel: ring of squared residuals (noise window)
+  std::vector<double> sq_sum_;            // per channel: their sum
+  int sq_head_ = 0, noise_n_window_ = 1;
+  long sq_count_ = 0;
+  std::vector<double> power_tmp_;
   std::vector<double> y_, r_, score_;
   std::map<std::uint64_t, Estimators> cache_;
   long since_retime_ = 0;
