@@ -30,8 +30,11 @@ double sigma_deg_s(const Node& c, const std::string& base, bool required) {
   return 0.0;
 }
 
-MatrixX3 geometry_from(const Node& c) {
+/// `geometry:`. With units beside it (`with_units`), only explicit rows, judged later with the
+/// units by their parity signatures; alone, the thesis's rule (no coplanar triad).
+MatrixX3 geometry_from(const Node& c, bool with_units = false) {
   c.allow_only({"preset", "n", "rows"});
+  if (with_units && !c.has("rows")) c.fail("with units, the single-axis sensors are given as explicit 'rows'");
   MatrixX3 h;
   const bool has_preset = c.has("preset");
   const bool has_rows = c.has("rows");
@@ -43,8 +46,10 @@ MatrixX3 geometry_from(const Node& c) {
       const auto v = rows[i].items();
       if (v.size() != 3) rows[i].fail("each row holds 3 direction cosines");
       for (int j = 0; j < 3; ++j) h(static_cast<long>(i), j) = v[static_cast<std::size_t>(j)].number();
+      if (with_units && std::abs(h.row(static_cast<long>(i)).norm() - 1.0) > 1e-6) rows[i].fail("the axis must be a unit vector");
     }
     if (c.has("n")) c.at("n").fail("'n' goes with a cone preset, not with explicit rows");
+    if (with_units) return h;
   } else {
     const Node p = c.at("preset");
     const std::string name = p.text();
@@ -110,7 +115,6 @@ SensorSpec sensor_model_ref(const Node& c) {
 }
 
 namespace {
-MatrixX3 explicit_rows_from(const Node& c);
 Eigen::Matrix3d rotation_from(const Node& u);
 void units_from(const Node& list, GroupModel& g);
 void sensors_from(const Node& s, GroupModel& g);
@@ -125,7 +129,7 @@ GroupModel group_from(const Node& c) {
   const auto units = c.opt("units");
   if (!units || c.has("geometry")) {
     // with units the single-axis sensors are judged with them (isolability_problems below)
-    g.h = units ? explicit_rows_from(c.at("geometry")) : geometry_from(c.at("geometry"));
+    g.h = geometry_from(c.at("geometry"), units.has_value());
     sensors_from(c.at("sensors"), g);
   } else if (c.has("sensors")) {
     c.at("sensors").fail("'sensors' gives the specs of the geometry's single-axis sensors: add 'geometry', or give each unit its 'model'");
@@ -161,21 +165,6 @@ GroupModel group_from(const Node& c) {
 }
 
 namespace {
-
-MatrixX3 explicit_rows_from(const Node& c) {
-  c.allow_only({"preset", "n", "rows"});
-  MatrixX3 h;
-  if (!c.has("rows")) c.fail("with units, the single-axis sensors are given as explicit 'rows'");
-  const auto rows = c.at("rows").items();
-  h.resize(static_cast<long>(rows.size()), 3);
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    const auto v = rows[i].items();
-    if (v.size() != 3) rows[i].fail("each row holds 3 direction cosines");
-    for (int j = 0; j < 3; ++j) h(static_cast<long>(i), j) = v[static_cast<std::size_t>(j)].number();
-    if (std::abs(h.row(static_cast<long>(i)).norm() - 1.0) > 1e-6) rows[i].fail("the axis must be a unit vector");
-  }
-  return h;
-}
 
 /// rotation_deg: [roll, pitch, yaw] of the unit's frame in the body frame (z-y-x Euler
 /// angles: body_from_unit = Rz(yaw) Ry(pitch) Rx(roll)); or matrix: 3 rows (body_from_unit).
@@ -255,8 +244,8 @@ void sensors_from(const Node& s, GroupModel& g) {
 }
 
 void helper_from(const Node& hc_node, GroupModel& g) {
+  const Node* hc = &hc_node;
   {
-    const Node* hc = &hc_node;
     hc->allow_only({"count", "axis", "model"});
     g.helper_count = static_cast<int>(hc->at("count").integer(1, 63));
     const Node ax = hc->at("axis");
