@@ -5,6 +5,7 @@
 // onto the plugin ABI: settings, the decision (a unit's channels committed together), the fused
 // estimate, and report() of the calibration estimates.
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -18,11 +19,16 @@ class ImuArray {
  public:
   fdi_sdk::Error initialize(const fdi_group_info& g) {
     const fdi_sdk::Params p(g);
-    std::set<std::string> allowed = {"calibration_s", "max_time_offset_s", "tracking_s", "retime_s",
-                                     "angle_tolerance_deg", "false_alarms_per_hour", "confirm_s", "margin",
-                                     "stuck_epochs", "release_s", "noise_window_s", "noise_ratio"};
-    for (int i = 0; i < 16; ++i) allowed.insert("windows_s[" + std::to_string(i) + "]");
-    if (auto e = p.unknown_keys(allowed); e.failed()) return e;
+    const std::set<std::string> allowed = {"calibration_s", "max_time_offset_s", "tracking_s", "retime_s",
+                                           "angle_tolerance_deg", "false_alarms_per_hour", "confirm_s", "margin",
+                                           "stuck_epochs", "release_s", "noise_window_s", "noise_ratio", "windows_s"};
+    for (std::size_t i = 0; i < g.n_params; ++i) {  // list items arrive as windows_s[0], windows_s[1], ...
+      const std::string key = g.params[i].key;
+      if (allowed.count(key.substr(0, key.find('[')))) continue;
+      std::string list;
+      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+      return fdi_sdk::setting_error(key, "unknown setting (this strategy takes " + list + ")");
+    }
     fdi::ArraySettings s;
     if (auto e = p.number("calibration_s", s.calibration_s, 0.5, 3600, false); e.failed()) return e;
     if (auto e = p.number("max_time_offset_s", s.max_time_offset_s, 0, 5, false); e.failed()) return e;
