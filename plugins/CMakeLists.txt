@@ -31,6 +31,7 @@ if(FDI_BUILD_TESTS)
   fdi_add_plugin(fixture_no_entry SOURCES fixtures/fixtures.cpp DEFINES FIXTURE_NO_ENTRY NO_INSTALL)
   fdi_add_plugin(fixture_init_fails SOURCES fixtures/fixtures.cpp DEFINES FIXTURE_INIT_FAILS FIXTURE_NAME="fixture_init_fails" NO_INSTALL)
   fdi_add_plugin(fixture_evaluate_throws SOURCES fixtures/fixtures.cpp DEFINES FIXTURE_EVALUATE_THROWS FIXTURE_NAME="fixture_evaluate_throws" NO_INSTALL)
+  fdi_add_plugin(fixture_bad_mask SOURCES fixtures/fixtures.cpp DEFINES FIXTURE_BAD_MASK FIXTURE_NAME="fixture_bad_mask" NO_INSTALL)
   fdi_add_plugin(fixture_wrong_name SOURCES fixtures/fixtures.cpp DEFINES FIXTURE_NAME="something_else" NO_INSTALL)
   # built against the frozen ABI 4.0 header: a plugin of an older minor must keep loading
   fdi_add_plugin(fixture_abi_4_0 SOURCES fixtures/fixtures.cpp DEFINES FIXTURE_NAME="fixture_abi_4_0" NO_INSTALL)

@@ -17,7 +17,7 @@ target_compile_definitions(fdi-unit-tests PRIVATE
 add_dependencies(fdi-unit-tests fdi_strategy_aux_sensor fdi_strategy_knn_cluster fdi_strategy_five_principal
   fdi_strategy_fixture_ok fdi_strategy_fixture_bad_abi fdi_strategy_fixture_no_entry fdi_strategy_fixture_init_fails
   fdi_strategy_fixture_evaluate_throws fdi_strategy_fixture_wrong_name fdi_strategy_parity_glr fdi_strategy_fixture_abi_4_0
-  fdi_strategy_fixture_short_descriptor)
+  fdi_strategy_fixture_short_descriptor fdi_strategy_fixture_bad_mask fdi_strategy_imu_array)
 fdi_set_warnings(fdi-unit-tests)
 target_sources(fdi-unit-tests PRIVATE unit/test_attitude.cpp)  # attitude from body rates (issue 14)
 # Each TEST_CASE becomes one CTest test; the slow reproduction tests carry the [slow] tag.

@@ -41,7 +41,7 @@ TEST_CASE("plugin loading failures name the plugin and the path", "[plugins]") {
   }
   SECTION("ABI mismatch") {
     const auto msg = plugin_error([] { load_plugin_file(fixture("fixture_bad_abi")); });
-    CHECK_THAT(msg, Contains("fixture_bad_abi.so") && Contains("ABI mismatch") && Contains("ABI 102") && Contains("host speaks ABI 4.1"));
+    CHECK_THAT(msg, Contains("fixture_bad_abi.so") && Contains("ABI mismatch") && Contains("ABI 102") && Contains("host speaks ABI " + std::to_string(FDI_PLUGIN_ABI_MAJOR) + "." + std::to_string(FDI_PLUGIN_ABI_MINOR)));
   }
   SECTION("a file holding another strategy") {
     const auto msg = plugin_error([] { load_plugin_file(fixture("fixture_wrong_name"), "fixture_wrong_name"); });
@@ -185,10 +185,45 @@ TEST_CASE("a plugin built against an older minor of the ABI keeps loading and wo
   CHECK(out.fault.onset_k == 1);
   CHECK(out.fault.magnitude == 0.5);
   CHECK(out.helper_good_mask == 0u);
+  // AND a 4.0 plugin has no report(): the host says it makes no calibration report
+  CalibrationReport rep;
+  CHECK_FALSE(s.report(rep));
+}
+
+TEST_CASE("4.2: a strategy's calibration report and unit commits cross the ABI, checked", "[plugins]") {
+  GroupModel g = group("four_main");
+  g.isolation.plugin = "fixture_ok";
+  PluginStrategy ok(load_plugin_file(fixture("fixture_ok"), "fixture_ok"), g);
+  CalibrationReport rep;
+  REQUIRE(ok.report(rep));
+  CHECK(rep.state == CalibrationState::tracking);
+  REQUIRE(rep.entries.size() == 2);
+  CHECK(rep.entries[0].name == "time_offset_s");
+  CHECK(rep.entries[0].unit == 1);
+  CHECK(rep.entries[0].value == 0.0125);
+  CHECK(rep.entries[1].channel == 2);
+  CHECK(rep.entries[1].sigma == 0.05);
+  // a unit commit whose mask does not hold the isolated channel is a strategy error
+  g.isolation.plugin = "fixture_bad_mask";
+  PluginStrategy bad(load_plugin_file(fixture("fixture_bad_mask"), "fixture_bad_mask"), g);
+  double m[4] = {0, 0, 0, 0};
+  std::uint8_t act[4] = {1, 1, 1, 1};
+  IsolationEpoch e;
+  e.main = m;
+  e.active = act;
+  IsolationOutput out;
+  std::string err;
+  for (long k = 0; k < 3; ++k) {
+    e.k = k;
+    REQUIRE(bad.evaluate(e, out, err));
+  }
+  e.k = 3;
+  CHECK_FALSE(bad.evaluate(e, out, err));
+  CHECK_THAT(err, Contains("isolated_mask"));
 }
 
 TEST_CASE("a descriptor shorter than the ABI's first layout is refused", "[plugins]") {
-  CHECK(FDI_DESCRIPTOR_MIN_SIZE == sizeof(fdi_plugin_descriptor));  // 4.x has not grown it yet
+  CHECK(FDI_DESCRIPTOR_MIN_SIZE + sizeof(void*) == sizeof(fdi_plugin_descriptor));  // 4.2 appended report
   CHECK(FDI_DESCRIPTOR_MIN_SIZE > offsetof(fdi_plugin_descriptor, evaluate));
   // the right major, a descriptor that ends before evaluate: refused, not read past its end
   const auto msg = plugin_error([] { load_plugin_file(fixture("fixture_short_descriptor")); });
