@@ -50,10 +50,10 @@ std::vector<Recording> load_experiment_recordings(const config::ExperimentConfig
     try {
       check_recording_fits(e.group, r);
     } catch (const ModelError& err) {
-      fail_at(ref.source, "recordings", std::string(err.what()) + " (" + ref.path + ")");
+      fail_at(ref.source, "experiment.recordings", std::string(err.what()) + " (" + ref.path + ")");
     }
     if (const auto& f = e.recording_fault; f && !(r.duration_s() - f->onset_end_margin_s >= f->onset_start_s))
-      fail_at(e.fault_source, "fault.onset_window_s",
+      fail_at(e.fault_source, "experiment.fault.onset_window_s",
               "recording '" + r.name + "' (" + ref.path + ") lasts " + fmt_seconds(r.duration_s()) +
                   ", too short for onsets from " + fmt_seconds(f->onset_start_s) + " to " +
                   fmt_seconds(f->onset_end_margin_s) + " before its end");

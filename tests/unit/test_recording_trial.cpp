@@ -13,8 +13,12 @@
 
 #include <Eigen/Geometry>
 
+#include "experiment_config.hpp"
+#include "fdi/config/reader.hpp"
 #include "fdi/model/error.hpp"
 #include "fdi/simulation/recording_trial.hpp"
+#include "real_runner.hpp"
+#include "real_tables.hpp"
 
 using namespace fdi;
 
@@ -501,4 +505,306 @@ TEST_CASE("recording faults: run r draws the same unit, axis and onset for every
   // the seed depends on the recording and the run
   CHECK(recording_run_seed(1, 0, 1) != recording_run_seed(1, 1, 0));
   CHECK_THROWS_AS(draw_recording_fault(p, 4, 10.0, 1), ModelError);
+}
+
+// ---- the runner and its tables -------------------------------------------------------------
+
+namespace {
+
+config::ExperimentConfig real_experiment(config::Protocol protocol, int n_recordings) {
+  config::ExperimentConfig e;
+  e.name = "synthetic_real";
+  e.group = units_group();
+  e.group.isolation.plugin = "jump";
+  e.protocol = protocol;
+  for (int j = 0; j < n_recordings; ++j) e.recordings.push_back({"memory/" + std::to_string(j), {}, "test.yaml:" + std::to_string(j + 1)});
+  if (protocol == config::Protocol::isolation) {
+    RecordingFaultPlan p;
+    p.spec.type = FaultType::step;
+    p.spec.magnitude_deg_s = 20.0;
+    p.target = FaultTarget::axis;
+    p.onset_start_s = 7.0;
+    p.onset_end_margin_s = 4.0;
+    e.recording_fault = p;
+    e.sweep_parameter = "magnitude_deg_s";
+    e.sweep_values = {20.0, 2.0};
+  }
+  return e;
+}
+
+std::vector<Recording> recordings(int n) {
+  std::vector<Recording> out;
+  for (int j = 0; j < n; ++j) {
+    out.push_back(synthetic(4, 16.0 + 4.0 * j, 100 + static_cast<std::uint64_t>(j)));
+    out.back().name = "synthetic_" + std::to_string(j + 1);
+  }
+  return out;
+}
+
+StrategyFactory jump_factory(const GroupModel& g, long calibration_epochs = 0) {
+  return [g, calibration_epochs] { return std::make_unique<JumpStrategy>(g, 5.0, 5, false, calibration_epochs); };
+}
+
+}  // namespace
+
+TEST_CASE("real-data runner: the same tables on 1, 2 and 3 threads; rates and delays per swept value", "[recording_trial]") {
+  auto e = real_experiment(config::Protocol::isolation, 3);
+  e.recording_fault->unit = 0;  // unit 1, axis and onset drawn
+  auto recs = recordings(3);
+  // a healthy glitch at 10 s in unit 4 z: a run whose onset comes later loses that channel first
+  // (wrong, and a false alarm): the tables depend on every run's draw
+  for (auto& r : recs)
+    for (long k = 1200; k < 1220; ++k) r.at(k, 3)[2] += 9.0;
+  mc::RealRunSettings s;
+  s.runs_per_recording = 12;
+  s.seed = 5;
+  std::vector<std::string> csv;
+  std::vector<std::string> md;
+  std::vector<double> data_s;
+  for (int threads : {1, 2, 3}) {
+    s.threads = threads;
+    const mc::RealResult r = mc::run_real_experiment(e, recs, jump_factory(e.group), s);
+    csv.push_back(mc::real_isolation_csv(e, r).to_string());
+    md.push_back(mc::real_isolation_markdown(e, r, s));
+    data_s.push_back(r.data_s);
+    CHECK(r.trials == 2 * 3 * 12);
+    REQUIRE(r.rows.size() == 2);
+    // 20 deg/s: isolated exactly, 5 epochs after onset (the onset epoch counts), unless the
+    // glitch came first
+    const auto& big = r.rows[0];
+    CHECK(big.runs == 36);
+    CHECK(big.correct > 5);
+    CHECK(big.wrong > 5);
+    CHECK(big.correct + big.wrong == 36);
+    CHECK(big.false_alarms >= big.wrong);  // (an onset during the glitch: caught after it, correct)
+    CHECK(big.delays_s.size() == static_cast<std::size_t>(big.correct));
+    CHECK(big.delays_s.front() == Approx(5.0 / kRateHz));
+    CHECK(mc::delay_stats(big.delays_s).median == Approx(5.0 / kRateHz));  // an onset in the glitch waits for its end
+    // 2 deg/s: below the strategy's threshold; only the glitch is committed, after or before the onset
+    const auto& small = r.rows[1];
+    CHECK(small.correct == 0);
+    CHECK(small.wrong == 36);
+    CHECK(small.false_alarms == big.false_alarms);  // the same onsets for both values
+    CHECK(small.false_alarms < 36);
+  }
+  CHECK(csv[0] == csv[1]);
+  CHECK(csv[0] == csv[2]);
+  CHECK(md[0] == md[1]);
+  CHECK(md[0] == md[2]);
+  CHECK(data_s[0] == data_s[1]);
+  CHECK(data_s[0] == data_s[2]);
+  CHECK(csv[0].find("synthetic_real,jump,test_units,step,axis,imu1,random,magnitude_deg_s,20,3,36,") != std::string::npos);
+  CHECK(md[0].find("| 2 | 36 | 0.00 [0.00, 9.74] | 100.00 [90.26, 100.00] | 0 | 0.00 [0.00, 9.74] |") != std::string::npos);
+
+  // another seed: other onsets, other runs
+  s.threads = 2;
+  s.seed = 6;
+  const mc::RealResult other = mc::run_real_experiment(e, recs, jump_factory(e.group), s);
+  CHECK(other.data_s != data_s[0]);
+}
+
+TEST_CASE("real-data runner: common random numbers, each run of a recording sees one onset and target for every value",
+          "[recording_trial]") {
+  auto e = real_experiment(config::Protocol::isolation, 2);
+  e.sweep_values = {20.0, 30.0};  // both caught at once: the replay ends at the same epoch when the onsets agree
+  const auto recs = recordings(2);
+  mc::RealRunSettings s;
+  s.runs_per_recording = 10;
+  s.threads = 2;
+  const mc::RealResult r = mc::run_real_experiment(e, recs, jump_factory(e.group), s);
+  REQUIRE(r.rows.size() == 2);
+  CHECK(r.rows[0].correct == 20);
+  CHECK(r.rows[1].correct == 20);
+  // the same per-run epochs replayed for both values: the data seconds split evenly
+  double first = 0.0;
+  for (std::size_t j = 0; j < recs.size(); ++j)
+    for (long run = 0; run < 10; ++run) {
+      const RecordingFault f = draw_recording_fault(*e.recording_fault, 4, recs[j].duration_s(), recording_run_seed(1, j, static_cast<std::uint64_t>(run)));
+      first += static_cast<double>(onset_index(f.spec.onset_s, 1.0 / kRateHz) + 5) / kRateHz;  // to the isolation
+    }
+  CHECK(r.data_s == Approx(2.0 * first));
+}
+
+TEST_CASE("real-data runner: the false-alarm protocol replays each recording once; calibration reports per recording",
+          "[recording_trial]") {
+  const auto e = real_experiment(config::Protocol::false_alarm, 3);
+  auto recs = recordings(3);
+  for (long k = 600; k < 620; ++k) recs[1].at(k, 2)[0] += 9.0;  // one healthy glitch in recording 2
+  for (long k = 800; k < 820; ++k) recs[2].at(k, 0)[1] += 9.0;  // two in recording 3
+  for (long k = 1400; k < 1420; ++k) recs[2].at(k, 1)[2] += 9.0;
+  mc::RealRunSettings s;
+  s.threads = 2;
+  const mc::RealResult r = mc::run_real_experiment(e, recs, jump_factory(e.group, 240), s);
+  REQUIRE(r.replays.size() == 3);
+  CHECK(r.trials == 3);
+  CHECK(r.replays[0].outcome.alarms == 0);
+  CHECK(r.replays[1].outcome.alarms == 1);
+  CHECK(r.replays[1].outcome.isolations == 1);
+  CHECK(r.replays[1].outcome.isolated == std::vector<int>{6});
+  CHECK(r.replays[2].outcome.alarms == 2);
+  CHECK(r.replays[2].outcome.isolated == std::vector<int>{1, 5});
+  CHECK(r.data_s == Approx(16.0 + 20.0 + 24.0));
+  const std::string csv = mc::real_false_alarm_csv(e, r).to_string();
+  INFO(csv);
+  CHECK(csv.find("synthetic_real,jump,test_units,synthetic_2,memory,20.000,1,180.000,1,7,5.000,5.033,no,1,") != std::string::npos);
+  // total: 60 s, 3 alarms, 2 of 3 recordings = 66.67 % [9.43, 99.16]
+  CHECK(csv.find("synthetic_real,jump,test_units,total,,60.000,3,180.000,3,,,,0,2,66.67,9.43,99.16,2,66.67,9.43,99.16") !=
+        std::string::npos);
+  const std::string md = mc::real_false_alarm_markdown(e, r, s);
+  CHECK(md.find("| synthetic_2 | 20.0 | 1 | 1 | 5.000 | unit imu3 x |  |") != std::string::npos);
+  CHECK(md.find("| synthetic_3 | 24.0 | 2 | 2 | 6.667 | unit imu1 y, unit imu2 z |  |") != std::string::npos);
+  CHECK(md.find("| **total** | 60.0 (0.017 h) | 3 (180.00 /h) | 3 (180.00 /h) | | | 0 |") != std::string::npos);
+  CHECK(md.find("Recordings with an alarm: 2 of 3 = 66.67 [9.43, 99.16] %") != std::string::npos);
+  const std::string cal = mc::real_calibration_csv(e, r).to_string();
+  CHECK(cal.find("synthetic_real,synthetic_1,tracking,") != std::string::npos);
+  CHECK(cal.find(",bias_deg_s,1,imu1,1,unit imu1 x,24,0.01") != std::string::npos);  // 240 evaluations x 0.1
+  CHECK(mc::real_timing(r).find("3 replay(s), 60.0 s of data replayed") != std::string::npos);
+}
+
+TEST_CASE("real-data tables: delay statistics", "[recording_trial]") {
+  std::vector<double> d;
+  for (int i = 1; i <= 20; ++i) d.push_back(i);
+  const mc::DelayStats s = mc::delay_stats(d);
+  CHECK(s.n == 20);
+  CHECK(s.mean == Approx(10.5));
+  CHECK(s.median == Approx(10.5));
+  CHECK(s.p95 == Approx(19.0));  // nearest rank: the 19th of 20
+  CHECK(s.max == Approx(20.0));
+  CHECK(mc::delay_stats({3.0}).p95 == Approx(3.0));
+  CHECK(mc::delay_stats({1.0, 2.0, 7.0}).median == Approx(2.0));
+  CHECK(std::isnan(mc::delay_stats({}).mean));
+}
+
+// ---- the experiment schema -----------------------------------------------------------------
+
+namespace {
+
+std::string real_yaml(const std::string& fault, const std::string& extra = "", const std::string& protocol = "isolation",
+                      int units = 4) {
+  const std::string src = FDI_SOURCE_DIR;
+  std::string y = "experiment:\n"                                   // 1
+                  "  name: real_test\n"                             // 2
+                  "  protocol: " + protocol + "\n"                  // 3
+                  "  group:\n"                                      // 4
+                  "    name: units\n"                               // 5
+                  "    sample_rate_hz: 120\n"                       // 6
+                  "    units:\n";                                   // 7
+  for (int u = 0; u < units; ++u)                                   // 8..
+    y += "      - {name: imu" + std::to_string(u + 1) + ", model: " + src + "/configs/sensors/xsens_dot_gyro.yaml}\n";
+  y += "    isolation: {plugin: jump, calibration_s: 6}\n"
+       "  recording_format: " + src + "/configs/recordings/quadrotor_mimu_paths.yaml\n"
+       "  recordings:\n"
+       "    - " + src + "/data/quadrotor-mimu/horizontal/path_1\n"
+       "    - " + src + "/data/quadrotor-mimu/horizontal/path_1?\n" + extra;
+  if (!fault.empty()) y += "  fault:\n" + fault;
+  return y;
+}
+
+config::ConfigError real_error(const std::string& yaml) {
+  try {
+    config::parse_experiment(yaml, "real.yaml");
+  } catch (const config::ConfigError& e) {
+    return e;
+  }
+  FAIL("no ConfigError");
+  return config::ConfigError("", 0, "", "");
+}
+
+}  // namespace
+
+TEST_CASE("real-data experiments: recordings, the fault entry, its sweep", "[recording_trial]") {
+  // 4 units: lines 8-11; isolation 12, format 13, recordings 14-16, fault from 17
+  const auto e = config::parse_experiment(real_yaml("    type: step\n"              // 18
+                                                    "    target: axis\n"            // 19
+                                                    "    axis: y\n"                 // 20
+                                                    "    onset_window_s: [7, 4]\n"  // 21
+                                                    "    magnitude_deg_s: [20, 10, 3]\n"),
+                                          "real.yaml");
+  CHECK(e.real_data());
+  CHECK(e.recordings.size() == 11);  // path_1 and path_10 .. path_19
+  CHECK(e.recordings[0].path.find("path_1") != std::string::npos);
+  CHECK(e.recordings[0].format.name == "quadrotor_mimu_paths");
+  CHECK(e.runs_per_recording == 40);
+  REQUIRE(e.recording_fault);
+  CHECK(e.recording_fault->target == FaultTarget::axis);
+  CHECK(e.recording_fault->unit == -1);
+  CHECK(e.recording_fault->axis == 1);
+  CHECK(e.recording_fault->onset_start_s == 7.0);
+  CHECK(e.recording_fault->onset_end_margin_s == 4.0);
+  CHECK(e.sweep_parameter == "magnitude_deg_s");
+  CHECK(e.sweep_values == std::vector<double>{20, 10, 3});
+  CHECK(e.fault_source == "real.yaml:18");  // the entry's first line
+
+  const auto d = config::parse_experiment(real_yaml("    type: dropout\n    target: unit\n    unit: 3\n    onset_window_s: [6, 0]\n"
+                                                    "    duration_s: [0.5, 2]\n",
+                                                    "  runs_per_recording: 7\n"),
+                                          "real.yaml");
+  CHECK(d.recording_fault->dropout);
+  CHECK(d.recording_fault->unit == 2);
+  CHECK(d.runs_per_recording == 7);
+  CHECK(d.sweep_parameter == "duration_s");
+
+  const auto fa = config::parse_experiment(real_yaml("", "", "false_alarm"), "real.yaml");
+  CHECK(fa.real_data());
+  CHECK_FALSE(fa.recording_fault);
+}
+
+TEST_CASE("real-data experiments: config errors name file:line and the key", "[recording_trial]") {
+  SECTION("an onset window that starts inside the strategy's calibration") {
+    const auto err = real_error(real_yaml("    type: step\n    target: axis\n    onset_window_s: [5, 4]\n    magnitude_deg_s: 10\n"));
+    CHECK(err.file() == "real.yaml");
+    CHECK(err.line() == 20);
+    CHECK(err.key() == "experiment.fault.onset_window_s[0]");
+    CHECK(std::string(err.what()).find("calibration_s: 6 at real.yaml:12") != std::string::npos);
+  }
+  SECTION("an unknown target") {
+    const auto err = real_error(real_yaml("    type: step\n    target: wing\n    onset_window_s: [7, 4]\n"));
+    CHECK(err.line() == 19);
+    CHECK(err.key() == "experiment.fault.target");
+    CHECK(std::string(err.what()).find("unknown target 'wing' (expected axis or unit)") != std::string::npos);
+  }
+  SECTION("an axis for a unit fault, an unknown axis, a unit beyond the group") {
+    CHECK(real_error(real_yaml("    type: stuck\n    target: unit\n    axis: x\n    onset_window_s: [7, 4]\n")).line() == 20);
+    CHECK(real_error(real_yaml("    type: stuck\n    target: axis\n    axis: w\n    onset_window_s: [7, 4]\n")).key() ==
+          "experiment.fault.axis");
+    CHECK(real_error(real_yaml("    type: stuck\n    target: axis\n    unit: 5\n    onset_window_s: [7, 4]\n")).line() == 20);
+  }
+  SECTION("a window that is not [start_s, end_margin_s]; a parameter of another mode; an unknown mode") {
+    CHECK(real_error(real_yaml("    type: stuck\n    target: axis\n    onset_window_s: 7\n")).line() == 20);
+    CHECK(real_error(real_yaml("    type: stuck\n    target: axis\n    onset_window_s: [7, 4]\n    magnitude_deg_s: 3\n")).line() == 21);
+    CHECK(real_error(real_yaml("    type: melt\n    target: axis\n    onset_window_s: [7, 4]\n")).line() == 18);
+  }
+  SECTION("keys of simulated experiments, runs for a false-alarm replay, a fault without a window") {
+    CHECK(real_error(real_yaml("", "  duration_s: 60\n", "false_alarm")).key() == "experiment.duration_s");
+    CHECK(real_error(real_yaml("", "  runs_per_recording: 3\n", "false_alarm")).line() == 17);
+    CHECK(real_error(real_yaml("    type: step\n    target: axis\n    magnitude_deg_s: 3\n")).key() ==
+          "experiment.fault.onset_window_s");
+    CHECK(real_error(real_yaml("", "", "detection")).key() == "experiment.protocol");
+  }
+  SECTION("a format with another number of units than the group") {
+    const auto err = real_error(real_yaml("", "", "false_alarm", 5));
+    CHECK(err.line() == 16);  // the first entry (5 unit lines push it down by one)
+    CHECK(std::string(err.what()).find("has 4 unit(s) (format 'quadrotor_mimu_paths'), group 'units' 5") != std::string::npos);
+  }
+}
+
+TEST_CASE("real-data experiments: a recording too short for the onset window is an error naming the fault entry",
+          "[recording_trial]") {
+  auto e = config::parse_experiment(real_yaml("    type: step\n    target: axis\n    onset_window_s: [7, 14]\n    magnitude_deg_s: 10\n"),
+                                    "real.yaml");
+  e.recordings.resize(1);  // path_1: 20.5 s, shorter than 7 + 14 s
+  try {
+    mc::load_experiment_recordings(e, 1);
+    FAIL("no error");
+  } catch (const config::ConfigError& err) {
+    CHECK(err.file() == "real.yaml");
+    CHECK(err.line() == 18);
+    CHECK(err.key() == "experiment.fault.onset_window_s");
+    CHECK(std::string(err.what()).find("recording 'path_1'") != std::string::npos);
+    CHECK(std::string(err.what()).find("too short") != std::string::npos);
+  }
+  e.recording_fault->onset_end_margin_s = 4.0;
+  const auto recs = mc::load_experiment_recordings(e, 1);
+  REQUIRE(recs.size() == 1);
+  CHECK(recs[0].epochs == 2461);
 }
