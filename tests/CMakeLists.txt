@@ -57,6 +57,9 @@ add_test(NAME cli.table_4_7_knife_edge
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/knife_edge.sh $<TARGET_FILE:fdi-montecarlo> ${PROJECT_SOURCE_DIR}/configs)
 add_test(NAME cli.switch_strategies_by_config
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/switch_strategies.sh $<TARGET_FILE:fdi-montecarlo> ${PROJECT_SOURCE_DIR}/configs)
+# `run` on recordings (real data): tables, threads, calibration reports, config errors.
+add_test(NAME cli.real_data_run
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/real_run.sh $<TARGET_FILE:fdi-montecarlo> ${PROJECT_SOURCE_DIR})
 
 # DDS tools: arguments and config errors (no network traffic).
 add_test(NAME cli.dds_tools
