@@ -43,7 +43,8 @@ add_executable(fdi-service dds/service_main.cpp)
 target_link_libraries(fdi-service PRIVATE fdi_service_dds)
 fdi_set_warnings(fdi-service)
 # the service loads these at run time
-add_dependencies(fdi-service fdi_strategy_aux_sensor fdi_strategy_knn_cluster fdi_strategy_five_principal fdi_strategy_parity_glr)
+add_dependencies(fdi-service fdi_strategy_aux_sensor fdi_strategy_knn_cluster fdi_strategy_five_principal fdi_strategy_parity_glr
+  fdi_strategy_imu_array)
 install(TARGETS fdi-service RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # The systemd unit (Type=notify, watchdog), configured with the install paths.

@@ -9,11 +9,11 @@ install(TARGETS fdi-geometry RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # The simulator's scenario schema (sim/scenario_config.hpp), through the generic reader.
 add_library(fdi_scenario_config sim/scenario_config.cpp)
 target_include_directories(fdi_scenario_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/sim)
-target_link_libraries(fdi_scenario_config PUBLIC fdi::config fdi::simulation)
+target_link_libraries(fdi_scenario_config PUBLIC fdi::config fdi::simulation fdi::recording)
 fdi_set_warnings(fdi_scenario_config)
 
 find_package(spdlog REQUIRED)
 add_executable(fdi-sim sim/main.cpp)
-target_link_libraries(fdi-sim PRIVATE fdi_dds fdi_scenario_config spdlog::spdlog Threads::Threads)
+target_link_libraries(fdi-sim PRIVATE fdi_dds fdi_scenario_config fdi::recording spdlog::spdlog Threads::Threads)
 fdi_set_warnings(fdi-sim)
 install(TARGETS fdi-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

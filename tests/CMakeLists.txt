@@ -7,7 +7,7 @@ target_link_libraries(fdi_test_main PUBLIC Catch2::Catch2)
 add_executable(fdi-unit-tests
   unit/test_geometry.cpp unit/test_sensor_model.cpp unit/test_faults.cpp unit/test_filters.cpp
   unit/test_detection.cpp unit/test_statistics.cpp unit/test_config.cpp unit/test_montecarlo.cpp
-  unit/test_tables.cpp unit/test_plugins.cpp unit/test_epoch_aligner.cpp unit/test_group_monitor.cpp unit/test_parity.cpp unit/test_parity_glr.cpp
+  unit/test_tables.cpp unit/test_plugins.cpp unit/test_epoch_aligner.cpp unit/test_group_monitor.cpp unit/test_parity.cpp unit/test_parity_glr.cpp unit/test_scenario_units.cpp
   unit/test_recording.cpp unit/test_recording_trial.cpp unit/test_unit_array.cpp)
 target_link_libraries(fdi-unit-tests PRIVATE fdi_test_main fdi::simulation fdi::config fdi_config_validate fdi::plugin_host fdi_montecarlo fdi::plugin_sdk fdi::recording Catch2::Catch2)
 target_compile_definitions(fdi-unit-tests PRIVATE
@@ -23,8 +23,8 @@ target_sources(fdi-unit-tests PRIVATE unit/test_attitude.cpp)  # attitude from b
 # Each TEST_CASE becomes one CTest test; the slow reproduction tests carry the [slow] tag.
 catch_discover_tests(fdi-unit-tests PROPERTIES TIMEOUT 900)
 
-# The service's pieces alone: engine (no DDS), ingest (its queue and rules; one case over DDS
-# in this process, domain 170), the wire's names.
+# The service's pieces alone: engine (no DDS), ingest (its queue and rules, a unit sample's
+# channels; two cases over DDS in this process, domains 170 and 193), the wire's names.
 add_executable(fdi-service-tests unit/test_service_engine.cpp unit/test_service_ingest.cpp unit/test_service_wire.cpp
   unit/sanitizer_fastdds.cpp)
 target_link_libraries(fdi-service-tests PRIVATE fdi_test_main fdi_service_dds Catch2::Catch2)
@@ -57,6 +57,9 @@ add_test(NAME cli.table_4_7_knife_edge
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/knife_edge.sh $<TARGET_FILE:fdi-montecarlo> ${PROJECT_SOURCE_DIR}/configs)
 add_test(NAME cli.switch_strategies_by_config
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/switch_strategies.sh $<TARGET_FILE:fdi-montecarlo> ${PROJECT_SOURCE_DIR}/configs)
+# `attitude` on two short real flights: tables, the order of the costs, the figure, bad study files
+add_test(NAME cli.attitude_study
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/attitude_study.sh $<TARGET_FILE:fdi-montecarlo> ${PROJECT_SOURCE_DIR})
 # `run` on recordings (real data): tables, threads, calibration reports, config errors.
 add_test(NAME cli.real_data_run
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/real_run.sh $<TARGET_FILE:fdi-montecarlo> ${PROJECT_SOURCE_DIR})
@@ -85,6 +88,12 @@ add_test(NAME dds.bad_samples_counted_never_corrupt
   COMMAND bash ${FDI_IT}/bad_samples.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/configs 163)
 add_test(NAME dds.replayed_imu_log_isolated
   COMMAND bash ${FDI_IT}/replay_log.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/configs 164)
+# 3-axis units: a real flight replayed as fdi/unit_sample, one group faulty and one clean; bad
+# unit samples counted per channel.
+add_test(NAME dds.replay_flight
+  COMMAND bash ${FDI_IT}/replay_flight.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/configs 190)
+add_test(NAME dds.bad_unit_samples_counted
+  COMMAND bash ${FDI_IT}/bad_unit_samples.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/configs 191)
 add_test(NAME dds.xml_profile_honoured_or_refused
   COMMAND bash ${FDI_IT}/xml_profile.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/configs 166)
 # systemd: the notify protocol (READY, WATCHDOG from the worker loop, STOPPING) and the unit file.
@@ -101,7 +110,7 @@ add_test(NAME dds.health_readable_by_a_generated_app
           ${PROJECT_SOURCE_DIR}/configs 165 ${PROJECT_SOURCE_DIR}/idl/fdi.idl)
 list(APPEND fdi_dds_tests dds.late_joiner_gets_current_health dds.killed_simulator_goes_stale_and_recovers
   dds.bad_samples_counted_never_corrupt dds.replayed_imu_log_isolated dds.health_readable_by_a_generated_app
-  dds.xml_profile_honoured_or_refused)
+  dds.xml_profile_honoured_or_refused dds.replay_flight dds.bad_unit_samples_counted)
 set_tests_properties(${fdi_dds_tests} PROPERTIES RESOURCE_LOCK fdi_dds TIMEOUT 240)
 # the tools these tests run
 add_custom_target(fdi_dds_tools ALL DEPENDS fdi-service fdi-sim fdi-monitor)

@@ -50,7 +50,7 @@ void Engine::step(std::int64_t now_ns, const IngestCounters& counters, EngineOut
     scratch_.clear();
     g.mon->process(now_ns, scratch_);
     for (const auto& e : scratch_) out.recovered.push_back({gi, e});
-    if (!scratch_.empty()) poll_calibration(g, gi, now_ns, out);  // the strategy moves on epochs only
+    if (!scratch_.empty()) poll_calibration(g, gi, scratch_.back().input_epoch, now_ns, out);  // the strategy moves on epochs only
     const bool changed = g.mon->changed_since_published(now_ns);  // computes the health at now
     const GroupHealth& h = g.mon->last_health();
     if (changed) log_changes(g, h, out.logs);
@@ -89,7 +89,7 @@ void Engine::step(std::int64_t now_ns, const IngestCounters& counters, EngineOut
 
 /// Asks the group's strategy for its calibration report; it goes out on a change of state and
 /// at most once per second otherwise (a strategy that does not calibrate reports nothing).
-void Engine::poll_calibration(Group& g, std::size_t gi, std::int64_t now_ns, EngineOutput& out) const {
+void Engine::poll_calibration(Group& g, std::size_t gi, std::uint64_t newest_epoch, std::int64_t now_ns, EngineOutput& out) const {
   // The engine owns the monitor (non-const); GroupMonitor hands its pipeline out read-only only
   // because nothing else of it is for the service to change.
   auto& pipeline = const_cast<FdiPipeline&>(g.mon->pipeline());
@@ -100,7 +100,7 @@ void Engine::poll_calibration(Group& g, std::size_t gi, std::int64_t now_ns, Eng
     add(out.logs, LogLevel::info,
         fmt::format("group {}: calibration {} -> {} (epoch {})", g.cfg.id,
                     g.calibration_published ? to_string(g.calibration_state) : "none", to_string(g.calibration.state),
-                    g.calibration.k));
+                    g.calibration.k >= 0 ? static_cast<std::uint64_t>(g.calibration.k) : newest_epoch));
     if (g.calibration.state == CalibrationState::tracking &&
         (!g.calibration_published || g.calibration_state == CalibrationState::calibrating))
       log_calibration(g, out.logs);
@@ -126,7 +126,7 @@ void Engine::log_calibration(const Group& g, std::vector<LogLine>& logs) const {
     if (unit < 0 && e.channel >= 0 && static_cast<std::size_t>(e.channel) < model.channel_unit.size())
       unit = model.channel_unit[static_cast<std::size_t>(e.channel)];
     Items& items = by_unit[unit];
-    std::string text = fmt::format("{} {:.4g} ± {:.2g}", e.name, e.value, e.sigma);
+    std::string text = fmt::format("{} {:.4g} ± {:.2g}", e.name, e.value + 0.0, e.sigma + 0.0);  // + 0.0: no "-0"
     if (e.channel >= 0) items.channels[e.channel].push_back(std::move(text));
     else items.own.push_back(std::move(text));
   }
@@ -170,9 +170,10 @@ void Engine::log_changes(const Group& g, const GroupHealth& h, std::vector<LogLi
       add(logs, LogLevel::warn, fmt::format("group {}: the helper was found faulty; no main isolated", id));
     else
       add(logs, LogLevel::warn,
-          fmt::format("group {}: isolated sensor {} (channel_id {}) by {}, {:.2f} s after detection; estimating with "
+          fmt::format("group {}: isolated sensor {} (channel_id {}{}) by {}, {:.2f} s after detection; estimating with "
                       "the rest (GDOP {:.3f})",
-                      id, c + 1, c, h.strategy, h.isolation_delay_s, h.gdop));
+                      id, c + 1, c, g.cfg.group.units.empty() ? std::string() : ", " + channel_name(g.cfg.group, c), h.strategy,
+                      h.isolation_delay_s, h.gdop));
     if (h.fault.channel >= 0)
       add(logs, LogLevel::info,
           fmt::format("group {}: fault estimate: {} in channel_id {} from epoch {}, size {:.4g}, slope {:.4g} per s", id,

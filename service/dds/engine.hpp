@@ -106,7 +106,7 @@ class Engine {
     std::int64_t last_calibration_ns = 0;
   };
   void log_changes(const Group& g, const GroupHealth& h, std::vector<LogLine>& logs) const;
-  void poll_calibration(Group& g, std::size_t gi, std::int64_t now_ns, EngineOutput& out) const;
+  void poll_calibration(Group& g, std::size_t gi, std::uint64_t newest_epoch, std::int64_t now_ns, EngineOutput& out) const;
   void log_calibration(const Group& g, std::vector<LogLine>& logs) const;
 
   config::ServiceConfig cfg_;

@@ -1,6 +1,7 @@
-// fdi-sim: publishes the channels of one or more sensor groups as fdi/sample, one sample per
-// channel per epoch, from a scenario (sensor set, trajectory, fault schedule) or from a
-// recorded 3-axis IMU log converted to the group's geometry (sec. 4.8).
+// fdi-sim: publishes the channels of one or more sensor groups, one fdi/sample per channel or
+// one fdi/unit_sample per 3-axis unit per epoch, from a scenario (sensor set, trajectory, fault
+// schedule), from a recorded 3-axis IMU log converted to the group's geometry (sec. 4.8), or
+// from a multi-unit recording (fdi::recording) whose units are the group's.
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
@@ -10,6 +11,7 @@
 #include <fstream>
 #include <iostream>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -17,6 +19,7 @@
 #include "dds_cli.hpp"
 #include "fdi/paths.hpp"
 #include "domain.hpp"
+#include "fdi/recording/recording_io.hpp"
 #include "fdi/simulation/faults.hpp"
 #include "fdi/simulation/montecarlo.hpp"
 #include "fdi/simulation/rng.hpp"
@@ -85,15 +88,18 @@ std::vector<Eigen::Vector3d> read_log(const fdi::config::ReplaySpec& r) {
 /// Produces the channels of one group, epoch by epoch (mains, then helpers).
 class GroupSource {
  public:
-  GroupSource(const fdi::config::ScenarioGroup& g, double dt_s, std::uint64_t seed)
+  /// recording: the group's loaded recording, if it replays one (it must outlive the source).
+  GroupSource(const fdi::config::ScenarioGroup& g, double dt_s, std::uint64_t seed, const fdi::Recording* recording)
       : cfg_(g),
         n_main_(static_cast<int>(g.group.h.rows())),
         n_helper_(g.group.helper_count),
         mains_(g.group.h, g.group.sensors, dt_s, fdi::derive_seed(seed, 1)),
         helpers_(fdi::make_helper_array(g.group, dt_s, fdi::derive_seed(seed, 2))),
-        values_(static_cast<std::size_t>(n_main_ + n_helper_)) {
-    if (g.replay) {
-      log_ = read_log(*g.replay);
+        values_(static_cast<std::size_t>(n_main_ + n_helper_)),
+        present_(static_cast<std::size_t>(n_main_ + n_helper_), 1),
+        recording_(recording) {
+    if (g.replay || recording_) {
+      if (g.replay) log_ = read_log(*g.replay);
       for (int c = 0; c < n_main_ + n_helper_; ++c) noise_.emplace_back(fdi::derive_seed(seed, 3, static_cast<std::uint64_t>(c)));
       for (std::size_t i = 0; i < g.faults.size(); ++i)
         injectors_.emplace_back(g.faults[i], dt_s, fdi::derive_seed(seed, 4, i));
@@ -111,8 +117,13 @@ class GroupSource {
   int channels() const { return n_main_ + n_helper_; }
   long log_rows() const { return static_cast<long>(log_.size()); }
   bool replay() const { return !log_.empty(); }
+  const fdi::Recording* recording() const { return recording_; }
+  /// Whether channel c has a sample at the epoch at() last produced (a recording's unit can
+  /// drop one: it is then not published).
+  bool present(int c) const { return present_[static_cast<std::size_t>(c)] != 0; }
 
   const std::vector<double>& at(long k, double t_s) {
+    if (recording_) return from_recording(k);
     if (log_.empty()) {
       const Eigen::Vector3d w = cfg_.trajectory.at(t_s);
       mains_.sample(k, w, values_.data());
@@ -133,6 +144,24 @@ class GroupSource {
     }
     return values_;
   }
+  /// The recording's epoch k: unit u's x, y, z are the group's unit u's channels.
+  const std::vector<double>& from_recording(long k) {
+    const auto& units = cfg_.group.units;
+    for (std::size_t u = 0; u < units.size(); ++u) {
+      const double* v = recording_->at(k, static_cast<int>(u));
+      const bool has = recording_->has(k, static_cast<int>(u));
+      for (int a = 0; a < 3; ++a) {
+        const auto c = static_cast<std::size_t>(units[u].first_channel + a);
+        values_[c] = v[a];
+        present_[c] = has ? 1 : 0;
+      }
+    }
+    for (auto& inj : injectors_) {
+      const auto c = static_cast<std::size_t>(inj.spec().channel);
+      if (present_[c]) values_[c] = inj.apply(k, values_[c]);  // a dropped sample carries no fault
+    }
+    return values_;
+  }
   double range(int c) const {
     return c < n_main_ ? cfg_.group.sensors[static_cast<std::size_t>(c)].range_deg_s : cfg_.group.helper_spec.range_deg_s;
   }
@@ -142,6 +171,8 @@ class GroupSource {
   int n_main_, n_helper_;
   fdi::SensorArray mains_, helpers_;
   std::vector<double> values_;
+  std::vector<std::uint8_t> present_;
+  const fdi::Recording* recording_ = nullptr;
   std::vector<Eigen::Vector3d> log_;
   std::vector<fdi::Rng> noise_;
   std::vector<fdi::FaultInjector> injectors_;
@@ -149,25 +180,37 @@ class GroupSource {
 
 class SimApp : public DataWriterListener {
  public:
-  SimApp(fdi::config::ScenarioConfig sc, Options opt)
-      : sc_(std::move(sc)), opt_(std::move(opt)), domain_(opt_.domain, "fdi-sim") {
+  /// recordings[i]: group i's loaded recording, if it replays one.
+  SimApp(fdi::config::ScenarioConfig sc, Options opt, std::vector<std::optional<fdi::Recording>> recordings)
+      : sc_(std::move(sc)), opt_(std::move(opt)), recordings_(std::move(recordings)), domain_(opt_.domain, "fdi-sim") {
     fd::SampleQos q;
     q.deadline_ms = opt_.deadline_ms;
     q.liveliness_lease_ms = opt_.lease_ms;
     q.depth = 256;
     q.keep_all = opt_.fast || !sc_.real_time;  // as fast as possible, but never faster than the readers
-    writer_ = domain_.make_sample_writer(q, this, StatusMask::publication_matched());
+    // each topic's writer only if something goes out on it (the readers to wait for, below)
+    for (const auto& g : sc_.groups) {
+      const bool unit = g.wire == fdi::config::WireMode::unit;
+      uses_unit_ = uses_unit_ || unit;
+      uses_channel_ = uses_channel_ || !unit || g.group.single_axis_count() > 0 || g.group.helper_count > 0;
+      for (const BadSampleSpec& b : g.bad_samples) uses_channel_ = uses_channel_ || b.kind != BadSampleSpec::Kind::unknown_unit;
+    }
+    if (uses_channel_) writer_ = domain_.make_sample_writer(q, this, StatusMask::publication_matched());
+    if (uses_unit_) unit_writer_ = domain_.make_unit_sample_writer(q, this, StatusMask::publication_matched());
     spdlog::info("fdi-sim on domain {} (participant id {} requested)", opt_.domain, domain_.requested_participant_id());
   }
   ~SimApp() override {
-    if (writer_) writer_->set_listener(nullptr);
+    for (DataWriter* w : {writer_, unit_writer_})
+      if (w) w->set_listener(nullptr);
   }
   SimApp(const SimApp&) = delete;
   SimApp& operator=(const SimApp&) = delete;
 
-  void on_publication_matched(DataWriter*, const PublicationMatchedStatus& s) override {
-    matched_.store(s.current_count);
-    if (!opt_.quiet) spdlog::info("sample readers matched: {}", s.current_count);
+  void on_publication_matched(DataWriter* w, const PublicationMatchedStatus& s) override {
+    // by topic: this can run inside make_*_writer, before the pointer is stored
+    const bool unit = w->get_topic()->get_name() == fd::kUnitSampleTopic;
+    (unit ? unit_matched_ : matched_).store(s.current_count);
+    if (!opt_.quiet) spdlog::info("readers of {} matched: {}", unit ? fd::kUnitSampleTopic : fd::kSampleTopic, s.current_count);
   }
 
   int run() {
@@ -177,24 +220,40 @@ class SimApp : public DataWriterListener {
     double duration = opt_.duration_s > 0 ? opt_.duration_s : sc_.duration_s;
     std::vector<GroupSource> sources;
     sources.reserve(sc_.groups.size());
-    for (std::size_t i = 0; i < sc_.groups.size(); ++i) sources.emplace_back(sc_.groups[i], dt, fdi::derive_seed(sc_.seed, i, 0x51));
+    for (std::size_t i = 0; i < sc_.groups.size(); ++i)
+      sources.emplace_back(sc_.groups[i], dt, fdi::derive_seed(sc_.seed, i, 0x51), recordings_[i] ? &*recordings_[i] : nullptr);
     for (const auto& s : sources)
       if (s.replay()) duration = std::min(duration, static_cast<double>(s.log_rows()) * dt);
-    const auto epochs = static_cast<long>(std::llround(duration * rate));
+    auto epochs = static_cast<long>(std::llround(duration * rate));
+    for (std::size_t i = 0; i < sources.size(); ++i) {
+      const fdi::Recording* r = sources[i].recording();
+      if (!r) continue;
+      epochs = std::min(epochs, r->epochs);
+      for (const auto& f : sc_.groups[i].faults)
+        if (fdi::onset_index(f.onset_s, 1.0 / r->sample_rate_hz) >= r->epochs)
+          spdlog::warn("group {}: the fault on channel {} starts at {} s, after the recording's {:.1f} s: it never shows",
+                       sc_.groups[i].id, f.channel + 1, f.onset_s, r->duration_s());
+    }
     // discovery: wait for readers (or the scenario's start delay)
     const auto t_wait = std::chrono::steady_clock::now();
+    auto readers_matched = [&] {
+      return (!writer_ || matched_.load() >= opt_.wait_readers) && (!unit_writer_ || unit_matched_.load() >= opt_.wait_readers);
+    };
     while (!g_stop.load()) {
       const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_wait).count();
-      if (opt_.wait_readers > 0 ? (matched_.load() >= opt_.wait_readers && waited >= 0.2) || waited > 10.0 : waited >= sc_.start_delay_s) break;
+      if (opt_.wait_readers > 0 ? (readers_matched() && waited >= 0.2) || waited > 10.0 : waited >= sc_.start_delay_s) break;
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
-    if (opt_.wait_readers > 0 && matched_.load() < opt_.wait_readers)
-      spdlog::warn("only {} of {} sample readers matched after 10 s; publishing anyway", matched_.load(), opt_.wait_readers);
+    if (opt_.wait_readers > 0 && !readers_matched())
+      spdlog::warn("only {} of {} sample readers{} matched after 10 s; publishing anyway", writer_ ? matched_.load() : unit_matched_.load(),
+                   opt_.wait_readers, writer_ && unit_writer_ ? fmt::format(" ({} unit sample readers)", unit_matched_.load()) : "");
     if (!opt_.quiet)
       spdlog::info("scenario '{}': {} group(s), {} epochs at {} Hz ({}), {} s", sc_.name, sources.size(), epochs, rate,
-                   real_time ? "real time" : "as fast as possible", duration);
+                   real_time ? "real time" : "as fast as possible", static_cast<double>(epochs) * dt);
     fdi::msg::Sample m;
+    fdi::msg::UnitSample um;
     const auto t0 = std::chrono::steady_clock::now();
+    const std::int64_t t0_wall_ns = fd::wall_ns();
     long last_report = -1;
     long k = 0;
     for (; k < epochs && !g_stop.load(); ++k) {
@@ -202,25 +261,44 @@ class SimApp : public DataWriterListener {
       const double t_s = static_cast<double>(k) * dt;
       for (std::size_t gi = 0; gi < sources.size(); ++gi) {
         const auto& g = sc_.groups[gi];
-        std::vector<double> v = sources[gi].at(k, t_s);
+        GroupSource& src = sources[gi];
+        std::vector<double> v = src.at(k, t_s);
         const auto q = fd::to_msg(g.quantity);
+        // a recording's samples carry the times of its grid; simulated ones the wall clock
+        const fdi::Recording* rec = src.recording();
+        const std::int64_t ts = rec ? t0_wall_ns + std::llround(static_cast<double>(k) * 1e9 / rec->sample_rate_hz) : fd::wall_ns();
         for (const BadSampleSpec& b : g.bad_samples) {  // value replacements
-          if (b.epoch != k) continue;
+          if (b.epoch != k || b.kind == BadSampleSpec::Kind::unknown_unit) continue;
           auto& x = v[static_cast<std::size_t>(b.channel)];
           if (b.kind == BadSampleSpec::Kind::nan) x = std::numeric_limits<double>::quiet_NaN();
           if (b.kind == BadSampleSpec::Kind::pos_inf) x = std::numeric_limits<double>::infinity();
           if (b.kind == BadSampleSpec::Kind::neg_inf) x = -std::numeric_limits<double>::infinity();
-          if (b.kind == BadSampleSpec::Kind::beyond_range) x = 2.0 * sources[gi].range(b.channel);
+          if (b.kind == BadSampleSpec::Kind::beyond_range) x = 2.0 * src.range(b.channel);
         }
-        for (int c = 0; c < sources[gi].channels(); ++c) write(m, g.id, c, static_cast<std::uint64_t>(k), q, v[static_cast<std::size_t>(c)]);
-        for (const BadSampleSpec& b : g.bad_samples) {  // extra samples
+        const bool by_unit = g.wire == fdi::config::WireMode::unit;
+        const auto& units = g.group.units;
+        const auto epoch = static_cast<std::uint64_t>(k);
+        for (int c = 0; c < src.channels(); ++c) {
+          const bool in_unit = static_cast<std::size_t>(c) < g.group.channel_unit.size() && g.group.channel_unit[static_cast<std::size_t>(c)] >= 0;
+          if ((by_unit && in_unit) || !src.present(c)) continue;
+          write(m, g.id, c, epoch, q, v[static_cast<std::size_t>(c)], ts);
+        }
+        if (by_unit)
+          for (std::size_t u = 0; u < units.size(); ++u)
+            if (src.present(units[u].first_channel))
+              write_unit(um, g.id, static_cast<int>(u), epoch, q, &v[static_cast<std::size_t>(units[u].first_channel)], ts);
+        for (const BadSampleSpec& b : g.bad_samples) {  // extra samples (per channel, but an unknown unit's)
           if (b.epoch != k) continue;
+          if (b.kind == BadSampleSpec::Kind::unknown_unit) {
+            write_unit(um, g.id, static_cast<int>(units.size()) + 5, epoch, q, &v[static_cast<std::size_t>(units[0].first_channel)], ts);
+            continue;
+          }
           const double x = v[static_cast<std::size_t>(b.channel)];
           switch (b.kind) {
-            case BadSampleSpec::Kind::duplicate_epoch: write(m, g.id, b.channel, static_cast<std::uint64_t>(k), q, x + 1000.0); break;
-            case BadSampleSpec::Kind::old_epoch: write(m, g.id, b.channel, static_cast<std::uint64_t>(k - 50), q, x + 1000.0); break;
-            case BadSampleSpec::Kind::unknown_channel: write(m, g.id, sources[gi].channels() + 5, static_cast<std::uint64_t>(k), q, x); break;
-            case BadSampleSpec::Kind::wrong_group: write(m, "not_a_configured_group", b.channel, static_cast<std::uint64_t>(k), q, x); break;
+            case BadSampleSpec::Kind::duplicate_epoch: write(m, g.id, b.channel, epoch, q, x + 1000.0, ts); break;
+            case BadSampleSpec::Kind::old_epoch: write(m, g.id, b.channel, static_cast<std::uint64_t>(k - 50), q, x + 1000.0, ts); break;
+            case BadSampleSpec::Kind::unknown_channel: write(m, g.id, src.channels() + 5, epoch, q, x, ts); break;
+            case BadSampleSpec::Kind::wrong_group: write(m, "not_a_configured_group", b.channel, epoch, q, x, ts); break;
             default: break;
           }
         }
@@ -237,7 +315,8 @@ class SimApp : public DataWriterListener {
                    static_cast<double>(k) / std::max(elapsed, 1e-9), g_stop.load() ? " (interrupted)" : "");
     if (write_failures_ > 0) spdlog::warn("{} sample(s) could not be written (a reader stopped acknowledging)", write_failures_);
     // let reliable traffic drain before the participant goes
-    writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2.0));
+    for (DataWriter* w : {writer_, unit_writer_})
+      if (w) w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2.0));
     return 0;
   }
 
@@ -247,30 +326,65 @@ class SimApp : public DataWriterListener {
     for (const auto& g : s) n += g.channels();
     return n;
   }
-  void write(fdi::msg::Sample& m, const std::string& group, int channel, std::uint64_t epoch, fdi::msg::Quantity q, double value) {
+  void write(fdi::msg::Sample& m, const std::string& group, int channel, std::uint64_t epoch, fdi::msg::Quantity q, double value,
+             std::int64_t timestamp_ns) {
     m.group_id(group);
     m.channel_id(static_cast<std::uint16_t>(channel));
     m.epoch(epoch);
     m.quantity(q);
     m.value(value);
-    m.timestamp_ns(fd::wall_ns());
+    m.timestamp_ns(timestamp_ns);
     if (!writer_->write(&m)) ++write_failures_;  // KEEP_ALL: a reader that stopped acking for 2 s
+  }
+  void write_unit(fdi::msg::UnitSample& m, const std::string& group, int unit, std::uint64_t epoch, fdi::msg::Quantity q,
+                  const double* xyz, std::int64_t timestamp_ns) {
+    m.group_id(group);
+    m.unit_id(static_cast<std::uint16_t>(unit));
+    m.epoch(epoch);
+    m.quantity(q);
+    m.value({xyz[0], xyz[1], xyz[2]});
+    m.timestamp_ns(timestamp_ns);
+    if (!unit_writer_->write(&m)) ++write_failures_;
   }
 
   fdi::config::ScenarioConfig sc_;
   Options opt_;
+  std::vector<std::optional<fdi::Recording>> recordings_;
   fd::Domain domain_;
-  DataWriter* writer_ = nullptr;
-  std::atomic<int> matched_{0};
+  bool uses_channel_ = false, uses_unit_ = false;
+  DataWriter* writer_ = nullptr;       // fdi/sample
+  DataWriter* unit_writer_ = nullptr;  // fdi/unit_sample
+  std::atomic<int> matched_{0}, unit_matched_{0};
   std::uint64_t write_failures_ = 0;
 };
+
+/// Loads each group's recording, logging what the loader found; RecordingError names the file.
+std::vector<std::optional<fdi::Recording>> load_recordings(const fdi::config::ScenarioConfig& sc) {
+  std::vector<std::optional<fdi::Recording>> out(sc.groups.size());
+  for (std::size_t i = 0; i < sc.groups.size(); ++i) {
+    const auto& g = sc.groups[i];
+    if (!g.recording) continue;
+    out[i] = fdi::recording::load_recording(g.recording->format, g.recording->path);
+    const fdi::Recording& r = *out[i];
+    spdlog::info("group {}: recording {} ({}), format {}: {} epochs at {} Hz ({:.1f} s)", g.id, r.name, r.source,
+                 g.recording->format.name, r.epochs, r.sample_rate_hz, r.duration_s());
+    std::istringstream lines(fdi::recording::describe(r));
+    for (std::string line; std::getline(lines, line);) spdlog::info("group {}:   {}", g.id, line);
+    for (std::size_t u = 0; u < g.group.units.size() && u < r.unit_names.size(); ++u)
+      spdlog::info("group {}: recording unit {} -> unit {} (unit_id {}, channel_id {}..{}), published {}", g.id, r.unit_names[u],
+                   g.group.units[u].name, u, g.group.units[u].first_channel, g.group.units[u].first_channel + 2,
+                   g.wire == fdi::config::WireMode::unit ? "as fdi/unit_sample" : "per channel on fdi/sample");
+  }
+  return out;
+}
 
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App cli(
-      "Publishes one fdi/sample per channel per epoch for every group of a scenario: simulated\n"
-      "sensors on a trajectory with a fault schedule, or a replayed 3-axis IMU log (sec. 4.8).",
+      "Publishes every group of a scenario, one fdi/sample per channel or one fdi/unit_sample per\n"
+      "3-axis unit per epoch: simulated sensors on a trajectory with a fault schedule, a replayed\n"
+      "3-axis IMU log (sec. 4.8), or a recording of several 3-axis units (recording: {format, path}).",
       "fdi-sim");
   fdi::cli::conventions(cli);
   Options opt;
@@ -292,11 +406,21 @@ int main(int argc, char** argv) {
   spdlog::set_default_logger(spdlog::stderr_color_mt("fdi-sim"));  // logs on stderr, like any daemon
   spdlog::set_pattern("[%Y-%m-%d %H:%M:%S.%e] [fdi-sim] [%^%l%$] %v");
   fdi::config::ScenarioConfig sc;
+  std::vector<std::optional<fdi::Recording>> recordings;
   try {
     if (opt.scenario.empty()) opt.scenario = fdi::paths::find_config("scenarios/step_fault_demo.yaml");
     sc = fdi::config::load_scenario(opt.scenario);
+    if (opt.rate_hz > 0)
+      for (const auto& g : sc.groups)
+        if (g.recording && std::abs(opt.rate_hz - g.group.sample_rate_hz) > 1e-3 * g.group.sample_rate_hz)
+          throw std::invalid_argument("--rate: group " + g.id + " replays a recording on its own grid (" +
+                                      fmt::format("{} Hz", g.group.sample_rate_hz) + "); use --fast to play it faster");
+    recordings = load_recordings(sc);
     fd::load_profiles();
   } catch (const fdi::config::ConfigError& e) {
+    std::cerr << "fdi-sim: " << e.what() << "\n";
+    return 2;
+  } catch (const fdi::recording::RecordingError& e) {
     std::cerr << "fdi-sim: " << e.what() << "\n";
     return 2;
   } catch (const std::invalid_argument& e) {
@@ -306,7 +430,7 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   try {
-    SimApp app(std::move(sc), opt);
+    SimApp app(std::move(sc), opt, std::move(recordings));
     return app.run();
   } catch (const std::exception& e) {
     std::cerr << "fdi-sim: " << e.what() << "\n";

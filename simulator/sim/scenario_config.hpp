@@ -8,6 +8,7 @@
 #include "fdi/config/reader.hpp"
 #include "fdi/config/wire_group.hpp"
 #include "fdi/model/group_model.hpp"
+#include "fdi/recording/recording_io.hpp"
 #include "fdi/simulation/faults.hpp"
 #include "fdi/simulation/trajectory.hpp"
 
@@ -15,10 +16,10 @@ namespace fdi::config {
 
 /// A wire-level fault the simulator can inject to test the service's input checks.
 struct BadSampleSpec {
-  enum class Kind { nan, pos_inf, neg_inf, beyond_range, duplicate_epoch, old_epoch, unknown_channel, wrong_group };
+  enum class Kind { nan, pos_inf, neg_inf, beyond_range, duplicate_epoch, old_epoch, unknown_channel, wrong_group, unknown_unit };
   Kind kind = Kind::nan;
   long epoch = 0;
-  int channel = 0;  // 0-based
+  int channel = 0;  // 0-based (unknown_unit: none; it sends unit 1's values under a unit id the group lacks)
 };
 const char* to_string(BadSampleSpec::Kind k);
 
@@ -30,6 +31,17 @@ struct ReplaySpec {
   double log_noise_sigma = 0.0;   // noise of the log, group unit; adds N(0, sigma/sqrt(3))
 };
 
+/// Replay of a multi-unit recording (fdi::recording): its units are the group's, in order.
+struct RecordingSpec {
+  recording::RecordingFormat format;
+  std::string path;    // the recording's directory (or file), resolved
+  std::string source;  // file:line of the `recording` key
+};
+
+/// How a group's samples go on the wire: one fdi/sample per channel, or one fdi/unit_sample per
+/// 3-axis unit (its single-axis sensors and helpers, if any, still per channel).
+enum class WireMode { channel, unit };
+
 struct ScenarioGroup {
   std::string id;
   Quantity quantity = Quantity::angular_rate;
@@ -38,6 +50,8 @@ struct ScenarioGroup {
   std::vector<FaultSpec> faults;
   std::vector<BadSampleSpec> bad_samples;
   std::optional<ReplaySpec> replay;
+  std::optional<RecordingSpec> recording;
+  WireMode wire = WireMode::channel;  // default: unit for a recording, channel otherwise
 };
 
 /// configs/scenarios/*.yaml

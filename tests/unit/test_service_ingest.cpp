@@ -116,9 +116,8 @@ TEST_CASE("the ingest turns fdi/sample into events and counts unknown groups (DD
 
 namespace {
 
-/// A service config with one group "imu" of four 3-axis units (12 channels) and no isolation
-/// strategy, for the unit-sample mapping. The units are turned apart: the thesis's detector
-/// (no strategy) refuses coplanar triads, which co-aligned units have.
+/// A service config with one group "imu" of four 3-axis units (12 channels, turned apart so that
+/// no two units' axes coincide) and no isolation strategy, for the unit-sample mapping.
 config::ServiceConfig unit_service_config() {
   config::ServiceConfig cfg;
   cfg.heartbeat_ms = 1000;
