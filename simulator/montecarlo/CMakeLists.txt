@@ -20,10 +20,22 @@ target_link_libraries(fdi_config_validate PUBLIC fdi_experiment_config fdi_scena
   PRIVATE fdi::plugin_host)
 fdi_set_warnings(fdi_config_validate)
 
+# `attitude`: what a rate fault costs the attitude on real flights (attitude_config.hpp: the
+# `attitude_study:` schema, validated like every config; attitude_study.hpp: the study).
+add_library(fdi_attitude_config attitude_config.cpp)
+target_link_libraries(fdi_attitude_config PUBLIC fdi_experiment_config fdi::recording)
+fdi_set_warnings(fdi_attitude_config)
+target_link_libraries(fdi_config_validate PUBLIC fdi_attitude_config)
+add_library(fdi_attitude_study attitude_study.cpp)
+target_link_libraries(fdi_attitude_study PUBLIC fdi_attitude_config fdi_montecarlo fdi::recording)
+fdi_set_warnings(fdi_attitude_study)
+
 add_executable(fdi-montecarlo main.cpp commands.cpp)
 target_link_libraries(fdi-montecarlo PRIVATE fdi_montecarlo fdi_config_validate fdi::cli fdi::paths)
 fdi_set_warnings(fdi-montecarlo)
+target_link_libraries(fdi-montecarlo PRIVATE fdi_attitude_study)
 install(TARGETS fdi-montecarlo RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/configs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/fdi/configs)
 # the strategies it loads at run time are built with it
 add_dependencies(fdi-montecarlo fdi_strategy_aux_sensor fdi_strategy_knn_cluster fdi_strategy_five_principal fdi_strategy_parity_glr)
+add_dependencies(fdi-montecarlo fdi_strategy_imu_array)  # the attitude study's group

@@ -8,6 +8,7 @@
 #include <thread>
 #include <vector>
 
+#include "attitude_study.hpp"
 #include "commands.hpp"
 #include "fdi/cli.hpp"
 #include "fdi/config/reader.hpp"
@@ -30,6 +31,7 @@ const char* kUsage = R"(fdi-montecarlo - Monte Carlo runs of the redundant-inert
   fdi-montecarlo list
   fdi-montecarlo reliability [--out FILE]
   fdi-montecarlo interval K N
+  fdi-montecarlo attitude FILE [--out-dir DIR] [--figure REC --unit N --axis A --magnitude M --onset S]
   fdi-montecarlo COMMAND --help    (the options of one command)
 )";
 
@@ -70,6 +72,20 @@ Every file must have the same seed and runs, unless --seed / --runs say.
 
 const char* kValidate = R"(Check config files (sensor_model, group or experiment). Exit 0 when all
 are valid, 2 with 'file:line: key '...': message' on the first error.
+)";
+
+const char* kAttitude = R"(What a rate fault costs the attitude on real flights (a study file with
+`attitude_study:`, see configs/studies/attitude_cost.yaml). Each run replays
+a recording with a step on one unit axis and integrates the attitude from
+the onset with (a) the faulty unit alone, (b) the plain mean of the units,
+(c) the service's recovered rate, (d) the bias-corrected mean with the
+faulty unit dropped d s after the onset, each against the same estimator
+on the fault-free values. Markdown tables on stdout; with --out-dir the
+tables, per-run CSV and two PNGs (gnuplot).
+With --figure RECORDING --unit N --axis x|y|z --magnitude M --onset S: one
+replayed flight (group and format from the study file) drawn as
+real_flight_step.png (rates, detection statistic, isolation, the attitude
+errors (a)(b)(c)) and a summary on stdout.
 )";
 
 const char* kInterval = R"(Print K of N as a rate with its 95 % Clopper-Pearson interval, the one
@@ -159,6 +175,24 @@ int main(int argc, char** argv) {
   reliability->add_option("--out", o.out, "write the CSV here instead of stdout")->type_name("FILE");
   reliability->add_flag("--quiet", o.quiet, "no summary on stderr");
 
+  mc::AttitudeOptions ao;
+  CLI::App* attitude = app.add_subcommand("attitude", kAttitude);
+  attitude->add_option("FILE", ao.file, "the study file (attitude_study:)")->required();
+  attitude->add_option("--out-dir", ao.out_dir, "write <name>.md, <name>_runs.csv, <name>_drop.csv and the PNGs here")
+      ->type_name("DIR");
+  attitude->add_option("--figures-dir", ao.figures_dir, "the PNGs here instead of --out-dir")->type_name("DIR");
+  attitude->add_option("--threads", ao.threads, "worker threads (default: all cores)")->type_name("N")
+      ->transform(cli::whole_number(1, 1024));
+  attitude->add_flag("--quiet", ao.quiet, "no progress on stderr");
+  CLI::Option* fig = attitude->add_option("--figure", ao.figure, "draw one replayed flight instead: real_flight_step.png")
+                         ->type_name("RECORDING");
+  attitude->add_option("--unit", ao.unit, "--figure: the faulty unit, 1..N")->type_name("N")
+      ->transform(cli::whole_number(1, 64))->needs(fig);
+  attitude->add_option("--axis", ao.axis, "--figure: its faulty axis")->type_name("x|y|z")
+      ->check(CLI::IsMember({"x", "y", "z"}).description(""))->needs(fig);
+  attitude->add_option("--magnitude", ao.magnitude_deg_s, "--figure: the step (deg/s)")->type_name("M")->needs(fig);
+  attitude->add_option("--onset", ao.onset_s, "--figure: the step's onset (s from the start)")->type_name("S")->needs(fig);
+
   CLI::App* interval = app.add_subcommand("interval", kInterval);
   interval->add_option("K", k, "successes")->required()->transform(cli::whole_number(0, kMaxLong));
   interval->add_option("N", n, "trials")->required()->transform(cli::whole_number(1, kMaxLong));
@@ -170,6 +204,7 @@ int main(int argc, char** argv) {
   }
   if (o.threads == 0) o.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   try {
+    if (app.got_subcommand("attitude")) return mc::cmd_attitude(ao);
     return dispatch(app, o, k, n);
   } catch (const mc::UsageError& e) {
     std::fprintf(stderr, "%s: %s\nRun with --help for more information.\n", app.get_name().c_str(), e.what());

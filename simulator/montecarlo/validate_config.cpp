@@ -3,6 +3,7 @@
 #include <optional>
 #include <vector>
 
+#include "attitude_config.hpp"
 #include "experiment_config.hpp"
 #include "fdi/config/group_config.hpp"
 #include "fdi/config/reader.hpp"
@@ -21,6 +22,7 @@ const char* to_string(FileKind kind) {
     case FileKind::service: return "service";
     case FileKind::scenario: return "scenario";
     case FileKind::recording_format: return "recording_format";
+    case FileKind::attitude_study: return "attitude_study";
   }
   return "unknown";
 }
@@ -30,7 +32,7 @@ FileKind validate_file(const std::string& path) {
   const Node root = doc.root();
   const std::vector<KeyRef> keys = root.keys();
   if (keys.size() != 1)
-    root.fail("a config file holds exactly one top-level key: sensor_model, group, experiment, service, scenario or recording_format");
+    root.fail("a config file holds exactly one top-level key: sensor_model, group, experiment, service, scenario, recording_format or attitude_study");
   const std::string& kind = keys.front().name;
   const Node c = root.at(kind);
   if (kind == "sensor_model") {
@@ -75,8 +77,13 @@ FileKind validate_file(const std::string& path) {
     recording::recording_format_from(c);
     return FileKind::recording_format;
   }
+  if (kind == "attitude_study") {
+    const AttitudeStudy st = attitude_study_from(c);
+    check_plugin(st.group, c.at("group"));
+    return FileKind::attitude_study;
+  }
   throw ConfigError(path, keys.front().line, kind,
-                    "unknown top-level key (expected sensor_model, group, experiment, service, scenario or recording_format)");
+                    "unknown top-level key (expected sensor_model, group, experiment, service, scenario, recording_format or attitude_study)");
 }
 
 }  // namespace fdi::config

@@ -6,7 +6,7 @@
 
 namespace fdi::config {
 
-enum class FileKind { sensor_model, group, experiment, service, scenario, recording_format };
+enum class FileKind { sensor_model, group, experiment, service, scenario, recording_format, attitude_study };
 const char* to_string(FileKind kind);
 
 /// Loads any project config file (kind from its top-level key) and validates it fully,
