@@ -158,6 +158,8 @@ void write_file(const std::string& path, const std::string& text) {
 }  // namespace
 
 int cmd_run_real(const Options& o, const config::ExperimentConfig& e) {
+  if (o.runs_given && e.protocol == config::Protocol::false_alarm)
+    throw UsageError("--runs: a false-alarm experiment on recordings replays each recording once");
   RealRunSettings s;
   s.runs_per_recording = o.runs_given ? o.runs : e.runs_per_recording;
   s.seed = o.seed_given ? o.seed : e.seed;

@@ -126,7 +126,9 @@ std::string real_isolation_markdown(const config::ExperimentConfig& e, const Rea
   if (f.spec.duration_s > 0.0 && e.sweep_parameter != "duration_s") md += ", lasting " + fmt("%g", f.spec.duration_s) + " s";
   md += ". Correct: the first commit is exactly the faulty channel" +
         std::string(f.target == FaultTarget::unit ? "s (the unit's three, at once)" : "") +
-        ", at or after the onset; wrong: any other first commit; missed: none. Delay: first commit - onset + 1 sample.\n\n";
+        ", at or after the onset; wrong: any other first commit; missed: none. Delay: first commit - onset + 1 sample.";
+  if (f.dropout) md += " A dropout is a silent unit, not a wrong one: missed (nothing committed) is the wanted outcome.";
+  md += "\n\n";
   const std::string key = e.sweep_parameter.empty() ? "fault" : e.sweep_parameter;
   md += "| " + key +
         " | runs | correct % [95 % CP] | wrong % [95 % CP] | wrong, held the fault | missed % [95 % CP] | false alarm before onset % [95 % CP] | delay mean / median / p95 / max (s) | strategy errors |\n";

@@ -55,6 +55,9 @@ rc=$?
 "$exe" run --config "$src/configs/experiments/four_main_false_alarm.yaml" --runs 1 --calibration-out "$tmp/x.csv" > /dev/null 2> "$tmp/err"
 rc=$?
 { [ $rc -eq 2 ] && grep -q "real-data" "$tmp/err"; } || { echo "FAIL --calibration-out on a simulation: exit $rc: $(cat "$tmp/err")"; fail=1; }
+"$exe" run --config "$tmp/fa.yaml" --runs 3 > /dev/null 2> "$tmp/err"
+rc=$?
+{ [ $rc -eq 2 ] && grep -q "replays each recording once" "$tmp/err"; } || { echo "FAIL --runs on a false-alarm replay: exit $rc: $(cat "$tmp/err")"; fail=1; }
 "$exe" compare "$tmp/step.yaml" > /dev/null 2> "$tmp/err"
 rc=$?
 { [ $rc -eq 2 ] && grep -q "replays recordings" "$tmp/err"; } || { echo "FAIL compare on real data: exit $rc: $(cat "$tmp/err")"; fail=1; }
