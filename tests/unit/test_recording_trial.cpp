@@ -26,8 +26,8 @@ namespace {
 
 constexpr double kRateHz = 120.0;
 
-// Each unit a few degrees off the body frame, differently (as the real plate's units are, 0.8-2.1
-// deg): the pipeline's thesis detector needs every triad of channels to span 3-D.
+// Each unit a few degrees off the body frame, differently, as the real plate's units are (0.8-2.1
+// deg): the units disagree by up to ~1.5 deg/s under the synthetic motion, below the strategy's 5.
 const double kTiltDeg[4][3] = {{1.0, -2.0, 1.5}, {-1.5, 1.0, 2.0}, {2.0, 1.5, -1.0}, {-0.5, -1.5, -2.5}};
 
 Eigen::Matrix3d body_from_unit(int u) {
