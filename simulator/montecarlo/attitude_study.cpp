@@ -426,7 +426,24 @@ std::string attitude_markdown(const config::AttitudeStudy& s, const AttitudeResu
     if (wrong) o << " (" << wrong << " wrong first commit(s))";
     if (missed) o << " (" << missed << " not isolated within " << num("%g", s.horizon_s) << " s)";
     if (false_alarms) o << " (" << false_alarms << " with an alarm before the onset)";
-    o << "; isolation delay median " << num("%.3f", median(delays)) << " s, max " << num("%.3f", max_of(delays)) << " s.\n\n";
+    o << "; isolation delay median " << num("%.3f", median(delays)) << " s, max " << num("%.3f", max_of(delays)) << " s";
+    // what (c) had lost by its isolation, against a quarter of the step over the delay, and after
+    std::vector<double> at_iso, quarter, rest;
+    for (const auto* run : runs) {
+      if (!run->correct) continue;
+      const long k = run->isolate_k - run->onset_k;
+      const double e_iso = run->error_deg[kService][static_cast<std::size_t>(k)];
+      at_iso.push_back(e_iso);
+      quarter.push_back(mag * static_cast<double>(k) * r.dt_s / static_cast<double>(units));
+      rest.push_back(static_cast<double>(run->error_deg[kService][static_cast<std::size_t>(r.horizon_n)]) - e_iso);
+    }
+    if (!at_iso.empty())
+      o << ". At its isolation (c) had lost " << deg(median(at_iso)) << " deg (median; M x delay / " << units << ": "
+        << deg(median(quarter)) << " deg), and from there to the horizon " << deg(median(rest)) << " deg more";
+    o << ".\n";
+    if (mag * s.horizon_s > 180.0)
+      o << "\nThe angle between two attitudes is at most 180 deg: (a)'s error folds back once M t passes 180 deg.\n";
+    o << "\n";
   }
 
   // (d)
