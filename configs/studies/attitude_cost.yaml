@@ -4,7 +4,10 @@
 # the onset with (a) the faulty unit alone, (b) the plain mean of the four units, (c) the
 # service's recovered rate, (d) the bias-corrected mean with the faulty unit dropped d s after
 # the onset; each against the same estimator on the fault-free values (results:
-# docs/results/attitude_cost.md).
+# docs/results/attitude_cost.md). The figure of one replayed flight, with this file's group and
+# format (docs/figures/real_flight_step.png):
+#   fdi-montecarlo attitude configs/studies/attitude_cost.yaml --figure data/quadrotor-mimu/horizontal/path_9 \
+#     --unit 2 --axis y --magnitude 10 --onset 20 --out-dir docs/figures
 attitude_study:
   name: attitude_cost                        # the output files' names: attitude_cost.md, ...
   group: ../groups/quadrotor_mimu.yaml       # imu_array; its calibration gives the biases of (d)
