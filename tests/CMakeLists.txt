@@ -30,6 +30,7 @@ add_executable(fdi-service-tests unit/test_service_engine.cpp unit/test_service_
 target_link_libraries(fdi-service-tests PRIVATE fdi_test_main fdi_service_dds Catch2::Catch2)
 target_compile_definitions(fdi-service-tests PRIVATE FDI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 fdi_set_warnings(fdi-service-tests)
+add_dependencies(fdi-service-tests fdi_strategy_imu_array)  # the calibration case loads it
 catch_discover_tests(fdi-service-tests TEST_PREFIX "service." PROPERTIES TIMEOUT 120)
 
 # CLI behaviour: exit status 2 and a 'file:line: key' message for every malformed config.

@@ -2,7 +2,9 @@
 // log lines out, with the clock passed in.
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <string>
+#include <utility>
 
 #include "engine.hpp"
 #include "fdi/config/group_config.hpp"
@@ -195,4 +197,73 @@ TEST_CASE("events for a group or channel the engine does not run are ignored", "
   f.step();
   CHECK(f.engine.group_index("gyro") == 0);
   CHECK(f.engine.group_index("accel") == -1);
+}
+
+SCENARIO("a calibrating strategy's report goes out on each change of its state and once per second", "[service][calibration]") {
+  GIVEN("an engine running the quadrotor's four units with imu_array, fed simulated units at 120 Hz") {
+    config::ServiceConfig cfg = service_config();
+    cfg.groups[0].id = "imu";
+    cfg.groups[0].group = config::load_group(std::string(FDI_SOURCE_DIR) + "/configs/groups/quadrotor_mimu.yaml");
+    const GroupModel& model = cfg.groups[0].group;
+    Engine engine(cfg);
+    SensorArray sensors(model.h, model.sensors, model.dt_s(), 31);
+    EngineOutput out;
+    IngestCounters counters;
+    const std::int64_t dt_ns = 1'000'000'000 / 120;
+    std::int64_t t = 5000 * ms;
+    std::vector<std::pair<std::int64_t, CalibrationState>> published;
+    std::vector<std::string> logs;
+    std::vector<double> v(12);
+    WHEN("ten seconds of healthy samples go by, one engine step per epoch") {
+      for (long k = 0; k < 1200; ++k) {
+        const double ts = static_cast<double>(k) / 120.0;
+        sensors.sample(k, Eigen::Vector3d(10.0 * std::sin(ts), 5.0 * std::cos(2.0 * ts), 2.0), v.data());
+        for (int c = 0; c < 12; ++c) {
+          Event e;
+          e.group = 0;
+          e.channel = c;
+          e.epoch = static_cast<std::uint64_t>(k);
+          e.value = v[static_cast<std::size_t>(c)];
+          e.timestamp_ns = t;
+          e.arrival_ns = t;
+          engine.consume(e);
+        }
+        out.clear();
+        engine.step(t, counters, out);
+        for (const auto& c : out.calibration) {
+          CHECK(c.group == 0);
+          CHECK_FALSE(c.report.entries.empty());
+          published.emplace_back(t, c.report.state);
+        }
+        for (const auto& l : out.logs)
+          if (l.text.find("calibrat") != std::string::npos) logs.push_back(l.text);
+        t += dt_ns;
+      }
+      THEN("calibrating at once, tracking in the step it completes, and otherwise one report per second") {
+        REQUIRE(published.size() >= 10);
+        CHECK(published.front().first == 5000 * ms);
+        CHECK(published.front().second == CalibrationState::calibrating);
+        std::size_t changes = 0;
+        for (std::size_t i = 1; i < published.size(); ++i) {
+          if (published[i].second != published[i - 1].second) {
+            ++changes;
+            continue;
+          }
+          CHECK(published[i].first - published[i - 1].first >= 1000 * ms);
+          CHECK(published[i].first - published[i - 1].first < 1000 * ms + dt_ns + 1);
+        }
+        CHECK(published.back().second == CalibrationState::tracking);
+        CHECK(changes >= 1);
+        REQUIRE(logs.size() >= 2 + 5);
+        CHECK(logs[0] == "group imu: calibration none -> calibrating (epoch 0)");
+        CHECK(logs[1].rfind("group imu: calibration calibrating -> tracking (epoch ", 0) == 0);
+        std::size_t unit_lines = 0;
+        for (const auto& l : logs)
+          if (l.find("group imu: calibrated unit imu") == 0 && l.find("y (channel_id ") != std::string::npos &&
+              l.find(" ± ") != std::string::npos)
+            ++unit_lines;
+        CHECK(unit_lines == 4);
+      }
+    }
+  }
 }
