@@ -20,6 +20,10 @@
 #include "fdi/runtime/pipeline.hpp"
 #include "fdi/plugin_host.hpp"
 #include "runner.hpp"
+#include "fdi/config/reader.hpp"
+#include "fdi/recording/recording_io.hpp"
+#include "fdi/simulation/recording_trial.hpp"
+#include <optional>
 #include "fdi/cli.hpp"
 #include "fdi/paths.hpp"
 
@@ -187,16 +191,75 @@ double ns_per_epoch_pipeline(const GroupModel& g, bool strategy, long epochs, in
   return dt / static_cast<double>(epochs) * 1e9;
 }
 
+/// The real-data Monte Carlo's cost (issue 14): every recording of the quadrotor dataset
+/// replayed once through run_recording_trial on one core, as `fdi-montecarlo run` does per
+/// run; returns the real-time factor (data seconds / wall seconds). strategy = false: the
+/// pipeline alone (the baseline); fault: a 10 deg/s step in imu2 y at 10 s, replayed to the end.
+double real_time_factor(const GroupModel& g, const std::vector<Recording>& recs, bool strategy, bool fault) {
+  const StrategyFactory make = strategy ? make_strategy_factory(g) : StrategyFactory{};
+  RecordingTrialOptions opt;
+  opt.stop_at_first_isolation = false;
+  double data_s = 0.0;
+  const double t0 = now_s();
+  for (const auto& r : recs) {
+    std::optional<RecordingFault> f;
+    if (fault) {
+      RecordingFault rf;
+      rf.spec.type = FaultType::step;
+      rf.spec.magnitude_deg_s = 10.0;
+      rf.spec.onset_s = 10.0;
+      rf.unit = 1;
+      rf.axis = 1;
+      f = rf;
+    }
+    const RecordingOutcome o = run_recording_trial(g, r, strategy ? make() : nullptr, f, 1, opt);
+    g_sink = g_sink + static_cast<double>(o.isolations);
+    data_s += r.duration_s();
+  }
+  return data_s / (now_s() - t0);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   int reps = 7;
+  std::string real_dir;
   CLI::App app("fdi-bench - per-epoch cost of the FDI core stages, Monte Carlo throughput, and the isolation\n"
                "strategies' added cost per epoch: medians over REPS repetitions (see BENCHMARKS.md)\n",
                "fdi-bench");
   fdi::cli::conventions(app);
   app.add_option("REPS", reps, "repetitions per measurement (default 7)")->transform(cli::whole_number(1, 1000));
+  app.add_option("--real-data", real_dir,
+                 "only the real-data Monte Carlo's cost: replay every path_* of DIR (the quadrotor dataset's "
+                 "horizontal/ folder, data/quadrotor-mimu/horizontal in the source tree)")
+      ->type_name("DIR");
   if (int rc = fdi::cli::parse(app, argc, argv); rc >= 0) return rc;
+  if (!real_dir.empty()) {
+    // issue 14's target: the real-data Monte Carlo >= 1000x faster than real time per core
+    const GroupModel g = config::load_group(paths::find_config("groups/quadrotor_mimu.yaml"));
+    const config::Document doc = config::Document::parse("recordings: [\"" + real_dir + "/path_*\"]\n", "--real-data", ".");
+    const config::Node list = doc.top("recordings");
+    std::vector<Recording> recs;
+    for (const auto& ref : recording::recordings_from(
+             list, recording::load_recording_format(paths::find_config("recordings/quadrotor_mimu_paths.yaml"))))
+      recs.push_back(recording::load_recording(ref.format, ref.path));
+    double total_s = 0.0;
+    for (const auto& r : recs) total_s += r.duration_s();
+    std::printf("fdi-bench --real-data: %zu recordings, %.0f s of data, one core, medians over %d repetitions\n\n",
+                recs.size(), total_s, reps);
+    std::vector<double> base, healthy, faulty;
+    for (int r = 0; r < reps; ++r) {
+      base.push_back(real_time_factor(g, recs, false, false));
+      healthy.push_back(real_time_factor(g, recs, true, false));
+      faulty.push_back(real_time_factor(g, recs, true, true));
+    }
+    std::printf("%-60s %10s\n", "replay (one core)", "x real time");
+    std::printf("%-60s %10.0f\n", "baseline: trial + pipeline, no strategy", median(base));
+    std::printf("%-60s %10.0f\n", "imu_array, as recorded", median(healthy));
+    std::printf("%-60s %10.0f\n", "imu_array, 10 deg/s step at 10 s, replayed to the end", median(faulty));
+    std::printf("ratio baseline / imu_array as recorded: %.1f\n", median(base) / median(healthy));
+    return 0;
+  }
   const long epochs = 2'000'000;
   std::printf("fdi-bench: medians over %d repetitions\n\n", reps);
   std::printf("%-44s %12s %12s\n", "per-epoch cost (one core)", "4 channels", "5 channels");

@@ -90,10 +90,7 @@ void Engine::step(std::int64_t now_ns, const IngestCounters& counters, EngineOut
 /// Asks the group's strategy for its calibration report; it goes out on a change of state and
 /// at most once per second otherwise (a strategy that does not calibrate reports nothing).
 void Engine::poll_calibration(Group& g, std::size_t gi, std::uint64_t newest_epoch, std::int64_t now_ns, EngineOutput& out) const {
-  // The engine owns the monitor (non-const); GroupMonitor hands its pipeline out read-only only
-  // because nothing else of it is for the service to change.
-  auto& pipeline = const_cast<FdiPipeline&>(g.mon->pipeline());
-  if (!pipeline.calibration(g.calibration)) return;
+  if (!g.mon->calibration(g.calibration)) return;
   const bool changed = !g.calibration_published || g.calibration.state != g.calibration_state;
   if (!changed && now_ns - g.last_calibration_ns < kLogPeriodNs) return;
   if (changed) {

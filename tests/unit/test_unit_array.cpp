@@ -306,6 +306,37 @@ TEST_CASE("The pipeline commits every channel of a unit a strategy isolates toge
   CHECK(out.estimate_deg_s.isApprox(Eigen::Vector3d(1, 2, 3)));
 }
 
+TEST_CASE("A unit group left with channels that do not span 3 dimensions is not ready, and does not throw", "[unit_array]") {
+  // four units; only unit 1 and unit 2's x arrive, then unit 1's x drops too: y, z, x' leave
+  // every left-out group of the detector short of a dimension, and then the estimate itself
+  GroupModel g;
+  g.name = "units";
+  g.sample_rate_hz = 120;
+  g.filters = {1, 1.0, 0};
+  SensorSpec s;
+  s.noise_sigma_deg_s = 0.1;
+  s.range_deg_s = 2000;
+  for (int u = 0; u < 4; ++u) {
+    UnitSpec spec;
+    spec.name = "u" + std::to_string(u);
+    spec.axes.fill(s);
+    g.add_unit(spec);
+  }
+  FdiPipeline p(g, nullptr);
+  std::vector<double> raw(12, 1.0);
+  std::vector<std::uint8_t> all(12, 1), four(12, 0), two_axes(12, 0);
+  for (int c = 0; c < 4; ++c) four[static_cast<std::size_t>(c)] = 1;
+  two_axes[1] = two_axes[2] = 1;
+  for (long k = 0; k < 5; ++k) p.step(k, raw.data(), nullptr, all.data());
+  REQUIRE(p.output().ready);
+  const PipelineOutput* out = nullptr;
+  REQUIRE_NOTHROW(out = &p.step(5, raw.data(), nullptr, four.data()));
+  CHECK(out->ready);
+  CHECK_FALSE(out->can_detect);  // without channel 0, channels 1-3 are y, z, x: fine; without 1, x, z, x: not
+  REQUIRE_NOTHROW(out = &p.step(6, raw.data(), nullptr, two_axes.data()));
+  CHECK_FALSE(out->ready);
+}
+
 TEST_CASE("imu_array on a real flight: silent when healthy, a 10 deg/s step isolated within 1 s", "[unit_array][real]") {
   // path_12 of data/quadrotor-mimu (18.5 s, time offsets of about 1 sample between units),
   // through the plugin exactly as the service loads it

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include <Eigen/SVD>
+
 #include "fdi/model/error.hpp"
 
 namespace fdi {
@@ -52,33 +54,48 @@ void FdiPipeline::rebuild() {
   for (auto a : built_) on += a;
   out_.usable_mains = on;
   out_.used_mask = 0;
-  if (on < 3) {  // nothing to estimate with (reported as not ready)
+  MatrixX3 sub(std::max(on, 0), 3);
+  std::vector<int> cols;
+  for (int i = 0, r = 0; i < n_; ++i)
+    if (built_[static_cast<std::size_t>(i)]) {
+      sub.row(r++) = group_.h.row(i);
+      cols.push_back(i);
+    }
+  // the channels left must span 3 dimensions (with 3-axis units, 4 channels may not: one unit
+  // and a second unit's x, minus any of the first's, leave two axes)
+  estimable_ = false;
+  if (on >= 3) {
+    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(sub);
+    estimable_ = svd.singularValues()(2) > 1e-6 * svd.singularValues()(0);
+  }
+  if (!estimable_) {  // nothing to estimate with (reported as not ready)
     estimator_ = Eigen::Matrix<double, 3, Eigen::Dynamic>::Zero(3, n_);
     out_.gdop = 0.0;
     out_.can_detect = false;
     detector_ = nullptr;
     return;
   }
-  MatrixX3 sub(on, 3);
-  std::vector<int> cols;
-  for (int i = 0, r = 0; i < n_; ++i)
-    if (built_[static_cast<std::size_t>(i)]) {
-      sub.row(r++) = group_.h.row(i);
-      cols.push_back(i);
-      out_.used_mask |= std::uint64_t{1} << i;
-    }
+  for (int i : cols) out_.used_mask |= std::uint64_t{1} << i;
   // eq. 2.36 on what is left: w = H_used^+ m_used
   const auto pinv = pseudo_inverse(sub);
   estimator_ = Eigen::Matrix<double, 3, Eigen::Dynamic>::Zero(3, n_);
   for (int c = 0; c < on; ++c) estimator_.col(cols[static_cast<std::size_t>(c)]) = pinv.col(c);
   out_.gdop = gdop(sub);
   out_.can_detect = on >= 4;
-  detector_ = out_.can_detect ? std::make_unique<GroupDetector>(group_.h, group_.tau_deg_s, mask) : nullptr;
+  detector_ = nullptr;
+  if (out_.can_detect) {
+    try {  // every left-out group must span 3 dimensions too (not so for some sets of units)
+      detector_ = std::make_unique<GroupDetector>(group_.h, group_.tau_deg_s, mask);
+    } catch (const ModelError&) {
+      out_.can_detect = false;
+    }
+  }
 }
 
 const PipelineOutput& FdiPipeline::step(long k, const double* main_raw, const double* helper_raw,
                                         const std::uint8_t* present) {
   out_.isolated_now = -1;
+  last_k_ = k;
   const int total = n_ + group_.helper_count;
   for (int i = 0; i < total; ++i) {
     const auto u = static_cast<std::size_t>(i);
@@ -108,7 +125,7 @@ const PipelineOutput& FdiPipeline::step(long k, const double* main_raw, const do
   for (int i = n_; i < total; ++i) helpers_warm = helpers_warm && warm_[static_cast<std::size_t>(i)];
   // The estimate needs 3 usable mains; at start-up (and after a restart) every filter of the
   // channels still in use must be warm first, as in the thesis.
-  const bool ready = usable >= 3 && (out_.ready || (usable == active && helpers_warm));
+  const bool ready = usable >= 3 && estimable_ && (out_.ready || (usable == active && helpers_warm));
   out_.ready = ready;
   if (!ready) return out_;
   out_.filtered_k = k - delay_;

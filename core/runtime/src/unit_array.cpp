@@ -155,12 +155,22 @@ CalibrationState UnitArrayMonitor::state() const {
 }
 
 const UnitArrayMonitor::Estimators& UnitArrayMonitor::estimators(std::uint64_t mask) {
+  if (last_est_ && mask == last_mask_) return *last_est_;
   auto it = cache_.find(mask);
-  if (it != cache_.end()) return it->second;
-  if (cache_.size() > 256) cache_.clear();  // many different gaps: start over rather than grow
+  if (it == cache_.end()) {
+    if (cache_.size() >= 256) cache_.clear();  // many different gaps: start over rather than grow
+    it = cache_.emplace(mask, make_estimators(mask)).first;
+  }
+  last_mask_ = mask;
+  last_est_ = &it->second;
+  return it->second;
+}
+
+UnitArrayMonitor::Estimators UnitArrayMonitor::make_estimators(std::uint64_t mask) const {
   Estimators e;
   bool ok = false;
   e.all = masked_pinv(h_, mask, ok);
+  e.all_ok = ok;
   if (!ok) e.all.setZero();
   for (int g = 0; g < groups_; ++g) {
     std::uint64_t others = mask;
@@ -169,7 +179,7 @@ const UnitArrayMonitor::Estimators& UnitArrayMonitor::estimators(std::uint64_t m
     e.others.push_back(masked_pinv(h_, others, ok_g));
     e.can.push_back(ok_g ? 1 : 0);
   }
-  return cache_.emplace(mask, std::move(e)).first->second;
+  return e;
 }
 
 double UnitArrayMonitor::aligned(int c) const {
@@ -262,17 +272,21 @@ void UnitArrayMonitor::estimate_offsets(const std::vector<std::vector<double>>& 
       if (used) *used = n_used;
       return total;
     };
-    const double centre = refine_only ? offset_[static_cast<std::size_t>(g)] : 0.0;
-    const double span = refine_only ? 2.0 : lmax;
-    double best_l = centre, best_c = std::numeric_limits<double>::infinity();
-    for (double l = centre - span; l <= centre + span + 1e-9; l += kOffsetStep) {
-      if (std::abs(l) > lmax + 1e-9) continue;
-      const double cst = cost(l, nullptr);
-      if (cst < best_c) {
-        best_c = cst;
-        best_l = l;
+    // coarse to fine: whole samples over the range (or +-1 around the current offset when
+    // re-estimating), then quarter samples around the best, then a parabola
+    double best_l = refine_only ? offset_[static_cast<std::size_t>(g)] : 0.0, best_c = std::numeric_limits<double>::infinity();
+    auto search = [&](double centre, double span, double step) {
+      for (double l = centre - span; l <= centre + span + 1e-9; l += step) {
+        if (std::abs(l) > lmax + 1e-9) continue;
+        const double cst = cost(l, nullptr);
+        if (cst < best_c) {
+          best_c = cst;
+          best_l = l;
+        }
       }
-    }
+    };
+    if (!refine_only) search(0.0, std::floor(lmax), 1.0);
+    search(best_l, refine_only ? 1.0 : 0.75, kOffsetStep);
     if (!std::isfinite(best_c)) continue;
     long used = 0;
     const double cm = cost(best_l - kOffsetStep, nullptr), c0 = cost(best_l, &used), cp = cost(best_l + kOffsetStep, nullptr);
@@ -506,7 +520,7 @@ const ArrayDecision& UnitArrayMonitor::step(long k, const double* raw, const std
   const Estimators& est = estimators(mask);
   const Eigen::Map<const Eigen::VectorXd> y(y_.data(), n_);
   const Eigen::Vector3d w = est.all * y;
-  out_.has_estimate = mask != 0 && !est.all.isZero(0.0);
+  out_.has_estimate = est.all_ok;
   out_.estimate_deg_s = w;
   const double gain = 1.0 / (s_.tracking_s * rate_hz_);
   for (int g = 0; g < groups_; ++g) {

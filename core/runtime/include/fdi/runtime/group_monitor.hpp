@@ -125,6 +125,8 @@ class GroupMonitor {
   /// The published state just before the latest change (what a log line says it came from).
   const PublishedState& previous_published() const { return previous_; }
   const FdiPipeline& pipeline() const { return pipeline_; }
+  /// The strategy's calibration estimates now (false: it makes none).
+  bool calibration(CalibrationReport& out) { return pipeline_.calibration(out); }
 
  private:
   void count(int channel, SampleVerdict v, std::int64_t now_ns);

@@ -53,13 +53,20 @@ class FdiPipeline {
   bool filter_warm(int i) const { return warm_[static_cast<std::size_t>(i)] != 0; }
   int filter_delay_samples() const { return delay_; }
   /// The strategy's calibration estimates (false: it makes none, or there is no strategy).
-  bool calibration(CalibrationReport& out) { return strategy_ && strategy_->report(out); }
+  bool calibration(CalibrationReport& out) {
+    if (!strategy_ || !strategy_->report(out)) return false;
+    out.k = last_k_;
+    return true;
+  }
+  long last_k() const { return last_k_; }  // the epoch of the last step, -1 before the first
   void reset();
 
  private:
   void rebuild();  // detector and estimator for the usable set (sec. 3.5)
   GroupModel group_;
   std::unique_ptr<IsolationStrategy> strategy_;
+  long last_k_ = -1;
+  bool estimable_ = false;  // the usable channels span 3 dimensions
   int n_;
   int delay_;
   std::vector<ChannelFilter> main_filters_;

@@ -93,12 +93,15 @@ class UnitArrayMonitor {
   const ArraySettings& settings() const { return s_; }
 
  private:
+  using Matrix3X = Eigen::Matrix<double, 3, Eigen::Dynamic>;  // products with it allocate nothing
   struct Estimators {
-    Eigen::MatrixXd all;                 // 3 x n: least squares over the available channels
-    std::vector<Eigen::MatrixXd> others; // per group: 3 x n, without that group's channels
+    Matrix3X all;                        // 3 x n: least squares over the available channels
+    bool all_ok = false;                 // they span 3 dimensions
+    std::vector<Matrix3X> others;        // per group: 3 x n, without that group's channels
     std::vector<std::uint8_t> can;       // per group: the others span 3 dimensions
   };
-  const Estimators& estimators(std::uint64_t mask);
+  const Estimators& estimators(std::uint64_t mask);  // cached per set of available channels
+  Estimators make_estimators(std::uint64_t mask) const;
   double aligned(int c) const;
   void finish_calibration(long k);
   void estimate_offsets(const std::vector<std::vector<double>>& x, long count, bool refine_only);
@@ -151,6 +154,8 @@ class UnitArrayMonitor {
   std::vector<double> power_tmp_;
   std::vector<double> y_, r_, score_;
   std::map<std::uint64_t, Estimators> cache_;
+  std::uint64_t last_mask_ = 0;         // the last lookup (the mask seldom changes)
+  const Estimators* last_est_ = nullptr;
   long since_retime_ = 0;
   int accused_ = -1;
   long confirm_count_ = 0;
