@@ -116,6 +116,7 @@ void UnitArrayMonitor::reset() {
   bias_.assign(static_cast<std::size_t>(n_), 0.0);
   bias_var_.assign(static_cast<std::size_t>(n_), 0.0);
   noise_var_.assign(static_cast<std::size_t>(n_), 0.0);
+  diff_var_.assign(static_cast<std::size_t>(n_), 0.0);
   noise_n_ = 0;
   window_var_.assign(window_n_.size(), 0.0);
   thresholds_deg_.assign(window_n_.size(), s_.angle_tolerance_deg);
@@ -141,6 +142,7 @@ void UnitArrayMonitor::reset_statistics() {
   integral_.assign(static_cast<std::size_t>(n_), 0.0);
   sq_.assign(static_cast<std::size_t>(n_), std::vector<double>(static_cast<std::size_t>(noise_n_window_), 0.0));
   sq_sum_.assign(static_cast<std::size_t>(n_), 0.0);
+  last_r_.assign(static_cast<std::size_t>(n_), 0.0);
   sq_head_ = 0;
   sq_count_ = 0;
   power_tmp_.reserve(static_cast<std::size_t>(n_));
@@ -433,6 +435,10 @@ void UnitArrayMonitor::finish_calibration(long /*k*/) {
     double s2 = 0.0;
     for (double v : r_hist[static_cast<std::size_t>(c)]) s2 += v * v;
     noise_var_[static_cast<std::size_t>(c)] = s2 / static_cast<double>(std::max<std::size_t>(1, r_hist[static_cast<std::size_t>(c)].size()));
+    double d2 = 0.0;
+    const auto& rh = r_hist[static_cast<std::size_t>(c)];
+    for (std::size_t t = 1; t < rh.size(); ++t) d2 += (rh[t] - rh[t - 1]) * (rh[t] - rh[t - 1]);
+    diff_var_[static_cast<std::size_t>(c)] = d2 / static_cast<double>(std::max<std::size_t>(1, rh.size() - 1));
   }
   noise_n_ = samples;
   for (std::size_t i = 0; i < window_n_.size(); ++i) {
@@ -538,6 +544,8 @@ const ArrayDecision& UnitArrayMonitor::step(long k, const double* raw, const std
       if (!((mask >> c) & 1U)) continue;
       bias_[u] += gain * (y_[u] - h_.row(c).dot(w));
       noise_var_[u] += gain * (r_[u] * r_[u] - noise_var_[u]);
+      const double d = r_[u] - last_r_[u];
+      diff_var_[u] += gain * (d * d - diff_var_[u]);
     }
   }
   // integrated residuals (deg) and their windows
@@ -565,7 +573,11 @@ const ArrayDecision& UnitArrayMonitor::step(long k, const double* raw, const std
   power_tmp_.clear();
   for (int c = 0; c < n_; ++c) {
     const auto u = static_cast<std::size_t>(c);
-    const double r2 = r_[u] * r_[u];
+    // sample-to-sample changes of the residual: added noise shows in them, a step or a ramp
+    // (whose size also spills into the other units' residuals) hardly does
+    const double d = r_[u] - last_r_[u];
+    last_r_[u] = r_[u];
+    const double r2 = d * d;
     sq_sum_[u] += r2 - sq_[u][static_cast<std::size_t>(sq_head_)];
     sq_[u][static_cast<std::size_t>(sq_head_)] = r2;
     if (!isolated_[u] && ((mask >> c) & 1U)) power_tmp_.push_back(sq_sum_[u]);
@@ -573,7 +585,7 @@ const ArrayDecision& UnitArrayMonitor::step(long k, const double* raw, const std
   if (sq_count_ >= noise_n_window_) {
     for (int c = 0; c < n_; ++c) {
       const auto u = static_cast<std::size_t>(c);
-      const double expected = std::max(noise_var_[u], 1e-12) * static_cast<double>(noise_n_window_);
+      const double expected = std::max(diff_var_[u], 1e-12) * static_cast<double>(noise_n_window_);
       if (!isolated_[u]) score_[u] = std::max(score_[u], sq_sum_[u] / expected / s_.noise_ratio);
     }
   }

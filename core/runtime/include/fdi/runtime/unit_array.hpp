@@ -24,8 +24,9 @@
 //     every window from 0.5 to 2 s. A window fires when |integral| > max(angle_tolerance_deg,
 //     z * sigma_window), z from the false-alarm budget (Gaussian, Bonferroni over channels and
 //     windows): the estimated covariance raises the threshold when the vibration seen is larger.
-//   noise: a channel whose residual power over noise_window_s exceeds noise_ratio times the median
-//     channel's (the vibration all units share cancels in the ratio) fires too.
+//   noise: a channel whose residual changes (sample to sample) carry more than noise_ratio times
+//     their own healthy power over noise_window_s fires too (the changes, not the residual: a step
+//     or a ramp, which also spills into the other units' residuals, hardly moves them).
 //   isolation: the channel with the largest score (integral / threshold) when it beats every
 //     channel outside its unit by `margin`, for confirm_s; a unit is isolated whole when another
 //     of its axes also fires, or at once when all its axes stop changing (stuck_epochs identical
@@ -137,6 +138,7 @@ class UnitArrayMonitor {
   double delay_ = 0.0;              // samples the aligned epoch lags the newest
   std::vector<double> bias_, bias_var_;  // per channel, relative to the array
   std::vector<double> noise_var_;        // per channel: residual variance per sample
+  std::vector<double> diff_var_;         // per channel: variance of its sample-to-sample change
   long noise_n_ = 0;
   std::vector<double> window_var_;       // per window: pooled variance of the integrated residual (deg^2)
   std::vector<double> thresholds_deg_;   // per window
@@ -149,6 +151,7 @@ class UnitArrayMonitor {
   std::vector<double> integral_;          // per channel (deg)
   std::vector<std::vector<double>> sq_;   // per channel: ring of squared residuals (noise window)
   std::vector<double> sq_sum_;            // per channel: their sum
+  std::vector<double> last_r_;            // per channel: the previous epoch's residual
   int sq_head_ = 0, noise_n_window_ = 1;
   long sq_count_ = 0;
   std::vector<double> power_tmp_;
