@@ -1,4 +1,5 @@
 #include "attitude_study.hpp"
+#include "csv.hpp"
 
 #include <sys/resource.h>
 
@@ -639,15 +640,6 @@ std::vector<std::string> plot_attitude(const config::AttitudeStudy& s, const Att
 
 namespace {
 
-void write_file(const std::string& path, const std::string& text) {
-  namespace fs = std::filesystem;
-  const fs::path p(path);
-  std::error_code ec;
-  if (p.has_parent_path()) fs::create_directories(p.parent_path(), ec);
-  std::ofstream f(path, std::ios::binary);
-  f << text;
-  if (!f) throw std::runtime_error("cannot write " + path);
-}
 
 std::vector<Recording> load_study_recordings(const config::AttitudeStudy& s, int threads) {
   std::vector<Recording> out(s.recordings.size());
@@ -910,9 +902,9 @@ int cmd_attitude(const AttitudeOptions& o) {
   std::fwrite(md.data(), 1, md.size(), stdout);
   std::fflush(stdout);
   if (!o.out_dir.empty()) {
-    write_file((fs::path(o.out_dir) / (s.name + ".md")).string(), md);
-    write_file((fs::path(o.out_dir) / (s.name + "_runs.csv")).string(), attitude_runs_csv(s, res).to_string());
-    write_file((fs::path(o.out_dir) / (s.name + "_drop.csv")).string(), attitude_drop_csv(s, res).to_string());
+    write_text_file((fs::path(o.out_dir) / (s.name + ".md")).string(), md);
+    write_text_file((fs::path(o.out_dir) / (s.name + "_runs.csv")).string(), attitude_runs_csv(s, res).to_string());
+    write_text_file((fs::path(o.out_dir) / (s.name + "_drop.csv")).string(), attitude_drop_csv(s, res).to_string());
   }
   return 0;
 }

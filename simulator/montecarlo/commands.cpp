@@ -1,5 +1,6 @@
 // The fdi-montecarlo commands (the command line is parsed in main.cpp).
 #include "commands.hpp"
+#include "csv.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -49,12 +50,7 @@ void write_output(const std::string& path, const std::string& text) {
     std::fflush(stdout);
     return;
   }
-  const fs::path p(path);
-  std::error_code ec;
-  if (p.has_parent_path()) fs::create_directories(p.parent_path(), ec);
-  std::ofstream f(path, std::ios::binary);
-  f << text;
-  if (!f) throw std::runtime_error("cannot write " + path);
+  write_text_file(path, text);
 }
 
 /// A plot file gnuplot cannot be given is a usage error, found before the runs, not after.

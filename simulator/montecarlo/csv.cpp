@@ -1,3 +1,6 @@
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
 #include "csv.hpp"
 
 #include <cmath>
@@ -81,6 +84,16 @@ std::string fmt(const char* f, double v) {
   char buf[64];
   std::snprintf(buf, sizeof buf, f, v);
   return buf;
+}
+
+void write_text_file(const std::string& path, const std::string& text) {
+  namespace fs = std::filesystem;
+  const fs::path p(path);
+  std::error_code ec;
+  if (p.has_parent_path()) fs::create_directories(p.parent_path(), ec);
+  std::ofstream f(path, std::ios::binary);
+  f << text;
+  if (!f) throw std::runtime_error("cannot write " + path);
 }
 
 }  // namespace fdi::mc

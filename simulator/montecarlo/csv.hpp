@@ -21,5 +21,7 @@ CsvTable parse_csv(std::string_view text);
 double parse_number(const std::string& s);
 /// One number as printf's format f writes it; NaN -> the empty cell.
 std::string fmt(const char* f, double v);
+/// Writes `text` to `path`, creating its directories; throws std::runtime_error when it cannot.
+void write_text_file(const std::string& path, const std::string& text);
 
 }  // namespace fdi::mc

@@ -1,4 +1,5 @@
 #include "real_runner.hpp"
+#include "csv.hpp"
 
 #include <sys/resource.h>
 
@@ -143,19 +144,6 @@ RealResult run_real_experiment(const config::ExperimentConfig& e, const std::vec
   return res;
 }
 
-namespace {
-
-void write_file(const std::string& path, const std::string& text) {
-  namespace fs = std::filesystem;
-  const fs::path p(path);
-  std::error_code ec;
-  if (p.has_parent_path()) fs::create_directories(p.parent_path(), ec);
-  std::ofstream f(path, std::ios::binary);
-  f << text;
-  if (!f) throw std::runtime_error("cannot write " + path);
-}
-
-}  // namespace
 
 int cmd_run_real(const Options& o, const config::ExperimentConfig& e) {
   if (o.runs_given && e.protocol == config::Protocol::false_alarm)
@@ -184,8 +172,8 @@ int cmd_run_real(const Options& o, const config::ExperimentConfig& e) {
   md += "\n" + real_timing(res) + "\n";
   std::fwrite(md.data(), 1, md.size(), stdout);
   std::fflush(stdout);
-  if (!o.out.empty()) write_file(o.out, (isolation ? real_isolation_csv(e, res) : real_false_alarm_csv(e, res)).to_string());
-  if (!o.calibration_out.empty()) write_file(o.calibration_out, real_calibration_csv(e, res).to_string());
+  if (!o.out.empty()) write_text_file(o.out, (isolation ? real_isolation_csv(e, res) : real_false_alarm_csv(e, res)).to_string());
+  if (!o.calibration_out.empty()) write_text_file(o.calibration_out, real_calibration_csv(e, res).to_string());
   return 0;
 }
 

@@ -102,6 +102,24 @@ double entry(const std::vector<CalibrationEntry>& es, const std::string& name, i
   return 0.0;
 }
 
+// Four co-aligned units built in code, as a config would (no thesis filters).
+GroupModel four_units() {
+  GroupModel g;
+  g.name = "units";
+  g.sample_rate_hz = 120;
+  g.filters = {1, 1.0, 0};
+  SensorSpec s;
+  s.noise_sigma_deg_s = 0.1;
+  s.range_deg_s = 2000;
+  for (int u = 0; u < 4; ++u) {
+    UnitSpec spec;
+    spec.name = "u" + std::to_string(u);
+    spec.axes.fill(s);
+    g.add_unit(spec);
+  }
+  return g;
+}
+
 ArraySettings settings() {
   ArraySettings s;
   s.calibration_s = 6.0;
@@ -284,19 +302,7 @@ TEST_CASE("The pipeline commits every channel of a unit a strategy isolates toge
     const std::string& name() const override { return n; }
     bool owns_detection() const override { return true; }
   };
-  GroupModel g;
-  g.name = "units";
-  g.sample_rate_hz = 120;
-  g.filters = {1, 1.0, 0};
-  SensorSpec s;
-  s.noise_sigma_deg_s = 0.1;
-  s.range_deg_s = 2000;
-  for (int u = 0; u < 4; ++u) {
-    UnitSpec spec;
-    spec.name = "u" + std::to_string(u);
-    spec.axes.fill(s);
-    g.add_unit(spec);
-  }
+  const GroupModel g = four_units();
   FdiPipeline p(g, std::make_unique<UnitStrategy>());
   std::vector<double> raw(12, 0.0);
   for (long k = 0; k < 5; ++k) p.step(k, raw.data(), nullptr);
@@ -309,19 +315,7 @@ TEST_CASE("The pipeline commits every channel of a unit a strategy isolates toge
 TEST_CASE("A unit group left with channels that do not span 3 dimensions is not ready, and does not throw", "[unit_array]") {
   // four units; only unit 1 and unit 2's x arrive, then unit 1's x drops too: y, z, x' leave
   // every left-out group of the detector short of a dimension, and then the estimate itself
-  GroupModel g;
-  g.name = "units";
-  g.sample_rate_hz = 120;
-  g.filters = {1, 1.0, 0};
-  SensorSpec s;
-  s.noise_sigma_deg_s = 0.1;
-  s.range_deg_s = 2000;
-  for (int u = 0; u < 4; ++u) {
-    UnitSpec spec;
-    spec.name = "u" + std::to_string(u);
-    spec.axes.fill(s);
-    g.add_unit(spec);
-  }
+  const GroupModel g = four_units();
   FdiPipeline p(g, nullptr);
   std::vector<double> raw(12, 1.0);
   std::vector<std::uint8_t> all(12, 1), four(12, 0), two_axes(12, 0);

@@ -210,18 +210,23 @@ static std::vector<std::vector<double>> ordered(const std::vector<std::vector<do
   return x;
 }
 
+// A centred (2 half + 1)-sample mean of each channel's history; NaN spreads (a gap stays a gap).
+static std::vector<std::vector<double>> low_passed(const std::vector<std::vector<double>>& raw, long count, long half) {
+  std::vector<std::vector<double>> x(raw.size(), std::vector<double>(static_cast<std::size_t>(count), std::numeric_limits<double>::quiet_NaN()));
+  for (std::size_t c = 0; c < raw.size(); ++c)
+    for (long t = half; t + half < count; ++t) {
+      double s = 0.0;
+      for (long i = t - half; i <= t + half; ++i) s += raw[c][static_cast<std::size_t>(i)];
+      x[c][static_cast<std::size_t>(t)] = s / static_cast<double>(2 * half + 1);
+    }
+  return x;
+}
+
 void UnitArrayMonitor::estimate_offsets(const std::vector<std::vector<double>>& raw, long count, bool refine_only) {
   // Low-pass both sides first (a centred 9-sample mean): linear interpolation averages two
   // noisy samples, so at fractional shifts the raw cost drops by the noise it smooths away and
   // the estimate is pulled towards half samples; the timing lives in the manoeuvres (< 10 Hz).
-  constexpr long kHalf = 4;
-  std::vector<std::vector<double>> x(raw.size(), std::vector<double>(static_cast<std::size_t>(count), kNaN));
-  for (std::size_t c = 0; c < raw.size(); ++c)
-    for (long t = kHalf; t + kHalf < count; ++t) {
-      double s = 0.0;
-      for (long i = t - kHalf; i <= t + kHalf; ++i) s += raw[c][static_cast<std::size_t>(i)];
-      x[c][static_cast<std::size_t>(t)] = s / static_cast<double>(2 * kHalf + 1);  // NaN spreads: a gap stays a gap
-    }
+  const auto x = low_passed(raw, count, 4);
   // the reference: the first unit's body-frame rate (a group with channels spanning 3 dimensions)
   int ref = -1;
   for (int g = 0; g < groups_ && ref < 0; ++g)
@@ -314,11 +319,26 @@ void UnitArrayMonitor::estimate_offsets(const std::vector<std::vector<double>>& 
   delay_ = -lo;
 }
 
-void UnitArrayMonitor::estimate_scale(const std::vector<std::vector<double>>& x, long count) {
+bool UnitArrayMonitor::aligned_at(const std::vector<std::vector<double>>& x, long t, bool debias, Eigen::VectorXd& m) const {
+  bool fine = true;
+  for (int c = 0; c < n_; ++c) {
+    const auto u = static_cast<std::size_t>(c);
+    const double v = at_fraction(x[u], static_cast<double>(t) - offset_[static_cast<std::size_t>(group_[u])]);
+    fine = fine && std::isfinite(v);
+    m(c) = std::isfinite(v) ? v - (debias ? bias_[u] : 0.0) : 0.0;
+  }
+  return fine;
+}
+
+void UnitArrayMonitor::estimate_scale(const std::vector<std::vector<double>>& raw, long count) {
   // per unit: the others' estimate w^(-u) ~ M_u (R_u y_u) + c over the data, least squares;
-  // M_u - I holds the relative scale errors (diagonal) and misalignment (antisymmetric part)
+  // M_u - I holds the relative scale errors (diagonal) and misalignment (antisymmetric part).
+  // Both sides low-passed first (a 0.2 s mean): the vibration in the regressor y_u would
+  // otherwise bias M_u towards 0 (errors in variables: -60 % "scale errors" seen in hover)
+  const long half = std::max(1L, std::lround(0.1 * rate_hz_));
+  const auto x = low_passed(raw, count, half);
   std::size_t unit_slot = 0;
-  const long margin = max_back_ + 2;
+  const long margin = max_back_ + 2 + half;
   for (int g = 0; g < groups_; ++g) {
     const auto& mem = members_[static_cast<std::size_t>(g)];
     if (group_unit_[static_cast<std::size_t>(g)] < 0) continue;
@@ -335,14 +355,7 @@ void UnitArrayMonitor::estimate_scale(const std::vector<std::vector<double>>& x,
     std::vector<std::pair<Eigen::Vector4d, Eigen::Vector3d>> rows;
     for (long t = margin; t < count - margin; ++t) {
       Eigen::VectorXd m(n_);
-      bool fine = true;
-      for (int c = 0; c < n_; ++c) {
-        const double v = at_fraction(x[static_cast<std::size_t>(c)], static_cast<double>(t) -
-                                                                          offset_[static_cast<std::size_t>(group_[static_cast<std::size_t>(c)])]);
-        fine = fine && std::isfinite(v);
-        m(c) = std::isfinite(v) ? v - bias_[static_cast<std::size_t>(c)] : 0.0;
-      }
-      if (!fine) continue;
+      if (!aligned_at(x, t, true, m)) continue;
       const Eigen::Vector3d wu = pu * m, wo = po * m;
       Eigen::Vector4d xr;
       xr << wu, 1.0;
@@ -381,14 +394,7 @@ void UnitArrayMonitor::finish_calibration(long /*k*/) {
   const long margin = max_back_ + 2;
   Eigen::VectorXd m(n_);
   for (long t = margin; t < count; ++t) {
-    bool fine = true;
-    for (int c = 0; c < n_; ++c) {
-      const double v = at_fraction(x[static_cast<std::size_t>(c)], static_cast<double>(t) -
-                                                                        offset_[static_cast<std::size_t>(group_[static_cast<std::size_t>(c)])]);
-      fine = fine && std::isfinite(v);
-      m(c) = v;
-    }
-    if (!fine) continue;
+    if (!aligned_at(x, t, false, m)) continue;
     const Eigen::Vector3d w = est.all * m;
     for (int c = 0; c < n_; ++c) e_hist[static_cast<std::size_t>(c)].push_back(m(c) - h_.row(c).dot(w));
   }
@@ -417,14 +423,7 @@ void UnitArrayMonitor::finish_calibration(long /*k*/) {
   }
   // leave-one-unit-out residuals of the debiased aligned samples
   for (long t = margin, row = 0; t < count; ++t) {
-    bool fine = true;
-    for (int c = 0; c < n_; ++c) {
-      const double v = at_fraction(x[static_cast<std::size_t>(c)], static_cast<double>(t) -
-                                                                        offset_[static_cast<std::size_t>(group_[static_cast<std::size_t>(c)])]);
-      fine = fine && std::isfinite(v);
-      m(c) = std::isfinite(v) ? v - bias_[static_cast<std::size_t>(c)] : 0.0;
-    }
-    if (!fine) continue;
+    if (!aligned_at(x, t, true, m)) continue;
     ++row;
     for (int g = 0; g < groups_; ++g) {
       const Eigen::Vector3d wo = est.others[static_cast<std::size_t>(g)] * m;

@@ -106,6 +106,8 @@ class UnitArrayMonitor {
   double aligned(int c) const;
   void finish_calibration(long k);
   void estimate_offsets(const std::vector<std::vector<double>>& x, long count, bool refine_only);
+  /// Epoch t of a stored history, every channel time-aligned (and debiased): false if one is missing.
+  bool aligned_at(const std::vector<std::vector<double>>& x, long t, bool debias, Eigen::VectorXd& m) const;
   void estimate_scale(const std::vector<std::vector<double>>& x, long count);
   void reset_statistics();
   void isolate(std::uint64_t mask, long k, FaultClass kind);
