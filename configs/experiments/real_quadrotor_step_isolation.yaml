@@ -19,4 +19,4 @@ experiment:
     unit: random
     axis: random
     onset_window_s: [7, 4]
-    magnitude_deg_s: [20, 15, 10, 7, 5, 3]
+    magnitude_deg_s: [20, 15, 10, 7, 5, 3, 2, 1.5, 1]   # the whole curve, down to where it fails
