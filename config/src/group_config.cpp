@@ -243,26 +243,23 @@ void sensors_from(const Node& s, GroupModel& g) {
   }
 }
 
-void helper_from(const Node& hc_node, GroupModel& g) {
-  const Node* hc = &hc_node;
-  {
-    hc->allow_only({"count", "axis", "model"});
-    g.helper_count = static_cast<int>(hc->at("count").integer(1, 63));
-    const Node ax = hc->at("axis");
-    if (ax.is_map()) {
-      ax.allow_only({"azimuth_deg", "elevation_deg"});
-      g.helper_axis = axis_from_az_el_deg(ax.at("azimuth_deg").number(), ax.at("elevation_deg").number());
-    } else {
-      const auto v = ax.items();
-      if (v.size() != 3) ax.fail("expected [x, y, z] or {azimuth_deg, elevation_deg}");
-      for (int i = 0; i < 3; ++i) g.helper_axis(i) = v[static_cast<std::size_t>(i)].number();
-      const double norm = g.helper_axis.norm();
-      if (std::abs(norm - 1.0) > 1e-6) ax.fail("the axis must be a unit vector (norm " + std::to_string(norm) + ")");
-    }
-    g.helper_spec = sensor_model_ref(hc->at("model"));
-    const auto problems = geometry_problems(g.h_with_helper());
-    if (!problems.empty()) ax.fail("with the helper as sensor " + std::to_string(g.h.rows() + 1) + ": " + problems.front().message);
+void helper_from(const Node& hc, GroupModel& g) {
+  hc.allow_only({"count", "axis", "model"});
+  g.helper_count = static_cast<int>(hc.at("count").integer(1, 63));
+  const Node ax = hc.at("axis");
+  if (ax.is_map()) {
+    ax.allow_only({"azimuth_deg", "elevation_deg"});
+    g.helper_axis = axis_from_az_el_deg(ax.at("azimuth_deg").number(), ax.at("elevation_deg").number());
+  } else {
+    const auto v = ax.items();
+    if (v.size() != 3) ax.fail("expected [x, y, z] or {azimuth_deg, elevation_deg}");
+    for (int i = 0; i < 3; ++i) g.helper_axis(i) = v[static_cast<std::size_t>(i)].number();
+    const double norm = g.helper_axis.norm();
+    if (std::abs(norm - 1.0) > 1e-6) ax.fail("the axis must be a unit vector (norm " + std::to_string(norm) + ")");
   }
+  g.helper_spec = sensor_model_ref(hc.at("model"));
+  const auto problems = geometry_problems(g.h_with_helper());
+  if (!problems.empty()) ax.fail("with the helper as sensor " + std::to_string(g.h.rows() + 1) + ": " + problems.front().message);
 }
 
 }  // namespace

@@ -54,14 +54,14 @@ class ImuArray {
         s.windows_s.push_back(w);
       }
     }
-    n_ = static_cast<int>(g.n_main);
+    const int n = static_cast<int>(g.n_main);
     if (g.n_helper > 0) return fdi_sdk::error("takes no helper: list every sensor as a main channel or a unit");
-    fdi::MatrixX3 h(n_, 3);
-    for (int i = 0; i < n_; ++i)
+    fdi::MatrixX3 h(n, 3);
+    for (int i = 0; i < n; ++i)
       for (int j = 0; j < 3; ++j) h(i, j) = g.h_main[3 * i + j];
-    std::vector<int> unit_of(static_cast<std::size_t>(n_), -1);
+    std::vector<int> unit_of(static_cast<std::size_t>(n), -1);
     if (g.n_units > 0 && g.channel_unit)
-      for (int i = 0; i < n_; ++i) unit_of[static_cast<std::size_t>(i)] = g.channel_unit[i];
+      for (int i = 0; i < n; ++i) unit_of[static_cast<std::size_t>(i)] = g.channel_unit[i];
     try {
       monitor_ = std::make_unique<fdi::UnitArrayMonitor>(h, unit_of, g.sample_rate_hz, s);
     } catch (const std::exception& e) {
@@ -105,7 +105,6 @@ class ImuArray {
   }
 
  private:
-  int n_ = 0;
   std::unique_ptr<fdi::UnitArrayMonitor> monitor_;
   std::vector<fdi::CalibrationEntry> entries_;
 };

@@ -1,7 +1,7 @@
 #include "attitude_study.hpp"
 #include "csv.hpp"
+#include "real_runner.hpp"
 
-#include <sys/resource.h>
 
 #include <algorithm>
 #include <cmath>
@@ -37,19 +37,7 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-double cpu_seconds() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
-         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
-}
 
-/// A ConfigError at "file:line" (a RecordingRef's or the fault entry's source).
-[[noreturn]] void fail_at(const std::string& source, const std::string& key, const std::string& message) {
-  const auto colon = source.rfind(':');
-  const int line = colon != std::string::npos ? std::atoi(source.c_str() + colon + 1) : 0;
-  throw config::ConfigError(colon != std::string::npos ? source.substr(0, colon) : source, line, key, message);
-}
 
 std::string num(const char* f, double v) {
   if (std::isnan(v)) return "-";
@@ -265,7 +253,7 @@ AttitudeResult run_attitude_study(const config::AttitudeStudy& s, const std::vec
   }
 
   const double wall0 = monotonic_seconds();
-  const double cpu0 = cpu_seconds();
+  const double cpu0 = process_cpu_seconds();
   // 1: each recording once without a fault: the service's twin estimate, the biases
   std::vector<CleanReplay> clean(static_cast<std::size_t>(n_rec));
   std::vector<std::vector<double>> bias(static_cast<std::size_t>(n_rec));
@@ -337,7 +325,7 @@ AttitudeResult run_attitude_study(const config::AttitudeStudy& s, const std::vec
   for (const auto& run : res.runs) res.data_s += static_cast<double>(run.onset_k + n) * dt;
   res.replays = total;
   res.wall_s = monotonic_seconds() - wall0;
-  res.cpu_s = cpu_seconds() - cpu0;
+  res.cpu_s = process_cpu_seconds() - cpu0;
   return res;
 }
 
@@ -641,25 +629,6 @@ std::vector<std::string> plot_attitude(const config::AttitudeStudy& s, const Att
 namespace {
 
 
-std::vector<Recording> load_study_recordings(const config::AttitudeStudy& s, int threads) {
-  std::vector<Recording> out(s.recordings.size());
-  run_jobs(static_cast<long>(out.size()), threads, {}, [&](long j) {
-    const recording::RecordingRef& ref = s.recordings[static_cast<std::size_t>(j)];
-    Recording r = recording::load_recording(ref.format, ref.path);
-    try {
-      check_recording_fits(s.group, r);
-    } catch (const ModelError& err) {
-      fail_at(ref.source, "recordings", std::string(err.what()) + " (" + ref.path + ")");
-    }
-    if (!(r.duration_s() - s.fault.onset_end_margin_s >= s.fault.onset_start_s))
-      fail_at(s.fault_source, "fault.onset_window_s",
-              "recording '" + r.name + "' (" + ref.path + ") lasts " + num("%.1f", r.duration_s()) +
-                  " s, too short for onsets from " + num("%g", s.fault.onset_start_s) + " s to " +
-                  num("%g", s.fault.onset_end_margin_s) + " s before its end");
-    out[static_cast<std::size_t>(j)] = std::move(r);
-  });
-  return out;
-}
 
 /// The group's calibration_s (0 when it has none).
 double calibration_s(const GroupModel& g) {
@@ -873,7 +842,7 @@ int cmd_attitude(const AttitudeOptions& o) {
       throw UsageError("--figures-dir: " + why);
   const StrategyFactory factory = make_strategy_factory(s.group);  // fails before the recordings are read
   const double t0 = monotonic_seconds();
-  const std::vector<Recording> recs = load_study_recordings(s, threads);
+  const std::vector<Recording> recs = load_fitting_recordings(s.recordings, s.group, &s.fault, s.fault_source, "attitude_study", threads);
   if (!o.quiet) {
     double d = 0.0;
     for (const auto& r : recs) d += r.duration_s();

@@ -23,6 +23,12 @@ namespace fdi::mc {
 
 namespace {
 
+std::vector<double> sweep_values(const config::ExperimentConfig& e) {
+  return e.sweep_values.empty() ? std::vector<double>{std::nan("")} : e.sweep_values;
+}
+
+}  // namespace
+
 /// A ConfigError at "file:line" (a RecordingRef's or the fault entry's source).
 [[noreturn]] void fail_at(const std::string& source, const std::string& key, const std::string& message) {
   const auto colon = source.rfind(':');
@@ -37,30 +43,31 @@ double process_cpu_seconds() {
   return s(u.ru_utime) + s(u.ru_stime);
 }
 
-std::vector<double> sweep_values(const config::ExperimentConfig& e) {
-  return e.sweep_values.empty() ? std::vector<double>{std::nan("")} : e.sweep_values;
-}
-
-}  // namespace
-
-std::vector<Recording> load_experiment_recordings(const config::ExperimentConfig& e, int threads) {
-  std::vector<Recording> out(e.recordings.size());
+std::vector<Recording> load_fitting_recordings(const std::vector<recording::RecordingRef>& refs, const GroupModel& group,
+                                               const RecordingFaultPlan* window, const std::string& fault_source,
+                                               const std::string& top_key, int threads) {
+  std::vector<Recording> out(refs.size());
   run_jobs(static_cast<long>(out.size()), threads, {}, [&](long j) {
-    const recording::RecordingRef& ref = e.recordings[static_cast<std::size_t>(j)];
+    const recording::RecordingRef& ref = refs[static_cast<std::size_t>(j)];
     Recording r = recording::load_recording(ref.format, ref.path);
     try {
-      check_recording_fits(e.group, r);
+      check_recording_fits(group, r);
     } catch (const ModelError& err) {
-      fail_at(ref.source, "experiment.recordings", std::string(err.what()) + " (" + ref.path + ")");
+      fail_at(ref.source, top_key + ".recordings", std::string(err.what()) + " (" + ref.path + ")");
     }
-    if (const auto& f = e.recording_fault; f && !(r.duration_s() - f->onset_end_margin_s >= f->onset_start_s))
-      fail_at(e.fault_source, "experiment.fault.onset_window_s",
+    if (window && !(r.duration_s() - window->onset_end_margin_s >= window->onset_start_s))
+      fail_at(fault_source, top_key + ".fault.onset_window_s",
               "recording '" + r.name + "' (" + ref.path + ") lasts " + fmt_seconds(r.duration_s()) +
-                  ", too short for onsets from " + fmt_seconds(f->onset_start_s) + " to " +
-                  fmt_seconds(f->onset_end_margin_s) + " before its end");
+                  ", too short for onsets from " + fmt_seconds(window->onset_start_s) + " to " +
+                  fmt_seconds(window->onset_end_margin_s) + " before its end");
     out[static_cast<std::size_t>(j)] = std::move(r);
   });
   return out;
+}
+
+std::vector<Recording> load_experiment_recordings(const config::ExperimentConfig& e, int threads) {
+  return load_fitting_recordings(e.recordings, e.group, e.recording_fault ? &*e.recording_fault : nullptr, e.fault_source,
+                                 "experiment", threads);
 }
 
 RealResult run_real_experiment(const config::ExperimentConfig& e, const std::vector<Recording>& recs,

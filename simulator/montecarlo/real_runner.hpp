@@ -18,6 +18,18 @@ namespace fdi::mc {
 
 struct Options;
 
+/// A ConfigError at `source` ("file:line": a RecordingRef's or a fault entry's) naming `key`.
+[[noreturn]] void fail_at(const std::string& source, const std::string& key, const std::string& message);
+/// CPU seconds used by this process so far (user + system).
+double process_cpu_seconds();
+
+/// Recordings in memory, in the list's order (loaded on `threads` threads), each checked against
+/// the group; with an onset window, each long enough for it. Errors name `top_key`.recordings
+/// or `top_key`.fault.onset_window_s at the entry's / the fault's line.
+std::vector<Recording> load_fitting_recordings(const std::vector<recording::RecordingRef>& refs, const GroupModel& group,
+                                               const RecordingFaultPlan* window, const std::string& fault_source,
+                                               const std::string& top_key, int threads);
+
 /// The experiment's recordings in memory, in the list's order (loaded on `threads` threads).
 /// Throws a ConfigError naming the list entry when one does not fit the group (units, rate) or
 /// is too short for the fault's onset window; RecordingError on unreadable data.

@@ -145,7 +145,6 @@ void UnitArrayMonitor::reset_statistics() {
   last_r_.assign(static_cast<std::size_t>(n_), 0.0);
   sq_head_ = 0;
   sq_count_ = 0;
-  power_tmp_.reserve(static_cast<std::size_t>(n_));
   accused_ = -1;
   confirm_count_ = 0;
   quiet_ = 0;
@@ -569,7 +568,6 @@ const ArrayDecision& UnitArrayMonitor::step(long k, const double* raw, const std
   // residual power against the median channel's (noise added to one channel or unit)
   sq_head_ = (sq_head_ + 1) % noise_n_window_;
   ++sq_count_;
-  power_tmp_.clear();
   for (int c = 0; c < n_; ++c) {
     const auto u = static_cast<std::size_t>(c);
     // sample-to-sample changes of the residual: added noise shows in them, a step or a ramp
@@ -579,7 +577,6 @@ const ArrayDecision& UnitArrayMonitor::step(long k, const double* raw, const std
     const double r2 = d * d;
     sq_sum_[u] += r2 - sq_[u][static_cast<std::size_t>(sq_head_)];
     sq_[u][static_cast<std::size_t>(sq_head_)] = r2;
-    if (!isolated_[u] && ((mask >> c) & 1U)) power_tmp_.push_back(sq_sum_[u]);
   }
   if (sq_count_ >= noise_n_window_) {
     for (int c = 0; c < n_; ++c) {

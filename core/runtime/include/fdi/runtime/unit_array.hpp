@@ -156,7 +156,6 @@ class UnitArrayMonitor {
   std::vector<double> last_r_;            // per channel: the previous epoch's residual
   int sq_head_ = 0, noise_n_window_ = 1;
   long sq_count_ = 0;
-  std::vector<double> power_tmp_;
   std::vector<double> y_, r_, score_;
   std::map<std::uint64_t, Estimators> cache_;
   std::uint64_t last_mask_ = 0;         // the last lookup (the mask seldom changes)
