@@ -3,7 +3,7 @@
 # trajectory, the wire-group entry. Each program's own schema lives next to it (service/,
 # simulator/sim/, simulator/montecarlo/). No plugin host, no libdl, no DDS here.
 add_library(fdi_config src/reader.cpp src/group_config.cpp src/fault_config.cpp src/trajectory_config.cpp
-  src/wire_group.cpp)
+  src/wire_group.cpp src/security_config.cpp)
 add_library(fdi::config ALIAS fdi_config)
 target_include_directories(fdi_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(fdi_config PUBLIC fdi::simulation PRIVATE yaml-cpp)

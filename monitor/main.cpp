@@ -33,6 +33,8 @@ struct Options {
   double duration_s = 0.0;  // 0 = until SIGINT/SIGTERM
   std::string group;        // only this group ("" = all)
   long recovered_every = 1; // --json: print every Nth recovered message per group
+  std::string security_file;           // --security FILE
+  fdi::config::SecurityConfig security; // loaded from it (off when none)
 };
 
 std::string num(double v) {
@@ -137,7 +139,7 @@ struct GroupView {
 
 class MonitorApp : public DataReaderListener {
  public:
-  explicit MonitorApp(Options opt) : opt_(std::move(opt)), domain_(opt_.domain, "fdi-monitor") {
+  explicit MonitorApp(Options opt) : opt_(std::move(opt)), domain_(opt_.domain, "fdi-monitor", opt_.security) {
     health_reader_ = domain_.make_health_reader(this, StatusMask::data_available());
     rec_reader_ = domain_.make_recovered_reader(this, StatusMask::data_available());
     calibration_reader_ = domain_.make_calibration_reader(this, StatusMask::data_available());
@@ -345,9 +347,14 @@ int main(int argc, char** argv) {
   cli.add_option("--recovered-every", opt.recovered_every, "with --json, print every Nth recovered message of a group (default 1)")
       ->type_name("N")
       ->transform(fd::whole_number(1, 1000000000, "a whole number >= 1"));
+  fd::add_security_option(cli, opt.security_file);
   if (int rc = fdi::cli::parse(cli, argc, argv); rc >= 0) return rc;
   try {
+    if (!opt.security_file.empty()) opt.security = fdi::config::load_security(opt.security_file);
     fd::load_profiles();
+  } catch (const fdi::config::ConfigError& e) {
+    std::cerr << "fdi-monitor: " << e.what() << "\n";
+    return 2;
   } catch (const std::invalid_argument& e) {
     std::cerr << "fdi-monitor: " << e.what() << "\n";
     return 2;

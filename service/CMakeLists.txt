@@ -19,7 +19,7 @@ fdi_set_warnings(fdi_service_config)
 # fdi_service_engine: the service's engine, no DDS. fdi_service_dds: its ingest and publisher.
 add_library(fdi_dds_wire dds/wire.cpp dds/domain.cpp)
 target_include_directories(fdi_dds_wire PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/dds)
-target_link_libraries(fdi_dds_wire PUBLIC fdi::idl fdi::cli)
+target_link_libraries(fdi_dds_wire PUBLIC fdi::idl fdi::cli fdi::config)
 fdi_set_warnings(fdi_dds_wire)
 
 add_library(fdi_dds dds/convert.cpp)

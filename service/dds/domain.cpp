@@ -1,5 +1,11 @@
 #include "domain.hpp"
 
+#include <fastdds/rtps/builtin/data/ParticipantProxyData.h>
+#include <fastdds/rtps/common/InstanceHandle.h>
+#include <fastdds/rtps/participant/ParticipantDiscoveryInfo.h>
+#include <fastdds/rtps/security/accesscontrol/ParticipantSecurityAttributes.h>
+
+#include <sstream>
 #include <stdexcept>
 
 #include "fdiPubSubTypes.h"
@@ -16,15 +22,58 @@ T* required(T* entity, const char* what) {
 }
 }  // namespace
 
-Domain::Domain(int domain, const std::string& participant_name) : domain_(domain) {
-  participant_ = create_participant(domain, participant_name);
+namespace {
+std::string prefix_text(const eprosima::fastrtps::rtps::GuidPrefix_t& prefix) {
+  std::ostringstream out;
+  out << prefix;
+  return out.str();
+}
+}  // namespace
+
+std::string PeerDirectory::subject_of(const InstanceHandle_t& publication_handle) const {
+  eprosima::fastrtps::rtps::GUID_t guid;
+  eprosima::fastrtps::rtps::iHandle2GUID(guid, publication_handle);
+  std::lock_guard<std::mutex> lock(mu_);
+  auto it = subjects_.find(prefix_text(guid.guidPrefix));
+  return it == subjects_.end() ? std::string() : it->second;
+}
+
+std::uint64_t PeerDirectory::refused() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return refused_;
+}
+
+void PeerDirectory::on_participant_discovery(DomainParticipant*, eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) {
+  using Status = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo::DISCOVERY_STATUS;
+  const std::string prefix = prefix_text(info.info.m_guid.guidPrefix);
+  std::lock_guard<std::mutex> lock(mu_);
+  if (info.status == Status::REMOVED_PARTICIPANT || info.status == Status::DROPPED_PARTICIPANT) {
+    subjects_.erase(prefix);
+    return;
+  }
+  for (const auto& p : info.info.identity_token_.properties())
+    if (p.name() == "dds.cert.sn") subjects_[prefix] = p.value();
+}
+
+void PeerDirectory::onParticipantAuthentication(DomainParticipant*, eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) {
+  if (info.status != eprosima::fastrtps::rtps::ParticipantAuthenticationInfo::UNAUTHORIZED_PARTICIPANT) return;
+  std::lock_guard<std::mutex> lock(mu_);
+  ++refused_;
+}
+
+Domain::Domain(int domain, const std::string& participant_name, const config::SecurityConfig& security)
+    : domain_(domain), secured_(security.enabled()) {
+  participant_ = create_participant(domain, participant_name, security, &peers_);
   try {
     sample_type_ = TypeSupport(new fdi::msg::SamplePubSubType());
     unit_sample_type_ = TypeSupport(new fdi::msg::UnitSamplePubSubType());
     health_type_ = TypeSupport(new fdi::msg::HealthPubSubType());
     recovered_type_ = TypeSupport(new fdi::msg::RecoveredPubSubType());
     calibration_type_ = TypeSupport(new fdi::msg::CalibrationPubSubType());
-    for (TypeSupport* t : {&sample_type_, &unit_sample_type_, &health_type_, &recovered_type_, &calibration_type_})
+    command_type_ = TypeSupport(new fdi::msg::CommandPubSubType());
+    command_reply_type_ = TypeSupport(new fdi::msg::CommandReplyPubSubType());
+    for (TypeSupport* t : {&sample_type_, &unit_sample_type_, &health_type_, &recovered_type_, &calibration_type_, &command_type_,
+                           &command_reply_type_})
       if (t->register_type(participant_) != ReturnCode_t::RETCODE_OK) throw std::runtime_error("cannot register the DDS types");
     auto topic = [&](const char* name, const TypeSupport& type) {
       return required(participant_->create_topic(name, type.get_type_name(), TOPIC_QOS_DEFAULT), (std::string("topic ") + name).c_str());
@@ -34,6 +83,8 @@ Domain::Domain(int domain, const std::string& participant_name) : domain_(domain
     health_topic_ = topic(kHealthTopic, health_type_);
     recovered_topic_ = topic(kRecoveredTopic, recovered_type_);
     calibration_topic_ = topic(kCalibrationTopic, calibration_type_);
+    command_topic_ = topic(kCommandTopic, command_type_);
+    command_reply_topic_ = topic(kCommandReplyTopic, command_reply_type_);
     publisher_ = required(participant_->create_publisher(PUBLISHER_QOS_DEFAULT), "publisher");
     subscriber_ = required(participant_->create_subscriber(SUBSCRIBER_QOS_DEFAULT), "subscriber");
   } catch (...) {
@@ -76,6 +127,19 @@ DataReader* Domain::make_calibration_reader(DataReaderListener* listener, const 
 }
 DataWriter* Domain::make_calibration_writer() {
   return required(publisher_->create_datawriter(calibration_topic_, calibration_writer_qos()), "calibration writer");
+}
+
+DataReader* Domain::make_command_reader(DataReaderListener* listener, const StatusMask& mask) {
+  return required(subscriber_->create_datareader(command_topic_, command_reader_qos(), listener, mask), "command reader");
+}
+DataWriter* Domain::make_command_writer() {
+  return required(publisher_->create_datawriter(command_topic_, command_writer_qos()), "command writer");
+}
+DataReader* Domain::make_command_reply_reader(DataReaderListener* listener, const StatusMask& mask) {
+  return required(subscriber_->create_datareader(command_reply_topic_, command_reader_qos(), listener, mask), "command reply reader");
+}
+DataWriter* Domain::make_command_reply_writer() {
+  return required(publisher_->create_datawriter(command_reply_topic_, command_writer_qos()), "command reply writer");
 }
 
 }  // namespace fdi::dds

@@ -4,6 +4,7 @@
 // docs/wire-contract.md. fdi-service, fdi-sim, fdi-monitor and fdi-bench-dds use it.
 #include <fastdds/dds/core/status/StatusMask.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
@@ -13,18 +14,45 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#include <map>
+#include <mutex>
 #include <string>
 
 #include "wire.hpp"
 
 namespace fdi::dds {
 
-/// A participant on one domain with fdi/sample, fdi/unit_sample, fdi/health, fdi/recovered and
-/// fdi/calibration ready, and one publisher and one subscriber. The destructor deletes everything it contains (readers and
-/// writers made by the helpers below included). Throws std::runtime_error on failure.
+/// Who the remote participants are: the subject name of each authenticated participant's
+/// identity certificate (its PKI-DH identity token's dds.cert.sn), by GUID prefix, as discovery
+/// reports them; and the participants the access control refused, logged. Thread-safe.
+class PeerDirectory : public eprosima::fastdds::dds::DomainParticipantListener {
+ public:
+  /// The subject name of the participant that wrote with this publication handle (a writer's
+  /// GUID); "" when it is not known (not discovered, or the domain is not secured).
+  std::string subject_of(const eprosima::fastdds::dds::InstanceHandle_t& publication_handle) const;
+  /// Participants whose authentication failed or whose permissions refused them, since start.
+  std::uint64_t refused() const;
+
+  void on_participant_discovery(eprosima::fastdds::dds::DomainParticipant*,
+                                eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override;
+  // (Fast DDS 2.9 spells this one in camelCase)
+  void onParticipantAuthentication(eprosima::fastdds::dds::DomainParticipant*,
+                                   eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override;
+
+ private:
+  mutable std::mutex mu_;
+  std::map<std::string, std::string> subjects_;  // GUID prefix (text) -> subject name
+  std::uint64_t refused_ = 0;
+};
+
+/// A participant on one domain with fdi/sample, fdi/unit_sample, fdi/health, fdi/recovered,
+/// fdi/calibration, fdi/command and fdi/command_reply ready, and one publisher and one
+/// subscriber; secured by DDS Security when `security` is enabled. The destructor deletes
+/// everything it contains (readers and writers made by the helpers below included). Throws
+/// std::runtime_error on failure.
 class Domain {
  public:
-  Domain(int domain, const std::string& participant_name);
+  Domain(int domain, const std::string& participant_name, const config::SecurityConfig& security = {});
   ~Domain();
   Domain(const Domain&) = delete;
   Domain& operator=(const Domain&) = delete;
@@ -33,6 +61,12 @@ class Domain {
   eprosima::fastdds::dds::DomainParticipant& participant() { return *participant_; }
   /// The participant id asked for (-1: Fast DDS's lowest free one), for the start-up log line.
   int requested_participant_id() const;
+  bool secured() const { return secured_; }
+  /// Who wrote a sample: see PeerDirectory::subject_of.
+  std::string subject_of(const eprosima::fastdds::dds::InstanceHandle_t& publication_handle) const {
+    return peers_.subject_of(publication_handle);
+  }
+  const PeerDirectory& peers() const { return peers_; }
 
   /// Readers and writers with the contract's QoS; each throws std::runtime_error naming it.
   /// The listener, if any, must outlive the entity or be removed first (set_listener(nullptr)).
@@ -61,16 +95,30 @@ class Domain {
       eprosima::fastdds::dds::DataReaderListener* listener = nullptr,
       const eprosima::fastdds::dds::StatusMask& mask = eprosima::fastdds::dds::StatusMask::all());
   eprosima::fastdds::dds::DataWriter* make_calibration_writer();
+  /// fdi/command and fdi/command_reply (command_*_qos).
+  eprosima::fastdds::dds::DataReader* make_command_reader(
+      eprosima::fastdds::dds::DataReaderListener* listener = nullptr,
+      const eprosima::fastdds::dds::StatusMask& mask = eprosima::fastdds::dds::StatusMask::all());
+  eprosima::fastdds::dds::DataWriter* make_command_writer();
+  eprosima::fastdds::dds::DataReader* make_command_reply_reader(
+      eprosima::fastdds::dds::DataReaderListener* listener = nullptr,
+      const eprosima::fastdds::dds::StatusMask& mask = eprosima::fastdds::dds::StatusMask::all());
+  eprosima::fastdds::dds::DataWriter* make_command_reply_writer();
 
  private:
   int domain_;
+  bool secured_ = false;
+  PeerDirectory peers_;  // before the participant: its listener
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
-  eprosima::fastdds::dds::TypeSupport sample_type_, unit_sample_type_, health_type_, recovered_type_, calibration_type_;
+  eprosima::fastdds::dds::TypeSupport sample_type_, unit_sample_type_, health_type_, recovered_type_, calibration_type_,
+      command_type_, command_reply_type_;
   eprosima::fastdds::dds::Topic* sample_topic_ = nullptr;
   eprosima::fastdds::dds::Topic* unit_sample_topic_ = nullptr;
   eprosima::fastdds::dds::Topic* health_topic_ = nullptr;
   eprosima::fastdds::dds::Topic* recovered_topic_ = nullptr;
   eprosima::fastdds::dds::Topic* calibration_topic_ = nullptr;
+  eprosima::fastdds::dds::Topic* command_topic_ = nullptr;
+  eprosima::fastdds::dds::Topic* command_reply_topic_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
 };

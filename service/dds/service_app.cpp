@@ -47,7 +47,7 @@ spdlog::level::level_enum level_of(LogLevel l) {
 
 ServiceApp::ServiceApp(const config::ServiceConfig& cfg, int domain)
     : engine_(cfg),
-      domain_(domain, engine_.config().name),
+      domain_(domain, engine_.config().name, engine_.config().security),
       publisher_(domain_, engine_.config()),
       ingest_(domain_, ids_of(engine_.config()), sample_qos(engine_.config()), units_of(engine_.config())) {
   // Test hook (tests/integration/systemd_notify.sh): the worker loop stalls after this many

@@ -31,12 +31,15 @@ int main(int argc, char** argv) {
       "SIGINT/SIGTERM; under systemd (Type=notify) it reports READY=1, STOPPING=1 and feeds the watchdog.",
       "fdi-service");
   fdi::cli::conventions(cli);
-  std::string config_path, level_arg;
+  std::string config_path, level_arg, security_path;
   int domain_arg = -1;
   cli.add_option("--config", config_path, "service config (default: /etc/fdi/service.yaml when installed as a package,\nelse share/fdi/configs/service.yaml beside bin/)")->type_name("FILE");
   fdi::dds::add_domain_option(cli, domain_arg, "DDS domain id 0..232 (default: the config's domain_id, else 0)");
   cli.add_option("--log-level", level_arg, "trace, debug, info, warn, error, critical, off (default: the config's)")
       ->type_name("LEVEL");
+  fdi::dds::add_security_option(cli, security_path)->description(
+      "switch DDS Security on with the files this YAML file's `security:` names, instead of the\n"
+      "config's `security:` (docs/security.md; scripts/make-pki.sh makes a set per role)");
   if (int rc = fdi::cli::parse(cli, argc, argv); rc >= 0) return rc;
 
   spdlog::set_default_logger(spdlog::stderr_color_mt("fdi-service"));  // logs on stderr, like any daemon
@@ -46,6 +49,7 @@ int main(int argc, char** argv) {
   try {
     if (config_path.empty()) config_path = fdi::paths::service_config();
     cfg = fdi::config::load_service(config_path);
+    if (!security_path.empty()) cfg.security = fdi::config::load_security(security_path);
     domain = domain_arg < 0 ? cfg.domain_id : domain_arg;
     const std::string level = level_arg.empty() ? cfg.log_level : level_arg;
     const auto lv = spdlog::level::from_str(level);

@@ -73,6 +73,9 @@ DataReaderQos calibration_reader_qos() { return health_reader_qos(); }
 DataWriterQos recovered_writer_qos() { return reliable_keep_last(DATAWRITER_QOS_DEFAULT, VOLATILE_DURABILITY_QOS, 64); }
 DataReaderQos recovered_reader_qos() { return reliable_keep_last(DATAREADER_QOS_DEFAULT, VOLATILE_DURABILITY_QOS, 64); }
 
+DataWriterQos command_writer_qos() { return reliable_keep_last(DATAWRITER_QOS_DEFAULT, VOLATILE_DURABILITY_QOS, 4); }
+DataReaderQos command_reader_qos() { return reliable_keep_last(DATAREADER_QOS_DEFAULT, VOLATILE_DURABILITY_QOS, 4); }
+
 void load_profiles() {
   static bool loaded = false;  // the mains load them early (exit 2), create_participant again
   if (loaded) return;
@@ -99,7 +102,22 @@ int fresh_participant_id() {
 }
 }  // namespace
 
-DomainParticipant* create_participant(int domain, const std::string& name) {
+std::vector<std::pair<std::string, std::string>> security_properties(const config::SecurityConfig& s) {
+  if (!s.enabled()) return {};
+  const std::string auth = "dds.sec.auth.builtin.PKI-DH.", access = "dds.sec.access.builtin.Access-Permissions.";
+  return {{"dds.sec.auth.plugin", "builtin.PKI-DH"},
+          {auth + "identity_ca", "file:" + s.identity_ca},
+          {auth + "identity_certificate", "file:" + s.certificate},
+          {auth + "private_key", "file:" + s.private_key},
+          {"dds.sec.access.plugin", "builtin.Access-Permissions"},
+          {access + "permissions_ca", "file:" + s.permissions_ca},
+          {access + "governance", "file:" + s.governance},
+          {access + "permissions", "file:" + s.permissions},
+          {"dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC"}};
+}
+
+DomainParticipant* create_participant(int domain, const std::string& name, const config::SecurityConfig& security,
+                                      DomainParticipantListener* listener) {
   DomainParticipantFactory* factory = DomainParticipantFactory::get_instance();
   // The default participant QoS of the XML profiles (FASTRTPS_DEFAULT_PROFILES_FILE, or
   // DEFAULT_FASTRTPS_PROFILES.xml in the working directory), if any: transports, interfaces,
@@ -114,8 +132,13 @@ DomainParticipant* create_participant(int domain, const std::string& name) {
   // Not with initial peers: Fast DDS probes only the lowest ids' ports of a peer address.
   if (qos.wire_protocol().participant_id < 0 && qos.wire_protocol().builtin.initialPeersList.empty())
     qos.wire_protocol().participant_id = fresh_participant_id();
-  DomainParticipant* p = factory->create_participant(domain, qos);
-  if (!p) throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(domain));
+  for (const auto& [key, value] : security_properties(security)) qos.properties().properties().emplace_back(key, value);
+  // The listener's mask is empty: data and status callbacks stay with each entity's own
+  // listener; Fast DDS calls on_participant_discovery and on_participant_authentication anyway.
+  DomainParticipant* p = factory->create_participant(domain, qos, listener, StatusMask::none());
+  if (!p)
+    throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(domain) +
+                             (security.enabled() ? " with DDS Security (" + security.source + "; Fast DDS's messages above say why)" : ""));
   return p;
 }
 

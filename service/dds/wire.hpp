@@ -10,8 +10,11 @@
 #include <chrono>
 #include <cstdint>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "fdi.h"
+#include "fdi/config/security_config.hpp"
 
 namespace fdi::dds {
 
@@ -20,6 +23,8 @@ inline constexpr const char* kUnitSampleTopic = "fdi/unit_sample";
 inline constexpr const char* kHealthTopic = "fdi/health";
 inline constexpr const char* kRecoveredTopic = "fdi/recovered";
 inline constexpr const char* kCalibrationTopic = "fdi/calibration";
+inline constexpr const char* kCommandTopic = "fdi/command";
+inline constexpr const char* kCommandReplyTopic = "fdi/command_reply";
 
 /// Wall clock [ns since the Unix epoch]: the timestamps on the wire (comparable across processes).
 inline std::int64_t wall_ns() {
@@ -53,6 +58,11 @@ eprosima::fastdds::dds::DataReaderQos calibration_reader_qos();
 eprosima::fastdds::dds::DataWriterQos recovered_writer_qos();
 eprosima::fastdds::dds::DataReaderQos recovered_reader_qos();
 
+/// Commands and their replies: RELIABLE, VOLATILE (a service started later does not act on
+/// old commands), KEEP_LAST 4 per request id.
+eprosima::fastdds::dds::DataWriterQos command_writer_qos();
+eprosima::fastdds::dds::DataReaderQos command_reader_qos();
+
 /// Loads the Fast DDS XML profiles (the file FASTRTPS_DEFAULT_PROFILES_FILE names, then
 /// DEFAULT_FASTRTPS_PROFILES.xml in the working directory); throws std::invalid_argument naming
 /// the file if it cannot be read or parsed. The mains call it before making the participant,
@@ -61,8 +71,14 @@ void load_profiles();
 /// A participant on `domain`, from the XML profiles' default participant QoS if there are any,
 /// named `name`, with a random participant id in 0-99 unless the profile fixes one or lists
 /// initial peers (then Fast DDS's lowest free id, the one its peer probing expects); throws
-/// std::runtime_error naming the domain on failure.
-eprosima::fastdds::dds::DomainParticipant* create_participant(int domain, const std::string& name);
+/// std::runtime_error naming the domain on failure. With `security` enabled, the participant
+/// uses DDS Security's builtin plugins with its files (PKI-DH, Access-Permissions,
+/// AES-GCM-GMAC); `listener` gets the participant's discovery and authentication news only.
+eprosima::fastdds::dds::DomainParticipant* create_participant(
+    int domain, const std::string& name, const config::SecurityConfig& security = {},
+    eprosima::fastdds::dds::DomainParticipantListener* listener = nullptr);
+/// The Fast DDS properties that switch DDS Security on with these files (name, value).
+std::vector<std::pair<std::string, std::string>> security_properties(const config::SecurityConfig& security);
 /// Deletes everything the participant contains, then the participant (safe on nullptr).
 void destroy_participant(eprosima::fastdds::dds::DomainParticipant* p);
 

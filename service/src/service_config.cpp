@@ -6,7 +6,7 @@ namespace fdi::config {
 
 ServiceConfig service_from(const Node& c) {
   c.allow_only({"name", "domain_id", "log_level", "heartbeat_ms", "deadline_ms", "liveliness_lease_ms",
-                "alignment", "groups"});
+                "alignment", "groups", "security"});
   ServiceConfig s;
   if (auto n = c.opt("name")) s.name = n->text();
   if (auto d = c.opt("domain_id")) s.domain_id = static_cast<int>(d->integer(0, 232));
@@ -35,6 +35,7 @@ ServiceConfig service_from(const Node& c) {
     s.groups.push_back(std::move(g));
   }
   if (s.groups.empty()) groups.fail("the service needs at least one group");
+  if (auto sec = c.opt("security")) s.security = security_value(*sec);
   return s;
 }
 

@@ -45,6 +45,8 @@ struct Options {
   long deadline_ms = 100;   // offered deadline (<= the service's requested one)
   long lease_ms = 1000;     // offered liveliness lease (<= the service's)
   bool quiet = false;
+  std::string security_file;           // --security FILE
+  fdi::config::SecurityConfig security; // loaded from it (off when none)
 };
 
 /// A 3-axis log: one row per epoch, the x, y, z columns scaled to the group's unit.
@@ -182,7 +184,7 @@ class SimApp : public DataWriterListener {
  public:
   /// recordings[i]: group i's loaded recording, if it replays one.
   SimApp(fdi::config::ScenarioConfig sc, Options opt, std::vector<std::optional<fdi::Recording>> recordings)
-      : sc_(std::move(sc)), opt_(std::move(opt)), recordings_(std::move(recordings)), domain_(opt_.domain, "fdi-sim") {
+      : sc_(std::move(sc)), opt_(std::move(opt)), recordings_(std::move(recordings)), domain_(opt_.domain, "fdi-sim", opt_.security) {
     fd::SampleQos q;
     q.deadline_ms = opt_.deadline_ms;
     q.liveliness_lease_ms = opt_.lease_ms;
@@ -402,6 +404,7 @@ int main(int argc, char** argv) {
       ->type_name("MS")
       ->transform(fd::whole_number(1, 3600000, "a whole number of ms >= 1"));
   cli.add_flag("--quiet", opt.quiet, "no progress lines");
+  fd::add_security_option(cli, opt.security_file);
   if (int rc = fdi::cli::parse(cli, argc, argv); rc >= 0) return rc;
   spdlog::set_default_logger(spdlog::stderr_color_mt("fdi-sim"));  // logs on stderr, like any daemon
   spdlog::set_pattern("[%Y-%m-%d %H:%M:%S.%e] [fdi-sim] [%^%l%$] %v");
@@ -416,6 +419,7 @@ int main(int argc, char** argv) {
           throw std::invalid_argument("--rate: group " + g.id + " replays a recording on its own grid (" +
                                       fmt::format("{} Hz", g.group.sample_rate_hz) + "); use --fast to play it faster");
     recordings = load_recordings(sc);
+    if (!opt.security_file.empty()) opt.security = fdi::config::load_security(opt.security_file);
     fd::load_profiles();
   } catch (const fdi::config::ConfigError& e) {
     std::cerr << "fdi-sim: " << e.what() << "\n";

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "fdi/config/reader.hpp"
+#include "fdi/config/security_config.hpp"
 #include "fdi/config/wire_group.hpp"
 #include "fdi/model/group_model.hpp"
 #include "fdi/runtime/epoch_aligner.hpp"
@@ -28,6 +29,7 @@ struct ServiceConfig {
   long liveliness_lease_ms = 1000; // writers of samples assert liveliness within this lease
   AlignerConfig alignment;         // buffer_epochs, timeout (stale_ns follows deadline_ms)
   std::vector<ServiceGroup> groups;
+  SecurityConfig security;         // DDS Security (off unless `security:` is given; docs/security.md)
 };
 
 /// The value of a `service:` key.
