@@ -126,3 +126,9 @@ if(NOT FDI_SANITIZE)
   set_tests_properties(install.tree_moved_and_example_plugin install.deb_installs_runs_purges PROPERTIES
     RESOURCE_LOCK fdi_dds TIMEOUT 1200)
 endif()
+
+# Issue 15 (DDS Security, operator commands, persisted isolations, conflicting sources): each
+# part registers its own tests in its own file.
+foreach(part security/startup security/attacks commands/commands conflicts/conflicts)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/${part}.cmake OPTIONAL)
+endforeach()
