@@ -18,6 +18,7 @@
 
 #include "dds_cli.hpp"
 #include "domain.hpp"
+#include "security_check.hpp"
 
 using namespace eprosima::fastdds::dds;
 namespace fd = fdi::dds;
@@ -364,6 +365,9 @@ int main(int argc, char** argv) {
   try {
     MonitorApp app(opt);
     return app.run();
+  } catch (const fd::SecurityError& e) {  // a bad security file: a config error
+    std::cerr << "fdi-monitor: " << e.what() << "\n";
+    return 2;
   } catch (const std::exception& e) {
     std::cerr << "fdi-monitor: " << e.what() << "\n";
     return 1;

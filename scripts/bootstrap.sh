@@ -13,6 +13,7 @@ packages=(
   libsystemd-dev      # sd_notify: Type=notify readiness and the watchdog of fdi-service
   dpkg-dev file       # CPack .deb packaging (dpkg-shlibdeps) and its test
   zlib1g-dev          # gzip-compressed recordings (*.csv.gz) read by fdi_recording
+  libssl-dev openssl  # DDS Security: the start-up check of its files, scripts/make-pki.sh
 )
 missing=()
 for p in "${packages[@]}"; do

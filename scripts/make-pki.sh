@@ -40,6 +40,7 @@ options:
 for tests:
   --expired ROLE      ROLE's certificate (and its permissions) valid from 30 days ago to 1 day ago
   --not-yet-valid ROLE  ROLE's certificate (and its permissions) valid from 1 day ahead only
+                      (each may be given more than once)
 EOF
 }
 
@@ -58,8 +59,8 @@ while [ $# -gt 0 ]; do
     --ca-cn) [ $# -ge 2 ] && [ -n "$2" ] || fail "--ca-cn needs a name"; ca_cn=$2; shift 2 ;;
     --force) force=1; shift ;;
     --in-repo) in_repo=1; shift ;;
-    --expired) [ $# -ge 2 ] && is_role "$2" || fail "--expired needs a role (${roles[*]})"; expired=$2; shift 2 ;;
-    --not-yet-valid) [ $# -ge 2 ] && is_role "$2" || fail "--not-yet-valid needs a role (${roles[*]})"; future=$2; shift 2 ;;
+    --expired) [ $# -ge 2 ] && is_role "$2" || fail "--expired needs a role (${roles[*]})"; expired+=" $2 "; shift 2 ;;
+    --not-yet-valid) [ $# -ge 2 ] && is_role "$2" || fail "--not-yet-valid needs a role (${roles[*]})"; future+=" $2 "; shift 2 ;;
     -*) fail "unknown option $1 (see --help)" ;;
     *) [ -z "$out" ] || fail "one OUTDIR only (see --help)"; out=$1; shift ;;
   esac
@@ -137,9 +138,9 @@ cert_date() { date -u -d "$(openssl x509 -in "$1" -noout "-$2" | cut -d= -f2-)" 
 for role in "${roles[@]}"; do
   openssl genpkey -algorithm EC -pkeyopt ec_paramgen_curve:P-256 -out "$out/$role.key" 2>/dev/null
   openssl req -new -key "$out/$role.key" -subj "/C=BR/O=FDI/CN=fdi-$role" -out "$work/$role.csr"
-  if [ "$role" = "$expired" ]; then
+  if [[ "$expired" == *" $role "* ]]; then
     dates=(-startdate "$(stamp '30 days ago')" -enddate "$(stamp '1 day ago')")
-  elif [ "$role" = "$future" ]; then
+  elif [[ "$future" == *" $role "* ]]; then
     dates=(-startdate "$(stamp '1 day')" -enddate "$(stamp "$((days + 1)) days")")
   else
     dates=(-days "$days")

@@ -17,9 +17,11 @@ fdi_set_warnings(fdi_service_config)
 # entities, the IDL's names): only the IDL types and Fast DDS, so fdi-monitor links no FDI
 # pipeline. fdi_dds: the core <-> IDL conversions, for the service and the simulator.
 # fdi_service_engine: the service's engine, no DDS. fdi_service_dds: its ingest and publisher.
-add_library(fdi_dds_wire dds/wire.cpp dds/domain.cpp)
+# security_check.cpp: the start-up check of the DDS Security files (OpenSSL's libcrypto).
+find_package(OpenSSL REQUIRED)
+add_library(fdi_dds_wire dds/wire.cpp dds/domain.cpp dds/security_check.cpp)
 target_include_directories(fdi_dds_wire PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/dds)
-target_link_libraries(fdi_dds_wire PUBLIC fdi::idl fdi::cli fdi::config)
+target_link_libraries(fdi_dds_wire PUBLIC fdi::idl fdi::cli fdi::config PRIVATE OpenSSL::Crypto)
 fdi_set_warnings(fdi_dds_wire)
 
 add_library(fdi_dds dds/convert.cpp)

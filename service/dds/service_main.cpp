@@ -11,6 +11,7 @@
 #include "dds_cli.hpp"
 #include "fdi/paths.hpp"
 #include "fdi/plugin_host.hpp"
+#include "security_check.hpp"
 #include "service_app.hpp"
 
 namespace {
@@ -50,6 +51,7 @@ int main(int argc, char** argv) {
     if (config_path.empty()) config_path = fdi::paths::service_config();
     cfg = fdi::config::load_service(config_path);
     if (!security_path.empty()) cfg.security = fdi::config::load_security(security_path);
+    fdi::dds::check_security(cfg.security);  // here: its one line comes before any log line
     domain = domain_arg < 0 ? cfg.domain_id : domain_arg;
     const std::string level = level_arg.empty() ? cfg.log_level : level_arg;
     const auto lv = spdlog::level::from_str(level);
@@ -60,6 +62,9 @@ int main(int argc, char** argv) {
     std::cerr << "fdi-service: " << e.what() << "\n";
     return 2;
   } catch (const std::invalid_argument& e) {
+    std::cerr << "fdi-service: " << e.what() << "\n";
+    return 2;
+  } catch (const fdi::dds::SecurityError& e) {
     std::cerr << "fdi-service: " << e.what() << "\n";
     return 2;
   }
@@ -73,6 +78,9 @@ int main(int argc, char** argv) {
     app.run();
     g_app.store(nullptr);
   } catch (const fdi::PluginError& e) {
+    std::cerr << "fdi-service: " << e.what() << "\n";
+    return 2;
+  } catch (const fdi::dds::SecurityError& e) {  // a bad security file: a config error
     std::cerr << "fdi-service: " << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {

@@ -8,6 +8,8 @@
 #include <random>
 #include <stdexcept>
 
+#include "security_check.hpp"
+
 namespace fdi::dds {
 
 using namespace eprosima::fastdds::dds;
@@ -106,18 +108,20 @@ std::vector<std::pair<std::string, std::string>> security_properties(const confi
   if (!s.enabled()) return {};
   const std::string auth = "dds.sec.auth.builtin.PKI-DH.", access = "dds.sec.access.builtin.Access-Permissions.";
   return {{"dds.sec.auth.plugin", "builtin.PKI-DH"},
-          {auth + "identity_ca", "file:" + s.identity_ca},
-          {auth + "identity_certificate", "file:" + s.certificate},
-          {auth + "private_key", "file:" + s.private_key},
+          {auth + "identity_ca", "file://" + s.identity_ca},
+          {auth + "identity_certificate", "file://" + s.certificate},
+          {auth + "private_key", "file://" + s.private_key},
           {"dds.sec.access.plugin", "builtin.Access-Permissions"},
-          {access + "permissions_ca", "file:" + s.permissions_ca},
-          {access + "governance", "file:" + s.governance},
-          {access + "permissions", "file:" + s.permissions},
+          {access + "permissions_ca", "file://" + s.permissions_ca},
+          {access + "governance", "file://" + s.governance},
+          {access + "permissions", "file://" + s.permissions},
           {"dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC"}};
 }
 
 DomainParticipant* create_participant(int domain, const std::string& name, const config::SecurityConfig& security,
                                       DomainParticipantListener* listener) {
+  // A bad security file is one clear line (SecurityError) before Fast DDS logs pages about it.
+  check_security(security);
   DomainParticipantFactory* factory = DomainParticipantFactory::get_instance();
   // The default participant QoS of the XML profiles (FASTRTPS_DEFAULT_PROFILES_FILE, or
   // DEFAULT_FASTRTPS_PROFILES.xml in the working directory), if any: transports, interfaces,

@@ -19,6 +19,7 @@
 #include "dds_cli.hpp"
 #include "fdi/paths.hpp"
 #include "domain.hpp"
+#include "security_check.hpp"
 #include "fdi/recording/recording_io.hpp"
 #include "fdi/simulation/faults.hpp"
 #include "fdi/simulation/montecarlo.hpp"
@@ -436,6 +437,9 @@ int main(int argc, char** argv) {
   try {
     SimApp app(std::move(sc), opt, std::move(recordings));
     return app.run();
+  } catch (const fd::SecurityError& e) {  // a bad security file: a config error
+    std::cerr << "fdi-sim: " << e.what() << "\n";
+    return 2;
   } catch (const std::exception& e) {
     std::cerr << "fdi-sim: " << e.what() << "\n";
     return 1;
