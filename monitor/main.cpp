@@ -80,7 +80,7 @@ std::string health_json(const fdi::msg::Health& h, std::int64_t rx_ns) {
   o["rejected"] = {{"nan", r.nan()}, {"inf", r.inf()}, {"out_of_range", r.out_of_range()}, {"duplicate", r.duplicate()},
                    {"out_of_order", r.out_of_order()}, {"unknown_channel", r.unknown_channel()},
                    {"unknown_group", r.unknown_group()}, {"incomplete_epochs", r.incomplete_epochs()},
-                   {"queue_overrun", r.queue_overrun()}};
+                   {"queue_overrun", r.queue_overrun()}, {"conflicting", r.conflicting()}};
   nlohmann::ordered_json fault;
   fault["channel"] = f.channel_id();
   fault["class"] = fd::to_string(f.fault_class());
@@ -293,8 +293,9 @@ class MonitorApp : public DataReaderListener {
         o << "\n  sensors:";
         for (const auto& c : h.channels()) o << "  " << c.channel_id() + 1 << ":" << fd::to_string(c.state());
         const auto& r = h.rejected();
-        const auto rejected = r.nan() + r.inf() + r.out_of_range() + r.duplicate() + r.out_of_order() + r.unknown_channel();
+        const auto rejected = r.nan() + r.inf() + r.out_of_range() + r.duplicate() + r.out_of_order() + r.unknown_channel() + r.conflicting();
         o << "  | rejected " << rejected << " (unknown group " << r.unknown_group() << ")";
+        if (r.conflicting() > 0) o << "  CONFLICTING SOURCES: " << r.conflicting() << " sample(s)";
       } else {
         o << "  (no health yet)";
       }

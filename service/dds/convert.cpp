@@ -12,7 +12,8 @@ static_assert(fdi::msg::REASON_TIMEOUT == reason::timeout && fdi::msg::REASON_DE
               fdi::msg::REASON_INF == reason::inf && fdi::msg::REASON_OUT_OF_RANGE == reason::out_of_range &&
               fdi::msg::REASON_DUPLICATE == reason::duplicate && fdi::msg::REASON_OUT_OF_ORDER == reason::out_of_order &&
               fdi::msg::REASON_ACCUSED == reason::accused && fdi::msg::REASON_ISOLATED == reason::isolated &&
-              fdi::msg::REASON_HELPER_FAULT == reason::helper_fault && fdi::msg::REASON_WARMING_UP == reason::warming_up);
+              fdi::msg::REASON_HELPER_FAULT == reason::helper_fault && fdi::msg::REASON_WARMING_UP == reason::warming_up &&
+              fdi::msg::REASON_CONFLICTING_SOURCES == reason::conflicting_sources);
 
 fdi::msg::Quantity to_msg(config::Quantity q) {
   return q == config::Quantity::angular_rate ? fdi::msg::ANGULAR_RATE_DEG_S : fdi::msg::SPECIFIC_FORCE_M_S2;
@@ -81,6 +82,7 @@ void fill_health(fdi::msg::Health& m, const std::string& group_id, config::Quant
   r.duplicate(h.rejected.duplicate);
   r.out_of_order(h.rejected.out_of_order);
   r.unknown_channel(h.rejected.unknown_channel);
+  r.conflicting(h.rejected.conflicting);
   r.unknown_group(unknown_group);
   r.incomplete_epochs(h.rejected.incomplete_epochs);
   m.rejected(r);

@@ -39,7 +39,7 @@ void Engine::consume(const Event& e) {
     g.mon->on_channel_lost(e.channel, e.reason, e.arrival_ns);
     return;
   }
-  const auto v = g.mon->on_sample(e.channel, e.epoch, e.value, e.timestamp_ns, e.arrival_ns);
+  const auto v = g.mon->on_sample(e.channel, e.epoch, e.value, e.timestamp_ns, e.arrival_ns, e.source);
   if (v != SampleVerdict::accepted) ++g.rejected_since_log;
 }
 
@@ -54,6 +54,7 @@ void Engine::step(std::int64_t now_ns, const IngestCounters& counters, EngineOut
     const bool changed = g.mon->changed_since_published(now_ns);  // computes the health at now
     const GroupHealth& h = g.mon->last_health();
     if (changed) log_changes(g, h, out.logs);
+    log_conflicts(g, h, now_ns, out.logs);
     if (changed || !g.published || now_ns - g.last_health_ns >= heartbeat_ns) {
       out.health.push_back({gi, h, ++g.health_seq, counters.unknown_group, counters.overrun});
       g.published = true;
@@ -63,9 +64,9 @@ void Engine::step(std::int64_t now_ns, const IngestCounters& counters, EngineOut
       const auto& r = h.rejected;
       add(out.logs, LogLevel::warn,
           fmt::format("group {}: {} sample(s) rejected in the last second (totals: nan {}, inf {}, out_of_range {}, "
-                      "duplicate {}, out_of_order {}, unknown_channel {})",
+                      "duplicate {}, out_of_order {}, unknown_channel {}, conflicting {})",
                       g.cfg.id, g.rejected_since_log, r.nan, r.inf, r.out_of_range, r.duplicate, r.out_of_order,
-                      r.unknown_channel));
+                      r.unknown_channel, r.conflicting));
       g.rejected_since_log = 0;
       g.reject_logged = true;
       g.last_reject_log_ns = now_ns;
@@ -85,6 +86,31 @@ void Engine::step(std::int64_t now_ns, const IngestCounters& counters, EngineOut
     unknown_ever_logged_ = true;
     last_unknown_log_ns_ = now_ns;
   }
+}
+
+/// Conflicting sources (two writers, different values for one epoch): a warn line at most once
+/// per second while they come, an info line once no channel has reason::conflicting_sources
+/// any more (AlignerConfig::conflict_hold_ns after the last one).
+void Engine::log_conflicts(Group& g, const GroupHealth& h, std::int64_t now_ns, std::vector<LogLine>& logs) const {
+  const std::uint64_t n = h.rejected.conflicting;
+  if (n > g.conflicts_logged && (!g.conflict_reported || now_ns - g.last_conflict_log_ns >= kLogPeriodNs)) {
+    const SourceConflict& c = g.mon->last_conflict();
+    add(logs, LogLevel::warn,
+        fmt::format("group {}: channel_id {} receives different values for the same epoch from two writers (epoch {}: "
+                    "{:.9g} vs {:.9g} {}): conflicting sources; {} so far",
+                    g.cfg.id, c.channel, c.epoch, c.first_value, c.other_value, config::unit_of(g.cfg.quantity), n));
+    g.conflicts_logged = n;
+    g.conflict_reported = true;
+    g.last_conflict_log_ns = now_ns;
+    return;
+  }
+  if (!g.conflict_reported) return;
+  for (const auto& ch : h.channels)
+    if (ch.reasons & reason::conflicting_sources) return;
+  add(logs, LogLevel::info,
+      fmt::format("group {}: conflicting sources cleared (none for {:.3g} s; {} conflicting sample(s) since start)", g.cfg.id,
+                  static_cast<double>(cfg_.alignment.conflict_hold_ns) * 1e-9, n));
+  g.conflict_reported = false;
 }
 
 /// Asks the group's strategy for its calibration report; it goes out on a change of state and

@@ -27,6 +27,7 @@ struct Event {
   std::int64_t timestamp_ns = 0;
   std::int64_t arrival_ns = 0;
   std::uint32_t reason = 0;
+  std::uint64_t source = 0;  // stable id of the sample's writer (source_id of its publication handle); 0: unknown
 };
 
 /// What the ingest counted so far (totals since start), reported with each step.
@@ -100,6 +101,9 @@ class Engine {
     std::uint64_t rejected_since_log = 0;
     bool reject_logged = false;
     std::int64_t last_reject_log_ns = 0;
+    std::uint64_t conflicts_logged = 0;  // rejected.conflicting at the last warn line
+    bool conflict_reported = false;      // a warn line went out, its all-clear not yet
+    std::int64_t last_conflict_log_ns = 0;
     CalibrationReport calibration;  // the strategy's latest report (reused: no allocation per epoch)
     bool calibration_published = false;
     CalibrationState calibration_state = CalibrationState::none;  // as last published
@@ -108,6 +112,7 @@ class Engine {
   void log_changes(const Group& g, const GroupHealth& h, std::vector<LogLine>& logs) const;
   void poll_calibration(Group& g, std::size_t gi, std::uint64_t newest_epoch, std::int64_t now_ns, EngineOutput& out) const;
   void log_calibration(const Group& g, std::vector<LogLine>& logs) const;
+  void log_conflicts(Group& g, const GroupHealth& h, std::int64_t now_ns, std::vector<LogLine>& logs) const;
 
   config::ServiceConfig cfg_;
   std::vector<Group> groups_;

@@ -9,6 +9,19 @@ namespace fdi::service {
 
 using namespace eprosima::fastdds::dds;
 
+namespace {
+/// A stable id of a sample's writer (Event::source): FNV-1a of its publication handle (the
+/// writer's GUID), never 0 (0 means unknown).
+std::uint64_t source_id(const InstanceHandle_t& writer) {
+  std::uint64_t h = 14695981039346656037ULL;
+  for (std::size_t i = 0; i < 16; ++i) {  // the GUID: prefix 12 bytes, entity id 4
+    h ^= writer.value[i];
+    h *= 1099511628211ULL;
+  }
+  return h == 0 ? 1 : h;
+}
+}  // namespace
+
 Ingest::Ingest(dds::Domain& domain, std::vector<std::string> group_ids, const dds::SampleQos& q, std::vector<UnitLayout> units)
     : ids_(std::move(group_ids)),
       units_(std::move(units)),
@@ -76,6 +89,7 @@ void Ingest::take_samples(DataReader* reader, std::vector<Event>& got) {
     e.value = s.value();
     e.timestamp_ns = s.timestamp_ns();
     e.arrival_ns = dds::steady_ns();
+    e.source = source_id(info.publication_handle);
     remember(kChannel, info.instance_handle, info.publication_handle, {gi, e.channel, 1}, e.arrival_ns);
     got.push_back(e);
   }
@@ -93,7 +107,10 @@ void Ingest::take_unit_samples(DataReader* reader, std::vector<Event>& got) {
     }
     const std::int64_t now = dds::steady_ns();
     const UnitLayout& layout = units_[static_cast<std::size_t>(gi)];
+    const std::size_t first = got.size();
     append_unit_events(gi, layout, s.unit_id(), s.epoch(), s.value(), s.timestamp_ns(), now, got);
+    const std::uint64_t source = source_id(info.publication_handle);
+    for (std::size_t i = first; i < got.size(); ++i) got[i].source = source;
     if (s.unit_id() < layout.size()) remember(kUnit, info.instance_handle, info.publication_handle, {gi, layout[s.unit_id()], 3}, now);
   }
 }

@@ -15,6 +15,7 @@ const char* to_string(SampleVerdict v) {
     case SampleVerdict::duplicate: return "duplicate";
     case SampleVerdict::out_of_order: return "out_of_order";
     case SampleVerdict::unknown_channel: return "unknown_channel";
+    case SampleVerdict::conflicting: return "conflicting";
   }
   return "unknown";
 }

@@ -1,6 +1,7 @@
 #include "fdi/runtime/group_monitor.hpp"
 
 #include <cmath>
+#include <limits>
 
 namespace fdi {
 
@@ -34,6 +35,8 @@ std::vector<double> ranges_of(const GroupModel& g) {
   return r;
 }
 
+constexpr std::int64_t kNever = std::numeric_limits<std::int64_t>::min();
+
 std::uint32_t reason_of(SampleVerdict v) {
   switch (v) {
     case SampleVerdict::nan: return reason::nan;
@@ -41,6 +44,7 @@ std::uint32_t reason_of(SampleVerdict v) {
     case SampleVerdict::out_of_range: return reason::out_of_range;
     case SampleVerdict::duplicate: return reason::duplicate;
     case SampleVerdict::out_of_order: return reason::out_of_order;
+    case SampleVerdict::conflicting: return reason::conflicting_sources;
     default: return 0;
   }
 }
@@ -57,7 +61,8 @@ GroupMonitor::GroupMonitor(std::string id, const GroupModel& group, std::unique_
         strategy_name_ = strategy ? strategy->name() : std::string();
         return std::move(strategy);
       }()),
-      cfg_(aligner) {
+      cfg_(aligner),
+      sources_(aligner_.channels(), aligner.buffer_epochs) {
   const auto n = static_cast<std::size_t>(aligner_.channels());
   health_.channels.assign(n, ChannelHealth{});
   health_.threshold = group_.tau_deg_s;
@@ -65,6 +70,7 @@ GroupMonitor::GroupMonitor(std::string id, const GroupModel& group, std::unique_
   last_reject_reason_.assign(n, 0);
   last_reject_ns_.assign(n, 0);
   lost_reason_.assign(n, 0);
+  last_conflict_ns_.assign(n, kNever);
   main_raw_.assign(static_cast<std::size_t>(n_main_), 0.0);
   helper_raw_.assign(static_cast<std::size_t>(group_.helper_count), 0.0);
 }
@@ -78,6 +84,7 @@ void GroupMonitor::count(int channel, SampleVerdict v, std::int64_t now_ns) {
     case SampleVerdict::out_of_range: ++r.out_of_range; break;
     case SampleVerdict::duplicate: ++r.duplicate; break;
     case SampleVerdict::out_of_order: ++r.out_of_order; break;
+    case SampleVerdict::conflicting: ++r.conflicting; break;
     case SampleVerdict::unknown_channel: ++r.unknown_channel; return;  // no channel to blame
   }
   const auto c = static_cast<std::size_t>(channel);
@@ -87,8 +94,20 @@ void GroupMonitor::count(int channel, SampleVerdict v, std::int64_t now_ns) {
 }
 
 SampleVerdict GroupMonitor::on_sample(int channel, std::uint64_t epoch, double value, std::int64_t timestamp_ns,
-                                      std::int64_t now_ns) {
-  const SampleVerdict v = aligner_.push(channel, epoch, value, timestamp_ns, now_ns);
+                                      std::int64_t now_ns, std::uint64_t source) {
+  SampleVerdict v = aligner_.push(channel, epoch, value, timestamp_ns, now_ns);
+  if (v == SampleVerdict::accepted) {
+    sources_.record(channel, epoch, value, source);
+  } else if (v == SampleVerdict::duplicate || v == SampleVerdict::out_of_order) {
+    // a second writer of the channel: its samples come second for the same epochs (a forger
+    // ahead of the stream makes the genuine ones late: out_of_order to the aligner)
+    double first = 0.0;
+    if (sources_.conflicts(channel, epoch, value, source, first)) {
+      v = SampleVerdict::conflicting;
+      last_conflict_ns_[static_cast<std::size_t>(channel)] = now_ns;
+      last_conflict_ = {channel, epoch, first, value};
+    }
+  }
   count(channel, v, now_ns);
   if (v == SampleVerdict::accepted) lost_reason_[static_cast<std::size_t>(channel)] = 0;
   return v;
@@ -178,6 +197,8 @@ const GroupHealth& GroupMonitor::health(std::int64_t now_ns) {
     const bool stale = aligner_.stale(c, now_ns);
     const bool recent_reject = last_reject_ns_[u] != 0 && now_ns - last_reject_ns_[u] <= cfg_.stale_ns;
     if (recent_reject) ch.reasons |= last_reject_reason_[u];
+    const bool conflicting = last_conflict_ns_[u] != kNever && now_ns - last_conflict_ns_[u] <= cfg_.conflict_hold_ns;
+    if (conflicting) ch.reasons |= reason::conflicting_sources;
     if (stale) ch.reasons |= lost_reason_[u] ? lost_reason_[u] : reason::timeout;
     // missing from the last epoch processed, which the alignment timeout closed without it
     // (a source that died mid-epoch, a lost sample): said before the channel is stale. A
@@ -195,7 +216,7 @@ const GroupHealth& GroupMonitor::health(std::int64_t now_ns) {
     if (warming) ch.reasons |= reason::warming_up;
     if (isolated) ch.state = ChannelState::isolated;
     else if (stale) ch.state = ChannelState::stale;
-    else if (accused || recent_reject || (is_helper && h.helper_fault)) ch.state = ChannelState::suspect;
+    else if (accused || recent_reject || conflicting || (is_helper && h.helper_fault)) ch.state = ChannelState::suspect;
     else ch.state = ChannelState::ok;
     if (!is_helper && !isolated && !stale) ++live_mains;
     if (stale && !isolated) any_stale = true;

@@ -16,6 +16,8 @@ enum class SampleVerdict : std::uint8_t {
   duplicate,        // (channel, epoch) already received
   out_of_order,     // epoch already processed, or implausibly far ahead
   unknown_channel,  // channel id not in the group
+  conflicting,      // (channel, epoch) already received from another source with another value
+                    // (GroupMonitor's verdict: the aligner does not know sources)
 };
 const char* to_string(SampleVerdict v);
 
@@ -24,6 +26,7 @@ struct AlignerConfig {
   std::int64_t timeout_ns = 50'000'000;    // an incomplete epoch is processed after waiting this long
   std::int64_t stale_ns = 200'000'000;     // a channel with no valid sample for this long is stale
   std::int64_t max_ahead_epochs = 100000;  // epochs further ahead of the stream are rejected
+  std::int64_t conflict_hold_ns = 1'000'000'000;  // reason::conflicting_sources stays this long after the last conflict
 };
 
 struct AlignedEpoch {

@@ -9,6 +9,7 @@
 
 #include "fdi/runtime/epoch_aligner.hpp"
 #include "fdi/runtime/pipeline.hpp"
+#include "fdi/runtime/source_ledger.hpp"
 
 namespace fdi {
 
@@ -31,6 +32,9 @@ constexpr std::uint32_t accused = 256;
 constexpr std::uint32_t isolated = 512;
 constexpr std::uint32_t helper_fault = 1024;
 constexpr std::uint32_t warming_up = 2048;
+/// Two sources delivered different values for one of the channel's recent epochs (set for
+/// AlignerConfig::conflict_hold_ns after the last such sample; the channel is SUSPECT).
+constexpr std::uint32_t conflicting_sources = 4096;
 /// The reasons that say why a channel was lost, reported by the transport (not by our own timers).
 constexpr std::uint32_t lost_bits = lost_timeout | writer_gone;
 }  // namespace reason
@@ -44,8 +48,9 @@ struct ChannelHealth {
 
 struct RejectCounters {
   std::uint64_t nan = 0, inf = 0, out_of_range = 0, duplicate = 0, out_of_order = 0, unknown_channel = 0;
+  std::uint64_t conflicting = 0;  // an epoch already received, from another source, another value
   std::uint64_t incomplete_epochs = 0;
-  std::uint64_t total() const { return nan + inf + out_of_range + duplicate + out_of_order + unknown_channel; }
+  std::uint64_t total() const { return nan + inf + out_of_range + duplicate + out_of_order + unknown_channel + conflicting; }
 };
 
 struct GroupHealth {
@@ -83,6 +88,15 @@ struct RecoveredEstimate {
   GroupState state = GroupState::nominal;
 };
 
+/// The latest conflicting sample of a group: which channel and epoch, the value kept (the
+/// first received) and the other one.
+struct SourceConflict {
+  int channel = -1;  // -1: none yet
+  std::uint64_t epoch = 0;
+  double first_value = 0.0;
+  double other_value = 0.0;
+};
+
 /// What a published health said, to tell changes apart (and log them).
 struct PublishedState {
   bool valid = false;  // false before the first publication
@@ -105,9 +119,12 @@ class GroupMonitor {
 
   const std::string& id() const { return id_; }
   int channels() const { return aligner_.channels(); }
-  /// One sample off the wire; the verdict is counted (never thrown).
+  /// One sample off the wire; the verdict is counted (never thrown). source: a stable id of
+  /// the writer (0: unknown). A sample for an epoch the channel already received (duplicate or
+  /// out_of_order to the aligner) from another known source with another value is
+  /// SampleVerdict::conflicting instead; the first value stays in the estimate.
   SampleVerdict on_sample(int channel, std::uint64_t epoch, double value, std::int64_t timestamp_ns,
-                          std::int64_t now_ns);
+                          std::int64_t now_ns, std::uint64_t source = 0);
   /// The transport lost the channel (reason::lost_timeout or reason::writer_gone): it is STALE
   /// at once, with that reason, until its next accepted sample. Taken as true: the transport
   /// filters its own false reports.
@@ -127,6 +144,9 @@ class GroupMonitor {
   const FdiPipeline& pipeline() const { return pipeline_; }
   /// The strategy's calibration estimates now (false: it makes none).
   bool calibration(CalibrationReport& out) { return pipeline_.calibration(out); }
+  /// The latest conflicting sample (channel -1: none since start); the count is in health's
+  /// rejected.conflicting.
+  const SourceConflict& last_conflict() const { return last_conflict_; }
 
  private:
   void count(int channel, SampleVerdict v, std::int64_t now_ns);
@@ -141,6 +161,9 @@ class GroupMonitor {
   std::vector<std::uint32_t> last_reject_reason_;
   std::vector<std::int64_t> last_reject_ns_;
   std::vector<std::uint32_t> lost_reason_;
+  SourceLedger sources_;                        // who sent what, for the recent epochs
+  std::vector<std::int64_t> last_conflict_ns_;  // per channel; kNever: none
+  SourceConflict last_conflict_;
   bool detection_open_ = false;
   std::uint64_t detection_epoch_ = 0;
   AlignedEpoch scratch_;
