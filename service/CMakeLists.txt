@@ -29,14 +29,14 @@ target_link_libraries(fdi_dds PUBLIC fdi_dds_wire fdi::config fdi::runtime fdi::
 fdi_set_warnings(fdi_dds)
 
 find_package(spdlog REQUIRED)
-add_library(fdi_service_engine dds/engine.cpp)
+add_library(fdi_service_engine dds/engine.cpp dds/state_store.cpp)  # state_store: persisted isolations (files, no DDS)
 target_include_directories(fdi_service_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/dds)
 target_link_libraries(fdi_service_engine PUBLIC fdi::runtime fdi::service_config fdi::plugin_host PRIVATE spdlog::spdlog)
 fdi_set_warnings(fdi_service_engine)
 
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBSYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
-add_library(fdi_service_dds dds/ingest.cpp dds/publisher.cpp dds/systemd_notify.cpp dds/service_app.cpp)
+add_library(fdi_service_dds dds/ingest.cpp dds/publisher.cpp dds/systemd_notify.cpp dds/service_app.cpp dds/commands.cpp)
 target_link_libraries(fdi_service_dds PUBLIC fdi_dds fdi_service_engine spdlog::spdlog Threads::Threads
   PRIVATE PkgConfig::LIBSYSTEMD)
 fdi_set_warnings(fdi_service_dds)

@@ -61,18 +61,40 @@ struct CalibrationOut {
   CalibrationReport report;
 };
 
+/// A group's isolated main channels changed: what the shell persists (before it publishes).
+struct IsolationsOut {
+  std::size_t group = 0;
+  std::vector<int> isolated;  // main channel ids, in order
+};
+
 /// One step's outputs; the caller clears it (capacity is kept: no allocation per step).
 struct EngineOutput {
   std::vector<RecoveredOut> recovered;
   std::vector<HealthOut> health;
   std::vector<CalibrationOut> calibration;
+  std::vector<IsolationsOut> isolations;
   std::vector<LogLine> logs;
   void clear() {
     recovered.clear();
     health.clear();
     calibration.clear();
+    isolations.clear();
     logs.clear();
   }
+};
+
+/// An operator command as the engine runs it (the shell decodes fdi/command, checks who may
+/// send one, and loads SWITCH_STRATEGY's file).
+struct CommandRequest {
+  enum class Kind { clear_isolation, recalibrate, switch_strategy } kind = Kind::clear_isolation;
+  std::string group;
+  int channel = -1;         // clear_isolation: the main channel to release, -1 = every one
+  GroupModel switch_to;     // switch_strategy: the group config it names, loaded
+  std::string switch_file;  // and its path (for the reply)
+};
+struct CommandOutcome {
+  bool accepted = false;
+  std::string reason;  // why refused, or what was done
 };
 
 class Engine {
@@ -91,10 +113,21 @@ class Engine {
   /// Processes every ready epoch of every group at now_ns and appends the outputs.
   void step(std::int64_t now_ns, const IngestCounters& counters, EngineOutput& out);
 
+  /// Isolations persisted by an earlier run (main channel ids): the group starts with them
+  /// (GroupMonitor::restore_isolations); returns those taken.
+  std::vector<int> restore_isolations(std::size_t group, const std::vector<int>& channels);
+  /// Runs one operator command (docs/service.md, "Operator commands"); a change of the
+  /// isolated set shows in `out.isolations` (and in health at the next step).
+  CommandOutcome execute(const CommandRequest& cmd, EngineOutput& out);
+
  private:
   struct Group {
     config::ServiceGroup cfg;
+    StrategyFactory factory;  // the running strategy's (empty: none); CLEAR and RECALIBRATE re-create it
     std::unique_ptr<GroupMonitor> mon;
+    std::vector<int> isolations;   // main channels isolated, as last put in EngineOutput::isolations
+    std::size_t isolated_seen = 0; // pipeline's isolated list size then (cheap change test per step)
+    std::size_t restored = 0;      // isolations restored at start (not logged as new ones)
     bool published = false;
     std::int64_t last_health_ns = 0;
     std::uint64_t health_seq = 0;
@@ -112,6 +145,10 @@ class Engine {
   void log_changes(const Group& g, const GroupHealth& h, std::vector<LogLine>& logs) const;
   void poll_calibration(Group& g, std::size_t gi, std::uint64_t newest_epoch, std::int64_t now_ns, EngineOutput& out) const;
   void log_calibration(const Group& g, std::vector<LogLine>& logs) const;
+  void note_isolations(Group& g, std::size_t gi, EngineOutput& out);
+  CommandOutcome clear(Group& g, std::size_t gi, int channel, EngineOutput& out);
+  CommandOutcome recalibrate(Group& g);
+  CommandOutcome switch_strategy(Group& g, const CommandRequest& cmd);
   void log_conflicts(Group& g, const GroupHealth& h, std::int64_t now_ns, std::vector<LogLine>& logs) const;
 
   config::ServiceConfig cfg_;

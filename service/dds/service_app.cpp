@@ -2,8 +2,11 @@
 
 #include <spdlog/spdlog.h>
 
+#include <fmt/ranges.h>
+
 #include <algorithm>
 #include <cstdlib>
+#include <optional>
 #include <thread>
 
 namespace fdi::service {
@@ -34,6 +37,23 @@ std::vector<UnitLayout> units_of(const config::ServiceConfig& cfg) {
   return layouts;
 }
 
+/// The state directory: the config's state_dir (or --state-dir, which main puts there), else
+/// systemd's $STATE_DIRECTORY (StateDirectory=; the first of a colon-separated list), else "".
+std::string state_dir_of(const config::ServiceConfig& cfg) {
+  if (!cfg.state_dir.empty()) return cfg.state_dir;
+  if (const char* d = std::getenv("STATE_DIRECTORY"); d && *d) {
+    const std::string all = d;
+    return all.substr(0, all.find(':'));
+  }
+  return {};
+}
+
+std::string channels_text(const std::vector<int>& channels) {
+  std::vector<std::string> parts;
+  for (int c : channels) parts.push_back(fmt::format("sensor {} (channel_id {})", c + 1, c));
+  return parts.empty() ? std::string("none") : fmt::format("{}", fmt::join(parts, ", "));
+}
+
 spdlog::level::level_enum level_of(LogLevel l) {
   switch (l) {
     case LogLevel::debug: return spdlog::level::debug;
@@ -47,8 +67,11 @@ spdlog::level::level_enum level_of(LogLevel l) {
 
 ServiceApp::ServiceApp(const config::ServiceConfig& cfg, int domain)
     : engine_(cfg),
+      store_(state_dir_of(engine_.config()), engine_.config().name),
+      restored_(restore()),
       domain_(domain, engine_.config().name, engine_.config().security),
       publisher_(domain_, engine_.config()),
+      commands_(domain_, engine_.config().name),
       ingest_(domain_, ids_of(engine_.config()), sample_qos(engine_.config()), units_of(engine_.config())) {
   // Test hook (tests/integration/systemd_notify.sh): the worker loop stalls after this many
   // ms, as a hung worker would, so that the watchdog's silence can be checked. Not for use.
@@ -68,6 +91,89 @@ ServiceApp::ServiceApp(const config::ServiceConfig& cfg, int domain)
 
 ServiceApp::~ServiceApp() = default;
 
+bool ServiceApp::restore() {
+  const auto& cfg = engine_.config();
+  persisted_.resize(cfg.groups.size());
+  for (std::size_t gi = 0; gi < cfg.groups.size(); ++gi) {
+    persisted_[gi].group = cfg.groups[gi].id;
+    persisted_[gi].hardware = signature_of(cfg.groups[gi].group);
+  }
+  if (!store_.enabled()) {
+    spdlog::warn("isolations are not persisted (no state_dir in the config, no --state-dir, no $STATE_DIRECTORY): a restart forgets them");
+    return false;
+  }
+  spdlog::info("isolations persisted in {}", store_.dir());
+  for (std::size_t gi = 0; gi < cfg.groups.size(); ++gi) {
+    const auto& g = cfg.groups[gi];
+    const std::string file = store_.path_of(g.id);
+    const std::optional<PersistedState> st = store_.load(g.id);  // throws StateError
+    if (!st) continue;
+    PersistedState& mine = persisted_[gi];
+    if (st->hardware.hash() != mine.hardware.hash()) {
+      spdlog::warn("group {}: the isolations persisted in {} ({}) are released: the group's hardware changed since ({})", g.id, file,
+                   channels_text(st->isolated), describe_difference(st->hardware, mine.hardware));
+      mine.written_ns = dds::wall_ns();
+      store_.save(mine);  // the file now says so (throws StateError)
+      continue;
+    }
+    const std::vector<int> done = engine_.restore_isolations(gi, st->isolated);
+    for (std::size_t i = 0; i < st->isolated.size(); ++i) {
+      const int c = st->isolated[i];
+      if (std::find(done.begin(), done.end(), c) == done.end()) {
+        spdlog::warn("group {}: {} names channel_id {}, not a main channel of the group: ignored", g.id, file, c);
+        continue;
+      }
+      mine.isolated.push_back(c);
+      mine.isolated_ns.push_back(st->isolated_ns[i]);
+      spdlog::info("group {}: restored isolation of sensor {} (channel_id {}) from {}, isolated at {}", g.id, c + 1, c, file,
+                   utc_text(st->isolated_ns[i]));
+    }
+    mine.written_ns = st->written_ns;
+  }
+  return true;
+}
+
+void ServiceApp::persist(const EngineOutput& out) {
+  for (const IsolationsOut& iso : out.isolations) {
+    PersistedState& st = persisted_[iso.group];
+    const std::int64_t now = dds::wall_ns();
+    std::vector<std::int64_t> times;
+    for (int c : iso.isolated) {  // a channel kept keeps its time; a new one is isolated now
+      std::int64_t t = now;
+      for (std::size_t i = 0; i < st.isolated.size(); ++i)
+        if (st.isolated[i] == c) t = st.isolated_ns[i];
+      times.push_back(t);
+    }
+    st.isolated = iso.isolated;
+    st.isolated_ns = std::move(times);
+    st.written_ns = now;
+    if (!store_.enabled()) continue;
+    try {
+      store_.save(st);
+      spdlog::debug("group {}: isolations ({}) written to {}", st.group, channels_text(st.isolated),
+                    store_.path_of(st.group));
+    } catch (const StateError& e) {
+      spdlog::error("group {}: the isolations could not be persisted, a restart would forget them: {}", st.group, e.what());
+    }
+  }
+}
+
+void ServiceApp::run_commands(EngineOutput& out) {
+  commands_.drain(command_batch_);
+  for (const ReceivedCommand& rc : command_batch_) {
+    const auto& c = rc.command;
+    CommandRequest req;
+    CommandOutcome o = decode_command(c, domain_.secured(), engine_.config(), req);
+    if (o.accepted) o = engine_.execute(req, out);
+    std::string what = fmt::format("{} group {}", to_string(c.kind()), c.group_id().c_str());
+    if (c.kind() == fdi::msg::CLEAR_ISOLATION) what += fmt::format(" channel_id {}", c.channel_id());
+    if (c.kind() == fdi::msg::SWITCH_STRATEGY) what += fmt::format(" '{}'", c.argument().c_str());
+    spdlog::log(o.accepted ? spdlog::level::info : spdlog::level::warn, "command {} from {}: {}: {}: {}", c.request_id().c_str(),
+                sender_text(rc.sender), what, o.accepted ? "ACCEPTED" : "REFUSED", o.reason);
+    commands_.reply(rc, o);
+  }
+}
+
 void ServiceApp::run() {
   std::vector<Event> batch;
   EngineOutput out;
@@ -77,7 +183,9 @@ void ServiceApp::run() {
     for (const Event& e : batch) engine_.consume(e);
     const std::int64_t now = dds::steady_ns();
     out.clear();
+    run_commands(out);
     engine_.step(now, ingest_.counters(), out);
+    persist(out);  // on disk before health says so: a SIGKILL after it cannot lose the isolation
     publisher_.publish(out);
     for (const LogLine& l : out.logs) spdlog::log(level_of(l.level), "{}", l.text);
     notifier_.feed_watchdog(now);

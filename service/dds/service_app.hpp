@@ -3,19 +3,24 @@
 // writers), one worker thread (run()) between them, and systemd's notify protocol.
 #include <atomic>
 #include <cstdint>
+#include <string>
+#include <vector>
 
+#include "commands.hpp"
 #include "domain.hpp"
 #include "engine.hpp"
 #include "fdi/service_config.hpp"
 #include "ingest.hpp"
 #include "publisher.hpp"
+#include "state_store.hpp"
 #include "systemd_notify.hpp"
 
 namespace fdi::service {
 
 class ServiceApp {
  public:
-  /// Loads the plugins (throws PluginError), then makes the DDS entities (throws
+  /// Loads the plugins (throws PluginError), restores the persisted isolations (throws
+  /// StateError: a state file that cannot be trusted), then makes the DDS entities (throws
   /// std::runtime_error); READY=1 is sent once all of them exist.
   ServiceApp(const config::ServiceConfig& cfg, int domain);
   ~ServiceApp();
@@ -28,9 +33,21 @@ class ServiceApp {
   void stop() { stop_.store(true); }
 
  private:
+  /// The persisted isolations of every group into the engine (before any DDS entity exists).
+  bool restore();
+  /// Writes the groups whose isolated set changed in this step (before their health goes out).
+  void persist(const EngineOutput& out);
+  /// Runs the commands received since the last pass, logs and answers each.
+  void run_commands(EngineOutput& out);
+
   Engine engine_;  // first: it owns the config (engine_.config()) the others are made from
+  StateStore store_;
+  std::vector<PersistedState> persisted_;  // per group, as last written (times of each isolation)
+  bool restored_ = false;
   dds::Domain domain_;
   HealthPublisher publisher_;
+  CommandChannel commands_;
+  std::vector<ReceivedCommand> command_batch_;
   Ingest ingest_;  // last: its listener hands events over as soon as the reader exists
   SystemdNotifier notifier_;
   std::atomic<bool> stop_{false};

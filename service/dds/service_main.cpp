@@ -32,7 +32,7 @@ int main(int argc, char** argv) {
       "SIGINT/SIGTERM; under systemd (Type=notify) it reports READY=1, STOPPING=1 and feeds the watchdog.",
       "fdi-service");
   fdi::cli::conventions(cli);
-  std::string config_path, level_arg, security_path;
+  std::string config_path, level_arg, security_path, state_dir;
   int domain_arg = -1;
   cli.add_option("--config", config_path, "service config (default: /etc/fdi/service.yaml when installed as a package,\nelse share/fdi/configs/service.yaml beside bin/)")->type_name("FILE");
   fdi::dds::add_domain_option(cli, domain_arg, "DDS domain id 0..232 (default: the config's domain_id, else 0)");
@@ -41,6 +41,10 @@ int main(int argc, char** argv) {
   fdi::dds::add_security_option(cli, security_path)->description(
       "switch DDS Security on with the files this YAML file's `security:` names, instead of the\n"
       "config's `security:` (docs/security.md; scripts/make-pki.sh makes a set per role)");
+  cli.add_option("--state-dir", state_dir, "where each group's isolations are persisted (default: the config's state_dir,\n"
+                 "else $STATE_DIRECTORY as systemd's StateDirectory= sets it, else not persisted)")
+      ->type_name("DIR")
+      ->check(CLI::ExistingDirectory);
   if (int rc = fdi::cli::parse(cli, argc, argv); rc >= 0) return rc;
 
   spdlog::set_default_logger(spdlog::stderr_color_mt("fdi-service"));  // logs on stderr, like any daemon
@@ -52,6 +56,7 @@ int main(int argc, char** argv) {
     cfg = fdi::config::load_service(config_path);
     if (!security_path.empty()) cfg.security = fdi::config::load_security(security_path);
     fdi::dds::check_security(cfg.security);  // here: its one line comes before any log line
+    if (!state_dir.empty()) cfg.state_dir = state_dir;
     domain = domain_arg < 0 ? cfg.domain_id : domain_arg;
     const std::string level = level_arg.empty() ? cfg.log_level : level_arg;
     const auto lv = spdlog::level::from_str(level);
@@ -78,6 +83,9 @@ int main(int argc, char** argv) {
     app.run();
     g_app.store(nullptr);
   } catch (const fdi::PluginError& e) {
+    std::cerr << "fdi-service: " << e.what() << "\n";
+    return 2;
+  } catch (const fdi::service::StateError& e) {  // a state file that cannot be trusted (docs/service.md)
     std::cerr << "fdi-service: " << e.what() << "\n";
     return 2;
   } catch (const fdi::dds::SecurityError& e) {  // a bad security file: a config error

@@ -6,8 +6,9 @@ namespace fdi::config {
 
 ServiceConfig service_from(const Node& c) {
   c.allow_only({"name", "domain_id", "log_level", "heartbeat_ms", "deadline_ms", "liveliness_lease_ms",
-                "alignment", "groups", "security"});
+                "alignment", "groups", "security", "state_dir", "allow_unsecured_commands"});
   ServiceConfig s;
+  s.config_dir = c.source().dir;
   if (auto n = c.opt("name")) s.name = n->text();
   if (auto d = c.opt("domain_id")) s.domain_id = static_cast<int>(d->integer(0, 232));
   if (auto l = c.opt("log_level")) {
@@ -36,6 +37,11 @@ ServiceConfig service_from(const Node& c) {
   }
   if (s.groups.empty()) groups.fail("the service needs at least one group");
   if (auto sec = c.opt("security")) s.security = security_value(*sec);
+  if (auto d = c.opt("state_dir")) {
+    if (d->text().empty()) d->fail("an empty state directory");
+    s.state_dir = d->resolve(d->text());
+  }
+  if (auto a = c.opt("allow_unsecured_commands")) s.allow_unsecured_commands = a->boolean();
   return s;
 }
 

@@ -75,6 +75,37 @@ GroupMonitor::GroupMonitor(std::string id, const GroupModel& group, std::unique_
   helper_raw_.assign(static_cast<std::size_t>(group_.helper_count), 0.0);
 }
 
+std::vector<int> GroupMonitor::restore_isolations(const std::vector<int>& channels) {
+  std::vector<int> done;
+  for (int c : channels)
+    if (pipeline_.restore_isolation(c)) done.push_back(c);
+  return done;
+}
+
+int GroupMonitor::clear_isolation(int c) {
+  const int n = pipeline_.clear_isolation(c);
+  if (n > 0) {
+    detection_open_ = false;
+    health_.fault = FaultEstimate{};
+    health_.isolation_delay_s = -1.0;
+  }
+  return n;
+}
+
+void GroupMonitor::replace_strategy(std::unique_ptr<IsolationStrategy> strategy) {
+  strategy_name_ = strategy ? strategy->name() : std::string();
+  health_.strategy = strategy_name_;
+  pipeline_.replace_strategy(std::move(strategy));
+  detection_open_ = false;
+}
+
+std::vector<int> GroupMonitor::isolated_mains() const {
+  std::vector<int> out;
+  for (int c : pipeline_.output().isolated)
+    if (c < n_main_) out.push_back(c);
+  return out;
+}
+
 void GroupMonitor::count(int channel, SampleVerdict v, std::int64_t now_ns) {
   RejectCounters& r = health_.rejected;
   switch (v) {

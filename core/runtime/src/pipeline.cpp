@@ -33,6 +33,7 @@ void FdiPipeline::reset() {
   std::fill(warm_.begin(), warm_.end(), 0);
   std::fill(restart_.begin(), restart_.end(), 0);
   helper_isolated_ = false;
+  disabled_by_helper_ = false;
   out_ = PipelineOutput{};
   if (strategy_) strategy_->reset();
   rebuild();
@@ -45,6 +46,59 @@ void FdiPipeline::restart_filters() {
   // A restarted source may be a power-cycled assembly with new turn-on biases: the strategy
   // starts over (parity_glr calibrates its offset again). Isolations stay latched.
   if (strategy_) strategy_->reset();
+}
+
+bool FdiPipeline::restore_isolation(int c) {
+  if (c < 0 || c >= n_ || !active_[static_cast<std::size_t>(c)]) return false;
+  active_[static_cast<std::size_t>(c)] = 0;
+  usable_[static_cast<std::size_t>(c)] = 0;
+  out_.isolated.push_back(c);
+  rebuild();
+  return true;
+}
+
+int FdiPipeline::clear_isolation(int c) {
+  int released = 0;
+  std::vector<int> kept;
+  for (int i : out_.isolated) {
+    if (c >= 0 && i != c) {
+      kept.push_back(i);
+      continue;
+    }
+    ++released;
+    if (i < n_) {
+      const auto u = static_cast<std::size_t>(i);
+      active_[u] = 1;
+      restart_[u] = 1;  // a replaced sensor: its filter starts over
+      warm_[u] = 0;
+    } else {  // the helper (channel n_): in use again, its filters restart
+      helper_isolated_ = false;
+      for (std::size_t h = static_cast<std::size_t>(n_); h < warm_.size(); ++h) {
+        restart_[h] = 1;
+        warm_[h] = 0;
+      }
+      if (disabled_by_helper_) {  // disabled only because the helper was gone
+        disabled_by_helper_ = false;
+        out_.strategy_disabled = false;
+        out_.strategy_error.clear();
+      }
+    }
+  }
+  out_.isolated = std::move(kept);
+  if (released == 0) return 0;
+  out_.detected = false;
+  out_.isolation = IsolationOutput{};
+  if (strategy_) strategy_->reset();
+  return released;
+}
+
+void FdiPipeline::replace_strategy(std::unique_ptr<IsolationStrategy> strategy) {
+  strategy_ = std::move(strategy);
+  out_.strategy_disabled = false;
+  disabled_by_helper_ = false;
+  out_.strategy_error.clear();
+  out_.detected = false;
+  out_.isolation = IsolationOutput{};
 }
 
 void FdiPipeline::rebuild() {
@@ -179,6 +233,7 @@ const PipelineOutput& FdiPipeline::step(long k, const double* main_raw, const do
         out_.isolated_now = c;
         out_.isolated.push_back(c);
         out_.strategy_disabled = true;
+        disabled_by_helper_ = true;
         out_.strategy_error = strategy_->name() + ": helper isolated as faulty; no isolation possible";
       } else if (c >= 0 && c < n_ && usable_[static_cast<std::size_t>(c)]) {
         // recovery: drop the channel (sec. 3.5), or every channel of a unit committed at once

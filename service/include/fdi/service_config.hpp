@@ -30,6 +30,12 @@ struct ServiceConfig {
   AlignerConfig alignment;         // buffer_epochs, timeout (stale_ns follows deadline_ms)
   std::vector<ServiceGroup> groups;
   SecurityConfig security;         // DDS Security (off unless `security:` is given; docs/security.md)
+  /// Where each group's isolations are persisted (resolved against the config's directory);
+  /// "" = not set (fdi-service's --state-dir, then $STATE_DIRECTORY; else persistence is off).
+  std::string state_dir;
+  /// Operator commands (fdi/command) on a domain without DDS Security: refused unless true.
+  bool allow_unsecured_commands = false;
+  std::string config_dir;          // the config file's directory (SWITCH_STRATEGY's relative files)
 };
 
 /// The value of a `service:` key.

@@ -148,6 +148,18 @@ class GroupMonitor {
   /// rejected.conflicting.
   const SourceConflict& last_conflict() const { return last_conflict_; }
 
+  // Operator actions and restored state (FdiPipeline's, with health kept in step).
+  /// Main channels isolated before this monitor started (a persisted verdict): out of the
+  /// estimate and detection from the first epoch, reported ISOLATED. Returns those accepted
+  /// (a channel out of range or given twice is skipped).
+  std::vector<int> restore_isolations(const std::vector<int>& channels);
+  /// Releases channel c (-1: all); see FdiPipeline::clear_isolation. Returns how many.
+  int clear_isolation(int c);
+  /// Another strategy for the group (isolations stay); health's `strategy` names it.
+  void replace_strategy(std::unique_ptr<IsolationStrategy> strategy);
+  /// The main channels isolated now, in order (the helper's verdict left out).
+  std::vector<int> isolated_mains() const;
+
  private:
   void count(int channel, SampleVerdict v, std::int64_t now_ns);
   std::string id_;

@@ -61,6 +61,18 @@ class FdiPipeline {
   long last_k() const { return last_k_; }  // the epoch of the last step, -1 before the first
   void reset();
 
+  // Operator actions and restored state (the service's commands and persisted isolations).
+  /// Isolates main channel c as if the strategy had (it leaves the estimate and detection at
+  /// once and is reported isolated); false when c is not a main or is isolated already.
+  bool restore_isolation(int c);
+  /// Releases main channel c (-1: every isolated channel, the helper too): its filter restarts
+  /// and it joins the estimate once warm; the detection latch and the strategy's state go.
+  /// Returns how many channels were released.
+  int clear_isolation(int c);
+  /// Hands the group to another strategy (null: detection only); isolations stay, the old
+  /// strategy's disabled state and detection latch go.
+  void replace_strategy(std::unique_ptr<IsolationStrategy> strategy);
+
  private:
   void rebuild();  // detector and estimator for the usable set (sec. 3.5)
   GroupModel group_;
@@ -79,6 +91,7 @@ class FdiPipeline {
   std::vector<std::uint8_t> warm_;     // per channel (mains, then helpers): filter output valid
   std::vector<std::uint8_t> restart_;  // per channel: filter must restart at the next sample
   bool helper_isolated_ = false;       // by a strategy that owns detection: it goes on without it
+  bool disabled_by_helper_ = false;    // the strategy is disabled because the helper was isolated
   std::unique_ptr<GroupDetector> detector_;
   Eigen::Matrix<double, 3, Eigen::Dynamic> estimator_;
   PipelineOutput out_;

@@ -1,0 +1,81 @@
+#pragma once
+// Persisted isolations (issue 15): each group's isolated main channels in a small file of the
+// service's state directory, `<service name>.<group id>.state`, rewritten atomically on every
+// change of the set (temp file in the same directory, fsync, rename, fsync of the directory),
+// so that a SIGKILL at any moment leaves either the old file or the new one, never a torn one.
+// The file carries a format version, the group id, the group's hardware signature (channels,
+// H, helpers: what a replaced strategy does not change) and a checksum of all of it.
+// docs/service.md, "Persisted isolations".
+#include <cstdint>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "fdi/model/group_model.hpp"
+
+namespace fdi::service {
+
+/// A state file that exists but cannot be read or trusted (torn, edited, another format): the
+/// service refuses to start (exit 2) rather than put a sensor it had isolated back into the
+/// estimate unnoticed. The message names the file and what to do.
+class StateError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// What a group's hardware is, as far as its isolations are concerned: main channels, the
+/// geometry H (one row per main), helper count and axis. Two group configs with the same
+/// signature may differ in strategy, its settings, filters or thresholds.
+struct HardwareSignature {
+  int mains = 0;
+  int helpers = 0;
+  std::vector<double> h;                 // row-major, mains x 3
+  std::vector<double> helper_axis;       // 3 values, or none without helpers
+  std::uint64_t hash() const;            // FNV-1a 64 of the canonical text
+  std::string text() const;              // canonical text (what the hash is of)
+};
+HardwareSignature signature_of(const GroupModel& g);
+/// What differs between two signatures, for a log line or a refusal ("" when they are the same).
+std::string describe_difference(const HardwareSignature& was, const HardwareSignature& now);
+
+/// One group's persisted isolations.
+struct PersistedState {
+  int version = 1;
+  std::string group;
+  HardwareSignature hardware;
+  std::vector<int> isolated;    // main channel ids, in the order they were isolated
+  std::vector<std::int64_t> isolated_ns;  // when each was (wall clock, ns since the Unix epoch)
+  std::int64_t written_ns = 0;  // wall clock [ns since the Unix epoch] of the write
+};
+
+/// The file's text (checksum last) and back; parse throws StateError naming `file`.
+std::string format_state(const PersistedState& s);
+PersistedState parse_state(const std::string& text, const std::string& file);
+/// "2026-12-18T03:10:04.123Z"
+std::string utc_text(std::int64_t wall_ns);
+
+class StateStore {
+ public:
+  /// dir "" = persistence off (every call a no-op). The directory must exist.
+  StateStore(std::string dir, std::string service_name);
+  bool enabled() const { return !dir_.empty(); }
+  const std::string& dir() const { return dir_; }
+  /// The file of one group.
+  std::string path_of(const std::string& group) const;
+  /// The group's file, or nullopt when there is none; throws StateError when it exists but is
+  /// unreadable, torn, edited or of another group.
+  std::optional<PersistedState> load(const std::string& group) const;
+  /// Writes atomically (see above); throws StateError on any failure (the old file stays).
+  void save(const PersistedState& s) const;
+
+ private:
+  std::string dir_;
+  std::string service_;
+};
+
+/// The atomic write itself: `text` to `path` through a temp file in the same directory, fsync,
+/// rename, fsync of the directory. Throws StateError.
+void write_file_atomically(const std::string& path, const std::string& text);
+
+}  // namespace fdi::service

@@ -1,0 +1,7 @@
+# Issue 15, brief B: operator commands (fdi/command + reply, fdi-ctl) and persisted isolations.
+# Included from tests/CMakeLists.txt. Unit tests join the existing executables; the DDS tests use
+# domains 215-224.
+target_sources(fdi-unit-tests PRIVATE ${CMAKE_CURRENT_LIST_DIR}/../unit/test_isolation_restore.cpp)
+target_sources(fdi-service-tests PRIVATE ${CMAKE_CURRENT_LIST_DIR}/../unit/test_state_store.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/../unit/test_service_commands.cpp)
+add_dependencies(fdi-service-tests fdi_strategy_aux_sensor fdi_strategy_parity_glr)
