@@ -4,3 +4,21 @@
 add_executable(fdi-forger ${CMAKE_CURRENT_SOURCE_DIR}/tools/forger/forger.cpp)
 target_link_libraries(fdi-forger PRIVATE fdi_dds_wire fdi::config Threads::Threads)
 fdi_set_warnings(fdi-forger)
+
+set(fdi_attack_tests)
+set(fdi_attack_domain 205)
+# The three forgeries of issue 15: each bites without security (so the secured run can fail),
+# and with security on the unauthenticated forger matches nothing and changes nothing.
+foreach(mode channel shift health)
+  add_test(NAME dds.forgery_${mode}_bites_unsecured
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/security/attack_forgery.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/configs
+            ${fdi_attack_domain} ${mode} off ${PROJECT_SOURCE_DIR})
+  math(EXPR fdi_attack_domain "${fdi_attack_domain} + 1")
+  add_test(NAME dds.forgery_${mode}_fails_secured
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/security/attack_forgery.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/configs
+            ${fdi_attack_domain} ${mode} on ${PROJECT_SOURCE_DIR})
+  math(EXPR fdi_attack_domain "${fdi_attack_domain} + 1")
+  list(APPEND fdi_attack_tests dds.forgery_${mode}_bites_unsecured dds.forgery_${mode}_fails_secured)
+endforeach()
+set_tests_properties(${fdi_attack_tests} PROPERTIES RESOURCE_LOCK fdi_dds TIMEOUT 240)
+add_dependencies(fdi_dds_tools fdi-forger)

@@ -100,21 +100,12 @@ class Forger : public DataReaderListener, public DataWriterListener {
   Forger(const Forger&) = delete;
   Forger& operator=(const Forger&) = delete;
 
+  // Counted per remote entity: the forger's own reader matching its own writer is no discovery.
   void on_publication_matched(DataWriter* w, const PublicationMatchedStatus& s) override {
-    const std::string topic = w->get_topic()->get_name();
-    {
-      std::lock_guard<std::mutex> lk(mu_);
-      int& mx = max_readers_[topic];
-      mx = std::max(mx, s.current_count);
-    }
-    say("matched readers of " + topic + ": " + std::to_string(s.current_count));
+    matched(w->get_topic()->get_name() + std::string(" readers"), s.last_subscription_handle, s.current_count_change);
   }
   void on_subscription_matched(DataReader* r, const SubscriptionMatchedStatus& s) override {
-    {
-      std::lock_guard<std::mutex> lk(mu_);
-      max_sample_writers_ = std::max(max_sample_writers_, s.current_count);
-    }
-    say("matched writers of " + std::string(r->get_topicdescription()->get_name()) + ": " + std::to_string(s.current_count));
+    matched(r->get_topicdescription()->get_name() + std::string(" writers"), s.last_publication_handle, s.current_count_change);
   }
   // Only queues: writing from inside a listener of the same participant could re-enter it.
   void on_data_available(DataReader* r) override {
@@ -162,6 +153,17 @@ class Forger : public DataReaderListener, public DataWriterListener {
   }
 
  private:
+  void matched(const std::string& what, const InstanceHandle_t& h, int change) {
+    if (eprosima::fastrtps::rtps::iHandle2GUID(h).guidPrefix == domain_.participant().guid().guidPrefix) return;
+    int now = 0;
+    {
+      std::lock_guard<std::mutex> lk(mu_);
+      now = (remote_[what] += change);
+      max_remote_[what] = std::max(max_remote_[what], now);
+    }
+    say("matched remote " + what + ": " + std::to_string(now));
+  }
+
   template <class Make>
   auto make(const char* kind, const char* topic, Make m) -> decltype(m()) {
     try {
@@ -246,8 +248,8 @@ class Forger : public DataReaderListener, public DataWriterListener {
     std::ostringstream o;
     o << "summary mode=" << opt_.mode << " secured=" << (domain_.secured() ? 1 : 0);
     for (const char* t : {fd::kSampleTopic, fd::kHealthTopic, fd::kCommandTopic})
-      o << " readers_matched_max[" << t << "]=" << (max_readers_.count(t) ? max_readers_.at(t) : 0);
-    o << " sample_writers_matched_max=" << max_sample_writers_ << " genuine_seen=" << seen_ << " written=" << written_
+      o << " readers_matched_max[" << t << "]=" << max_remote_[t + std::string(" readers")];
+    o << " sample_writers_matched_max=" << max_remote_[fd::kSampleTopic + std::string(" writers")] << " genuine_seen=" << seen_ << " written=" << written_
       << " write_failed=" << failed_ << " refused=" << (refused_.empty() ? "none" : refused_);
     say(o.str());
   }
@@ -264,8 +266,7 @@ class Forger : public DataReaderListener, public DataWriterListener {
   std::mutex mu_;
   std::condition_variable cv_;
   std::deque<Genuine> queue_;
-  std::map<std::string, int> max_readers_;        // topic -> most readers matched at once
-  int max_sample_writers_ = 0;
+  std::map<std::string, int> remote_, max_remote_;  // "<topic> readers|writers" -> remote matches now, most at once
   std::uint64_t seen_ = 0, written_ = 0, failed_ = 0;
   std::uint64_t blind_next_ = 0;  // blind: epochs forged so far
   std::string refused_;
