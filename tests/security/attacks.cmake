@@ -20,5 +20,11 @@ foreach(mode channel shift health)
   math(EXPR fdi_attack_domain "${fdi_attack_domain} + 1")
   list(APPEND fdi_attack_tests dds.forgery_${mode}_bites_unsecured dds.forgery_${mode}_fails_secured)
 endforeach()
+# Role limits: monitor identity cannot write samples, health or commands; sensor identity cannot
+# write health (refused at create_datawriter, nothing arrives); the rightful identities can.
+add_test(NAME dds.roles_refuse_monitor_and_sensor_writes
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/security/attack_roles.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/configs
+          211 ${PROJECT_SOURCE_DIR})
+list(APPEND fdi_attack_tests dds.roles_refuse_monitor_and_sensor_writes)
 set_tests_properties(${fdi_attack_tests} PROPERTIES RESOURCE_LOCK fdi_dds TIMEOUT 240)
 add_dependencies(fdi_dds_tools fdi-forger)
