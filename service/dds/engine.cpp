@@ -209,7 +209,7 @@ CommandOutcome Engine::switch_strategy(Group& g, const CommandRequest& cmd) {
     factory = make_strategy_factory(cmd.switch_to);
     strategy = factory();
   } catch (const PluginError& e) {
-    return {false, fmt::format("{}; strategy {} still running", e.what(), running)};
+    return {false, fmt::format("strategy {} still running: {}", running, e.what())};  // first: the reply's reason is bounded
   }
   g.mon->replace_strategy(std::move(strategy));
   g.factory = std::move(factory);

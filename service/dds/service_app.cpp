@@ -160,6 +160,8 @@ void ServiceApp::persist(const EngineOutput& out) {
 
 void ServiceApp::run_commands(EngineOutput& out) {
   commands_.drain(command_batch_);
+  if (command_batch_.empty()) return;
+  std::vector<CommandOutcome> outcomes;
   for (const ReceivedCommand& rc : command_batch_) {
     const auto& c = rc.command;
     CommandRequest req;
@@ -170,8 +172,11 @@ void ServiceApp::run_commands(EngineOutput& out) {
     if (c.kind() == fdi::msg::SWITCH_STRATEGY) what += fmt::format(" '{}'", c.argument().c_str());
     spdlog::log(o.accepted ? spdlog::level::info : spdlog::level::warn, "command {} from {}: {}: {}: {}", c.request_id().c_str(),
                 sender_text(rc.sender), what, o.accepted ? "ACCEPTED" : "REFUSED", o.reason);
-    commands_.reply(rc, o);
+    outcomes.push_back(std::move(o));
   }
+  persist(out);  // a released isolation is on disk before the reply says it is done
+  out.isolations.clear();
+  for (std::size_t i = 0; i < command_batch_.size(); ++i) commands_.reply(command_batch_[i], outcomes[i]);
 }
 
 void ServiceApp::run() {

@@ -5,3 +5,7 @@ target_sources(fdi-unit-tests PRIVATE ${CMAKE_CURRENT_LIST_DIR}/../unit/test_iso
 target_sources(fdi-service-tests PRIVATE ${CMAKE_CURRENT_LIST_DIR}/../unit/test_state_store.cpp
   ${CMAKE_CURRENT_LIST_DIR}/../unit/test_service_commands.cpp)
 add_dependencies(fdi-service-tests fdi_strategy_aux_sensor fdi_strategy_parity_glr)
+add_dependencies(fdi_dds_tools fdi-ctl)
+add_test(NAME dds.commands_restart_clear_switch
+  COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/restart_and_commands.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/configs 215)
+set_tests_properties(dds.commands_restart_clear_switch PROPERTIES RESOURCE_LOCK fdi_dds TIMEOUT 240)

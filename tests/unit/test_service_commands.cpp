@@ -223,7 +223,7 @@ SCENARIO("SWITCH_STRATEGY: same hardware accepted, isolations kept; other hardwa
   SECTION("a plugin that refuses its settings: refused with its error, the old strategy runs on") {
     const auto res = f.run(switch_to(edited_group("parity_glr", "false_alarms_per_hour: 0.001", "false_alarms_per_hour: -1")));
     CHECK_FALSE(res.accepted);
-    CHECK_THAT(res.reason, Catch::Contains("false_alarms_per_hour") && Catch::Contains("aux_sensor still running"));
+    CHECK_THAT(res.reason, Catch::StartsWith("strategy aux_sensor still running: ") && Catch::Contains("false_alarms_per_hour"));
     CHECK(f.health().strategy == "aux_sensor");
   }
   SECTION("parity_glr, same hardware: accepted, health names it, the isolation stays") {
