@@ -5,8 +5,19 @@
 # 0.1 deg/s at t = 8 s: the monitor shows the fault detected, sensor 2 isolated and the
 # recovered estimate continuing; then everything stops cleanly and the demo checks itself.
 #   FDI_DEMO_DOMAIN=N  DDS domain id (default 42)
+#   --secure           the same demo with DDS Security (docs/security.md): a fresh PKI in
+#                      build/demo/pki (scripts/make-pki.sh), each process with its role's files,
+#                      and an unsecured monitor that must receive nothing
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+secure=0
+for arg in "$@"; do
+  case "$arg" in
+    --secure) secure=1 ;;
+    -h|--help) sed -n '2,/^set -euo/p' "$0" | sed '$d; s/^# \{0,1\}//'; exit 0 ;;
+    *) echo "run-main: unknown argument '$arg' (usage: bash scripts/run-main.sh [--secure])" >&2; exit 2 ;;
+  esac
+done
 "$root/scripts/bootstrap.sh"
 build="$root/build/release"
 echo "run-main: configuring and building the service, simulator and monitor in build/release (a few minutes the first time)..." >&2
@@ -16,6 +27,13 @@ domain=${FDI_DEMO_DOMAIN:-42}
 out="$root/build/demo"
 mkdir -p "$out"
 rm -f "$out"/*.log "$out"/*.jsonl
+sec_service=() sec_sim=() sec_monitor=()
+if [ "$secure" = 1 ]; then
+  bash "$root/scripts/make-pki.sh" "$out/pki" --domain "$domain" --in-repo --force 2>/dev/null
+  sec_service=(--security "$out/pki/service.yaml") sec_sim=(--security "$out/pki/sensor.yaml")
+  sec_monitor=(--security "$out/pki/monitor.yaml")
+  echo "run-main: secured (DDS Security; PKI in build/demo/pki, docs/security.md)" >&2
+fi
 declare -a pids=()
 cleanup() {
   local p
@@ -31,16 +49,21 @@ stop() {  # stop PID: SIGINT, wait; the exit status goes to $status
 }
 
 echo "run-main: domain $domain; logs in build/demo/" >&2
-"$build/bin/fdi-service" --domain "$domain" 2>"$out/service.log" &
+"$build/bin/fdi-service" --domain "$domain" "${sec_service[@]}" 2>"$out/service.log" &
 svc=$!
 pids+=("$svc")
-"$build/bin/fdi-monitor" --domain "$domain" --json >"$out/monitor.jsonl" 2>&1 &
+"$build/bin/fdi-monitor" --domain "$domain" "${sec_monitor[@]}" --json >"$out/monitor.jsonl" 2>&1 &
 json=$!
 pids+=("$json")
-"$build/bin/fdi-monitor" --domain "$domain" &
+"$build/bin/fdi-monitor" --domain "$domain" "${sec_monitor[@]}" &
 mon=$!
 pids+=("$mon")
-"$build/bin/fdi-sim" --domain "$domain" --wait-readers 1 --quiet 2>"$out/sim.log" || {
+if [ "$secure" = 1 ]; then  # no credentials: must receive nothing
+  "$build/bin/fdi-monitor" --domain "$domain" --json >"$out/unsecured_monitor.jsonl" 2>&1 &
+  plain=$!
+  pids+=("$plain")
+fi
+"$build/bin/fdi-sim" --domain "$domain" "${sec_sim[@]}" --wait-readers 1 --quiet 2>"$out/sim.log" || {
   echo "run-main: the simulator failed:" >&2
   cat "$out/sim.log" >&2
   exit 1
@@ -52,6 +75,7 @@ stop "$json"
 json_status=$status
 stop "$svc"
 svc_status=$status
+[ "$secure" = 1 ] && stop "$plain"
 pids=()
 
 echo
@@ -69,11 +93,16 @@ grep -q '"isolated_channel":1,' <<<"$iso" || { echo "demo: sensor 2 was not isol
 [ "$after" -ge 100 ] || { echo "demo: only $after recovered gyro estimates after the isolation" >&2; ok=0; }
 [ "$svc_status" = 0 ] && [ "$mon_status" = 0 ] && [ "$json_status" = 0 ] ||
   { echo "demo: unclean exit (service $svc_status, monitors $mon_status/$json_status)" >&2; ok=0; }
+if [ "$secure" = 1 ]; then
+  leaked=$(grep -c '"type"' "$out/unsecured_monitor.jsonl" || true)
+  [ "$leaked" = 0 ] || { echo "demo: the unsecured monitor received $leaked messages" >&2; ok=0; }
+fi
 if [ "$ok" = 1 ]; then
   delay=$(sed -n 's/.*"isolation_delay_s":\([^,]*\),.*/\1/p' <<<"$iso")
   echo "demo: PASS - fault detected, gyro sensor 2 isolated ${delay} s after detection, $after recovered gyro"
   echo "      estimates published after it from sensors 1, 3, 4; $accel accelerometer estimates NOMINAL;"
   echo "      service, monitor and simulator stopped cleanly."
+  [ "$secure" = 0 ] || echo "      Secured (DDS Security): an unsecured monitor on the same domain received nothing."
 else
   echo "demo: FAIL (logs in build/demo/)" >&2
   exit 1

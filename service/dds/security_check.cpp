@@ -7,6 +7,7 @@
 #include <openssl/x509.h>
 #include <openssl/x509_vfy.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <ctime>
 #include <memory>
@@ -196,12 +197,18 @@ std::time_t grant_time(const std::string& t) {
 void check_grant(const config::SecurityConfig& s, const std::string& xml, const X509* cert) {
   const std::string subject = subject_of(cert);
   std::vector<std::string> granted;
+  bool other_order = false;  // a grant with the same attributes in another order
+  auto sorted = [](std::vector<std::string> v) {
+    std::sort(v.begin(), v.end());
+    return v;
+  };
   for (std::size_t at = xml.find("<grant"); at != std::string::npos; at = xml.find("<grant", at + 1)) {
     const auto end = xml.find("</grant>", at);
     const std::string grant = xml.substr(at, end == std::string::npos ? std::string::npos : end - at);
     const std::string name = element(grant, "subject_name");
     if (attributes(name) != attributes(subject)) {
       granted.push_back("\"" + name + "\"");
+      other_order = other_order || sorted(attributes(name)) == sorted(attributes(subject));
       continue;
     }
     const std::string from = element(grant, "not_before"), to = element(grant, "not_after");
@@ -216,7 +223,8 @@ void check_grant(const config::SecurityConfig& s, const std::string& xml, const 
   std::string list;
   for (const auto& g : granted) list += (list.empty() ? "" : ", ") + g;
   fail("permissions " + s.permissions + ": no grant for the subject \"" + subject + "\" of certificate " + s.certificate +
-       (list.empty() ? " (no grant at all)" : " (it grants " + list + ")"));
+       (list.empty() ? " (no grant at all)" : " (it grants " + list + ")") +
+       (other_order ? "; Fast DDS 2.9 compares the attributes in the certificate's order, CN first" : ""));
 }
 
 }  // namespace

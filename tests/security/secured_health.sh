@@ -31,18 +31,19 @@ wait_for "$WORK/service.err" "on domain $DOMAIN" 20
 start sim "$SIM" --scenario "$WORK/scenario.yaml" --domain "$DOMAIN" --wait-readers 1 --quiet --security "$WORK/pki/sensor.yaml"
 wait_exit sim 30
 [ "$STOP_STATUS" = 0 ] || fail "fdi-sim exited with $STOP_STATUS"
-wait_for "$WORK/monitor.out" '"type":"health","group":"gyro","state":"ISOLATED"' 10
 sleep 0.5
 stop plain
+[ "$STOP_STATUS" = 0 ] || fail "the unsecured fdi-monitor exited with $STOP_STATUS (it must run to the end)"
+plain=$(grep -c '"type"' "$WORK/plain.out" || true)
+[ "$plain" = 0 ] || fail "the unsecured monitor received $plain messages: $(grep -m1 '"type"' "$WORK/plain.out")"
 stop monitor
 [ "$STOP_STATUS" = 0 ] || fail "the secured fdi-monitor exited with $STOP_STATUS"
 stop service
 [ "$STOP_STATUS" = 0 ] || fail "fdi-service exited with $STOP_STATUS"
 
-iso=$(grep -m1 '"type":"health","group":"gyro","state":"ISOLATED"' "$WORK/monitor.out")
+iso=$(grep -m1 '"type":"health","group":"gyro","state":"ISOLATED"' "$WORK/monitor.out" || true)
+[ -n "$iso" ] || fail "the secured monitor saw no ISOLATED health"
 [ "$(field "$iso" isolated_channel)" = 1 ] || fail "the secured monitor saw channel $(field "$iso" isolated_channel) isolated: $iso"
 recovered=$(grep -c '"type":"recovered","group":"gyro"' "$WORK/monitor.out" || true)
 [ "$recovered" -ge 200 ] || fail "the secured monitor got only $recovered recovered estimates"
-plain=$(grep -c '"type"' "$WORK/plain.out" || true)
-[ "$plain" = 0 ] || fail "the unsecured monitor received $plain messages: $(grep -m1 '"type"' "$WORK/plain.out")"
 log "PASS: secured monitor got ISOLATED (sensor 2) and $recovered recovered estimates; the unsecured monitor got 0 messages"

@@ -9,3 +9,6 @@ add_test(NAME security.secured_health_unsecured_sees_nothing
   COMMAND bash ${FDI_SEC}/secured_health.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/configs 201)
 set_tests_properties(security.startup_refused_one_line security.secured_health_unsecured_sees_nothing
   PROPERTIES RESOURCE_LOCK fdi_dds TIMEOUT 240)
+# check_security's cases beyond the end-to-end ones (not yet valid, a CA of the same name, files
+# that do not parse, the grant's attribute order and validity), in the service's unit tests.
+target_sources(fdi-service-tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_security_check.cpp)
