@@ -1,6 +1,7 @@
 // fdi-ctl: sends one operator command to the FDI service(s) on a domain (topic fdi/command)
 // and prints their replies (fdi/command_reply): clear an isolation, recalibrate a group, switch
 // a group's strategy. docs/service.md, "Operator commands".
+#include <fastdds/dds/log/Log.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <unistd.h>
 
@@ -59,6 +60,10 @@ int send(const Options& opt, fdi::msg::CommandKind kind) {
   DataReader* replies = domain.make_command_reply_reader();
   DataWriter* writer = nullptr;
   try {
+    // The access control's refusal is said below in one line; Fast DDS's own log of it (its
+    // console, on stdout) would bury it. Start-up problems were logged before this point.
+    eprosima::fastdds::dds::Log::Flush();
+    eprosima::fastdds::dds::Log::ClearConsumers();
     writer = domain.make_command_writer();
   } catch (const std::runtime_error&) {
     std::cerr << "fdi-ctl: this identity may not send commands: DDS Security's access control refused a writer of "

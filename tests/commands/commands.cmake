@@ -9,3 +9,6 @@ add_dependencies(fdi_dds_tools fdi-ctl)
 add_test(NAME dds.commands_restart_clear_switch
   COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/restart_and_commands.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/configs 215)
 set_tests_properties(dds.commands_restart_clear_switch PROPERTIES RESOURCE_LOCK fdi_dds TIMEOUT 240)
+add_test(NAME dds.commands_secured_operator_accepted_monitor_refused
+  COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/secured_commands.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/configs 216)
+set_tests_properties(dds.commands_secured_operator_accepted_monitor_refused PROPERTIES RESOURCE_LOCK fdi_dds TIMEOUT 240)
