@@ -5,7 +5,12 @@
 //       but no FDI work, no alignment buffer, no worker thread.
 //   fdi-bench-dds drive --domain N --rate HZ --duration S [--group ID] [--channels 5]
 //       publishes epochs of C channels at HZ for S seconds and receives fdi/recovered from
-//       whichever is running (fdi-service or the relay): prints one line of results.
+//       whichever is running (fdi-service or the relay): prints one line of results. The
+//       samples go out from one participant and fdi/recovered comes in on another, as a sensor
+//       and a monitor would (their own identities with DDS Security).
+//   --security FILE (both): DDS Security with that `security:` file; drive's recovered reader
+//       takes --reader-security FILE if given (make-pki.sh has no role that both writes
+//       samples and reads recovered: the sensor's and the monitor's identities do it).
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
 #include <algorithm>
@@ -20,6 +25,8 @@
 
 #include "dds_cli.hpp"
 #include "domain.hpp"
+#include "fdi/config/security_config.hpp"
+#include "security_check.hpp"
 #include "fdi/simulation/rng.hpp"
 
 using namespace eprosima::fastdds::dds;
@@ -39,7 +46,8 @@ fd::SampleQos bench_sample_qos() {
 
 class Relay : public DataReaderListener {
  public:
-  Relay(int domain, int channels) : e_(domain, "fdi-bench-relay"), channels_(channels) {
+  Relay(int domain, int channels, const fdi::config::SecurityConfig& security)
+      : e_(domain, "fdi-bench-relay", security), channels_(channels) {
     writer_ = e_.make_recovered_writer();
     reader_ = e_.make_sample_reader(bench_sample_qos(), this, StatusMask::data_available());
   }
@@ -82,9 +90,13 @@ class Relay : public DataReaderListener {
 
 class Driver : public DataReaderListener {
  public:
-  Driver(int domain, std::string group) : e_(domain, "fdi-bench-driver"), group_(std::move(group)) {
+  Driver(int domain, std::string group, const fdi::config::SecurityConfig& writer_security,
+         const fdi::config::SecurityConfig& reader_security)
+      : e_(domain, "fdi-bench-driver", writer_security),
+        r_(domain, "fdi-bench-driver-reader", reader_security),
+        group_(std::move(group)) {
     writer_ = e_.make_sample_writer(bench_sample_qos());
-    reader_ = e_.make_recovered_reader(this, StatusMask::data_available());
+    reader_ = r_.make_recovered_reader(this, StatusMask::data_available());
     lat_ns_.reserve(1 << 22);
   }
   Driver(const Driver&) = delete;
@@ -165,7 +177,8 @@ class Driver : public DataReaderListener {
   }
 
  private:
-  fd::Domain e_;
+  fd::Domain e_;  // the samples' writer (a sensor)
+  fd::Domain r_;  // the recovered reader (a monitor)
   std::string group_;
   DataWriter* writer_ = nullptr;
   DataReader* reader_ = nullptr;
@@ -186,6 +199,7 @@ int main(int argc, char** argv) {
   int domain = 0, channels = 5;
   double rate = 1000, duration = 10;
   std::string group = "bench";
+  std::string security_file, reader_security_file;
   CLI::App* relay = cli.add_subcommand(
       "relay",
       "the baseline: a raw two-hop relay with the same wire pattern as the service (it takes the channel samples\n"
@@ -199,27 +213,41 @@ int main(int argc, char** argv) {
     sub->add_option("--channels", channels, "channels per epoch (default 5)")
         ->type_name("C")
         ->transform(fd::whole_number(1, 64, "a whole number of channels from 1 to 64"));
+    fd::add_security_option(*sub, security_file);
   }
+  drive->add_option("--reader-security", reader_security_file,
+                    "DDS Security files of the fdi/recovered reader's participant (default: --security's)")
+      ->type_name("FILE")
+      ->check(CLI::ExistingFile);
   drive->add_option("--rate", rate, "epochs per second (default 1000)")->type_name("HZ")->check(fd::positive_number());
   drive->add_option("--duration", duration, "seconds of sending (default 10)")->type_name("S")->check(fd::positive_number());
   drive->add_option("--group", group, "group id of the samples (default bench)")->type_name("ID");
   if (int rc = fdi::cli::parse(cli, argc, argv); rc >= 0) return rc;
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
+  fdi::config::SecurityConfig security, reader_security;
   try {
+    if (!security_file.empty()) security = fdi::config::load_security(security_file);
+    reader_security = reader_security_file.empty() ? security : fdi::config::load_security(reader_security_file);
     fd::load_profiles();
+  } catch (const fdi::config::ConfigError& e) {
+    std::cerr << "fdi-bench-dds: " << e.what() << "\n";
+    return 2;
   } catch (const std::invalid_argument& e) {
     std::cerr << "fdi-bench-dds: " << e.what() << "\n";
     return 2;
   }
   try {
     if (relay->parsed()) {
-      Relay r(domain, channels);
+      Relay r(domain, channels, security);
       r.run();
       return 0;
     }
-    Driver d(domain, group);
+    Driver d(domain, group, security, reader_security);
     return d.run(rate, duration, channels);
+  } catch (const fd::SecurityError& e) {  // a bad security file: a config error
+    std::cerr << "fdi-bench-dds: " << e.what() << "\n";
+    return 2;
   } catch (const std::exception& e) {
     std::cerr << "fdi-bench-dds: " << e.what() << "\n";
     return 1;
