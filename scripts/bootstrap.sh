@@ -14,6 +14,7 @@ packages=(
   dpkg-dev file       # CPack .deb packaging (dpkg-shlibdeps) and its test
   zlib1g-dev          # gzip-compressed recordings (*.csv.gz) read by fdi_recording
   libssl-dev openssl  # DDS Security: the start-up check of its files, scripts/make-pki.sh
+  cyclonedds-dev cyclonedds-tools  # a forger of another DDS implementation (idlc + libddsc), built by a test
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -26,5 +26,15 @@ add_test(NAME dds.roles_refuse_monitor_and_sensor_writes
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/security/attack_roles.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/configs
           211 ${PROJECT_SOURCE_DIR})
 list(APPEND fdi_attack_tests dds.roles_refuse_monitor_and_sensor_writes)
+# Another DDS implementation (Cyclone DDS 0.10, C, types by idlc from idl/fdi.idl alone, built
+# at test time with cc): the three forgeries bite an unsecured service and change nothing on a
+# secured one.
+add_test(NAME dds.cyclone_forger_bites_unsecured
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/security/attack_cyclone.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/configs
+          212 off ${PROJECT_SOURCE_DIR})
+add_test(NAME dds.cyclone_forger_changes_nothing
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/security/attack_cyclone.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/configs
+          213 on ${PROJECT_SOURCE_DIR})
+list(APPEND fdi_attack_tests dds.cyclone_forger_bites_unsecured dds.cyclone_forger_changes_nothing)
 set_tests_properties(${fdi_attack_tests} PROPERTIES RESOURCE_LOCK fdi_dds TIMEOUT 240)
 add_dependencies(fdi_dds_tools fdi-forger)

@@ -280,8 +280,11 @@ int main(int argc, char** argv) {
   Options opt;
   fd::add_domain_option(cli, opt.domain, "DDS domain id 0..232 (default 0)");
   fd::add_security_option(cli, opt.security_file);
+  bool print_shift = false;
+  cli.add_flag("--print-shift", print_shift,
+               "print H v per channel for --group-config and --shift (one line, space-separated) and exit:\n"
+               "what a forger of another implementation adds (tests/interop/cyclone_forger)");
   cli.add_option("--mode", opt.mode, "channel | shift | health | command")
-      ->required()
       ->check(CLI::IsMember({"channel", "shift", "health", "command"}));
   cli.add_option("--group", opt.group, "group id (default gyro)");
   cli.add_option("--channel", opt.channel, "channel: the channel mirrored; health: the one shown isolated (default 0)")
@@ -300,12 +303,18 @@ int main(int argc, char** argv) {
   if (int rc = fdi::cli::parse(cli, argc, argv); rc >= 0) return rc;
   try {
     if (!opt.security_file.empty()) opt.security = fdi::config::load_security(opt.security_file);
-    if (opt.mode == "shift") {
-      if (opt.group_config.empty()) throw std::invalid_argument("--mode shift needs --group-config FILE (the group's H)");
+    if (opt.mode.empty() && !print_shift) throw std::invalid_argument("--mode is required");
+    if (opt.mode == "shift" || print_shift) {
+      if (opt.group_config.empty()) throw std::invalid_argument("--mode shift and --print-shift need --group-config FILE (the group's H)");
       const fdi::GroupModel g = fdi::config::load_group(opt.group_config);
       const Eigen::Vector3d v(opt.shift_deg_s[0], opt.shift_deg_s[1], opt.shift_deg_s[2]);
       const Eigen::VectorXd hv = g.h_with_helper() * v;  // what every channel would read if the body turned by v more
       opt.shift_per_channel.assign(hv.data(), hv.data() + hv.size());
+      if (print_shift) {
+        for (std::size_t c = 0; c < opt.shift_per_channel.size(); ++c) std::printf("%s%.17g", c ? " " : "", opt.shift_per_channel[c]);
+        std::printf("\n");
+        return 0;
+      }
     }
     fd::load_profiles();
   } catch (const fdi::config::ConfigError& e) {
