@@ -12,3 +12,6 @@ set_tests_properties(dds.commands_restart_clear_switch PROPERTIES RESOURCE_LOCK 
 add_test(NAME dds.commands_secured_operator_accepted_monitor_refused
   COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/secured_commands.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/configs 216)
 set_tests_properties(dds.commands_secured_operator_accepted_monitor_refused PROPERTIES RESOURCE_LOCK fdi_dds TIMEOUT 240)
+add_test(NAME dds.state_file_released_refused_located
+  COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/state_files.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/configs 217)
+set_tests_properties(dds.state_file_released_refused_located PROPERTIES RESOURCE_LOCK fdi_dds TIMEOUT 240)

@@ -67,16 +67,21 @@ void write_in_place(const std::string& path, const std::string& text) {
   ::close(fd);
 }
 
+struct KillStats {
+  int bad = 0;    // loads that failed or gave something that is not one of the versions written
+  int fresh = 0;  // loads of a version the round's own child wrote (the kill hit a busy writer)
+  long writes = 0;  // versions the children got through, in all
+};
+
 /// Forks a child rewriting the state in a tight loop (version first, first + 1, ...), SIGKILLs
-/// it after a random delay, `rounds` times; after each kill loads the file. Returns how many
-/// loads failed or gave something that is not one of the versions written.
-int kill_rounds(const std::string& dir, bool atomic, int rounds) {
+/// it after a random delay, `rounds` times; after each kill loads the file.
+KillStats kill_rounds(const std::string& dir, bool atomic, int rounds) {
   const StateStore store(dir, "it-service");
   const HardwareSignature hw = signature_of(group("aux_sensor"));
   std::mt19937 rng(12345);
-  std::uniform_int_distribution<int> delay_us(0, 3000);
+  std::uniform_int_distribution<int> delay_us(0, 20000);  // up to several fsynced writes
   long first = 0;
-  int bad = 0;
+  KillStats st;
   store.save(version(hw, first));  // a file exists from the start
   for (int r = 0; r < rounds; ++r) {
     first += 1'000'000;
@@ -103,17 +108,21 @@ int kill_rounds(const std::string& dir, bool atomic, int rounds) {
     try {
       const auto got = store.load("gyro");
       if (!got) {
-        ++bad;
+        ++st.bad;
         continue;
       }
       const long i = got->written_ns - 1'700'000'000'000'000'000;
       const PersistedState want = version(hw, i);
-      if (format_state(*got) != format_state(want)) ++bad;
+      if (format_state(*got) != format_state(want)) ++st.bad;
+      if (i >= first) {
+        ++st.fresh;
+        st.writes += i - first + 1;
+      }
     } catch (const StateError&) {
-      ++bad;
+      ++st.bad;
     }
   }
-  return bad;
+  return st;
 }
 
 }  // namespace
@@ -170,7 +179,11 @@ TEST_CASE("a store: no file is no state, a file of another group or an unreadabl
 
 TEST_CASE("SIGKILL during writes, 200 times: the file always loads as one of the versions written", "[state][kill]") {
   const std::string dir = temp_dir();
-  CHECK(kill_rounds(dir, true, 200) == 0);
+  const KillStats st = kill_rounds(dir, true, 200);
+  WARN("atomic writer: " << st.bad << " bad loads in 200 kills; " << st.fresh << " kills hit a child that had written (" << st.writes
+                         << " versions written in all)");
+  CHECK(st.bad == 0);
+  CHECK(st.fresh >= 50);  // many kills land after the writer got going, not all before its first write
   // no temp file is left that a later load could mistake for the state (it is overwritten)
   CHECK(std::system(("rm -rf '" + dir + "'").c_str()) == 0);
 }
@@ -178,6 +191,8 @@ TEST_CASE("SIGKILL during writes, 200 times: the file always loads as one of the
 TEST_CASE("the kill test catches a writer that rewrites the file in place", "[state][kill]") {
   // what the test above would see with a non-atomic writer: torn files, detected by the checksum
   const std::string dir = temp_dir();
-  CHECK(kill_rounds(dir, false, 200) > 0);
+  const KillStats st = kill_rounds(dir, false, 200);
+  WARN("in-place writer: " << st.bad << " torn files detected in 200 kills");
+  CHECK(st.bad > 0);
   CHECK(std::system(("rm -rf '" + dir + "'").c_str()) == 0);
 }
