@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <ctime>
 #include <memory>
 #include <vector>
@@ -194,7 +195,30 @@ std::time_t grant_time(const std::string& t) {
   return timegm(&tm);
 }
 
-void check_grant(const config::SecurityConfig& s, const std::string& xml, const X509* cert) {
+/// Whether the <domains> lists inside `xml` (ids and id ranges) hold `domain`; also the lists as text.
+bool allows_domain(const std::string& xml, int domain, std::string& listed) {
+  bool found = false;
+  for (std::size_t at = xml.find("<domains>"); at != std::string::npos; at = xml.find("<domains>", at + 1)) {
+    const auto end = xml.find("</domains>", at);
+    const std::string list = xml.substr(at, end == std::string::npos ? std::string::npos : end - at);
+    for (std::size_t i = list.find("<id>"); i != std::string::npos; i = list.find("<id>", i + 1)) {
+      const std::string id = element(list.substr(i), "id");
+      listed += (listed.empty() ? "" : ", ") + id;
+      found = found || id == std::to_string(domain);
+    }
+    for (std::size_t r = list.find("<id_range>"); r != std::string::npos; r = list.find("<id_range>", r + 1)) {
+      const std::string range = element(list.substr(r), "id_range");
+      const std::string lo = element(range, "min"), hi = element(range, "max");
+      listed += (listed.empty() ? "" : ", ") + (lo.empty() ? "0" : lo) + "-" + (hi.empty() ? "232" : hi);
+      const long l = lo.empty() ? 0 : std::strtol(lo.c_str(), nullptr, 10), h = hi.empty() ? 232 : std::strtol(hi.c_str(), nullptr, 10);
+      found = found || (domain >= l && domain <= h);
+    }
+  }
+  if (listed.empty()) listed = "none";
+  return found;
+}
+
+void check_grant(const config::SecurityConfig& s, const std::string& xml, const X509* cert, int domain) {
   const std::string subject = subject_of(cert);
   std::vector<std::string> granted;
   bool other_order = false;  // a grant with the same attributes in another order
@@ -218,6 +242,11 @@ void check_grant(const config::SecurityConfig& s, const std::string& xml, const 
     if (now < t0 || now > t1)
       fail("permissions " + s.permissions + ": the grant for \"" + subject + "\" is valid from " + from + " to " + to +
            " (UTC), not now");
+    std::string listed;
+    const auto allow = grant.find("<allow_rule>");
+    if (domain >= 0 && (allow == std::string::npos || !allows_domain(grant.substr(allow), domain, listed)))
+      fail("permissions " + s.permissions + ": the grant for \"" + subject + "\" allows no rule on DDS domain " +
+           std::to_string(domain) + " (its domains: " + listed + ")");
     return;
   }
   std::string list;
@@ -229,7 +258,7 @@ void check_grant(const config::SecurityConfig& s, const std::string& xml, const 
 
 }  // namespace
 
-void check_security(const config::SecurityConfig& s) {
+void check_security(const config::SecurityConfig& s, int domain) {
   if (!s.enabled()) return;
   ERR_clear_error();
   const Cert identity_ca = read_cert(s.identity_ca, "identity CA");
@@ -243,9 +272,11 @@ void check_security(const config::SecurityConfig& s) {
   if (X509_check_private_key(cert.get(), key.get()) != 1)
     fail("private key " + s.private_key + ": does not match " + named("certificate", s.certificate, cert.get()));
   check_validity("permissions CA", s.permissions_ca, permissions_ca.get());
-  signed_content("governance", s.governance, s.permissions_ca, permissions_ca.get());
+  const std::string governance = signed_content("governance", s.governance, s.permissions_ca, permissions_ca.get());
+  if (std::string listed; domain >= 0 && !allows_domain(governance, domain, listed))
+    fail("governance " + s.governance + ": no domain rule for DDS domain " + std::to_string(domain) + " (its domains: " + listed + ")");
   const std::string permissions = signed_content("permissions", s.permissions, s.permissions_ca, permissions_ca.get());
-  check_grant(s, permissions, cert.get());
+  check_grant(s, permissions, cert.get(), domain);
   ERR_clear_error();
 }
 

@@ -19,8 +19,10 @@ class SecurityError : public std::runtime_error {
 /// Checks, for an enabled `security`: every file parses (PEM certificates and key, S/MIME
 /// governance and permissions); the certificate is signed by the identity CA, is within its
 /// validity and matches the private key; governance and permissions are signed by the
-/// permissions CA; the permissions hold a grant for the certificate's subject name, valid now.
+/// permissions CA; the permissions hold a grant for the certificate's subject name, valid now;
+/// with a `domain` (>= 0), the governance has a rule for it and the grant allows it (Fast DDS
+/// 2.9 creates the participant anyway and refuses each reader and writer, in many log lines).
 /// Throws SecurityError on the first problem found; does nothing when security is off.
-void check_security(const config::SecurityConfig& security);
+void check_security(const config::SecurityConfig& security, int domain = -1);
 
 }  // namespace fdi::dds

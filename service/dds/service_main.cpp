@@ -55,9 +55,9 @@ int main(int argc, char** argv) {
     if (config_path.empty()) config_path = fdi::paths::service_config();
     cfg = fdi::config::load_service(config_path);
     if (!security_path.empty()) cfg.security = fdi::config::load_security(security_path);
-    fdi::dds::check_security(cfg.security);  // here: its one line comes before any log line
     if (!state_dir.empty()) cfg.state_dir = state_dir;
     domain = domain_arg < 0 ? cfg.domain_id : domain_arg;
+    fdi::dds::check_security(cfg.security, domain);  // here: its one line comes before any log line
     const std::string level = level_arg.empty() ? cfg.log_level : level_arg;
     const auto lv = spdlog::level::from_str(level);
     if (lv == spdlog::level::off && level != "off") throw std::invalid_argument("--log-level: unknown level '" + level + "'");

@@ -121,7 +121,7 @@ std::vector<std::pair<std::string, std::string>> security_properties(const confi
 DomainParticipant* create_participant(int domain, const std::string& name, const config::SecurityConfig& security,
                                       DomainParticipantListener* listener) {
   // A bad security file is one clear line (SecurityError) before Fast DDS logs pages about it.
-  check_security(security);
+  check_security(security, domain);
   DomainParticipantFactory* factory = DomainParticipantFactory::get_instance();
   // The default participant QoS of the XML profiles (FASTRTPS_DEFAULT_PROFILES_FILE, or
   // DEFAULT_FASTRTPS_PROFILES.xml in the working directory), if any: transports, interfaces,

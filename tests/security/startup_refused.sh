@@ -82,6 +82,13 @@ security_yaml "$WORK/mon_perm_other.yaml" monitor permissions="$P/permissions_op
 refused monitor_permissions_other_subject "^fdi-monitor: permissions $P/permissions_operator.p7s: no grant for the subject \"CN=fdi-monitor" \
   "$MONITOR" --domain "$DOMAIN" --security "$WORK/mon_perm_other.yaml" --duration 5
 
+# a PKI for this domain, used on the next one: Fast DDS 2.9 would create the participant and
+# refuse each reader and writer
+refused service_other_domain "^fdi-service: governance $P/governance.p7s: no domain rule for DDS domain $((DOMAIN + 1)) \(its domains: $DOMAIN-$DOMAIN\)$" \
+  "$SERVICE" --config "$WORK/service.yaml" --domain "$((DOMAIN + 1))" --security "$P/service.yaml"
+refused monitor_other_domain "^fdi-monitor: governance $P/governance.p7s: no domain rule for DDS domain $((DOMAIN + 1))" \
+  "$MONITOR" --domain "$((DOMAIN + 1))" --security "$P/monitor.yaml" --duration 5
+
 # the private key of another identity
 security_yaml "$WORK/key.yaml" service private_key="$P/monitor.key"
 refused service_key_mismatch "^fdi-service: private key $P/monitor.key: does not match certificate $P/service.pem" \

@@ -155,3 +155,49 @@ TEST_CASE("check_security: a grant out of its validity is refused", "[security]"
   CHECK_THAT(error_of(s), Catch::Matches("permissions .*old\\.p7s: the grant for \"CN=fdi-service,O=FDI,C=BR\" is valid from "
                                          ".* to 2001-01-01T00:00:00 \\(UTC\\), not now"));
 }
+
+TEST_CASE("check_security: with a domain, the governance and the grant must allow it", "[security]") {
+  // the PKIs are for domain 0 only
+  CHECK(error_of(pkis().role("service")).empty());
+  try {
+    check_security(pkis().role("service"), 0);
+    SUCCEED("domain 0 allowed");
+  } catch (const SecurityError& e) {
+    FAIL(e.what());
+  }
+  std::string e;
+  try {
+    check_security(pkis().role("service"), 7);
+  } catch (const SecurityError& x) {
+    e = x.what();
+  }
+  CHECK_THAT(e, Catch::Matches("governance .*/governance\\.p7s: no domain rule for DDS domain 7 \\(its domains: 0-0\\)"));
+  // a governance for every domain, the grant still for domain 0 only
+  const fs::path dir = pkis().ours;
+  std::string xml = read(dir / "governance.xml");
+  const std::string range = "<id_range><min>0</min><max>0</max></id_range>";
+  REQUIRE(xml.find(range) != std::string::npos);
+  xml.replace(xml.find(range), range.size(), "<id>3</id><id_range><min>5</min><max>9</max></id_range>");
+  write(pkis().root / "gov_all.xml", xml);
+  const std::string cmd = "openssl smime -sign -text -in '" + (pkis().root / "gov_all.xml").string() + "' -out '" +
+                          (pkis().root / "gov_all.p7s").string() + "' -signer '" + (dir / "ca.pem").string() + "' -inkey '" +
+                          (dir / "ca.key").string() + "'";
+  REQUIRE(std::system(cmd.c_str()) == 0);
+  SecurityConfig s = pkis().role("service");
+  s.governance = (pkis().root / "gov_all.p7s").string();
+  e.clear();
+  try {
+    check_security(s, 7);
+  } catch (const SecurityError& x) {
+    e = x.what();
+  }
+  CHECK_THAT(e, Catch::Matches("permissions .*/permissions_service\\.p7s: the grant for \"CN=fdi-service,O=FDI,C=BR\" allows no "
+                               "rule on DDS domain 7 \\(its domains: 0-0\\)"));
+  e.clear();
+  try {
+    check_security(s, 4);  // between the governance's id 3 and range 5-9
+  } catch (const SecurityError& x) {
+    e = x.what();
+  }
+  CHECK_THAT(e, Catch::Contains("no domain rule for DDS domain 4 (its domains: 3, 5-9)"));
+}
