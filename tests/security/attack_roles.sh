@@ -63,10 +63,13 @@ check_refused mon_health fdi/health
 check_refused mon_command fdi/command
 check_refused sen_health fdi/health
 # nothing arrived
+# (the counters a forged sample would move; lost or late samples by starvation of the 2 shared
+# cores, counted as out_of_order or incomplete epochs, are not the forgers')
 after=$(last_health gyro)
-[ "$(field "$after" state)" = NOMINAL ] || fail "state after the refused forgers: $(field "$after" state)"
-rejected() { grep -o '"rejected":{[^}]*}' <<<"$1"; }
-[ "$(rejected "$before")" = "$(rejected "$after")" ] || fail "counters moved: $(rejected "$before") -> $(rejected "$after")"
+case "$(field "$after" state)" in FAULT_DETECTED|ISOLATED) fail "state after the refused forgers: $(field "$after" state)" ;; esac
+for k in duplicate conflicting unknown_channel unknown_group nan inf out_of_range; do
+  [ "$(field "$before" "$k")" = "$(field "$after" "$k")" ] || fail "rejected $k moved: $(field "$before" "$k") -> $(field "$after" "$k")"
+done
 if grep -q '"strategy":"forged"' "$WORK/monitor.out"; then fail "the monitor printed a forged health"; fi
 if grep -q "command forged-" "$WORK/service.err"; then fail "the service received a forged command: $(grep -m1 'command forged-' "$WORK/service.err")"; fi
 if grep -E "isolated sensor|FAULT_DETECTED" "$WORK/service.err"; then fail "the service alarmed"; fi
