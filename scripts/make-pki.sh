@@ -31,8 +31,8 @@ Makes in OUTDIR (created, mode 700) the DDS Security files of the FDI processes:
                              fdi-service/fdi-sim/fdi-monitor with --security OUTDIR/<role>.yaml
 
 options:
-  --domain N          the permissions allow DDS domain N only
-  --domains LO-HI     the permissions allow domains LO to HI (default 0-232)
+  --domain N          governance and permissions for DDS domain N only
+  --domains LO-HI     governance and permissions for domains LO to HI (default 0-232)
   --days N            certificates valid for N days from now (default 3650)
   --ca-cn NAME        the CA's common name (default "FDI CA")
   --force             replace a PKI already in OUTDIR (otherwise refused)
@@ -66,6 +66,7 @@ while [ $# -gt 0 ]; do
   esac
 done
 [ -n "$out" ] || { usage >&2; exit 2; }
+[ "$hi" -le 232 ] || fail "DDS domain ids go up to 232 (got $hi)"
 command -v openssl >/dev/null || fail "openssl not found (apt-get install openssl)"
 
 repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd -P)
