@@ -15,3 +15,5 @@ set_tests_properties(dds.commands_secured_operator_accepted_monitor_refused PROP
 add_test(NAME dds.state_file_released_refused_located
   COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/state_files.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/configs 217)
 set_tests_properties(dds.state_file_released_refused_located PROPERTIES RESOURCE_LOCK fdi_dds TIMEOUT 240)
+add_test(NAME cli.fdi_ctl_usage COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/ctl_cli.sh $<TARGET_FILE:fdi-ctl> 218)
+set_tests_properties(cli.fdi_ctl_usage PROPERTIES RESOURCE_LOCK fdi_dds TIMEOUT 60)
