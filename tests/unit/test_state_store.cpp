@@ -79,7 +79,7 @@ KillStats kill_rounds(const std::string& dir, bool atomic, int rounds) {
   const StateStore store(dir, "it-service");
   const HardwareSignature hw = signature_of(group("aux_sensor"));
   std::mt19937 rng(12345);
-  std::uniform_int_distribution<int> delay_us(0, 20000);  // up to several fsynced writes
+  std::uniform_int_distribution<int> delay_us(0, 5000);  // up to a few fsynced writes
   long first = 0;
   KillStats st;
   store.save(version(hw, first));  // a file exists from the start
@@ -100,7 +100,18 @@ KillStats kill_rounds(const std::string& dir, bool atomic, int rounds) {
         }
       }
     }
-    std::this_thread::sleep_for(std::chrono::microseconds(200 + delay_us(rng)));
+    // once the child got going (a version of its own on disk, up to 2 s on a loaded machine),
+    // a random moment of its write loop
+    const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+    while (std::chrono::steady_clock::now() < give_up) {
+      try {
+        const auto now = store.load("gyro");
+        if (now && now->written_ns - 1'700'000'000'000'000'000 >= first) break;
+      } catch (const StateError&) {  // the in-place writer's torn files: keep polling
+      }
+      std::this_thread::sleep_for(std::chrono::microseconds(100));
+    }
+    std::this_thread::sleep_for(std::chrono::microseconds(delay_us(rng)));
     ::kill(pid, SIGKILL);
     int status = 0;
     ::waitpid(pid, &status, 0);
@@ -183,7 +194,7 @@ TEST_CASE("SIGKILL during writes, 200 times: the file always loads as one of the
   WARN("atomic writer: " << st.bad << " bad loads in 200 kills; " << st.fresh << " kills hit a child that had written (" << st.writes
                          << " versions written in all)");
   CHECK(st.bad == 0);
-  CHECK(st.fresh >= 50);  // many kills land after the writer got going, not all before its first write
+  CHECK(st.fresh >= 190);  // the kills land in the writer's loop, not before its first write
   // no temp file is left that a later load could mistake for the state (it is overwritten)
   CHECK(std::system(("rm -rf '" + dir + "'").c_str()) == 0);
 }
