@@ -80,10 +80,10 @@ class Forger : public DataReaderListener, public DataWriterListener {
     q.depth = 256;
     if (opt.mode == "channel" || opt.mode == "shift") {
       sample_writer_ = make("writer", fd::kSampleTopic, [&] { return domain_.make_sample_writer(q, this, StatusMask::publication_matched()); });
+      if (sample_writer_) own_writer_ = sample_writer_->get_instance_handle();  // before the reader's listener reads it
       StatusMask mask = StatusMask::data_available();
       mask << StatusMask::subscription_matched();
       sample_reader_ = make("reader", fd::kSampleTopic, [&] { return domain_.make_sample_reader(q, this, mask); });
-      if (sample_writer_) own_writer_ = sample_writer_->get_instance_handle();
     } else if (opt.mode == "health") {
       health_writer_ = make("writer", fd::kHealthTopic, [&] { return domain_.make_health_writer(); });
       if (health_writer_) health_writer_->set_listener(this, StatusMask::publication_matched());
