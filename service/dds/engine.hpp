@@ -27,7 +27,7 @@ struct Event {
   std::int64_t timestamp_ns = 0;
   std::int64_t arrival_ns = 0;
   std::uint32_t reason = 0;
-  std::uint64_t source = 0;  // stable id of the sample's writer (source_id of its publication handle); 0: unknown
+  std::uint64_t source = 0;  // stable id of the sample's writing participant (ingest's source_id); 0: unknown
 };
 
 /// What the ingest counted so far (totals since start), reported with each step.

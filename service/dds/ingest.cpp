@@ -10,11 +10,13 @@ namespace fdi::service {
 using namespace eprosima::fastdds::dds;
 
 namespace {
-/// A stable id of a sample's writer (Event::source): FNV-1a of its publication handle (the
-/// writer's GUID), never 0 (0 means unknown).
+/// A stable id of a sample's source (Event::source): FNV-1a of the GUID prefix of its
+/// publication handle, i.e. of the writing participant, never 0 (0 means unknown). The
+/// participant, not the writer: the writers of one process (fdi-sim's per-channel and
+/// per-unit ones) are one source, so their repeats stay duplicates.
 std::uint64_t source_id(const InstanceHandle_t& writer) {
   std::uint64_t h = 14695981039346656037ULL;
-  for (std::size_t i = 0; i < 16; ++i) {  // the GUID: prefix 12 bytes, entity id 4
+  for (std::size_t i = 0; i < 12; ++i) {  // the GUID's prefix (the entity id, 4 bytes, left out)
     h ^= writer.value[i];
     h *= 1099511628211ULL;
   }
