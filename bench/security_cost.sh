@@ -48,13 +48,19 @@ start_service() {  # MODE
   sleep 1.5  # up and discoverable (authentication takes longer than plain discovery)
 }
 stop_service() { kill -INT "$pid"; wait "$pid" || true; pid=""; }
-drive() {  # MODE RATE DURATION: one result line
-  local extra=""
+drive() {  # MODE RATE DURATION: one result line (a run that gives none is tried once more)
+  local extra="" out="" try
   [ "$1" = on ] && extra="--security $W/pki/sensor.yaml --reader-security $W/pki/monitor.yaml"
-  start_service "$1"
-  # shellcheck disable=SC2086
-  "$B/bin/fdi-bench-dds" drive --domain "$DOMAIN" --rate "$2" --duration "$3" --channels 5 $extra
-  stop_service
+  for try in 1 2; do
+    start_service "$1"
+    # shellcheck disable=SC2086
+    out=$("$B/bin/fdi-bench-dds" drive --domain "$DOMAIN" --rate "$2" --duration "$3" --channels 5 $extra 2>>"$W/driver.log" |
+      grep '^rate_hz=' || true)
+    stop_service
+    [ -n "$out" ] && break
+    echo "# security $1 at $2 Hz: no result (try $try; driver.log: $(tail -n 1 "$W/driver.log"))" >&2
+  done
+  echo "$out"
 }
 val() { sed -n "s/.* $1=\([0-9.]*\).*/\1/p" <<<"$2"; }  # KEY LINE
 median() { sort -g | awk '{v[NR] = $1} END {if (NR == 0) print "nan"; else if (NR % 2) print v[(NR + 1) / 2]; else print (v[NR / 2] + v[NR / 2 + 1]) / 2}'; }
@@ -75,6 +81,7 @@ for ((r = 1; r <= ROUNDS; ++r)); do
       ((rate > lo)) || rate=$((lo + STEP_HZ))
       line=$(drive "$mode" "$rate" "$SUSTAIN")
       echo "round $r security $mode sustain $line"
+      [ -n "$line" ] || { echo "# no result twice at $rate Hz: taken as a loss" >&2; hi=$rate; continue; }
       if [ "$(val lost "$line")" = 0 ] && [ "$(val measured "$line")" -gt 0 ]; then lo=$rate; else hi=$rate; fi
     done
     best=$lo
