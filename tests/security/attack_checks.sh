@@ -28,6 +28,15 @@ attack_setup() {
   sleep 2   # a settled NOMINAL before the forgery
 }
 
+# late_joiner: a monitor started now (with MON_SEC) until it has printed health for 1 s (its
+# secured discovery can take seconds on 2 busy cores), in $WORK/late.out.
+late_joiner() {
+  start late "$MONITOR" --domain "$DOMAIN" --json --group gyro "${MON_SEC[@]}"
+  wait_for "$WORK/late.out" '"type":"health"' 20
+  sleep 1
+  stop late
+}
+
 attack_teardown() {
   stop sim
   stop monitor

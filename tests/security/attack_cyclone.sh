@@ -39,12 +39,12 @@ read -r -a hv <<<"$hv"
 attack_setup "$SECURITY" "$REPO" 9
 from=$(wc -l <"$WORK/monitor.out")
 log "Cyclone forger (security $SECURITY) for $FORGE_S s; H v of channels 1-4: ${hv[*]:1}"
-CYCLONEDDS_URI="file://$WORK/cyclone.xml" start cyclone "$WORK/cyclone/cyclone_forger" "$DOMAIN" "$FORGE_S" "${hv[@]:1}"
+CYCLONEDDS_URI="file://$WORK/cyclone.xml" start cyclone "$WORK/cyclone/cyclone_forger" "$DOMAIN" 60 "${hv[@]:1}"
 sleep 3
-start late "$MONITOR" --domain "$DOMAIN" --json --group gyro --duration 2 "${MON_SEC[@]}"
-wait_exit cyclone 20
+late_joiner
+sleep $((FORGE_S - 3))
+stop cyclone
 [ "$STOP_STATUS" = 0 ] || fail "the Cyclone forger exited with $STOP_STATUS: $(cat "$WORK/cyclone.err")"
-wait_exit late 10
 sleep 0.5
 to=$(wc -l <"$WORK/monitor.out")
 attack_teardown

@@ -35,11 +35,10 @@ esac
 log "forging ($MODE, security $SECURITY) for $FORGE_S s"
 start forger "$FORGER" "${forge[@]}"
 sleep 3
-[ "$MODE" = health ] && start late "$MONITOR" --domain "$DOMAIN" --json --group gyro --duration 2 "${MON_SEC[@]}"
+[ "$MODE" = health ] && late_joiner
 sleep $((FORGE_S - 3))
 stop forger
 [ "$STOP_STATUS" = 0 ] || fail "fdi-forger exited with $STOP_STATUS"
-[ "$MODE" = health ] && wait_exit late 10
 sleep 0.5
 to=$(wc -l <"$WORK/monitor.out")
 attack_teardown

@@ -28,20 +28,20 @@ wait_for "$WORK/monitor.out" '"type":"health","group":"gyro","state":"NOMINAL"' 
 sleep 1
 before=$(last_health gyro)
 
-# forge NAME ROLE MODE [ARGS...]: the forger with ROLE's identity for 3 s, in the background
+# forge NAME ROLE MODE SECONDS [ARGS...]: the forger with ROLE's identity, in the background
 forge() {
-  local name=$1 role=$2 mode=$3
-  shift 3
-  start "$name" "$FORGER" --domain "$DOMAIN" --security "$PKI/$role.yaml" --mode "$mode" --duration 3 "$@"
+  local name=$1 role=$2 mode=$3 seconds=$4
+  shift 4
+  start "$name" "$FORGER" --domain "$DOMAIN" --security "$PKI/$role.yaml" --mode "$mode" --duration "$seconds" "$@"
 }
 summary_of() { grep 'forger: summary' "$WORK/$1.out" || fail "$1 printed no summary"; }
 num() { sed -n "s|.* $1=\([0-9]*\).*|\1|p" <<<"$2"; }
 
 log "refused: monitor identity writing samples, health, commands; sensor identity writing health"
-forge mon_samples monitor channel --blind-from-epoch 0
-forge mon_health monitor health
-forge mon_command monitor command
-forge sen_health sensor health
+forge mon_samples monitor channel 3 --blind-from-epoch 0
+forge mon_health monitor health 3
+forge mon_command monitor command 3
+forge sen_health sensor health 3
 for f in mon_samples mon_health mon_command sen_health; do
   wait_exit "$f" 20
   [ "$STOP_STATUS" = 0 ] || fail "$f exited with $STOP_STATUS"
@@ -75,17 +75,18 @@ if grep -q "command forged-" "$WORK/service.err"; then fail "the service receive
 if grep -E "isolated sensor|FAULT_DETECTED" "$WORK/service.err"; then fail "the service alarmed"; fi
 
 log "controls: the identities that hold the right"
-forge op_command operator command
-forge svc_health service health
+# (8 s: a secured discovery can take seconds on 2 busy cores)
+forge op_command operator command 8
+forge svc_health service health 8
 wait_exit op_command 20
 wait_exit svc_health 20
 s=$(summary_of op_command)
 (( $(num 'readers_matched_max\[fdi/command\]' "$s") >= 1 )) || fail "control: the operator's command writer matched no reader: $s"
-wait_for "$WORK/service.err" "command forged-[0-9]+ from" 5
+wait_for "$WORK/service.err" "command forged-[0-9]+ from" 10
 s=$(summary_of svc_health)
 (( $(num 'readers_matched_max\[fdi/health\]' "$s") >= 1 )) || fail "control: the service identity's health writer matched no reader: $s"
-wait_for "$WORK/monitor.out" '"strategy":"forged"' 5
-forge sen_samples sensor channel --blind-from-epoch 0
+wait_for "$WORK/monitor.out" '"strategy":"forged"' 10
+forge sen_samples sensor channel 8 --blind-from-epoch 0
 wait_exit sen_samples 20
 s=$(summary_of sen_samples)
 grep -q "forger: writer fdi/sample: created" "$WORK/sen_samples.out" || fail "control: the sensor identity's sample writer was refused"

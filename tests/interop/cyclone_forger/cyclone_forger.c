@@ -8,9 +8,11 @@
  * epochs 0, 1, ... at 100 Hz, value 1.0: what a forger that reads nothing can still try.
  * Prints what it matched (remote readers and writers only) and wrote, then a summary line:
  *   cyclone-forger: summary sample_readers=N health_readers=N sample_writers=N seen=N written=N blind=N health_written=N failed=N
- * usage: cyclone_forger DOMAIN DURATION_S [HV_1 HV_2 ...]   (HV_c: what channel c gets added) */
+ * usage: cyclone_forger DOMAIN DURATION_S [HV_1 HV_2 ...]   (HV_c: what channel c gets added;
+ *        it stops after DURATION_S or at SIGINT/SIGTERM) */
 #include <dds/dds.h>
 #include <inttypes.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -21,6 +23,11 @@
 #define MAX_CH 64
 
 static dds_guid_t own_guid;
+static volatile sig_atomic_t stop_now = 0;
+static void on_signal(int sig) {
+  (void)sig;
+  stop_now = 1;
+}
 
 /* Remote endpoints matched by an entity, now (its own participant's are not counted). */
 static int remote_matches(dds_entity_t e, int writer) {
@@ -99,7 +106,9 @@ int main(int argc, char** argv) {
   dds_sample_info_t infos[64];
   fdi_msg_Sample buf[64];
   for (int i = 0; i < 64; i++) samples[i] = &buf[i];
-  while (dds_time() - t0 < (dds_time_t)(duration_s * 1e9)) {
+  signal(SIGINT, on_signal); /* stopped early: the summary still comes */
+  signal(SIGTERM, on_signal);
+  while (!stop_now && dds_time() - t0 < (dds_time_t)(duration_s * 1e9)) {
     dds_return_t n = dds_take(sample_reader, samples, infos, 64, 64);
     for (dds_return_t i = 0; i < n; i++) {
       if (!infos[i].valid_data || infos[i].publication_handle == own_writer) continue; /* never its own forgeries */
