@@ -3,7 +3,6 @@
 #include <catch2/catch.hpp>
 
 #include <fstream>
-#include <regex>
 #include <string>
 
 #include "engine.hpp"
@@ -126,7 +125,8 @@ CommandRequest switch_to(const std::string& file) {
 std::string edited_group(const std::string& name, const std::string& from, const std::string& to) {
   std::ifstream in(groups_dir() + name + ".yaml");
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  text = std::regex_replace(text, std::regex("\\.\\./sensors/"), std::string(FDI_SOURCE_DIR) + "/configs/sensors/");
+  const std::string rel = "../sensors/", abs = std::string(FDI_SOURCE_DIR) + "/configs/sensors/";
+  for (auto p = text.find(rel); p != std::string::npos; p = text.find(rel, p + abs.size())) text.replace(p, rel.size(), abs);
   const auto at = text.find(from);
   REQUIRE(at != std::string::npos);
   text.replace(at, from.size(), to);
