@@ -6,6 +6,11 @@
 set -uo pipefail
 CTL=$1
 DOMAIN=$2
+# Under ASan: Fast DDS's own new-delete-type-mismatch and leaks, as tests/integration/lib.sh does
+if [ -n "${ASAN_OPTIONS:-}" ]; then
+  export ASAN_OPTIONS="$ASAN_OPTIONS:new_delete_type_mismatch=0"
+  export LSAN_OPTIONS="${LSAN_OPTIONS:+$LSAN_OPTIONS:}suppressions=$(cd "$(dirname "$0")/../integration" && pwd)/lsan_fastdds.supp"
+fi
 W=$(mktemp -d)
 trap 'rm -rf "$W"' EXIT
 fail() { echo "FAIL: $*"; exit 1; }
