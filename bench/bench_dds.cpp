@@ -19,7 +19,6 @@
 #include <cstdio>
 #include <iostream>
 #include <map>
-#include <memory>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -244,20 +243,8 @@ int main(int argc, char** argv) {
       r.run();
       return 0;
     }
-    // Two participants in one process: the wire's random participant ids (0..99) collide now
-    // and then ("RTPSParticipant with the same ID already exists"); a new draw fixes it.
-    std::unique_ptr<Driver> d;
-    for (int attempt = 1; !d; ++attempt) {
-      try {
-        d = std::make_unique<Driver>(domain, group, security, reader_security);
-      } catch (const fd::SecurityError&) {
-        throw;
-      } catch (const std::runtime_error& e) {
-        if (attempt == 3) throw;
-        std::cerr << "fdi-bench-dds: " << e.what() << "; trying again\n";
-      }
-    }
-    return d->run(rate, duration, channels);
+    Driver d(domain, group, security, reader_security);
+    return d.run(rate, duration, channels);
   } catch (const fd::SecurityError& e) {  // a bad security file: a config error
     std::cerr << "fdi-bench-dds: " << e.what() << "\n";
     return 2;

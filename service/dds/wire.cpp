@@ -134,12 +134,19 @@ DomainParticipant* create_participant(int domain, const std::string& name, const
   // by default), and Fast DDS 2.9.1 then takes 1-5 s to match the new endpoints, and now and
   // then never matches them (docs/wire-contract.md, "Restarts"). A random id makes that rare.
   // Not with initial peers: Fast DDS probes only the lowest ids' ports of a peer address.
-  if (qos.wire_protocol().participant_id < 0 && qos.wire_protocol().builtin.initialPeersList.empty())
-    qos.wire_protocol().participant_id = fresh_participant_id();
+  const bool drawn = qos.wire_protocol().participant_id < 0 && qos.wire_protocol().builtin.initialPeersList.empty();
+  if (drawn) qos.wire_protocol().participant_id = fresh_participant_id();
   for (const auto& [key, value] : security_properties(security)) qos.properties().properties().emplace_back(key, value);
   // The listener's mask is empty: data and status callbacks stay with each entity's own
   // listener; Fast DDS calls on_participant_discovery and on_participant_authentication anyway.
   DomainParticipant* p = factory->create_participant(domain, qos, listener, StatusMask::none());
+  // Two participants of one process (fdi-bench-dds drive, the tests) draw the same id about
+  // once in a hundred, and Fast DDS refuses the second ("RTPSParticipant with the same ID
+  // already exists"): a new draw, a few times.
+  for (int draw = 1; !p && drawn && draw < 5; ++draw) {
+    qos.wire_protocol().participant_id = fresh_participant_id();
+    p = factory->create_participant(domain, qos, listener, StatusMask::none());
+  }
   if (!p)
     throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(domain) +
                              (security.enabled() ? " with DDS Security (" + security.source + "; Fast DDS's messages above say why)" : ""));
