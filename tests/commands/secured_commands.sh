@@ -52,15 +52,12 @@ log "fdi-ctl as monitor: exit $st: $(cat "$WORK/denied.err")"
 grep -q "command .*CLEAR_ISOLATION" "$WORK/service.err" && fail "the service saw the monitor identity's command"
 grep -qE '^isolated 2$' "$STATE_FILE" || fail "the isolation changed after the monitor's attempt"
 
-# no credentials at all: the secured service is not even discovered
-st=0
-"$CTL" --domain "$DOMAIN" --timeout 2 clear gyro >"$WORK/open.out" 2>&1 || st=$?
-[ "$st" = 3 ] || fail "fdi-ctl without credentials exited $st (expected 3, no service): $(cat "$WORK/open.out")"
-
 # the operator identity
 lines=$(wc -l <"$WORK/monitor.out")
 st=0
-"$CTL" --domain "$DOMAIN" --timeout 10 --security "$WORK/pki/operator.yaml" clear gyro --channel 2 >"$WORK/op.out" 2>"$WORK/op.err" || st=$?
+# (20 s: secured discovery and the handshakes on a loaded 2-core CI machine; in one of ten
+# runs here the operator's fdi-ctl did not match the service in 10 s, during the whole suite)
+"$CTL" --domain "$DOMAIN" --timeout 20 --security "$WORK/pki/operator.yaml" clear gyro --channel 2 >"$WORK/op.out" 2>"$WORK/op.err" || st=$?
 log "fdi-ctl as operator: exit $st: $(cat "$WORK/op.out" "$WORK/op.err")"
 [ "$st" = 0 ] || fail "fdi-ctl with the operator identity exited $st"
 grep -q "ACCEPTED: released sensor 3 (channel_id 2)" "$WORK/op.out" || fail "operator's reply"
@@ -69,6 +66,13 @@ grep -qE "command [^ ]+ from [^:]*CN=fdi-operator[^:]*: CLEAR_ISOLATION group gy
   fail "no command line with the operator's subject name in the service log"
 grep -qE '^isolated$' "$STATE_FILE" || fail "state file after the clear: $(grep -E '^isolated( |$)' "$STATE_FILE")"
 wait_for_after "$WORK/monitor.out" "$lines" '"group":"gyro","state":"NOMINAL"' 10 >/dev/null
+
+# no credentials at all: the secured service is not even discovered (after the operator's
+# command, so that nothing of this participant is in the way of the operator's)
+st=0
+"$CTL" --domain "$DOMAIN" --timeout 2 clear gyro >"$WORK/open.out" 2>&1 || st=$?
+[ "$st" = 3 ] || fail "fdi-ctl without credentials exited $st (expected 3, no service): $(cat "$WORK/open.out")"
+
 stop sim
 stop monitor
 stop service
