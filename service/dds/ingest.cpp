@@ -1,5 +1,7 @@
 #include "ingest.hpp"
 
+#include "fnv1a.hpp"
+
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <spdlog/spdlog.h>
 
@@ -15,11 +17,7 @@ namespace {
 /// participant, not the writer: the writers of one process (fdi-sim's per-channel and
 /// per-unit ones) are one source, so their repeats stay duplicates.
 std::uint64_t source_id(const InstanceHandle_t& writer) {
-  std::uint64_t h = 14695981039346656037ULL;
-  for (std::size_t i = 0; i < 12; ++i) {  // the GUID's prefix (the entity id, 4 bytes, left out)
-    h ^= writer.value[i];
-    h *= 1099511628211ULL;
-  }
+  const std::uint64_t h = fnv1a64(writer.value, 12);  // the GUID's prefix (the entity id, 4 bytes, left out)
   return h == 0 ? 1 : h;
 }
 }  // namespace

@@ -1,5 +1,7 @@
 #include "state_store.hpp"
 
+#include "fnv1a.hpp"
+
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -20,14 +22,7 @@ namespace {
 constexpr const char* kMagic = "fdi-isolation-state";
 constexpr int kVersion = 1;
 
-std::uint64_t fnv1a(const std::string& s) {
-  std::uint64_t h = 14695981039346656037ULL;
-  for (unsigned char c : s) {
-    h ^= c;
-    h *= 1099511628211ULL;
-  }
-  return h;
-}
+std::uint64_t fnv1a(const std::string& s) { return fnv1a64(s.data(), s.size()); }
 
 std::string hex(std::uint64_t v) { return fmt::format("{:016x}", v); }
 
