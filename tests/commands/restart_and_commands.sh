@@ -57,8 +57,9 @@ start monitor "$MONITOR" --domain "$DOMAIN" --json --recovered-every 10
 wait_for "$WORK/monitor.out" '"type":"health","group":"gyro"' 15
 grep -q "isolations persisted in $STATE" "$WORK/service.err" || fail "no 'isolations persisted in' line"
 start sim "$SIM" --scenario "$WORK/scenario.yaml" --domain "$DOMAIN" --wait-readers 1 --quiet
-t_sim=$(date +%s%N)
+t_sim=$(date +%s%N)   # before the first epoch: elapsed since then bounds the scenario time from above
 wait_for "$WORK/monitor.out" '"group":"gyro","state":"ISOLATED"' 15
+t_iso=$(date +%s%N)   # the step (3.0 s) began before this, so it is over 3.0 s after it
 [ "$(isolated_line)" = "isolated 2" ] || fail "state file: '$(isolated_line)', expected 'isolated 2'"
 
 # ---- SIGKILL and restart: the isolation is back at once
@@ -79,8 +80,8 @@ mask=$(field "$rec" channels_used_mask)
 (( (mask & 4) == 0 )) || fail "the restored service's estimate uses channel 2 (mask $mask)"
 log "restart: first health with channel 2 ISOLATED, group ISOLATED $ms ms after the restart, estimate mask $mask"
 
-# ---- clear once the fault is over (4.5 s)
-while (( ($(date +%s%N) - t_sim) / 1000000 < 5500 )); do sleep 0.1; done
+# ---- clear once the fault is over
+while (( ($(date +%s%N) - t_iso) / 1000000 < 3500 )); do sleep 0.1; done
 lines=$(wc -l <"$WORK/monitor.out")
 ctl clear clear gyro --channel 2
 [ "$CTL_STATUS" = 0 ] || fail "clear: exit $CTL_STATUS"

@@ -36,10 +36,14 @@ start service "$SERVICE" --config "$WORK/service.yaml" --domain "$DOMAIN"
 start monitor "$MONITOR" --domain "$DOMAIN" --json --recovered-every 100 --security "$WORK/pki/monitor.yaml"
 wait_for "$WORK/monitor.out" '"type":"health","group":"gyro"' 20
 start sim "$SIM" --scenario "$WORK/scenario.yaml" --domain "$DOMAIN" --wait-readers 1 --quiet --security "$WORK/pki/sensor.yaml"
-t_sim=$(date +%s%N)
 wait_for "$WORK/monitor.out" '"group":"gyro","state":"ISOLATED"' 20
+t_iso=$(date +%s%N)
 grep -qE '^isolated 2$' "$STATE_FILE" || fail "state file: $(grep -E '^isolated( |$)' "$STATE_FILE")"
-while (( ($(date +%s%N) - t_sim) / 1000000 < 4000 )); do sleep 0.1; done   # the fault is over (3.5 s)
+# the fault lasts 2.0 s from an onset before the isolation, so it is over 2.0 s after the
+# isolation was seen (not counted from the simulator's launch: --wait-readers and the secured
+# handshakes delay its first epoch by a varying time; counted that way, the clear once came
+# while the step was still on and the channel was isolated again)
+while (( ($(date +%s%N) - t_iso) / 1000000 < 2500 )); do sleep 0.1; done
 
 # the monitor identity: its permissions deny fdi/command
 st=0
