@@ -15,6 +15,9 @@ packages=(
   zlib1g-dev          # gzip-compressed recordings (*.csv.gz) read by fdi_recording
   libssl-dev openssl  # DDS Security: the start-up check of its files, scripts/make-pki.sh
   cyclonedds-dev cyclonedds-tools  # a forger of another DDS implementation (idlc + libddsc), built by a test
+  prometheus-cpp-dev  # the service's /metrics endpoint (prometheus-cpp pull exposer)
+  prometheus          # a test scrapes /metrics with the real server and evaluates an alert rule
+  clang libclang-rt-14-dev iproute2  # libFuzzer and ThreadSanitizer builds; network namespaces (multi-host tests)
 )
 missing=()
 for p in "${packages[@]}"; do
