@@ -132,3 +132,8 @@ endif()
 foreach(part security/startup security/attacks commands/commands conflicts/conflicts)
   include(${CMAKE_CURRENT_SOURCE_DIR}/${part}.cmake OPTIONAL)
 endforeach()
+
+# Issue 16 (late joiners, hot standby, hosts, fleet, chaos, metrics, fuzzing): likewise.
+foreach(part latejoin/latejoin standby/standby multihost/multihost fleet/fleet metrics/metrics fuzz/fuzz chaos/chaos)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/${part}.cmake OPTIONAL)
+endforeach()
