@@ -7,7 +7,9 @@ set -Eeuo pipefail
 trap 'echo "FAIL: line $LINENO: \"$BASH_COMMAND\" exited with status $?"; dump; KEEP_WORK=1' ERR
 BUILD=$(cd "$1" && pwd)
 CONFIGS=$(cd "$2" && pwd)
-DOMAIN=$3
+# FDI_TEST_DOMAIN_OFFSET moves every test's domain (one build's suite beside another's, e.g.
+# the ThreadSanitizer run beside a release run): ids must stay within 0..232 (UDP ports).
+DOMAIN=$(($3 + ${FDI_TEST_DOMAIN_OFFSET:-0}))
 # Under ASan: Fast DDS 2.9.1 itself frees a statistics writer with the wrong delete size
 # (new-delete-type-mismatch inside libfastrtps, not in our code), so that one check is off for
 # these processes; leaks inside libfastrtps/libfastcdr are suppressed, ours are still reported.
