@@ -3,3 +3,15 @@ if(FDI_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -O1 -g)
   add_link_options(-fsanitize=address,undefined)
 endif()
+
+# FDI_SANITIZE_THREAD=ON instruments every target with ThreadSanitizer (scripts/run-tsan.sh runs
+# the DDS tests with it; suppressions: tests/integration/tsan_fastdds.supp). TSan cannot be
+# combined with ASan, hence exclusive with FDI_SANITIZE.
+option(FDI_SANITIZE_THREAD "Build with ThreadSanitizer (exclusive with FDI_SANITIZE)" OFF)
+if(FDI_SANITIZE_THREAD)
+  if(FDI_SANITIZE)
+    message(FATAL_ERROR "FDI_SANITIZE_THREAD and FDI_SANITIZE are exclusive (TSan cannot run with ASan)")
+  endif()
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer -O1 -g)
+  add_link_options(-fsanitize=thread)
+endif()

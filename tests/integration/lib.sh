@@ -17,6 +17,14 @@ if [ -n "${ASAN_OPTIONS:-}" ]; then
   export ASAN_OPTIONS="$ASAN_OPTIONS:new_delete_type_mismatch=0"
   export LSAN_OPTIONS="${LSAN_OPTIONS:+$LSAN_OPTIONS:}suppressions=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)/lsan_fastdds.supp"
 fi
+# Under ThreadSanitizer (scripts/run-tsan.sh): races inside Fast DDS itself are suppressed (each
+# justified in tsan_fastdds.supp), unless the caller gave its own suppressions file.
+if [ -n "${TSAN_OPTIONS:-}" ] && [[ "$TSAN_OPTIONS" != *suppressions=* ]]; then
+  export TSAN_OPTIONS="$TSAN_OPTIONS:suppressions=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)/tsan_fastdds.supp"
+fi
+# FDI_TEST_TIME_SCALE=N (an integer, default 1) multiplies every timeout of wait_for,
+# wait_for_after, wait_exit and stop (a sanitizer build runs several times slower).
+TIME_SCALE=${FDI_TEST_TIME_SCALE:-1}
 SERVICE="$BUILD/bin/fdi-service"
 SIM="$BUILD/bin/fdi-sim"
 MONITOR="$BUILD/bin/fdi-monitor"
@@ -56,13 +64,13 @@ start() {
 
 pid_of() { echo "${PIDS[$1]}"; }
 
-# stop NAME [SIGNAL]: signals the process, waits up to 15 s, sets STOP_STATUS
+# stop NAME [SIGNAL]: signals the process, waits up to 15 s (x TIME_SCALE), sets STOP_STATUS
 stop() {
   local name=$1 sig=${2:-INT} pid=${PIDS[$1]:-}
   STOP_STATUS=0
   [ -n "$pid" ] || return 0
   kill -s "$sig" "$pid" 2>/dev/null || true
-  for _ in $(seq 150); do
+  for _ in $(seq $((150 * TIME_SCALE))); do
     kill -0 "$pid" 2>/dev/null || break
     sleep 0.1
   done
@@ -80,7 +88,7 @@ stop() {
 # wait_exit NAME TIMEOUT_S: waits for a process to end by itself, sets STOP_STATUS
 wait_exit() {
   local name=$1 t=$2 pid=${PIDS[$1]}
-  for _ in $(seq $((t * 10))); do
+  for _ in $(seq $((t * 10 * TIME_SCALE))); do
     kill -0 "$pid" 2>/dev/null || break
     sleep 0.1
   done
@@ -92,7 +100,7 @@ wait_exit() {
 # wait_for FILE PATTERN TIMEOUT_S: polls until grep -E finds PATTERN in FILE
 wait_for() {
   local file=$1 pattern=$2 t=$3
-  for _ in $(seq $((t * 20))); do
+  for _ in $(seq $((t * 20 * TIME_SCALE))); do
     grep -Eq -- "$pattern" "$file" 2>/dev/null && return 0
     sleep 0.05
   done
@@ -103,7 +111,7 @@ wait_for() {
 # prints the first matching line
 wait_for_after() {
   local file=$1 from=$2 pattern=$3 t=$4 hit
-  for _ in $(seq $((t * 20))); do
+  for _ in $(seq $((t * 20 * TIME_SCALE))); do
     hit=$(tail -n +$((from + 1)) "$file" | grep -E -m1 -- "$pattern" || true)
     if [ -n "$hit" ]; then
       echo "$hit"
