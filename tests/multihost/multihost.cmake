@@ -1,0 +1,8 @@
+# Issue 16, deliverable 3: real hosts from Linux network namespaces (tests/multihost/netns.sh).
+# Included from tests/CMakeLists.txt. Root only (ip netns): otherwise each test exits 77, SKIPPED.
+# DDS domains 140-144 (inside the test's own namespaces).
+set(FDI_MH ${CMAKE_CURRENT_LIST_DIR})
+add_test(NAME dds.multihost_multicast_discovery
+  COMMAND bash ${FDI_MH}/multicast_discovery.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/configs 140)
+set(fdi_multihost_tests dds.multihost_multicast_discovery)
+set_tests_properties(${fdi_multihost_tests} PROPERTIES RESOURCE_LOCK fdi_dds TIMEOUT 240 SKIP_RETURN_CODE 77)
