@@ -4,5 +4,7 @@
 set(FDI_MH ${CMAKE_CURRENT_LIST_DIR})
 add_test(NAME dds.multihost_multicast_discovery
   COMMAND bash ${FDI_MH}/multicast_discovery.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/configs 140)
-set(fdi_multihost_tests dds.multihost_multicast_discovery)
+add_test(NAME dds.multihost_link_cut_stale_and_back
+  COMMAND bash ${FDI_MH}/link_cut.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/configs 142)
+set(fdi_multihost_tests dds.multihost_multicast_discovery dds.multihost_link_cut_stale_and_back)
 set_tests_properties(${fdi_multihost_tests} PROPERTIES RESOURCE_LOCK fdi_dds TIMEOUT 240 SKIP_RETURN_CODE 77)
