@@ -6,5 +6,8 @@ add_test(NAME dds.multihost_multicast_discovery
   COMMAND bash ${FDI_MH}/multicast_discovery.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/configs 140)
 add_test(NAME dds.multihost_link_cut_stale_and_back
   COMMAND bash ${FDI_MH}/link_cut.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/configs 142)
-set(fdi_multihost_tests dds.multihost_multicast_discovery dds.multihost_link_cut_stale_and_back)
+add_test(NAME dds.multihost_discovery_server_without_multicast
+  COMMAND bash ${FDI_MH}/discovery_server.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/configs 141)
+set(fdi_multihost_tests dds.multihost_multicast_discovery dds.multihost_discovery_server_without_multicast
+  dds.multihost_link_cut_stale_and_back)
 set_tests_properties(${fdi_multihost_tests} PROPERTIES RESOURCE_LOCK fdi_dds TIMEOUT 240 SKIP_RETURN_CODE 77)

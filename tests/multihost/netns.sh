@@ -72,9 +72,9 @@ trap 'exit 130' INT
 trap 'exit 143' TERM
 trap 'exit 129' HUP
 
-# make_hosts N [--no-multicast]: hosts h1..hN on one bridge. With --no-multicast the hosts have
-# no multicast route (nor any default route): a multicast send fails, SPDP's multicast
-# announcements reach nobody.
+# make_hosts N [--no-multicast]: hosts h1..hN on one bridge. With --no-multicast the switch
+# forwards no multicast (mcast_flood off on every port) and the hosts have no multicast route:
+# SPDP's multicast announcements reach nobody.
 make_hosts() {
   local n=$1 multicast=1 i ns
   [ "${2:-}" = --no-multicast ] && multicast=0
@@ -94,7 +94,14 @@ make_hosts() {
     ip -n "$NETNS_SWITCH" link set "p$i" up
     ip -n "$ns" addr add "$NETNS_NET.$i/24" dev eth0
     ip -n "$ns" link set eth0 up
-    if [ "$multicast" = 1 ]; then ip -n "$ns" route add 224.0.0.0/4 dev eth0; fi
+    # No multicast: the switch floods no multicast to the port (Fast DDS sets the outgoing
+    # interface of its multicast sockets, which needs no route: without this the hosts still
+    # discovered each other), and the host has no multicast route.
+    if [ "$multicast" = 1 ]; then
+      ip -n "$ns" route add 224.0.0.0/4 dev eth0
+    else
+      ip -n "$NETNS_SWITCH" link set "p$i" type bridge_slave mcast_flood off
+    fi
   done
   cat >"$NETNS_PROFILE" <<'XML'
 <?xml version="1.0" encoding="UTF-8" ?>
@@ -189,4 +196,14 @@ no_domain_shm() {
       fail "shared-memory port $f of domain $DOMAIN: a process did not use $NETNS_PROFILE (UDPv4 only)"
   done
   return 0
+}
+
+# stop_tree NAME [SIGNAL]: lib.sh's stop, after the same signal to NAME's children (`fastdds
+# discovery` is a Python script that runs fast-discovery-server as its child: a signal to the
+# script's PID alone would leave the server running)
+stop_tree() {
+  local name=$1 sig=${2:-INT} pid c
+  pid=$(pid_of "$name")
+  for c in $(pgrep -P "$pid" || true); do kill -s "$sig" "$c" 2>/dev/null || true; done
+  stop "$name" "$sig"
 }
