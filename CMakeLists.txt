@@ -16,6 +16,7 @@ option(FDI_BUILD_TESTS "Build the Catch2 test suite" ON)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(FdiWarnings)
 include(FdiSanitizers)
+include(FdiFuzz)  # FDI_FUZZ: libFuzzer targets (tests/fuzz/), clang only
 include(FdiEmbed)
 include(GNUInstallDirs)
 set(FDI_PLUGIN_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/fdi/plugins)  # one place: plugins, the SDK package, the lookups
