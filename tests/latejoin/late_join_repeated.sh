@@ -1,0 +1,70 @@
+#!/usr/bin/env bash
+# Issue 16, deliverable 1: "late joiners get the state within 200 ms, every time".
+# GIVEN a service running with a simulator (one group, NOMINAL) whose application heartbeat is
+# 10 min (so health is written once, and a late joiner can only get it from the writer's
+# TRANSIENT_LOCAL history: the reliability protocol alone must deliver it), WHEN a reader joins
+# late JOINS times in a row, each time a new participant, THEN every join gets the group's health
+# within 200 ms of its subscription-matched callback (after_match_ms) and its state is NOMINAL;
+# the creation-to-sample time (after_create_ms) is printed too, with the max and median.
+#   fastdds: tests/tools/latejoin_probe (Domain::make_health_reader: the contract's QoS)
+#   cyclone: tests/latejoin/cyclone_latejoin.c, Cyclone DDS 0.10 in C, its types generated here
+#            by idlc from idl/fdi.idl alone; reliable, transient-local, keep-last 1, and
+#            EXCLUSIVE ownership with `exclusive` (what the service's health writer offers once
+#            it is exclusive: an EXCLUSIVE reader never matches a SHARED writer, nor the reverse)
+# Before the fix (Fast DDS's 3 s default heartbeat period on the health writer) a join whose
+# writer's first heartbeat came before the reader knew the writer waited for the next one.
+# usage: late_join_repeated.sh BUILD_DIR CONFIG_DIR DOMAIN fastdds|cyclone JOINS REPO_DIR [shared|exclusive]
+source "$(dirname "$0")/../integration/lib.sh" "$1" "$2" "$3"
+READER=$4
+JOINS=$5
+REPO=$(cd "$6" && pwd)
+OWNERSHIP=${7:-shared}
+LIMIT_MS=200
+[ "$READER" = fastdds ] && QOS_NAME="the contract's QoS" || QOS_NAME="$OWNERSHIP ownership"
+GROUP="$CONFIGS/groups/aux_sensor.yaml"
+service_config "$WORK/service.yaml" "$GROUP" 600000
+steady_scenario "$WORK/scenario.yaml" late-join 120 11 "$GROUP"
+
+if [ "$READER" = cyclone ]; then
+  for tool in idlc cc; do command -v "$tool" >/dev/null || fail "needs $tool (cyclonedds-tools, gcc: scripts/bootstrap.sh)"; done
+  mkdir -p "$WORK/cyclone"
+  cp "$REPO/idl/fdi.idl" "$WORK/cyclone/"
+  (cd "$WORK/cyclone" && idlc fdi.idl) >"$WORK/idlc.log" 2>&1 || fail "idlc failed: $(tail -5 "$WORK/idlc.log")"
+  cc -std=c11 -O2 -Wall -Wextra -Werror -I"$WORK/cyclone" -o "$WORK/cyclone/cyclone_latejoin" \
+    "$REPO/tests/latejoin/cyclone_latejoin.c" "$WORK/cyclone/fdi.c" -lddsc >"$WORK/cc.log" 2>&1 ||
+    fail "cc of the Cyclone probe failed: $(tail -5 "$WORK/cc.log")"
+  # unicast discovery on this host only, as tests/security/attack_cyclone.sh
+  cat >"$WORK/cyclone.xml" <<'XML'
+<CycloneDDS><Domain id="any">
+  <General><Interfaces><NetworkInterface autodetermine="true"/></Interfaces><AllowMulticast>false</AllowMulticast></General>
+  <Discovery><ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>120</MaxAutoParticipantIndex>
+    <Peers><Peer address="127.0.0.1"/></Peers></Discovery>
+</Domain></CycloneDDS>
+XML
+fi
+
+start service "$SERVICE" --config "$WORK/service.yaml" --domain "$DOMAIN"
+start sim "$SIM" --scenario "$WORK/scenario.yaml" --domain "$DOMAIN" --wait-readers 1 --quiet
+wait_for "$WORK/service.err" "group gyro: .* -> NOMINAL" 20
+sleep 1   # settled: with a 10 min heartbeat nothing is written any more
+case "$READER" in
+  fastdds) start probe "$BUILD/bin/fdi-latejoin-probe" --domain "$DOMAIN" --joins "$JOINS" --limit-ms "$LIMIT_MS" ;;
+  cyclone) CYCLONEDDS_URI="file://$WORK/cyclone.xml" start probe "$WORK/cyclone/cyclone_latejoin" "$DOMAIN" "$JOINS" "$LIMIT_MS" "$OWNERSHIP" ;;
+  *) fail "unknown reader $READER" ;;
+esac
+wait_exit probe $((JOINS * 6 + 10))
+probe_status=$STOP_STATUS
+grep -E 'join [0-9]+' "$WORK/probe.out" || true
+summary=$(grep 'summary' "$WORK/probe.out") || fail "the $READER probe printed no summary (status $probe_status)"
+log "$READER ($QOS_NAME): $summary"
+get() { grep -oE "(^| )$1=[^ ]*" <<<"$2" | cut -d= -f2; }
+[ "$probe_status" = 0 ] || fail "the $READER probe exited with $probe_status: $(get missing "$summary") of $JOINS joins got no health"
+[ "$(get joins "$summary")" = "$JOINS" ] || fail "the $READER probe made $(get joins "$summary") joins, not $JOINS"
+if grep -E 'join [0-9]+' "$WORK/probe.out" | grep -vq 'state=NOMINAL'; then fail "a late joiner got a state other than NOMINAL"; fi
+[ "$(get over_limit "$summary")" = 0 ] ||
+  fail "$(get over_limit "$summary") of $JOINS late joins ($READER) got the health more than $LIMIT_MS ms after matching: $summary"
+stop probe
+stop sim
+stop service
+[ "$STOP_STATUS" = 0 ] || fail "fdi-service exited with $STOP_STATUS"
+log "PASS: $JOINS late $READER joins ($QOS_NAME) each got the state within $LIMIT_MS ms of matching: $summary"
