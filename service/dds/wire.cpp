@@ -29,6 +29,20 @@ void limits(Qos& q, int depth) {
   q.resource_limits().max_samples = kMaxInstances * depth;
   q.resource_limits().allocated_samples = 64;
 }
+
+// Late joiners of the TRANSIENT_LOCAL outputs (health, calibration) get the stored sample only
+// after a writer heartbeat that they receive once they know the writer: the writer's first one
+// often arrives before the reader has discovered it and is dropped, and Fast DDS's default
+// period then left the reader waiting up to 3 s (issue 16, tests/latejoin: 4 of 20 Fast DDS and
+// 17 of 20 Cyclone joins > 200 ms after matching; with 50 ms none, the worst 84 ms). What it
+// costs: Fast DDS sends the periodic heartbeat only while some matched reader has not
+// acknowledged the history (StatefulWriter::send_periodic_heartbeat), i.e. one small message
+// per 50 ms per writer while a reader is joining or a write is in flight, none when all acked.
+constexpr long kLateJoinHeartbeatMs = 50;
+void heartbeat_for_late_joiners(eprosima::fastdds::dds::DataWriterQos& w) {
+  w.reliable_writer_qos().times.heartbeatPeriod = ms(kLateJoinHeartbeatMs);
+  w.reliable_writer_qos().times.initialHeartbeatDelay = ms(5);  // the first one soon after matching
+}
 }  // namespace
 
 /// RELIABLE, KEEP_LAST depth per instance, the given durability: what every topic shares.
@@ -68,7 +82,11 @@ DataReaderQos sample_reader_qos(const SampleQos& q) {
   return with_deadline_and_lease(reliable_keep_last(DATAREADER_QOS_DEFAULT, VOLATILE_DURABILITY_QOS, q.depth), q);
 }
 
-DataWriterQos health_writer_qos() { return reliable_keep_last(DATAWRITER_QOS_DEFAULT, TRANSIENT_LOCAL_DURABILITY_QOS, 1); }
+DataWriterQos health_writer_qos() {
+  DataWriterQos w = reliable_keep_last(DATAWRITER_QOS_DEFAULT, TRANSIENT_LOCAL_DURABILITY_QOS, 1);
+  heartbeat_for_late_joiners(w);
+  return w;
+}
 DataReaderQos health_reader_qos() { return reliable_keep_last(DATAREADER_QOS_DEFAULT, TRANSIENT_LOCAL_DURABILITY_QOS, 1); }
 DataWriterQos calibration_writer_qos() { return health_writer_qos(); }
 DataReaderQos calibration_reader_qos() { return health_reader_qos(); }
