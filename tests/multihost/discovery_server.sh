@@ -47,4 +47,5 @@ stop monitor
 stop service
 [ "$STOP_STATUS" = 0 ] || fail "fdi-service exited with $STOP_STATUS"
 stop_tree server
+grep -q "Server shut down" "$WORK/server.out" || fail "the discovery server did not shut down on SIGINT"
 log "PASS: no multicast: no match without a server; with fastdds discovery on h4 ($SERVER): health on h3 $t_match ms after the service started, NOMINAL, channel_id 2 ISOLATED"

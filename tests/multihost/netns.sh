@@ -204,6 +204,6 @@ no_domain_shm() {
 stop_tree() {
   local name=$1 sig=${2:-INT} pid c
   pid=$(pid_of "$name")
-  for c in $(pgrep -P "$pid" || true); do kill -s "$sig" "$c" 2>/dev/null || true; done
+  for c in $(cat /proc/"$pid"/task/*/children 2>/dev/null || true); do kill -s "$sig" "$c" 2>/dev/null || true; done
   stop "$name" "$sig"
 }
