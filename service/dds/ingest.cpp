@@ -76,7 +76,10 @@ void Ingest::take_samples(DataReader* reader, std::vector<Event>& got) {
   fdi::msg::Sample s;
   SampleInfo info;
   while (reader->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
-    if (!info.valid_data) continue;
+    if (!info.valid_data) {  // no data: an instance's writer disposed or unregistered it (it left)
+      if (info.instance_state != ALIVE_INSTANCE_STATE) writer_left(reader, info.publication_handle, &info.instance_handle);
+      continue;
+    }
     const int gi = group_index(s.group_id().to_string());
     if (gi < 0) {
       count_unknown_group(s.group_id().to_string());
@@ -99,7 +102,10 @@ void Ingest::take_unit_samples(DataReader* reader, std::vector<Event>& got) {
   fdi::msg::UnitSample s;
   SampleInfo info;
   while (reader->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
-    if (!info.valid_data) continue;
+    if (!info.valid_data) {  // no data: an instance's writer disposed or unregistered it (it left)
+      if (info.instance_state != ALIVE_INSTANCE_STATE) writer_left(reader, info.publication_handle, &info.instance_handle);
+      continue;
+    }
     const int gi = group_index(s.group_id().to_string());
     if (gi < 0) {
       count_unknown_group(s.group_id().to_string());
@@ -138,7 +144,7 @@ void Ingest::on_requested_deadline_missed(DataReader* reader, const RequestedDea
   }
 }
 
-void Ingest::on_liveliness_changed(DataReader*, const LivelinessChangedStatus& status) {
+void Ingest::on_liveliness_changed(DataReader* reader, const LivelinessChangedStatus& status) {
   if (status.not_alive_count_change <= 0) return;
   std::set<std::pair<int, int>> chans;
   {
@@ -147,7 +153,9 @@ void Ingest::on_liveliness_changed(DataReader*, const LivelinessChangedStatus& s
     if (it == writers_.end()) return;
     chans = it->second;
   }
-  for (const auto& [g, c] : chans) push_lost(g, c, reason::writer_gone);
+  // a writer of another implementation that left cleanly may end here, after its lease: Fast
+  // DDS 2.9.1 did not act on Cyclone DDS 0.10's dispose/unregister (tests/latejoin/writer_leaves.sh)
+  lose_writer_channels(reader, chans, "is not alive (its liveliness lease ran out)");
 }
 
 void Ingest::on_requested_incompatible_qos(DataReader* reader, const RequestedIncompatibleQosStatus& status) {
@@ -157,6 +165,38 @@ void Ingest::on_requested_incompatible_qos(DataReader* reader, const RequestedIn
 
 void Ingest::on_subscription_matched(DataReader* reader, const SubscriptionMatchedStatus& status) {
   spdlog::info("writers of {} matched: {} (change {:+d})", topic_name(reader), status.current_count, status.current_count_change);
+  // A writer deleted cleanly is unmatched at once (a killed one only after its lease): its
+  // channels are lost now, logged as its leaving, not later as a missed deadline.
+  if (status.current_count_change < 0) writer_left(reader, status.last_publication_handle, nullptr);
+}
+
+void Ingest::writer_left(DataReader* reader, const InstanceHandle_t& writer, const InstanceHandle_t* instance) {
+  std::set<std::pair<int, int>> chans;
+  {
+    std::lock_guard<std::mutex> lock(handle_mu_);
+    auto w = writers_.find(writer);  // the channels it is the latest writer of
+    if (w == writers_.end()) return;
+    if (instance) {
+      const auto& instances = instances_[reader == unit_reader_.load() ? kUnit : kChannel];
+      auto it = instances.find(*instance);
+      if (it == instances.end()) return;
+      for (int c = it->second.first; c < it->second.first + it->second.count; ++c)
+        if (w->second.erase({it->second.group, c})) chans.emplace(it->second.group, c);
+    } else {
+      chans = std::move(w->second);
+      writers_.erase(w);
+    }
+  }
+  lose_writer_channels(reader, chans, instance ? "left (it disposed or unregistered its instance)" : "left (unmatched)");
+}
+
+void Ingest::lose_writer_channels(DataReader* reader, const std::set<std::pair<int, int>>& chans, const char* what) {
+  std::string list;
+  for (const auto& [g, c] : chans) {
+    list += (list.empty() ? "" : ", ") + ids_[static_cast<std::size_t>(g)] + " channel_id " + std::to_string(c);
+    push_lost(g, c, reason::writer_gone);
+  }
+  if (!list.empty()) spdlog::info("a writer of {} {}: {} lost", topic_name(reader), what, list);
 }
 
 /// Maps instance and writer handles to channels for the deadline/liveliness callbacks. Per
@@ -165,17 +205,23 @@ void Ingest::on_subscription_matched(DataReader* reader, const SubscriptionMatch
 void Ingest::remember(Topic topic, const InstanceHandle_t& inst, const InstanceHandle_t& writer, Span span, std::int64_t arrival_ns) {
   if (span.first < 0 || span.first + span.count > kMaxChannels) return;
   bool news = false;
+  std::vector<std::pair<int, InstanceHandle_t>> taken;  // channels another writer wrote last: (channel, that writer)
   for (int c = span.first; c < span.first + span.count; ++c) {
     const std::size_t slot = static_cast<std::size_t>(span.group) * kMaxChannels + static_cast<std::size_t>(c);
     last_arrival_ns_[slot].store(arrival_ns);
     Known& k = known_[slot];
     if (k.seen && std::memcmp(k.writer.value, writer.value, sizeof(writer.value)) == 0) continue;
+    if (k.seen) taken.emplace_back(c, k.writer);
     k.seen = true;
     k.writer = writer;
     news = true;
   }
   if (!news) return;
   std::lock_guard<std::mutex> lock(handle_mu_);
+  // writers_ holds each channel under its latest writer only: a dead writer unmatched after its
+  // lease (a killed simulator, restarted since) takes no channel a newer writer feeds.
+  for (const auto& [c, before] : taken)
+    if (auto it = writers_.find(before); it != writers_.end()) it->second.erase({span.group, c});
   auto& instances = instances_[topic];
   if (instances.size() < 4096) instances.emplace(inst, span);
   auto& set = writers_[writer];

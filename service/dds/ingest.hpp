@@ -78,6 +78,13 @@ class Ingest : public eprosima::fastdds::dds::DataReaderListener {
   void remember(Topic topic, const eprosima::fastdds::dds::InstanceHandle_t& inst,
                 const eprosima::fastdds::dds::InstanceHandle_t& writer, Span span, std::int64_t arrival_ns);
   void push_lost(int g, int c, std::uint32_t why);
+  /// A writer left cleanly: the channels of `instance` (the writer disposed or unregistered it),
+  /// or, without one, every channel `writer` wrote (it was unmatched); lost as writer_gone, logged.
+  void writer_left(eprosima::fastdds::dds::DataReader* reader, const eprosima::fastdds::dds::InstanceHandle_t& writer,
+                   const eprosima::fastdds::dds::InstanceHandle_t* instance);
+  /// Pushes writer_gone for these (group, channel)s and logs one line: "a writer of TOPIC WHAT: ... lost".
+  void lose_writer_channels(eprosima::fastdds::dds::DataReader* reader, const std::set<std::pair<int, int>>& chans,
+                            const char* what);
   const char* topic_name(eprosima::fastdds::dds::DataReader* reader) const;
 
   std::vector<std::string> ids_;
@@ -89,7 +96,8 @@ class Ingest : public eprosima::fastdds::dds::DataReaderListener {
   std::unique_ptr<std::atomic<std::int64_t>[]> last_arrival_ns_;
   std::mutex handle_mu_;
   std::map<eprosima::fastdds::dds::InstanceHandle_t, Span, HandleLess> instances_[2];  // per Topic
-  std::map<eprosima::fastdds::dds::InstanceHandle_t, std::set<std::pair<int, int>>, HandleLess> writers_;  // GUIDs: unique
+  // writer GUID (unique) -> the (group, channel)s it is the latest writer of
+  std::map<eprosima::fastdds::dds::InstanceHandle_t, std::set<std::pair<int, int>>, HandleLess> writers_;
   std::atomic<std::uint64_t> unknown_group_{0};
   std::atomic<std::uint64_t> spurious_{0};
   mutable std::mutex name_mu_;

@@ -19,3 +19,8 @@ add_test(NAME dds.late_join_cyclone_15_within_200ms
           ${PROJECT_SOURCE_DIR} ${FDI_LATEJOIN_CYCLONE_OWNERSHIP})
 set(fdi_latejoin_tests dds.late_join_fastdds_20_within_200ms dds.late_join_cyclone_15_within_200ms)
 set_tests_properties(${fdi_latejoin_tests} PROPERTIES RESOURCE_LOCK fdi_dds TIMEOUT 240)
+# A sample writer that leaves cleanly (Fast DDS and Cyclone DDS) is logged as gone within 1 s.
+add_test(NAME dds.writer_leaving_cleanly_logged_at_once
+  COMMAND bash ${FDI_LJ}/writer_leaves.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/configs 116 ${PROJECT_SOURCE_DIR})
+set_tests_properties(dds.writer_leaving_cleanly_logged_at_once PROPERTIES RESOURCE_LOCK fdi_dds TIMEOUT 240)
+add_dependencies(fdi_dds_tools fdi-forger)
