@@ -19,7 +19,7 @@ fdi_set_warnings(fdi_service_config)
 # fdi_service_engine: the service's engine, no DDS. fdi_service_dds: its ingest and publisher.
 # security_check.cpp: the start-up check of the DDS Security files (OpenSSL's libcrypto).
 find_package(OpenSSL REQUIRED)
-add_library(fdi_dds_wire dds/wire.cpp dds/domain.cpp dds/security_check.cpp)
+add_library(fdi_dds_wire dds/wire.cpp dds/domain.cpp dds/group_filter.cpp dds/security_check.cpp)
 target_include_directories(fdi_dds_wire PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/dds)
 target_link_libraries(fdi_dds_wire PUBLIC fdi::idl fdi::cli fdi::config PRIVATE OpenSSL::Crypto)
 fdi_set_warnings(fdi_dds_wire)

@@ -25,12 +25,22 @@ void check_units(const GroupModel& g, Quantity q, const Node& where) {
                "): a gyro model uses *_deg_h/*_deg_s keys, an accelerometer model *_m_s2 keys");
 }
 
+namespace {
+bool group_id_char(char ch) { return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-'; }
+}  // namespace
+
+bool is_group_id(const std::string& id) {
+  if (id.empty() || id.size() > 31) return false;
+  for (char ch : id)
+    if (!group_id_char(ch)) return false;
+  return true;
+}
+
 std::string group_id_from(const Node& c) {
   const std::string id = c.text();
   if (id.empty() || id.size() > 31) c.fail("a group id has 1 to 31 characters");
   for (char ch : id)
-    if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-'))
-      c.fail("a group id uses letters, digits, '_' and '-' only");
+    if (!group_id_char(ch)) c.fail("a group id uses letters, digits, '_' and '-' only");
   return id;
 }
 

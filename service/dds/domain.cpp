@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "fdiPubSubTypes.h"
+#include "group_filter.hpp"
 
 namespace fdi::dds {
 
@@ -97,14 +98,23 @@ Domain::~Domain() { destroy_participant(participant_); }
 
 int Domain::requested_participant_id() const { return participant_->get_qos().wire_protocol().participant_id; }
 
-DataReader* Domain::make_sample_reader(const SampleQos& q, DataReaderListener* listener, const StatusMask& mask) {
-  return required(subscriber_->create_datareader(sample_topic_, sample_reader_qos(q), listener, mask), "sample reader");
+TopicDescription* Domain::sample_source(Topic* topic, const std::vector<std::string>& only_groups) {
+  if (only_groups.empty()) return topic;
+  return make_group_filtered_topic(*participant_, topic, topic->get_name() + "|groups" + std::to_string(++filtered_topics_), only_groups);
+}
+
+DataReader* Domain::make_sample_reader(const SampleQos& q, DataReaderListener* listener, const StatusMask& mask,
+                                       const std::vector<std::string>& only_groups) {
+  return required(subscriber_->create_datareader(sample_source(sample_topic_, only_groups), sample_reader_qos(q), listener, mask),
+                  "sample reader");
 }
 DataWriter* Domain::make_sample_writer(const SampleQos& q, DataWriterListener* listener, const StatusMask& mask) {
   return required(publisher_->create_datawriter(sample_topic_, sample_writer_qos(q), listener, mask), "sample writer");
 }
-DataReader* Domain::make_unit_sample_reader(const SampleQos& q, DataReaderListener* listener, const StatusMask& mask) {
-  return required(subscriber_->create_datareader(unit_sample_topic_, sample_reader_qos(q), listener, mask), "unit sample reader");
+DataReader* Domain::make_unit_sample_reader(const SampleQos& q, DataReaderListener* listener, const StatusMask& mask,
+                                            const std::vector<std::string>& only_groups) {
+  return required(subscriber_->create_datareader(sample_source(unit_sample_topic_, only_groups), sample_reader_qos(q), listener, mask),
+                  "unit sample reader");
 }
 DataWriter* Domain::make_unit_sample_writer(const SampleQos& q, DataWriterListener* listener, const StatusMask& mask) {
   return required(publisher_->create_datawriter(unit_sample_topic_, sample_writer_qos(q), listener, mask), "unit sample writer");

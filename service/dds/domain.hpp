@@ -80,16 +80,20 @@ class Domain {
   eprosima::fastdds::dds::DataReader* make_unit_sample_reader(
       const SampleQos& q, eprosima::fastdds::dds::DataReaderListener* listener = nullptr,
       const eprosima::fastdds::dds::StatusMask& mask = eprosima::fastdds::dds::StatusMask::all());
+  /// only_groups (sample readers): receive only these groups' samples, through a content
+  /// filter (group_filter.hpp); empty: every group.
   eprosima::fastdds::dds::DataWriter* make_unit_sample_writer(
       const SampleQos& q, eprosima::fastdds::dds::DataWriterListener* listener = nullptr,
-      const eprosima::fastdds::dds::StatusMask& mask = eprosima::fastdds::dds::StatusMask::all());
+      const eprosima::fastdds::dds::StatusMask& mask = eprosima::fastdds::dds::StatusMask::all(),
+      const std::vector<std::string>& only_groups = {});
   eprosima::fastdds::dds::DataReader* make_health_reader(
       eprosima::fastdds::dds::DataReaderListener* listener = nullptr,
       const eprosima::fastdds::dds::StatusMask& mask = eprosima::fastdds::dds::StatusMask::all());
   eprosima::fastdds::dds::DataWriter* make_health_writer();
   eprosima::fastdds::dds::DataReader* make_recovered_reader(
       eprosima::fastdds::dds::DataReaderListener* listener = nullptr,
-      const eprosima::fastdds::dds::StatusMask& mask = eprosima::fastdds::dds::StatusMask::all());
+      const eprosima::fastdds::dds::StatusMask& mask = eprosima::fastdds::dds::StatusMask::all(),
+      const std::vector<std::string>& only_groups = {});
   eprosima::fastdds::dds::DataWriter* make_recovered_writer();
   eprosima::fastdds::dds::DataReader* make_calibration_reader(
       eprosima::fastdds::dds::DataReaderListener* listener = nullptr,
@@ -116,6 +120,9 @@ class Domain {
   eprosima::fastdds::dds::Topic* unit_sample_topic_ = nullptr;
   eprosima::fastdds::dds::Topic* health_topic_ = nullptr;
   eprosima::fastdds::dds::Topic* recovered_topic_ = nullptr;
+  /// `topic` itself, or a content-filtered topic of it passing only these groups.
+  eprosima::fastdds::dds::TopicDescription* sample_source(eprosima::fastdds::dds::Topic* topic, const std::vector<std::string>& only_groups);
+  int filtered_topics_ = 0;  // names the content-filtered topics apart
   eprosima::fastdds::dds::Topic* calibration_topic_ = nullptr;
   eprosima::fastdds::dds::Topic* command_topic_ = nullptr;
   eprosima::fastdds::dds::Topic* command_reply_topic_ = nullptr;

@@ -22,7 +22,8 @@ std::uint64_t source_id(const InstanceHandle_t& writer) {
 }
 }  // namespace
 
-Ingest::Ingest(dds::Domain& domain, std::vector<std::string> group_ids, const dds::SampleQos& q, std::vector<UnitLayout> units)
+Ingest::Ingest(dds::Domain& domain, std::vector<std::string> group_ids, const dds::SampleQos& q, std::vector<UnitLayout> units,
+               bool filter_groups)
     : ids_(std::move(group_ids)),
       units_(std::move(units)),
       qos_(q),
@@ -30,8 +31,13 @@ Ingest::Ingest(dds::Domain& domain, std::vector<std::string> group_ids, const dd
       last_arrival_ns_(new std::atomic<std::int64_t>[ids_.size() * kMaxChannels]) {
   units_.resize(ids_.size());
   for (std::size_t i = 0; i < ids_.size() * kMaxChannels; ++i) last_arrival_ns_[i].store(0);
-  reader_.store(domain.make_sample_reader(q, this, StatusMask::all()));
-  unit_reader_.store(domain.make_unit_sample_reader(q, this, StatusMask::all()));
+  const std::vector<std::string> only = filter_groups ? ids_ : std::vector<std::string>{};
+  reader_.store(domain.make_sample_reader(q, this, StatusMask::all(), only));
+  unit_reader_.store(domain.make_unit_sample_reader(q, this, StatusMask::all(), only));
+  if (filter_groups)
+    spdlog::info("receiving only the {} group(s) of the config (content filter on group_id)", ids_.size());
+  else
+    spdlog::info("group_filter off: every group's samples are received, the others counted as unknown_group");
 }
 
 Ingest::~Ingest() {

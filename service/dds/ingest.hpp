@@ -29,9 +29,11 @@ class Ingest : public eprosima::fastdds::dds::DataReaderListener {
 
   /// Makes the sample readers on `domain` (QoS from q: deadline, lease, depth) for these group
   /// ids; units[g] says where group g's 3-axis units are (a group without units, or past the
-  /// end of `units`, counts every unit sample as unknown_channel).
+  /// end of `units`, counts every unit sample as unknown_channel). With filter_groups the readers
+  /// receive only these groups' samples (a content filter, group_filter.hpp); without, every
+  /// group's, and the others count as unknown_group.
   Ingest(dds::Domain& domain, std::vector<std::string> group_ids, const dds::SampleQos& q,
-         std::vector<UnitLayout> units = {});
+         std::vector<UnitLayout> units = {}, bool filter_groups = true);
   ~Ingest() override;
   Ingest(const Ingest&) = delete;
   Ingest& operator=(const Ingest&) = delete;

@@ -72,7 +72,8 @@ ServiceApp::ServiceApp(const config::ServiceConfig& cfg, int domain)
       domain_(domain, engine_.config().name, engine_.config().security),
       publisher_(domain_, engine_.config()),
       commands_(domain_, engine_.config().name),
-      ingest_(domain_, ids_of(engine_.config()), sample_qos(engine_.config()), units_of(engine_.config())) {
+      ingest_(domain_, ids_of(engine_.config()), sample_qos(engine_.config()), units_of(engine_.config()),
+              engine_.config().group_filter) {
   // Test hook (tests/integration/systemd_notify.sh): the worker loop stalls after this many
   // ms, as a hung worker would, so that the watchdog's silence can be checked. Not for use.
   if (const char* h = std::getenv("FDI_TEST_HANG_WORKER_AFTER_MS"); h && *h)

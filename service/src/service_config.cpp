@@ -6,7 +6,8 @@ namespace fdi::config {
 
 ServiceConfig service_from(const Node& c) {
   c.allow_only({"name", "domain_id", "log_level", "heartbeat_ms", "deadline_ms", "liveliness_lease_ms",
-                "alignment", "groups", "security", "state_dir", "allow_unsecured_commands"});
+                "alignment", "groups", "security", "state_dir", "allow_unsecured_commands",
+                "group_filter"});
   ServiceConfig s;
   s.config_dir = c.source().dir;
   if (auto n = c.opt("name")) s.name = n->text();
@@ -42,6 +43,7 @@ ServiceConfig service_from(const Node& c) {
     s.state_dir = d->resolve(d->text());
   }
   if (auto a = c.opt("allow_unsecured_commands")) s.allow_unsecured_commands = a->boolean();
+  if (auto f = c.opt("group_filter")) s.group_filter = f->boolean();
   return s;
 }
 

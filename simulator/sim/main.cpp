@@ -45,6 +45,7 @@ struct Options {
   int wait_readers = 0;     // wait until this many sample readers matched (max 10 s)
   long deadline_ms = 100;   // offered deadline (<= the service's requested one)
   long lease_ms = 1000;     // offered liveliness lease (<= the service's)
+  int history_depth = 256;  // samples kept per instance for retransmission
   bool quiet = false;
   std::string security_file;           // --security FILE
   fdi::config::SecurityConfig security; // loaded from it (off when none)
@@ -189,7 +190,7 @@ class SimApp : public DataWriterListener {
     fd::SampleQos q;
     q.deadline_ms = opt_.deadline_ms;
     q.liveliness_lease_ms = opt_.lease_ms;
-    q.depth = 256;
+    q.depth = opt_.history_depth;
     q.keep_all = opt_.fast || !sc_.real_time;  // as fast as possible, but never faster than the readers
     // each topic's writer only if something goes out on it (the readers to wait for, below)
     for (const auto& g : sc_.groups) {
@@ -404,6 +405,11 @@ int main(int argc, char** argv) {
   cli.add_option("--deadline-ms", opt.deadline_ms, "offered DDS deadline (default 100; must be <= the service's deadline_ms)")
       ->type_name("MS")
       ->transform(fd::whole_number(1, 3600000, "a whole number of ms >= 1"));
+  cli.add_option("--history-depth", opt.history_depth,
+                 "samples the writer keeps per channel for retransmission (default 256; a fleet of many groups wants a few: "
+                 "Fast DDS 2.9's writer walks its whole history at each heartbeat)")
+      ->type_name("N")
+      ->transform(fd::whole_number(1, 100000, "a whole number of samples >= 1"));
   cli.add_flag("--quiet", opt.quiet, "no progress lines");
   fd::add_security_option(cli, opt.security_file);
   if (int rc = fdi::cli::parse(cli, argc, argv); rc >= 0) return rc;

@@ -166,6 +166,39 @@ RecordingSpec recording_from(const Node& r, const Node& item, const GroupModel& 
   return rs;
 }
 
+/// `fleet: {count, id, first, digits, quantity, config, trajectory}`: `count` vehicles whose group
+/// ids are `id` followed by the number first, first + 1, ... zero-padded to `digits` (default:
+/// the last number's width), each with the same group; appended after the scenario's `groups`.
+/// Each vehicle's noise comes from its own stream (the group's index in the scenario). The
+/// entry is read as a group entry (its `id` the prefix), so its checks are the groups'.
+void fleet_from(const Node& f, ScenarioConfig& s, std::set<std::string>& ids) {
+  f.allow_only({"count", "id", "first", "digits", "quantity", "config", "trajectory"});
+  const long count = f.at("count").integer(1, 10000);
+  const long first = f.opt("first") ? f.at("first").integer(0, 1000000) : 1;
+  const long last = first + count - 1;
+  const int width = static_cast<int>(std::to_string(last).size());
+  const int digits = f.opt("digits") ? static_cast<int>(f.at("digits").integer(width, 12)) : width;
+  ScenarioGroup proto;
+  proto.trajectory = s.trajectory;
+  if (auto t = f.opt("trajectory")) proto.trajectory = trajectory_from(*t);
+  std::set<std::string> scratch;  // the prefix is no group of its own
+  const Node cfg = wire_group_from(f, scratch, proto);
+  const Node idc = f.at("id");
+  if (proto.id.size() + static_cast<std::size_t>(digits) > 31)
+    idc.fail("the vehicles' ids ('" + proto.id + "' and " + std::to_string(digits) + " digits) would pass 31 characters");
+  if (!s.groups.empty() && s.rate_hz == 0.0 && proto.group.sample_rate_hz != s.groups.front().group.sample_rate_hz)
+    cfg.fail("all groups of a scenario share one sample rate (or set the scenario's rate_hz)");
+  const std::string prefix = proto.id;
+  for (long n = first; n <= last; ++n) {
+    std::string number = std::to_string(n);
+    number.insert(0, static_cast<std::size_t>(digits) - number.size(), '0');
+    ScenarioGroup g = proto;
+    g.id = prefix + number;
+    if (!ids.insert(g.id).second) idc.fail("the fleet's group id '" + g.id + "' is also a group of the scenario");
+    s.groups.push_back(std::move(g));
+  }
+}
+
 }  // namespace
 
 const char* to_string(BadSampleSpec::Kind k) {
@@ -185,7 +218,7 @@ const char* to_string(BadSampleSpec::Kind k) {
 }
 
 ScenarioConfig scenario_from(const Node& c) {
-  c.allow_only({"name", "duration_s", "real_time", "rate_hz", "start_delay_s", "seed", "trajectory", "groups"});
+  c.allow_only({"name", "duration_s", "real_time", "rate_hz", "start_delay_s", "seed", "trajectory", "groups", "fleet"});
   ScenarioConfig s;
   s.name = c.at("name").text();
   s.duration_s = c.at("duration_s").positive();
@@ -194,9 +227,10 @@ ScenarioConfig scenario_from(const Node& c) {
   if (auto d = c.opt("start_delay_s")) s.start_delay_s = d->non_negative();
   if (auto sd = c.opt("seed")) s.seed = static_cast<std::uint64_t>(sd->integer(0, std::numeric_limits<long>::max()));
   if (auto t = c.opt("trajectory")) s.trajectory = trajectory_from(*t);
-  const Node groups = c.at("groups");
+  const auto fleet = c.opt("fleet");
+  const std::optional<Node> groups = fleet ? c.opt("groups") : std::optional<Node>(c.at("groups"));
   std::set<std::string> ids;
-  for (const auto& item : groups.items()) {
+  for (const auto& item : groups ? groups->items() : std::vector<Node>{}) {
     item.allow_only({"id", "quantity", "config", "trajectory", "faults", "bad_samples", "replay", "recording", "wire"});
     ScenarioGroup g;
     g.trajectory = s.trajectory;
@@ -255,7 +289,8 @@ ScenarioConfig scenario_from(const Node& c) {
     }
     s.groups.push_back(std::move(g));
   }
-  if (s.groups.empty()) groups.fail("a scenario needs at least one group");
+  if (fleet) fleet_from(*fleet, s, ids);
+  if (s.groups.empty()) (groups ? *groups : c).fail("a scenario needs at least one group");
   return s;
 }
 

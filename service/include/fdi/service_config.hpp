@@ -36,6 +36,10 @@ struct ServiceConfig {
   /// Operator commands (fdi/command) on a domain without DDS Security: refused unless true.
   bool allow_unsecured_commands = false;
   std::string config_dir;          // the config file's directory (SWITCH_STRATEGY's relative files)
+  /// Receive only the listed groups' samples (a content filter on group_id: a fleet shards
+  /// across instances without an unknown_group flood). false: every group's samples reach the
+  /// service and the others count as rejected.unknown_group (diagnosis: who else publishes).
+  bool group_filter = true;
 };
 
 /// The value of a `service:` key.

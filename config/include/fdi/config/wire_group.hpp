@@ -18,6 +18,8 @@ const char* unit_of(Quantity q);  // "deg/s" or "m/s^2"
 Quantity quantity_from(const Node& q);
 /// 1 to 31 letters, digits, '_' or '-'.
 std::string group_id_from(const Node& c);
+/// Whether `id` is a group id as group_id_from accepts it (for ids that come from no config node).
+bool is_group_id(const std::string& id);
 /// Fails at `where` unless the group's sensor models are written in the unit of `q`.
 void check_units(const GroupModel& g, Quantity q, const Node& where);
 
