@@ -8,17 +8,20 @@
 # the creation-to-sample time (after_create_ms) is printed too, with the max and median.
 #   fastdds: tests/tools/latejoin_probe (Domain::make_health_reader: the contract's QoS)
 #   cyclone: tests/latejoin/cyclone_latejoin.c, Cyclone DDS 0.10 in C, its types generated here
-#            by idlc from idl/fdi.idl alone; reliable, transient-local, keep-last 1, and
-#            EXCLUSIVE ownership with `exclusive` (what the service's health writer offers once
-#            it is exclusive: an EXCLUSIVE reader never matches a SHARED writer, nor the reverse)
+#            by idlc from idl/fdi.idl alone; reliable, transient-local, keep-last 1, and the
+#            ownership kind of the contract's health reader (`contract`, the default: asked of
+#            fdi-latejoin-probe --print-ownership, from service/dds/wire.cpp), or the one given:
+#            an EXCLUSIVE reader never matches a SHARED writer, nor the reverse
 # Before the fix (Fast DDS's 3 s default heartbeat period on the health writer) a join whose
 # writer's first heartbeat came before the reader knew the writer waited for the next one.
-# usage: late_join_repeated.sh BUILD_DIR CONFIG_DIR DOMAIN fastdds|cyclone JOINS REPO_DIR [shared|exclusive]
+# usage: late_join_repeated.sh BUILD_DIR CONFIG_DIR DOMAIN fastdds|cyclone JOINS REPO_DIR [contract|shared|exclusive]
 source "$(dirname "$0")/../integration/lib.sh" "$1" "$2" "$3"
 READER=$4
 JOINS=$5
 REPO=$(cd "$6" && pwd)
-OWNERSHIP=${7:-shared}
+# contract: the ownership kind of the contract's health reader (fdi-latejoin-probe --print-ownership)
+OWNERSHIP=${7:-contract}
+[ "$OWNERSHIP" = contract ] && { OWNERSHIP=$("$BUILD/bin/fdi-latejoin-probe" --print-ownership) || fail "fdi-latejoin-probe --print-ownership failed"; }
 LIMIT_MS=200
 [ "$READER" = fastdds ] && QOS_NAME="the contract's QoS" || QOS_NAME="$OWNERSHIP ownership"
 GROUP="$CONFIGS/groups/aux_sensor.yaml"

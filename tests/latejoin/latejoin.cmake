@@ -12,11 +12,11 @@ add_test(NAME dds.late_join_fastdds_20_within_200ms
   COMMAND bash ${FDI_LJ}/late_join_repeated.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/configs 114 fastdds 20
           ${PROJECT_SOURCE_DIR})
 # Cyclone DDS 0.10 (C, types by idlc from idl/fdi.idl alone, built at test time with cc): 15 joins.
-# Its reader's ownership must be the service's health writer's (SHARED and EXCLUSIVE never match).
-set(FDI_LATEJOIN_CYCLONE_OWNERSHIP shared)
+# Its reader's ownership is the contract's health reader's (SHARED and EXCLUSIVE never match),
+# asked of fdi-latejoin-probe --print-ownership.
 add_test(NAME dds.late_join_cyclone_15_within_200ms
   COMMAND bash ${FDI_LJ}/late_join_repeated.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/configs 115 cyclone 15
-          ${PROJECT_SOURCE_DIR} ${FDI_LATEJOIN_CYCLONE_OWNERSHIP})
+          ${PROJECT_SOURCE_DIR} contract)
 set(fdi_latejoin_tests dds.late_join_fastdds_20_within_200ms dds.late_join_cyclone_15_within_200ms)
 set_tests_properties(${fdi_latejoin_tests} PROPERTIES RESOURCE_LOCK fdi_dds TIMEOUT 240)
 # A sample writer that leaves cleanly (Fast DDS and Cyclone DDS) is logged as gone within 1 s.

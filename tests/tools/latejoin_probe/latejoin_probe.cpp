@@ -9,6 +9,7 @@
 //   latejoin-probe: summary joins=N missing=K over_limit=L max_after_match_ms=.. median_after_match_ms=..
 //                   max_after_create_ms=.. median_after_create_ms=..
 // and exits 0 (the test judges), 1 if a join got nothing within --wait-ms, 2 on usage errors.
+// --print-ownership prints the contract health reader's ownership kind (shared|exclusive).
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
 #include <algorithm>
@@ -72,18 +73,30 @@ int main(int argc, char** argv) {
   double limit_ms = 200;
   std::string group = "gyro";
   CLI::App cli{"fdi-latejoin-probe: join a domain late N times, time each join's first fdi/health (a test tool)"};
-  fd::add_domain_option(cli, domain, "DDS domain of the service")->required();
+  CLI::Option* domain_opt = fd::add_domain_option(cli, domain, "DDS domain of the service (required for the joins)");
   cli.add_option("--joins", joins, "number of late joins (default 20)")->transform(fd::whole_number(1, 10000, "a count >= 1"));
   cli.add_option("--group", group, "the group whose health counts (default gyro)");
   cli.add_option("--wait-ms", wait_ms, "give up on a join after this [ms] (default 5000)")->transform(fd::whole_number(1, 600000, "ms"));
   cli.add_option("--pause-ms", pause_ms, "pause between joins [ms] (default 200)")->transform(fd::whole_number(0, 600000, "ms"));
   cli.add_option("--limit-ms", limit_ms, "a join whose after_match_ms exceeds this is counted over_limit (default 200)");
+  bool print_ownership = false;
+  cli.add_flag("--print-ownership", print_ownership,
+               "print the ownership kind of the contract's health reader (shared or exclusive) and exit: what a reader of\n"
+               "another implementation must ask for (tests/latejoin/cyclone_latejoin.c)");
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return cli.exit(e) == 0 ? 0 : 2;
   }
 
+  if (print_ownership) {
+    std::cout << (fd::health_reader_qos().ownership().kind == EXCLUSIVE_OWNERSHIP_QOS ? "exclusive" : "shared") << std::endl;
+    return 0;
+  }
+  if (domain_opt->count() == 0) {
+    std::cerr << "fdi-latejoin-probe: --domain is required" << std::endl;
+    return 2;
+  }
   std::vector<double> after_match, after_create;
   int missing = 0, over = 0;
   for (int i = 1; i <= joins; ++i) {
