@@ -14,4 +14,8 @@ if(FDI_SANITIZE_THREAD)
   endif()
   add_compile_options(-fsanitize=thread -fno-omit-frame-pointer -O1 -g)
   add_link_options(-fsanitize=thread)
+  # Fast DDS's timed mutexes made visible to TSan (why: cmake/tsan/mutex_clocklock.cpp), in
+  # every executable of the build.
+  add_library(fdi_tsan_clocklock OBJECT ${CMAKE_CURRENT_LIST_DIR}/tsan/mutex_clocklock.cpp)
+  link_libraries("$<$<STREQUAL:$<TARGET_PROPERTY:TYPE>,EXECUTABLE>:fdi_tsan_clocklock>")
 endif()
