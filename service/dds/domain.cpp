@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "fdiPubSubTypes.h"
+#include "guarded_type.hpp"  // deserialize() never throws (tests/fuzz)
 #include "group_filter.hpp"
 
 namespace fdi::dds {
@@ -66,13 +67,13 @@ Domain::Domain(int domain, const std::string& participant_name, const config::Se
     : domain_(domain), secured_(security.enabled()) {
   participant_ = create_participant(domain, participant_name, security, &peers_);
   try {
-    sample_type_ = TypeSupport(new fdi::msg::SamplePubSubType());
-    unit_sample_type_ = TypeSupport(new fdi::msg::UnitSamplePubSubType());
-    health_type_ = TypeSupport(new fdi::msg::HealthPubSubType());
-    recovered_type_ = TypeSupport(new fdi::msg::RecoveredPubSubType());
-    calibration_type_ = TypeSupport(new fdi::msg::CalibrationPubSubType());
-    command_type_ = TypeSupport(new fdi::msg::CommandPubSubType());
-    command_reply_type_ = TypeSupport(new fdi::msg::CommandReplyPubSubType());
+    sample_type_ = TypeSupport(new Guarded<fdi::msg::SamplePubSubType>());
+    unit_sample_type_ = TypeSupport(new Guarded<fdi::msg::UnitSamplePubSubType>());
+    health_type_ = TypeSupport(new Guarded<fdi::msg::HealthPubSubType>());
+    recovered_type_ = TypeSupport(new Guarded<fdi::msg::RecoveredPubSubType>());
+    calibration_type_ = TypeSupport(new Guarded<fdi::msg::CalibrationPubSubType>());
+    command_type_ = TypeSupport(new Guarded<fdi::msg::CommandPubSubType>());
+    command_reply_type_ = TypeSupport(new Guarded<fdi::msg::CommandReplyPubSubType>());
     for (TypeSupport* t : {&sample_type_, &unit_sample_type_, &health_type_, &recovered_type_, &calibration_type_, &command_type_,
                            &command_reply_type_})
       if (t->register_type(participant_) != ReturnCode_t::RETCODE_OK) throw std::runtime_error("cannot register the DDS types");

@@ -1,7 +1,8 @@
 // Fuzz target `cdr`: the CDR decoding of every topic of idl/fdi.idl. The first byte picks the
 // type (Sample, UnitSample, Health, Recovered, Calibration, Command, CommandReply), the rest is
-// the serialized payload (encapsulation header included) handed to the generated PubSubType's
-// deserialize(), as Fast DDS does for a received sample. Then, where the project decodes the
+// the serialized payload (encapsulation header included) handed to deserialize() of the type
+// support the tools register (the generated PubSubType in domain.cpp's Guarded), as Fast DDS
+// does for a received sample. Then, where the project decodes the
 // message itself, that decoding runs: a Sample or UnitSample becomes the ingest's Events
 // (append_unit_events for a unit sample) for a service Engine (configs/service.yaml's gyro
 // group and a 4-unit imu group), a Command goes through decode_command and Engine::execute; the
@@ -21,6 +22,7 @@
 #include "fdiPubSubTypes.h"
 #include "fdi/service_config.hpp"
 #include "fuzz_common.hpp"
+#include "guarded_type.hpp"
 #include "ingest_queue.hpp"
 
 namespace {
@@ -52,9 +54,10 @@ bool serialize(eprosima::fastdds::dds::TopicDataType& type, T& m, SerializedPayl
   return type.serialize(&m, &out);
 }
 
+/// Decodes with the type support the tools register (domain.cpp: the generated one, Guarded).
 template <typename T, typename Type>
 bool decode_and_round_trip(const std::string& bytes, T& m) {
-  Type type;
+  fdi::dds::Guarded<Type> type;
   SerializedPayload_t in(static_cast<std::uint32_t>(bytes.size()));
   if (!bytes.empty()) std::memcpy(in.data, bytes.data(), bytes.size());
   in.length = static_cast<std::uint32_t>(bytes.size());
