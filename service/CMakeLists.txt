@@ -39,6 +39,10 @@ pkg_check_modules(LIBSYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 add_library(fdi_service_dds dds/ingest.cpp dds/publisher.cpp dds/systemd_notify.cpp dds/service_app.cpp dds/commands.cpp)
 target_link_libraries(fdi_service_dds PUBLIC fdi_dds fdi_service_engine spdlog::spdlog Threads::Threads
   PRIVATE PkgConfig::LIBSYSTEMD)
+# The Prometheus endpoint (metrics.hpp: no prometheus type in any header; docs/service.md, "Metrics").
+find_package(prometheus-cpp REQUIRED)
+target_sources(fdi_service_dds PRIVATE dds/metrics.cpp)
+target_link_libraries(fdi_service_dds PRIVATE prometheus-cpp::pull prometheus-cpp::core)
 fdi_set_warnings(fdi_service_dds)
 
 add_executable(fdi-service dds/service_main.cpp)

@@ -54,6 +54,15 @@ std::string channels_text(const std::vector<int>& channels) {
   return parts.empty() ? std::string("none") : fmt::format("{}", fmt::join(parts, ", "));
 }
 
+/// The Prometheus endpoint, if the config asks for one (throws std::runtime_error when it cannot
+/// listen: before any DDS entity exists, so that a failing instance never joins the domain).
+std::unique_ptr<Metrics> make_metrics(const config::ServiceConfig& cfg) {
+  if (cfg.metrics_listen.empty()) return nullptr;
+  auto m = std::make_unique<Metrics>(cfg.metrics_listen, cfg);
+  spdlog::info("metrics: Prometheus endpoint on http://{}:{}/metrics", cfg.metrics_listen.substr(0, cfg.metrics_listen.rfind(':')), m->port());
+  return m;
+}
+
 spdlog::level::level_enum level_of(LogLevel l) {
   switch (l) {
     case LogLevel::debug: return spdlog::level::debug;
@@ -69,6 +78,7 @@ ServiceApp::ServiceApp(const config::ServiceConfig& cfg, int domain)
     : engine_(cfg),
       store_(state_dir_of(engine_.config()), engine_.config().name),
       restored_(restore()),
+      metrics_(make_metrics(engine_.config())),
       domain_(domain, engine_.config().name, engine_.config().security),
       publisher_(domain_, engine_.config()),
       commands_(domain_, engine_.config().name),
@@ -193,6 +203,7 @@ void ServiceApp::run() {
     engine_.step(now, ingest_.counters(), out);
     persist(out);  // on disk before health says so: a SIGKILL after it cannot lose the isolation
     publisher_.publish(out);
+    if (metrics_) metrics_->update(batch, out, ingest_.counters(), engine_);
     for (const LogLine& l : out.logs) spdlog::log(level_of(l.level), "{}", l.text);
     notifier_.feed_watchdog(now);
     if (hang_after_ns_ >= 0 && now - start_ns >= hang_after_ns_) {

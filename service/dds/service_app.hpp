@@ -3,6 +3,7 @@
 // writers), one worker thread (run()) between them, and systemd's notify protocol.
 #include <atomic>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -11,6 +12,7 @@
 #include "engine.hpp"
 #include "fdi/service_config.hpp"
 #include "ingest.hpp"
+#include "metrics.hpp"
 #include "publisher.hpp"
 #include "state_store.hpp"
 #include "systemd_notify.hpp"
@@ -44,6 +46,7 @@ class ServiceApp {
   StateStore store_;
   std::vector<PersistedState> persisted_;  // per group, as last written (times of each isolation)
   bool restored_ = false;
+  std::unique_ptr<Metrics> metrics_;  // the Prometheus endpoint (`metrics:`; null: none), before any DDS entity
   dds::Domain domain_;
   HealthPublisher publisher_;
   CommandChannel commands_;

@@ -32,7 +32,7 @@ int main(int argc, char** argv) {
       "SIGINT/SIGTERM; under systemd (Type=notify) it reports READY=1, STOPPING=1 and feeds the watchdog.",
       "fdi-service");
   fdi::cli::conventions(cli);
-  std::string config_path, level_arg, security_path, state_dir;
+  std::string config_path, level_arg, security_path, state_dir, metrics_listen;
   int domain_arg = -1;
   cli.add_option("--config", config_path, "service config (default: /etc/fdi/service.yaml when installed as a package,\nelse share/fdi/configs/service.yaml beside bin/)")->type_name("FILE");
   fdi::dds::add_domain_option(cli, domain_arg, "DDS domain id 0..232 (default: the config's domain_id, else 0)");
@@ -45,6 +45,9 @@ int main(int argc, char** argv) {
                  "else $STATE_DIRECTORY as systemd's StateDirectory= sets it, else not persisted)")
       ->type_name("DIR")
       ->check(CLI::ExistingDirectory);
+  cli.add_option("--metrics-listen", metrics_listen, "serve Prometheus metrics on IPV4:PORT (port 0: any free one, logged),\n"
+                 "instead of the config's metrics.listen (docs/service.md, \"Metrics\")")
+      ->type_name("ADDR:PORT");
   if (int rc = fdi::cli::parse(cli, argc, argv); rc >= 0) return rc;
 
   spdlog::set_default_logger(spdlog::stderr_color_mt("fdi-service"));  // logs on stderr, like any daemon
@@ -56,6 +59,11 @@ int main(int argc, char** argv) {
     cfg = fdi::config::load_service(config_path);
     if (!security_path.empty()) cfg.security = fdi::config::load_security(security_path);
     if (!state_dir.empty()) cfg.state_dir = state_dir;
+    if (!metrics_listen.empty()) {
+      if (const std::string why = fdi::config::listen_address_problem(metrics_listen); !why.empty())
+        throw std::invalid_argument("--metrics-listen: " + why);
+      cfg.metrics_listen = metrics_listen;
+    }
     domain = domain_arg < 0 ? cfg.domain_id : domain_arg;
     fdi::dds::check_security(cfg.security, domain);  // here: its one line comes before any log line
     const std::string level = level_arg.empty() ? cfg.log_level : level_arg;

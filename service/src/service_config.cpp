@@ -1,5 +1,6 @@
 #include "fdi/service_config.hpp"
 
+#include <algorithm>
 #include <set>
 
 namespace fdi::config {
@@ -7,7 +8,7 @@ namespace fdi::config {
 ServiceConfig service_from(const Node& c) {
   c.allow_only({"name", "domain_id", "log_level", "heartbeat_ms", "deadline_ms", "liveliness_lease_ms",
                 "alignment", "groups", "security", "state_dir", "allow_unsecured_commands",
-                "group_filter"});
+                "group_filter", "metrics"});
   ServiceConfig s;
   s.config_dir = c.source().dir;
   if (auto n = c.opt("name")) s.name = n->text();
@@ -43,8 +44,35 @@ ServiceConfig service_from(const Node& c) {
     s.state_dir = d->resolve(d->text());
   }
   if (auto a = c.opt("allow_unsecured_commands")) s.allow_unsecured_commands = a->boolean();
+  if (auto m = c.opt("metrics")) {  // the Prometheus endpoint (docs/service.md, "Metrics")
+    m->allow_only({"listen"});
+    const Node l = m->at("listen");
+    s.metrics_listen = l.text();
+    if (const std::string why = listen_address_problem(s.metrics_listen); !why.empty()) l.fail(why);
+  }
   if (auto f = c.opt("group_filter")) s.group_filter = f->boolean();
   return s;
+}
+
+std::string listen_address_problem(const std::string& address) {
+  const std::string expected = "expected IPV4:PORT, e.g. 127.0.0.1:9464 (0.0.0.0: every interface; port 0: any free one)";
+  const auto colon = address.rfind(':');
+  if (colon == std::string::npos) return "'" + address + "' has no port: " + expected;
+  const std::string host = address.substr(0, colon), port = address.substr(colon + 1);
+  int parts = 0;
+  std::size_t i = 0;
+  while (i <= host.size()) {
+    const std::size_t dot = std::min(host.find('.', i), host.size());
+    const std::string octet = host.substr(i, dot - i);
+    if (octet.empty() || octet.size() > 3 || octet.find_first_not_of("0123456789") != std::string::npos || std::stoi(octet) > 255)
+      return "'" + host + "' is not an IPv4 address: " + expected;
+    ++parts;
+    i = dot + 1;
+  }
+  if (parts != 4) return "'" + host + "' is not an IPv4 address: " + expected;
+  if (port.empty() || port.size() > 5 || port.find_first_not_of("0123456789") != std::string::npos || std::stol(port) > 65535)
+    return "port '" + port + "' is not 0..65535: " + expected;
+  return {};
 }
 
 ServiceConfig parse_service(const std::string& yaml, const std::string& file, const std::string& base_dir) {

@@ -36,11 +36,17 @@ struct ServiceConfig {
   /// Operator commands (fdi/command) on a domain without DDS Security: refused unless true.
   bool allow_unsecured_commands = false;
   std::string config_dir;          // the config file's directory (SWITCH_STRATEGY's relative files)
+  /// The Prometheus endpoint's "IPV4:PORT" (`metrics: {listen: ...}`, or --metrics-listen;
+  /// port 0: any free one, logged); "" = no endpoint.
+  std::string metrics_listen;
   /// Receive only the listed groups' samples (a content filter on group_id: a fleet shards
   /// across instances without an unknown_group flood). false: every group's samples reach the
   /// service and the others count as rejected.unknown_group (diagnosis: who else publishes).
   bool group_filter = true;
 };
+
+/// Why `address` is not a metrics listen address "IPV4:PORT" (port 0..65535), "" when it is.
+std::string listen_address_problem(const std::string& address);
 
 /// The value of a `service:` key.
 ServiceConfig service_from(const Node& c);
