@@ -59,7 +59,8 @@ class Relay : public DataReaderListener {
     SampleInfo info;
     while (r->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
-      auto& slot = pending_[s.epoch()];
+      const std::string group = s.group_id().to_string();
+      auto& slot = pending_[{group, s.epoch()}];
       ++slot.first;
       slot.second = std::max(slot.second, s.timestamp_ns());
       if (slot.first < channels_) continue;
@@ -73,7 +74,7 @@ class Relay : public DataReaderListener {
       m.latency_ns(now - slot.second);
       m.estimate({s.value(), s.value(), s.value()});
       writer_->write(&m);
-      pending_.erase(pending_.begin(), pending_.upper_bound(s.epoch()));
+      pending_.erase(pending_.lower_bound({group, 0}), pending_.upper_bound({group, s.epoch()}));  // this group's, up to this epoch
     }
   }
   void run() {
@@ -85,7 +86,7 @@ class Relay : public DataReaderListener {
   int channels_;
   DataWriter* writer_ = nullptr;
   DataReader* reader_ = nullptr;
-  std::map<std::uint64_t, std::pair<int, std::int64_t>> pending_;
+  std::map<std::pair<std::string, std::uint64_t>, std::pair<int, std::int64_t>> pending_;  // (group, epoch): a fleet's groups apart
 };
 
 class Driver : public DataReaderListener {
