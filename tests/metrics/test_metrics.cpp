@@ -81,7 +81,7 @@ config::ServiceConfig service_config() {
 
 }  // namespace
 
-TEST_CASE("metrics: the endpoint serves samples by verdict, epochs, state, latency, queue and ownership", "[metrics]") {
+TEST_CASE("endpoint serves samples by verdict, epochs, state, latency, queue and ownership", "[metrics]") {
   // GIVEN an engine of one 4-main group and its metrics on a free loopback port
   const config::ServiceConfig cfg = service_config();
   Engine engine(cfg);
@@ -163,7 +163,7 @@ TEST_CASE("metrics: the endpoint serves samples by verdict, epochs, state, laten
   }
 }
 
-TEST_CASE("metrics: the listen address is IPV4:PORT; the config key names file:line", "[metrics]") {
+TEST_CASE("listen address is IPV4:PORT, config key names file:line", "[metrics]") {
   CHECK(config::listen_address_problem("127.0.0.1:9464").empty());
   CHECK(config::listen_address_problem("0.0.0.0:0").empty());
   CHECK(config::listen_address_problem("10.1.2.3:65535").empty());
