@@ -8,8 +8,9 @@ trap 'echo "FAIL: line $LINENO: \"$BASH_COMMAND\" exited with status $?"; dump; 
 BUILD=$(cd "$1" && pwd)
 CONFIGS=$(cd "$2" && pwd)
 # FDI_TEST_DOMAIN_OFFSET moves every test's domain (one build's suite beside another's, e.g.
-# the ThreadSanitizer run beside a release run): ids must stay within 0..232 (UDP ports).
-DOMAIN=$(($3 + ${FDI_TEST_DOMAIN_OFFSET:-0}))
+# the ThreadSanitizer run beside a release run): ids must stay within 0..232 (UDP ports), so a
+# moved id wraps around in 0..232 (offset -120: 120..227 -> 0..107, 108..119 -> 221..232).
+DOMAIN=$(( ($3 + ${FDI_TEST_DOMAIN_OFFSET:-0} + 233) % 233 ))
 # Under ASan: Fast DDS 2.9.1 itself frees a statistics writer with the wrong delete size
 # (new-delete-type-mismatch inside libfastrtps, not in our code), so that one check is off for
 # these processes; leaks inside libfastrtps/libfastcdr are suppressed, ours are still reported.
