@@ -78,7 +78,7 @@ for round in $(seq 1 "$ROUNDS"); do
   done
   echo "# load average after round $round: $(cut -d' ' -f1-3 /proc/loadavg)"
 done
-echo "# medians over $ROUNDS rounds (lost: the median; fdi/relay ratios of p99 and CPU per group)"
+echo "# medians over $ROUNDS rounds"
 for n in $SIZES; do
   for target in relay fdi1 fdi2; do
     grep "groups=$n target=$target " "$W/results" | awk -v n="$n" -v t="$target" '
@@ -86,6 +86,7 @@ for n in $SIZES; do
                                     return a[int((k + 1) / 2)] }
       { for (f = 1; f <= NF; f++) { split($f, kv, "="); v[kv[1], NR] = kv[2] } }
       END { for (r = 1; r <= NR; r++) { l[r] = v["lost", r]; p5[r] = v["p50_ms", r]; p9[r] = v["p99_ms", r]; c[r] = v["cpu_pct_per_group", r] }
-            printf "median groups=%d target=%s lost=%d p50_ms=%.3f p99_ms=%.3f cpu_pct_per_group=%.3f\n", n, t, med(l, NR), med(p5, NR), med(p9, NR), med(c, NR) }'
+            if (l[1] == "na") printf "median groups=%d target=%s lost=na p50_ms=na p99_ms=na cpu_pct_per_group=%.3f\n", n, t, med(c, NR)
+            else printf "median groups=%d target=%s lost=%d p50_ms=%.3f p99_ms=%.3f cpu_pct_per_group=%.3f\n", n, t, med(l, NR), med(p5, NR), med(p9, NR), med(c, NR) }'
   done
 done
