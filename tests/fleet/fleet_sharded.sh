@@ -27,7 +27,7 @@ run() {
   # writer walk 25600 changes at every heartbeat (StatefulWriter::add_gaps_for_holes_in_history_):
   # 10 epochs/s instead of 100 on a busy machine
   start "sim_$mode" "$SIM" --scenario "$dir/scenario.yaml" --domain "$DOMAIN" --wait-readers 2 --quiet --history-depth 8
-  wait_for "$WORK/service2_$mode.err" "NOMINAL|DEGRADED" 15
+  wait_for "$WORK/monitor_$mode.out" '"state":"NOMINAL".*"from":"fleet-shard-2"' 20
   sleep $((DURATION_S / 2))  # health while the samples flow: every group's heartbeat after `from`
   from=$(wc -l <"$WORK/monitor_$mode.out")
   sleep 1.3
@@ -35,6 +35,7 @@ run() {
   cp "$WORK/monitor_$mode.out" "$WORK/monitor_$mode.snapshot"
   wait_exit "sim_$mode" $((DURATION_S + 25))
   [ "$STOP_STATUS" = 0 ] || fail "fdi-sim ($mode) exited with $STOP_STATUS"
+  for k in 1 2; do kill -INT "$(pid_of "service${k}_$mode")"; done  # both stop at once
   for k in 1 2; do
     stop "service${k}_$mode"
     [ "$STOP_STATUS" = 0 ] || fail "fdi-service $k ($mode) exited with $STOP_STATUS"
