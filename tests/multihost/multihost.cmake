@@ -10,4 +10,11 @@ add_test(NAME dds.multihost_discovery_server_without_multicast
   COMMAND bash ${FDI_MH}/discovery_server.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/configs 141)
 set(fdi_multihost_tests dds.multihost_multicast_discovery dds.multihost_discovery_server_without_multicast
   dds.multihost_link_cut_stale_and_back)
+# The hot standby across hosts needs the service's hot standby (service/dds/standby.cpp,
+# service.ownership_strength): registered once that is in the tree.
+if(EXISTS ${PROJECT_SOURCE_DIR}/service/dds/standby.cpp)
+  add_test(NAME dds.multihost_standby_serves_through_primary_cut
+    COMMAND bash ${FDI_MH}/standby_cut.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/configs 143)
+  list(APPEND fdi_multihost_tests dds.multihost_standby_serves_through_primary_cut)
+endif()
 set_tests_properties(${fdi_multihost_tests} PROPERTIES RESOURCE_LOCK fdi_dds TIMEOUT 240 SKIP_RETURN_CODE 77)
