@@ -48,7 +48,7 @@ std::string num(double v) {
 /// A JSON number, or null for NaN/Inf (JSON has neither).
 nlohmann::ordered_json jnum(double v) { return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr); }
 
-std::string health_json(const fdi::msg::Health& h, std::int64_t rx_ns) {
+std::string health_json(const fdi::msg::Health& h, std::int64_t rx_ns, const std::string& from) {
   nlohmann::ordered_json channels = nlohmann::ordered_json::array();
   for (const auto& c : h.channels())
     channels.push_back({{"id", c.channel_id()}, {"state", fd::to_string(c.state())}, {"reasons", c.reason_mask()},
@@ -89,11 +89,12 @@ std::string health_json(const fdi::msg::Health& h, std::int64_t rx_ns) {
   fault["magnitude"] = jnum(f.magnitude());
   fault["slope_per_s"] = jnum(f.slope_per_s());
   o["fault"] = fault;
+  o["from"] = from;  // the writing participant's name (a service's config name): who owns the group now
   // replace: a string that is not valid UTF-8 (a foreign writer's group id) never throws
   return o.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
 }
 
-std::string recovered_json(const fdi::msg::Recovered& m, std::int64_t rx_ns) {
+std::string recovered_json(const fdi::msg::Recovered& m, std::int64_t rx_ns, const std::string& from) {
   nlohmann::ordered_json o;
   o["type"] = "recovered";
   o["group"] = m.group_id().to_string();
@@ -107,6 +108,8 @@ std::string recovered_json(const fdi::msg::Recovered& m, std::int64_t rx_ns) {
   o["source_timestamp_ns"] = m.source_timestamp_ns();
   o["latency_ns"] = m.latency_ns();
   o["end_to_end_ns"] = rx_ns - m.source_timestamp_ns();
+  o["received_ns"] = rx_ns;
+  o["from"] = from;
   return o.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
 }
 
@@ -165,7 +168,7 @@ class MonitorApp : public DataReaderListener {
                              v.health.isolated_channels().size() != h.isolated_channels().size();
         v.health = h;
         v.has_health = true;
-        if (opt_.json) lines_.push_back(health_json(h, rx));
+        if (opt_.json) lines_.push_back(health_json(h, rx, domain_.name_of(info.publication_handle)));
         else if (changed) events_.push_back(event_line(h));
       }
     } else if (reader == calibration_reader_) {
@@ -187,7 +190,7 @@ class MonitorApp : public DataReaderListener {
         v.rec = m;
         v.has_rec = true;
         v.last_e2e_ns = rx - m.source_timestamp_ns();
-        if (opt_.json && v.rec_count % opt_.recovered_every == 0) lines_.push_back(recovered_json(m, rx));
+        if (opt_.json && v.rec_count % opt_.recovered_every == 0) lines_.push_back(recovered_json(m, rx, domain_.name_of(info.publication_handle)));
         ++v.rec_count;
       }
     }

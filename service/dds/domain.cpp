@@ -40,6 +40,14 @@ std::string PeerDirectory::subject_of(const InstanceHandle_t& publication_handle
   return it == subjects_.end() ? std::string() : it->second;
 }
 
+std::string PeerDirectory::name_of(const InstanceHandle_t& publication_handle) const {
+  eprosima::fastrtps::rtps::GUID_t guid;
+  eprosima::fastrtps::rtps::iHandle2GUID(guid, publication_handle);
+  std::lock_guard<std::mutex> lock(mu_);
+  auto it = names_.find(prefix_text(guid.guidPrefix));
+  return it == names_.end() ? std::string() : it->second;
+}
+
 std::uint64_t PeerDirectory::refused() const {
   std::lock_guard<std::mutex> lock(mu_);
   return refused_;
@@ -51,8 +59,10 @@ void PeerDirectory::on_participant_discovery(DomainParticipant*, eprosima::fastr
   std::lock_guard<std::mutex> lock(mu_);
   if (info.status == Status::REMOVED_PARTICIPANT || info.status == Status::DROPPED_PARTICIPANT) {
     subjects_.erase(prefix);
+    names_.erase(prefix);
     return;
   }
+  names_[prefix] = info.info.m_participantName.to_string();
   for (const auto& p : info.info.identity_token_.properties())
     if (p.name() == "dds.cert.sn") subjects_[prefix] = p.value();
 }
@@ -63,9 +73,9 @@ void PeerDirectory::onParticipantAuthentication(DomainParticipant*, eprosima::fa
   ++refused_;
 }
 
-Domain::Domain(int domain, const std::string& participant_name, const config::SecurityConfig& security)
+Domain::Domain(int domain, const std::string& participant_name, const config::SecurityConfig& security, long lease_ms)
     : domain_(domain), secured_(security.enabled()) {
-  participant_ = create_participant(domain, participant_name, security, &peers_);
+  participant_ = create_participant(domain, participant_name, security, &peers_, lease_ms);
   try {
     sample_type_ = TypeSupport(new Guarded<fdi::msg::SamplePubSubType>());
     unit_sample_type_ = TypeSupport(new Guarded<fdi::msg::UnitSamplePubSubType>());
@@ -123,21 +133,21 @@ DataWriter* Domain::make_unit_sample_writer(const SampleQos& q, DataWriterListen
 DataReader* Domain::make_health_reader(DataReaderListener* listener, const StatusMask& mask) {
   return required(subscriber_->create_datareader(health_topic_, health_reader_qos(), listener, mask), "health reader");
 }
-DataWriter* Domain::make_health_writer() {
-  return required(publisher_->create_datawriter(health_topic_, health_writer_qos()), "health writer");
+DataWriter* Domain::make_health_writer(const OutputQos& q) {
+  return required(publisher_->create_datawriter(health_topic_, health_writer_qos(q)), "health writer");
 }
 DataReader* Domain::make_recovered_reader(DataReaderListener* listener, const StatusMask& mask) {
   return required(subscriber_->create_datareader(recovered_topic_, recovered_reader_qos(), listener, mask), "recovered reader");
 }
-DataWriter* Domain::make_recovered_writer() {
-  return required(publisher_->create_datawriter(recovered_topic_, recovered_writer_qos()), "recovered writer");
+DataWriter* Domain::make_recovered_writer(const OutputQos& q) {
+  return required(publisher_->create_datawriter(recovered_topic_, recovered_writer_qos(q)), "recovered writer");
 }
 
 DataReader* Domain::make_calibration_reader(DataReaderListener* listener, const StatusMask& mask) {
   return required(subscriber_->create_datareader(calibration_topic_, calibration_reader_qos(), listener, mask), "calibration reader");
 }
-DataWriter* Domain::make_calibration_writer() {
-  return required(publisher_->create_datawriter(calibration_topic_, calibration_writer_qos()), "calibration writer");
+DataWriter* Domain::make_calibration_writer(const OutputQos& q) {
+  return required(publisher_->create_datawriter(calibration_topic_, calibration_writer_qos(q)), "calibration writer");
 }
 
 DataReader* Domain::make_command_reader(DataReaderListener* listener, const StatusMask& mask) {

@@ -17,6 +17,7 @@
 #include <map>
 #include <mutex>
 #include <string>
+#include <vector>
 
 #include "wire.hpp"
 
@@ -30,6 +31,9 @@ class PeerDirectory : public eprosima::fastdds::dds::DomainParticipantListener {
   /// The subject name of the participant that wrote with this publication handle (a writer's
   /// GUID); "" when it is not known (not discovered, or the domain is not secured).
   std::string subject_of(const eprosima::fastdds::dds::InstanceHandle_t& publication_handle) const;
+  /// The participant name of the writer with this publication handle (a service's is its
+  /// config's `name`); "" when not discovered. Not authenticated: a label, not an identity.
+  std::string name_of(const eprosima::fastdds::dds::InstanceHandle_t& publication_handle) const;
   /// Participants whose authentication failed or whose permissions refused them, since start.
   std::uint64_t refused() const;
 
@@ -42,6 +46,7 @@ class PeerDirectory : public eprosima::fastdds::dds::DomainParticipantListener {
  private:
   mutable std::mutex mu_;
   std::map<std::string, std::string> subjects_;  // GUID prefix (text) -> subject name
+  std::map<std::string, std::string> names_;     // GUID prefix (text) -> participant name
   std::uint64_t refused_ = 0;
 };
 
@@ -52,7 +57,8 @@ class PeerDirectory : public eprosima::fastdds::dds::DomainParticipantListener {
 /// std::runtime_error on failure.
 class Domain {
  public:
-  Domain(int domain, const std::string& participant_name, const config::SecurityConfig& security = {});
+  /// `lease_ms`: see create_participant (fdi-service announces kServiceParticipantLeaseMs).
+  Domain(int domain, const std::string& participant_name, const config::SecurityConfig& security = {}, long lease_ms = 0);
   ~Domain();
   Domain(const Domain&) = delete;
   Domain& operator=(const Domain&) = delete;
@@ -67,38 +73,42 @@ class Domain {
     return peers_.subject_of(publication_handle);
   }
   const PeerDirectory& peers() const { return peers_; }
+  /// Who wrote a sample, by participant name: see PeerDirectory::name_of.
+  std::string name_of(const eprosima::fastdds::dds::InstanceHandle_t& publication_handle) const {
+    return peers_.name_of(publication_handle);
+  }
 
   /// Readers and writers with the contract's QoS; each throws std::runtime_error naming it.
   /// The listener, if any, must outlive the entity or be removed first (set_listener(nullptr)).
+  /// only_groups (sample readers): receive only these groups' samples, through a content
+  /// filter (group_filter.hpp); empty: every group.
   eprosima::fastdds::dds::DataReader* make_sample_reader(
       const SampleQos& q, eprosima::fastdds::dds::DataReaderListener* listener = nullptr,
-      const eprosima::fastdds::dds::StatusMask& mask = eprosima::fastdds::dds::StatusMask::all());
+      const eprosima::fastdds::dds::StatusMask& mask = eprosima::fastdds::dds::StatusMask::all(),
+      const std::vector<std::string>& only_groups = {});
   eprosima::fastdds::dds::DataWriter* make_sample_writer(
       const SampleQos& q, eprosima::fastdds::dds::DataWriterListener* listener = nullptr,
       const eprosima::fastdds::dds::StatusMask& mask = eprosima::fastdds::dds::StatusMask::all());
   /// fdi/unit_sample: the same QoS as fdi/sample.
   eprosima::fastdds::dds::DataReader* make_unit_sample_reader(
       const SampleQos& q, eprosima::fastdds::dds::DataReaderListener* listener = nullptr,
-      const eprosima::fastdds::dds::StatusMask& mask = eprosima::fastdds::dds::StatusMask::all());
-  /// only_groups (sample readers): receive only these groups' samples, through a content
-  /// filter (group_filter.hpp); empty: every group.
-  eprosima::fastdds::dds::DataWriter* make_unit_sample_writer(
-      const SampleQos& q, eprosima::fastdds::dds::DataWriterListener* listener = nullptr,
       const eprosima::fastdds::dds::StatusMask& mask = eprosima::fastdds::dds::StatusMask::all(),
       const std::vector<std::string>& only_groups = {});
+  eprosima::fastdds::dds::DataWriter* make_unit_sample_writer(
+      const SampleQos& q, eprosima::fastdds::dds::DataWriterListener* listener = nullptr,
+      const eprosima::fastdds::dds::StatusMask& mask = eprosima::fastdds::dds::StatusMask::all());
   eprosima::fastdds::dds::DataReader* make_health_reader(
       eprosima::fastdds::dds::DataReaderListener* listener = nullptr,
       const eprosima::fastdds::dds::StatusMask& mask = eprosima::fastdds::dds::StatusMask::all());
-  eprosima::fastdds::dds::DataWriter* make_health_writer();
+  eprosima::fastdds::dds::DataWriter* make_health_writer(const OutputQos& q = {});
   eprosima::fastdds::dds::DataReader* make_recovered_reader(
       eprosima::fastdds::dds::DataReaderListener* listener = nullptr,
-      const eprosima::fastdds::dds::StatusMask& mask = eprosima::fastdds::dds::StatusMask::all(),
-      const std::vector<std::string>& only_groups = {});
-  eprosima::fastdds::dds::DataWriter* make_recovered_writer();
+      const eprosima::fastdds::dds::StatusMask& mask = eprosima::fastdds::dds::StatusMask::all());
+  eprosima::fastdds::dds::DataWriter* make_recovered_writer(const OutputQos& q = {});
   eprosima::fastdds::dds::DataReader* make_calibration_reader(
       eprosima::fastdds::dds::DataReaderListener* listener = nullptr,
       const eprosima::fastdds::dds::StatusMask& mask = eprosima::fastdds::dds::StatusMask::all());
-  eprosima::fastdds::dds::DataWriter* make_calibration_writer();
+  eprosima::fastdds::dds::DataWriter* make_calibration_writer(const OutputQos& q = {});
   /// fdi/command and fdi/command_reply (command_*_qos).
   eprosima::fastdds::dds::DataReader* make_command_reader(
       eprosima::fastdds::dds::DataReaderListener* listener = nullptr,
@@ -110,6 +120,9 @@ class Domain {
   eprosima::fastdds::dds::DataWriter* make_command_reply_writer();
 
  private:
+  /// `topic` itself, or a content-filtered topic of it passing only these groups.
+  eprosima::fastdds::dds::TopicDescription* sample_source(eprosima::fastdds::dds::Topic* topic, const std::vector<std::string>& only_groups);
+  int filtered_topics_ = 0;  // names the content-filtered topics apart
   int domain_;
   bool secured_ = false;
   PeerDirectory peers_;  // before the participant: its listener
@@ -120,9 +133,6 @@ class Domain {
   eprosima::fastdds::dds::Topic* unit_sample_topic_ = nullptr;
   eprosima::fastdds::dds::Topic* health_topic_ = nullptr;
   eprosima::fastdds::dds::Topic* recovered_topic_ = nullptr;
-  /// `topic` itself, or a content-filtered topic of it passing only these groups.
-  eprosima::fastdds::dds::TopicDescription* sample_source(eprosima::fastdds::dds::Topic* topic, const std::vector<std::string>& only_groups);
-  int filtered_topics_ = 0;  // names the content-filtered topics apart
   eprosima::fastdds::dds::Topic* calibration_topic_ = nullptr;
   eprosima::fastdds::dds::Topic* command_topic_ = nullptr;
   eprosima::fastdds::dds::Topic* command_reply_topic_ = nullptr;

@@ -136,6 +136,19 @@ std::vector<int> Engine::restore_isolations(std::size_t gi, const std::vector<in
   return done;
 }
 
+std::vector<int> Engine::adopt_isolations(std::size_t gi, const std::vector<int>& channels, EngineOutput& out) {
+  Group& g = groups_[gi];
+  std::vector<int> done = g.mon->restore_isolations(channels);
+  if (done.empty()) return done;
+  g.restored = g.mon->pipeline().output().isolated.size();
+  note_isolations(g, gi, out);
+  return done;
+}
+
+void Engine::republish_health() {
+  for (Group& g : groups_) g.published = false;
+}
+
 CommandOutcome Engine::execute(const CommandRequest& cmd, EngineOutput& out) {
   const int gi = group_index(cmd.group);
   if (gi < 0) {

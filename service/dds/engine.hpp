@@ -74,6 +74,13 @@ struct EngineOutput {
   std::vector<CalibrationOut> calibration;
   std::vector<IsolationsOut> isolations;
   std::vector<LogLine> logs;
+  /// What would go on the wire (recovered, health, calibration), not written: an instance
+  /// holding its outputs (hot standby). Isolations and logs stay.
+  void drop_outputs() {
+    recovered.clear();
+    health.clear();
+    calibration.clear();
+  }
   void clear() {
     recovered.clear();
     health.clear();
@@ -116,6 +123,13 @@ class Engine {
   /// Isolations persisted by an earlier run (main channel ids): the group starts with them
   /// (GroupMonitor::restore_isolations); returns those taken.
   std::vector<int> restore_isolations(std::size_t group, const std::vector<int>& channels);
+  /// Isolations another instance of a hot-standby set reports (its health's isolated_channels)
+  /// that this one lacks: taken as restored ones (no detection, no new-isolation line), and put
+  /// in `out.isolations` so that the shell persists them; returns those taken.
+  std::vector<int> adopt_isolations(std::size_t group, const std::vector<int>& channels, EngineOutput& out);
+  /// Every group's health goes out at the next step (a takeover: subscribers get this
+  /// instance's state at once, not at the next heartbeat).
+  void republish_health();
   /// Runs one operator command (docs/service.md, "Operator commands"); a change of the
   /// isolated set shows in `out.isolations` (and in health at the next step).
   CommandOutcome execute(const CommandRequest& cmd, EngineOutput& out);

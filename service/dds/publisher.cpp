@@ -4,11 +4,20 @@
 
 namespace fdi::service {
 
+namespace {
+dds::OutputQos output_qos(const config::ServiceConfig& cfg) {
+  dds::OutputQos q;
+  q.ownership_strength = cfg.ownership_strength;
+  q.heartbeat_ms = cfg.heartbeat_ms;
+  return q;
+}
+}  // namespace
+
 HealthPublisher::HealthPublisher(dds::Domain& domain, const config::ServiceConfig& cfg)
     : cfg_(cfg),
-      health_writer_(domain.make_health_writer()),
-      recovered_writer_(domain.make_recovered_writer()),
-      calibration_writer_(domain.make_calibration_writer()) {}
+      health_writer_(domain.make_health_writer(output_qos(cfg))),
+      recovered_writer_(domain.make_recovered_writer(output_qos(cfg))),
+      calibration_writer_(domain.make_calibration_writer(output_qos(cfg))) {}
 
 void HealthPublisher::publish(const EngineOutput& out) {
   for (const RecoveredOut& r : out.recovered) {

@@ -15,6 +15,8 @@ class HealthPublisher {
   HealthPublisher(dds::Domain& domain, const config::ServiceConfig& cfg);
   /// Writes every recovered estimate, health and calibration report of one engine step.
   void publish(const EngineOutput& out);
+  /// The fdi/health writer (hot standby tells this instance's samples from the others' by it).
+  const eprosima::fastdds::dds::DataWriter* health_writer() const { return health_writer_; }
 
  private:
   const config::ServiceConfig& cfg_;

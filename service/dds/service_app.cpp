@@ -79,8 +79,9 @@ ServiceApp::ServiceApp(const config::ServiceConfig& cfg, int domain)
       store_(state_dir_of(engine_.config()), engine_.config().name),
       restored_(restore()),
       metrics_(make_metrics(engine_.config())),
-      domain_(domain, engine_.config().name, engine_.config().security),
+      domain_(domain, engine_.config().name, engine_.config().security, dds::kServiceParticipantLeaseMs),
       publisher_(domain_, engine_.config()),
+      standby_(domain_, engine_.config(), publisher_.health_writer(), dds::steady_ns()),
       commands_(domain_, engine_.config().name),
       ingest_(domain_, ids_of(engine_.config()), sample_qos(engine_.config()), units_of(engine_.config()),
               engine_.config().group_filter) {
@@ -90,6 +91,9 @@ ServiceApp::ServiceApp(const config::ServiceConfig& cfg, int domain)
     hang_after_ns_ = std::strtoll(h, nullptr, 10) * 1'000'000;
   spdlog::info("fdi-service '{}' on domain {} (participant id {} requested): {} group(s), deadline {} ms, heartbeat {} ms",
                cfg.name, domain, domain_.requested_participant_id(), cfg.groups.size(), cfg.deadline_ms, cfg.heartbeat_ms);
+  if (cfg.ownership_strength > 0)
+    spdlog::info("hot standby: ownership strength {}; outputs held for {} ms after start and after a stall",
+                 cfg.ownership_strength, cfg.takeover_warmup_ms);
   for (const auto& g : cfg.groups)
     spdlog::info("group {}: {} mains{} + {} helper(s), {} ({}), strategy {}", g.id, g.group.h.rows(),
                  g.group.units.empty() ? std::string() : fmt::format(" ({} in {} 3-axis units)", 3 * g.group.units.size(), g.group.units.size()),
@@ -200,8 +204,10 @@ void ServiceApp::run() {
     const std::int64_t now = dds::steady_ns();
     out.clear();
     run_commands(out);
+    standby_.poll(now, engine_, out);
     engine_.step(now, ingest_.counters(), out);
     persist(out);  // on disk before health says so: a SIGKILL after it cannot lose the isolation
+    if (standby_.holding(dds::steady_ns(), out.logs)) out.drop_outputs();  // hot standby: warming up, another instance serves
     publisher_.publish(out);
     if (metrics_) metrics_->update(batch, out, ingest_.counters(), engine_);
     for (const LogLine& l : out.logs) spdlog::log(level_of(l.level), "{}", l.text);

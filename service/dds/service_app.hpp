@@ -14,6 +14,7 @@
 #include "ingest.hpp"
 #include "metrics.hpp"
 #include "publisher.hpp"
+#include "standby.hpp"
 #include "state_store.hpp"
 #include "systemd_notify.hpp"
 
@@ -49,6 +50,7 @@ class ServiceApp {
   std::unique_ptr<Metrics> metrics_;  // the Prometheus endpoint (`metrics:`; null: none), before any DDS entity
   dds::Domain domain_;
   HealthPublisher publisher_;
+  StandbyWatch standby_;  // hot standby: who owns each group's outputs, adopted isolations, holds
   CommandChannel commands_;
   std::vector<ReceivedCommand> command_batch_;
   Ingest ingest_;  // last: its listener hands events over as soon as the reader exists

@@ -82,16 +82,44 @@ DataReaderQos sample_reader_qos(const SampleQos& q) {
   return with_deadline_and_lease(reliable_keep_last(DATAREADER_QOS_DEFAULT, VOLATILE_DURABILITY_QOS, q.depth), q);
 }
 
-DataWriterQos health_writer_qos() {
-  DataWriterQos w = reliable_keep_last(DATAWRITER_QOS_DEFAULT, TRANSIENT_LOCAL_DURABILITY_QOS, 1);
+namespace {
+/// The service's outputs: one owner per group among the instances that write it (Fast DDS 2.9
+/// gives the instance to the strongest live writer; a reader drops the owner with its
+/// participant, kServiceParticipantLeaseMs after a SIGKILL or a SIGSTOP, and takes the next
+/// writer's samples).
+template <class Qos>
+Qos exclusive(Qos q) {
+  q.ownership().kind = EXCLUSIVE_OWNERSHIP_QOS;
+  return q;
+}
+DataWriterQos owned_output(DataWriterQos w, const OutputQos& q) {
+  w = exclusive(w);
+  w.ownership_strength().value = q.ownership_strength;
+  return w;
+}
+}  // namespace
+
+DataWriterQos health_writer_qos(const OutputQos& q) {
+  DataWriterQos w = owned_output(reliable_keep_last(DATAWRITER_QOS_DEFAULT, TRANSIENT_LOCAL_DURABILITY_QOS, 1), q);
+  w.deadline().period = ms(2 * q.heartbeat_ms + kServiceParticipantLeaseMs);
   heartbeat_for_late_joiners(w);
   return w;
 }
-DataReaderQos health_reader_qos() { return reliable_keep_last(DATAREADER_QOS_DEFAULT, TRANSIENT_LOCAL_DURABILITY_QOS, 1); }
-DataWriterQos calibration_writer_qos() { return health_writer_qos(); }
+DataReaderQos health_reader_qos() {
+  return exclusive(reliable_keep_last(DATAREADER_QOS_DEFAULT, TRANSIENT_LOCAL_DURABILITY_QOS, 1));
+}
+DataWriterQos calibration_writer_qos(const OutputQos& q) {
+  DataWriterQos w = owned_output(reliable_keep_last(DATAWRITER_QOS_DEFAULT, TRANSIENT_LOCAL_DURABILITY_QOS, 1), q);
+  heartbeat_for_late_joiners(w);
+  return w;
+}
 DataReaderQos calibration_reader_qos() { return health_reader_qos(); }
-DataWriterQos recovered_writer_qos() { return reliable_keep_last(DATAWRITER_QOS_DEFAULT, VOLATILE_DURABILITY_QOS, 64); }
-DataReaderQos recovered_reader_qos() { return reliable_keep_last(DATAREADER_QOS_DEFAULT, VOLATILE_DURABILITY_QOS, 64); }
+DataWriterQos recovered_writer_qos(const OutputQos& q) {
+  return owned_output(reliable_keep_last(DATAWRITER_QOS_DEFAULT, VOLATILE_DURABILITY_QOS, 64), q);
+}
+DataReaderQos recovered_reader_qos() {
+  return exclusive(reliable_keep_last(DATAREADER_QOS_DEFAULT, VOLATILE_DURABILITY_QOS, 64));
+}
 
 DataWriterQos command_writer_qos() { return reliable_keep_last(DATAWRITER_QOS_DEFAULT, VOLATILE_DURABILITY_QOS, 4); }
 DataReaderQos command_reader_qos() { return reliable_keep_last(DATAREADER_QOS_DEFAULT, VOLATILE_DURABILITY_QOS, 4); }
@@ -137,7 +165,7 @@ std::vector<std::pair<std::string, std::string>> security_properties(const confi
 }
 
 DomainParticipant* create_participant(int domain, const std::string& name, const config::SecurityConfig& security,
-                                      DomainParticipantListener* listener) {
+                                      DomainParticipantListener* listener, long lease_ms) {
   // A bad security file is one clear line (SecurityError) before Fast DDS logs pages about it.
   check_security(security, domain);
   DomainParticipantFactory* factory = DomainParticipantFactory::get_instance();
@@ -154,6 +182,11 @@ DomainParticipant* create_participant(int domain, const std::string& name, const
   // Not with initial peers: Fast DDS probes only the lowest ids' ports of a peer address.
   const bool drawn = qos.wire_protocol().participant_id < 0 && qos.wire_protocol().builtin.initialPeersList.empty();
   if (drawn) qos.wire_protocol().participant_id = fresh_participant_id();
+  auto& discovery = qos.wire_protocol().builtin.discovery_config;
+  if (lease_ms > 0 && discovery.leaseDuration == Duration_t(20, 0)) {  // Fast DDS's default: not the profile's
+    discovery.leaseDuration = ms(lease_ms);
+    discovery.leaseDuration_announcementperiod = ms(lease_ms / 4);
+  }
   for (const auto& [key, value] : security_properties(security)) qos.properties().properties().emplace_back(key, value);
   // The listener's mask is empty: data and status callbacks stay with each entity's own
   // listener; Fast DDS calls on_participant_discovery and on_participant_authentication anyway.

@@ -48,14 +48,33 @@ struct SampleQos {
 /// lease so a dead publisher is noticed.
 eprosima::fastdds::dds::DataWriterQos sample_writer_qos(const SampleQos& q);
 eprosima::fastdds::dds::DataReaderQos sample_reader_qos(const SampleQos& q);
-/// Health: RELIABLE + TRANSIENT_LOCAL + KEEP_LAST 1 per group: a late joiner gets the state at once.
-eprosima::fastdds::dds::DataWriterQos health_writer_qos();
+/// What a service instance's output writers offer (fdi/health, fdi/recovered, fdi/calibration):
+/// hot standby by EXCLUSIVE ownership (docs/wire-contract.md, "Hot standby").
+/// The lease a service's participant announces (every quarter of it; Fast DDS's default is
+/// 20 s): every reader, of any DDS implementation and with any QoS, drops a dead or stopped
+/// service after it, and with it the ownership of its groups: the next instance's samples are
+/// taken. (A writer liveliness lease would be the DDS way, but Fast DDS 2.9.1 readers were
+/// measured not to time out an AUTOMATIC writer of a SIGKILLed process before its participant
+/// lease: tests/standby.)
+inline constexpr long kServiceParticipantLeaseMs = 1000;
+struct OutputQos {
+  std::uint32_t ownership_strength = 0;  // the highest-strength live writer of a group is its owner
+  long heartbeat_ms = 1000;              // health of every group at least this often; the offered
+                                         // deadline is 2 x heartbeat_ms + kServiceParticipantLeaseMs:
+                                         // the longest wait for health, a failover included (the
+                                         // owner's last heartbeat, its lease, the next one's)
+};
+/// Health: RELIABLE + TRANSIENT_LOCAL + KEEP_LAST 1 per group: a late joiner gets the state at
+/// once. EXCLUSIVE ownership (readers must ask for it too: an EXCLUSIVE writer and a SHARED
+/// reader do not match), the offered deadline above.
+eprosima::fastdds::dds::DataWriterQos health_writer_qos(const OutputQos& q = {});
 eprosima::fastdds::dds::DataReaderQos health_reader_qos();
-/// Calibration: as health (the current estimates, at once for a late joiner).
-eprosima::fastdds::dds::DataWriterQos calibration_writer_qos();
+/// Calibration: as health (the current estimates, at once for a late joiner), with no deadline.
+eprosima::fastdds::dds::DataWriterQos calibration_writer_qos(const OutputQos& q = {});
 eprosima::fastdds::dds::DataReaderQos calibration_reader_qos();
-/// Recovered: RELIABLE, VOLATILE, KEEP_LAST 64 per group.
-eprosima::fastdds::dds::DataWriterQos recovered_writer_qos();
+/// Recovered: RELIABLE, VOLATILE, KEEP_LAST 64 per group, EXCLUSIVE as health, no deadline
+/// (its rate is the group's).
+eprosima::fastdds::dds::DataWriterQos recovered_writer_qos(const OutputQos& q = {});
 eprosima::fastdds::dds::DataReaderQos recovered_reader_qos();
 
 /// Commands and their replies: RELIABLE, VOLATILE (a service started later does not act on
@@ -74,9 +93,11 @@ void load_profiles();
 /// std::runtime_error naming the domain on failure. With `security` enabled, the participant
 /// uses DDS Security's builtin plugins with its files (PKI-DH, Access-Permissions,
 /// AES-GCM-GMAC); `listener` gets the participant's discovery and authentication news only.
+/// `lease_ms` > 0: the participant announces this lease (every quarter of it) instead of Fast
+/// DDS's 20 s, unless the XML profile set another one.
 eprosima::fastdds::dds::DomainParticipant* create_participant(
     int domain, const std::string& name, const config::SecurityConfig& security = {},
-    eprosima::fastdds::dds::DomainParticipantListener* listener = nullptr);
+    eprosima::fastdds::dds::DomainParticipantListener* listener = nullptr, long lease_ms = 0);
 /// The Fast DDS properties that switch DDS Security on with these files (name, value).
 std::vector<std::pair<std::string, std::string>> security_properties(const config::SecurityConfig& security);
 /// Deletes everything the participant contains, then the participant (safe on nullptr).

@@ -7,8 +7,8 @@ namespace fdi::config {
 
 ServiceConfig service_from(const Node& c) {
   c.allow_only({"name", "domain_id", "log_level", "heartbeat_ms", "deadline_ms", "liveliness_lease_ms",
-                "alignment", "groups", "security", "state_dir", "allow_unsecured_commands",
-                "group_filter", "metrics"});
+                "alignment", "groups", "security", "state_dir", "allow_unsecured_commands", "group_filter", "ownership_strength",
+                "takeover_warmup_ms", "metrics"});
   ServiceConfig s;
   s.config_dir = c.source().dir;
   if (auto n = c.opt("name")) s.name = n->text();
@@ -44,13 +44,15 @@ ServiceConfig service_from(const Node& c) {
     s.state_dir = d->resolve(d->text());
   }
   if (auto a = c.opt("allow_unsecured_commands")) s.allow_unsecured_commands = a->boolean();
+  if (auto f = c.opt("group_filter")) s.group_filter = f->boolean();
   if (auto m = c.opt("metrics")) {  // the Prometheus endpoint (docs/service.md, "Metrics")
     m->allow_only({"listen"});
     const Node l = m->at("listen");
     s.metrics_listen = l.text();
     if (const std::string why = listen_address_problem(s.metrics_listen); !why.empty()) l.fail(why);
   }
-  if (auto f = c.opt("group_filter")) s.group_filter = f->boolean();
+  if (auto o = c.opt("ownership_strength")) s.ownership_strength = static_cast<std::uint32_t>(o->integer(0, 2147483647));
+  if (auto w = c.opt("takeover_warmup_ms")) s.takeover_warmup_ms = w->integer(0, 600000);
   return s;
 }
 

@@ -72,7 +72,7 @@ TEST_CASE("the ingest turns fdi/sample into events and counts unknown groups (DD
   fdi::dds::Domain domain(170, "fdi-test-ingest");
   fdi::dds::SampleQos q;
   q.deadline_ms = 1000;
-  service::Ingest ingest(domain, {"gyro", "accel"}, q);
+  service::Ingest ingest(domain, {"gyro", "accel"}, q, {}, /*filter_groups=*/false);  // counts unknown groups
   auto* writer = domain.make_sample_writer(q);
   fdi::msg::Sample s;
   s.quantity(fdi::msg::ANGULAR_RATE_DEG_S);
@@ -252,7 +252,7 @@ TEST_CASE("the ingest turns fdi/unit_sample into channel events and unit instanc
   fdi::dds::SampleQos q;
   q.deadline_ms = 100;
   // group "imu": units at channels 0, 3, 6, 9; group "gyro": none
-  service::Ingest ingest(domain, {"gyro", "imu"}, q, {{}, {0, 3, 6, 9}});
+  service::Ingest ingest(domain, {"gyro", "imu"}, q, {{}, {0, 3, 6, 9}}, /*filter_groups=*/false);  // counts unknown groups
   auto* writer = domain.make_unit_sample_writer(q);
   auto* channel_writer = domain.make_sample_writer(q);
   for (int i = 0; i < 200; ++i) {

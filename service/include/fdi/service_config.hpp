@@ -1,5 +1,6 @@
 #pragma once
 // The service's config schema (configs/service.yaml), through the generic reader.
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -35,14 +36,21 @@ struct ServiceConfig {
   std::string state_dir;
   /// Operator commands (fdi/command) on a domain without DDS Security: refused unless true.
   bool allow_unsecured_commands = false;
-  std::string config_dir;          // the config file's directory (SWITCH_STRATEGY's relative files)
-  /// The Prometheus endpoint's "IPV4:PORT" (`metrics: {listen: ...}`, or --metrics-listen;
-  /// port 0: any free one, logged); "" = no endpoint.
-  std::string metrics_listen;
   /// Receive only the listed groups' samples (a content filter on group_id: a fleet shards
   /// across instances without an unknown_group flood). false: every group's samples reach the
   /// service and the others count as rejected.unknown_group (diagnosis: who else publishes).
   bool group_filter = true;
+  std::string config_dir;          // the config file's directory (SWITCH_STRATEGY's relative files)
+  /// The Prometheus endpoint's "IPV4:PORT" (`metrics: {listen: ...}`, or --metrics-listen;
+  /// port 0: any free one, logged); "" = no endpoint.
+  std::string metrics_listen;
+  // Hot standby (docs/service.md, "Hot standby"): instances serving the same groups write
+  // fdi/health, fdi/recovered and fdi/calibration with EXCLUSIVE ownership.
+  std::uint32_t ownership_strength = 0;  // the strongest live instance owns a group's outputs
+  /// An instance with ownership_strength > 0 writes nothing for this long after its start and
+  /// after a stall of its worker (it was stopped or starved), while it adopts the isolations the
+  /// serving instance reports and its own pipeline warms up: it takes over without a flap.
+  long takeover_warmup_ms = 2000;
 };
 
 /// Why `address` is not a metrics listen address "IPV4:PORT" (port 0..65535), "" when it is.
