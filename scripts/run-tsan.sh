@@ -16,8 +16,11 @@ root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build="$root/build/tsan"
 jobs=${FDI_TSAN_JOBS:-$(nproc)}
 tests=${FDI_TSAN_TESTS:-'^dds\.'}
-# Not under TSan (none yet: every DDS test runs; add 'name|name' here with the reason).
-exclude=${FDI_TSAN_EXCLUDE:-}
+# Not under TSan (FDI_TSAN_EXCLUDE='' runs them too):
+# - dds.health_readable_by_a_generated_app: its fastddsgen reader, built at test time, is not
+#   instrumented and lives a fixed 9 s (not scaled), which the slowed service's start-up and
+#   discovery can outlast; the service side of that match is run by every other test.
+exclude=${FDI_TSAN_EXCLUDE-'^dds\.health_readable_by_a_generated_app$'}
 
 echo "== ThreadSanitizer build (-Werror)"
 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Debug -DFDI_SANITIZE_THREAD=ON -DFDI_SANITIZE=OFF \
