@@ -36,7 +36,9 @@ function(fdi_add_strategy_plugin name)
   endif()
   target_compile_features(${target} PRIVATE cxx_std_17)
   target_compile_definitions(${target} PRIVATE ${P_DEFINES})
-  target_link_libraries(${target} PRIVATE fdi::plugin_sdk -Wl,--exclude-libs,ALL -Wl,--no-undefined)
+  # FDI_FUZZ (clang): the sanitizer runtimes are linked into the executable only, so a plugin's
+  # __asan_*/__ubsan_* symbols resolve at dlopen: no --no-undefined there
+  target_link_libraries(${target} PRIVATE fdi::plugin_sdk -Wl,--exclude-libs,ALL $<$<NOT:$<BOOL:${FDI_FUZZ}>>:-Wl,--no-undefined>)
   if(NOT P_NO_INSTALL)
     if(NOT P_INSTALL_DESTINATION)
       set(P_INSTALL_DESTINATION ${FDI_PLUGIN_INSTALL_DIR})
