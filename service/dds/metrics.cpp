@@ -116,6 +116,7 @@ Metrics::Metrics(const std::string& listen, const config::ServiceConfig& cfg) : 
   m.queue_depth = &BuildGauge().Name("fdi_ingest_queue_depth").Help("Events waiting in the ingest queue when the worker last took them").Labels(service).Register(r).Add({});
   BuildGauge().Name("fdi_ingest_queue_capacity").Help("Events the ingest queue holds before it drops the oldest").Labels(service).Register(r).Add({}).Set(static_cast<double>(Ingest::kMaxQueue));
   m.strength = &BuildGauge().Name("fdi_ownership_strength").Help("This instance's DDS ownership strength on fdi/health and fdi/recovered").Labels(service).Register(r).Add({});
+  m.strength->Set(static_cast<double>(cfg.ownership_strength));
   try {
     m.exposer = std::make_unique<prometheus::Exposer>(listen, 1);
   } catch (const std::exception& e) {

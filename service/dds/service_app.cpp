@@ -209,7 +209,10 @@ void ServiceApp::run() {
     persist(out);  // on disk before health says so: a SIGKILL after it cannot lose the isolation
     if (standby_.holding(dds::steady_ns(), out.logs)) out.drop_outputs();  // hot standby: warming up, another instance serves
     publisher_.publish(out);
-    if (metrics_) metrics_->update(batch, out, ingest_.counters(), engine_);
+    if (metrics_) {
+      metrics_->update(batch, out, ingest_.counters(), engine_);
+      for (std::size_t gi = 0; gi < engine_.groups(); ++gi) metrics_->set_owner(gi, standby_.owner(gi));
+    }
     for (const LogLine& l : out.logs) spdlog::log(level_of(l.level), "{}", l.text);
     notifier_.feed_watchdog(now);
     if (hang_after_ns_ >= 0 && now - start_ns >= hang_after_ns_) {

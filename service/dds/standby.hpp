@@ -42,7 +42,11 @@ class StandbyWatch {
     return held_;
   }
   /// Whether this instance owned group `gi`'s health as last seen by its own reader.
-  bool owner(std::size_t gi) const { return gi < groups_.size() && groups_[gi].owner; }
+  /// (Before the first sample is read back, and while holding: whether it will own it.)
+  bool owner(std::size_t gi) const {
+    if (gi >= groups_.size()) return false;
+    return groups_[gi].known ? groups_[gi].owner && !held_ : !held_;
+  }
 
  private:
   struct GroupView {

@@ -72,6 +72,7 @@ config::ServiceConfig service_config() {
   cfg.alignment.buffer_epochs = 16;
   cfg.alignment.timeout_ns = 50 * ms;
   cfg.alignment.stale_ns = 200 * ms;
+  cfg.ownership_strength = 7;
   config::ServiceGroup g;
   g.id = "gyro";
   g.group = config::load_group(std::string(FDI_SOURCE_DIR) + "/configs/groups/four_main.yaml");
@@ -121,7 +122,6 @@ TEST_CASE("endpoint serves samples by verdict, epochs, state, latency, queue and
     t += 10 * ms;
   }
   metrics.set_owner(0, false);
-  metrics.set_ownership_strength(7);  // the config key ownership_strength is not in this commit
   const std::string text = scrape(metrics.port());
 
   // THEN the counters are the totals, per verdict
