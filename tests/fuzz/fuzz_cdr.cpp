@@ -20,6 +20,7 @@
 #include "engine.hpp"
 #include "fdi.h"
 #include "fdiPubSubTypes.h"
+#include "fdi/plugin_host.hpp"
 #include "fdi/service_config.hpp"
 #include "fuzz_common.hpp"
 #include "guarded_type.hpp"
@@ -33,6 +34,10 @@ using fdi::fuzz::Bytes;
 constexpr std::uint32_t kMaxPayload = 1 << 16;
 
 const fdi::config::ServiceConfig& service_config() {
+  // The engines made per input load the plugins and, when they go, unload them: held here, the
+  // plugins stay loaded (libFuzzer keeps pointers to an instrumented module's counters).
+  static const std::shared_ptr<fdi::LoadedPlugin> held[] = {fdi::load_plugin("aux_sensor"), fdi::load_plugin("imu_array")};
+  (void)held;
   static const fdi::config::ServiceConfig cfg = [] {
     const std::string yaml =
         "service:\n"
