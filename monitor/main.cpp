@@ -149,7 +149,7 @@ class MonitorApp : public DataReaderListener {
     calibration_reader_ = domain_.make_calibration_reader(this, StatusMask::data_available());
   }
   ~MonitorApp() override {
-    for (DataReader* r : {health_reader_, rec_reader_, calibration_reader_})
+    for (DataReader* r : {health_reader_.load(), rec_reader_.load(), calibration_reader_.load()})
       if (r) r->set_listener(nullptr);
   }
   MonitorApp(const MonitorApp&) = delete;
@@ -325,9 +325,11 @@ class MonitorApp : public DataReaderListener {
 
   Options opt_;
   fd::Domain domain_;
-  DataReader* health_reader_ = nullptr;
-  DataReader* rec_reader_ = nullptr;
-  DataReader* calibration_reader_ = nullptr;
+  // atomic: the first readers' callbacks compare against the later ones while the constructor
+  // still makes them (TSan: on_data_available read calibration_reader_ as it was written)
+  std::atomic<DataReader*> health_reader_{nullptr};
+  std::atomic<DataReader*> rec_reader_{nullptr};
+  std::atomic<DataReader*> calibration_reader_{nullptr};
   std::mutex mu_;
   std::map<std::string, GroupView> groups_;
   std::deque<std::string> lines_, events_;
