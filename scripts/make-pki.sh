@@ -15,7 +15,8 @@ Makes in OUTDIR (created, mode 700) the DDS Security files of the FDI processes:
   <role>.pem, <role>.key     one identity per role, signed by the CA (ECDSA P-256), subject
                              "C=BR, O=FDI, CN=fdi-<role>":
                                sensor    publishes fdi/sample, fdi/unit_sample         (fdi-sim)
-                               service   subscribes fdi/sample, fdi/unit_sample, fdi/command;
+                               service   subscribes fdi/sample, fdi/unit_sample, fdi/command,
+                                         fdi/health (hot standby: who owns each group);
                                          publishes fdi/health, fdi/recovered, fdi/calibration,
                                          fdi/command_reply                             (fdi-service)
                                monitor   subscribes fdi/health, fdi/recovered, fdi/calibration,
@@ -198,7 +199,7 @@ permissions() {  # permissions ROLE: the allow rule's <publish>/<subscribe> on s
     sensor) echo "        <publish>"; topics fdi/sample fdi/unit_sample; echo "        </publish>" ;;
     service)
       echo "        <publish>"; topics fdi/health fdi/recovered fdi/calibration fdi/command_reply; echo "        </publish>"
-      echo "        <subscribe>"; topics fdi/sample fdi/unit_sample fdi/command; echo "        </subscribe>" ;;
+      echo "        <subscribe>"; topics fdi/sample fdi/unit_sample fdi/command fdi/health; echo "        </subscribe>" ;;
     monitor) echo "        <subscribe>"; topics "${sub_health[@]}"; echo "        </subscribe>" ;;
     operator)
       echo "        <publish>"; topics fdi/command; echo "        </publish>"

@@ -22,7 +22,15 @@ constexpr long kStallMs = 500;
 StandbyWatch::StandbyWatch(dds::Domain& domain, const config::ServiceConfig& cfg, const DataWriter* own_health_writer,
                            std::int64_t start_ns)
     : domain_(domain), cfg_(cfg), own_handle_(own_health_writer->get_instance_handle()), groups_(cfg.groups.size()) {
-  reader_ = domain_.make_health_reader(nullptr, StatusMask::none());
+  // (A service identity made before hot standby may not read fdi/health: then this instance
+  // cannot see who owns a group, and says so once; it still writes with its strength.)
+  try {
+    reader_ = domain_.make_health_reader(nullptr, StatusMask::none());
+  } catch (const std::runtime_error& e) {
+    reader_ = nullptr;
+    reader_error_ = e.what();
+  }
+  adopt_ = domain_.secured() || cfg_.adopt_unsecured_isolations;
   if (cfg_.ownership_strength > 0 && cfg_.takeover_warmup_ms > 0) {
     hold_until_ns_ = start_ns + cfg_.takeover_warmup_ms * kMs;
     hold_started_ns_ = start_ns;
@@ -75,6 +83,20 @@ bool StandbyWatch::warm(std::int64_t now_ns, const Engine& engine) const {
 void StandbyWatch::poll(std::int64_t now_ns, Engine& engine, EngineOutput& out) {
   check_stall(now_ns, out.logs);
 
+  if (!reader_) {
+    if (!reader_error_.empty()) {
+      out.logs.push_back({LogLevel::warn, fmt::format("hot standby: this instance cannot read fdi/health ({}; DDS Security's "
+                                                      "permissions of this identity?): it does not know which instance owns a "
+                                                      "group, adopts no isolation, and holds its outputs only by time",
+                                                      reader_error_)});
+      reader_error_.clear();
+    }
+    if (held_ && now_ns >= hold_until_ns_) {
+      held_ = false;
+      engine.republish_health();
+    }
+    return;
+  }
   SampleInfo info;
   while (reader_->take_next_sample(&sample_, &info) == ReturnCode_t::RETCODE_OK) {
     if (!info.valid_data) continue;
@@ -86,6 +108,10 @@ void StandbyWatch::poll(std::int64_t now_ns, Engine& engine, EngineOutput& out) 
     note_owner(g, own, name, out.logs);
     if (own) continue;
     groups_[g].owner_stale = sample_.state() == fdi::msg::STALE;
+    // Only from an authenticated owner (DDS Security: a participant allowed to write fdi/health),
+    // or when the config trusts the unsecured domain: anyone can write fdi/health there, and an
+    // adopted isolation takes a healthy sensor out of the estimate.
+    if (!adopt_) continue;
     std::vector<int> theirs(sample_.isolated_channels().begin(), sample_.isolated_channels().end());
     const std::vector<int> taken = engine.adopt_isolations(g, theirs, out);
     if (!taken.empty()) {

@@ -6,7 +6,9 @@
 //  - reads fdi/health like any subscriber (an EXCLUSIVE reader: it gets the owner's samples),
 //    so it knows per group whether this instance or another one owns the outputs;
 //  - adopts the isolations the owning instance reports that this one lacks (a standby started
-//    late, or a primary coming back, carries the same latched verdicts);
+//    late, or a primary coming back, carries the same latched verdicts), when the owner is
+//    authenticated (DDS Security) or the config trusts the unsecured domain
+//    (adopt_unsecured_isolations: anyone there can write fdi/health);
 //  - holds this instance's outputs for takeover_warmup_ms after its start and after a stall of
 //    its worker (SIGSTOP/SIGCONT, starvation), when ownership_strength > 0, so that a primary
 //    coming back takes over with a warm pipeline and the adopted isolations, without a flap;
@@ -66,6 +68,8 @@ class StandbyWatch {
   const config::ServiceConfig& cfg_;
   eprosima::fastdds::dds::InstanceHandle_t own_handle_;
   eprosima::fastdds::dds::DataReader* reader_ = nullptr;
+  std::string reader_error_;  // why there is no reader (logged once)
+  bool adopt_ = false;        // isolations adopted from the owner (secured, or trusted by config)
   std::vector<GroupView> groups_;
   std::int64_t hold_until_ns_ = 0;
   std::int64_t hold_started_ns_ = 0;

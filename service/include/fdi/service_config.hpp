@@ -51,6 +51,9 @@ struct ServiceConfig {
   /// after a stall of its worker (it was stopped or starved), while it adopts the isolations the
   /// serving instance reports and its own pipeline warms up: it takes over without a flap.
   long takeover_warmup_ms = 2000;
+  /// Adopt the owning instance's isolations on a domain without DDS Security (where any
+  /// participant can write fdi/health, and so isolate a healthy sensor here): off by default.
+  bool adopt_unsecured_isolations = false;
 };
 
 /// Why `address` is not a metrics listen address "IPV4:PORT" (port 0..65535), "" when it is.
