@@ -8,6 +8,10 @@
 source "$(dirname "$0")/lib.sh" "$1" "$2" "$3"
 GROUP="$CONFIGS/groups/aux_sensor.yaml"
 service_config "$WORK/service.yaml" "$GROUP" 300
+# the diagnosis mode: every group's samples reach the service, so that the one for a group it
+# does not run is counted as unknown_group (with the default content filter it never arrives:
+# tests/fleet)
+echo "  group_filter: false" >>"$WORK/service.yaml"
 cat >"$WORK/scenario.yaml" <<YAML
 scenario:
   name: bad-samples
