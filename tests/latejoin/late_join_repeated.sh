@@ -29,21 +29,8 @@ service_config "$WORK/service.yaml" "$GROUP" 600000
 steady_scenario "$WORK/scenario.yaml" late-join 120 11 "$GROUP"
 
 if [ "$READER" = cyclone ]; then
-  for tool in idlc cc; do command -v "$tool" >/dev/null || fail "needs $tool (cyclonedds-tools, gcc: scripts/bootstrap.sh)"; done
-  mkdir -p "$WORK/cyclone"
-  cp "$REPO/idl/fdi.idl" "$WORK/cyclone/"
-  (cd "$WORK/cyclone" && idlc fdi.idl) >"$WORK/idlc.log" 2>&1 || fail "idlc failed: $(tail -5 "$WORK/idlc.log")"
-  cc -std=c11 -O2 -Wall -Wextra -Werror -I"$WORK/cyclone" -o "$WORK/cyclone/cyclone_latejoin" \
-    "$REPO/tests/latejoin/cyclone_latejoin.c" "$WORK/cyclone/fdi.c" -lddsc >"$WORK/cc.log" 2>&1 ||
-    fail "cc of the Cyclone probe failed: $(tail -5 "$WORK/cc.log")"
-  # unicast discovery on this host only, as tests/security/attack_cyclone.sh
-  cat >"$WORK/cyclone.xml" <<'XML'
-<CycloneDDS><Domain id="any">
-  <General><Interfaces><NetworkInterface autodetermine="true"/></Interfaces><AllowMulticast>false</AllowMulticast></General>
-  <Discovery><ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>120</MaxAutoParticipantIndex>
-    <Peers><Peer address="127.0.0.1"/></Peers></Discovery>
-</Domain></CycloneDDS>
-XML
+  source "$REPO/tests/interop/cyclone_lib.sh"
+  cyclone_build cyclone_latejoin "$REPO/tests/latejoin/cyclone_latejoin.c"
 fi
 
 start service "$SERVICE" --config "$WORK/service.yaml" --domain "$DOMAIN"

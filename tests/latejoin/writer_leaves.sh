@@ -16,20 +16,8 @@ source "$(dirname "$0")/../integration/lib.sh" "$1" "$2" "$3"
 REPO=$(cd "$4" && pwd)
 GROUP="$CONFIGS/groups/aux_sensor.yaml"
 service_config "$WORK/service.yaml" "$GROUP" 1000
-for tool in idlc cc; do command -v "$tool" >/dev/null || fail "needs $tool (cyclonedds-tools, gcc: scripts/bootstrap.sh)"; done
-mkdir -p "$WORK/cyclone"
-cp "$REPO/idl/fdi.idl" "$WORK/cyclone/"
-(cd "$WORK/cyclone" && idlc fdi.idl) >"$WORK/idlc.log" 2>&1 || fail "idlc failed: $(tail -5 "$WORK/idlc.log")"
-cc -std=c11 -O2 -Wall -Wextra -Werror -I"$WORK/cyclone" -o "$WORK/cyclone/cyclone_forger" \
-  "$REPO/tests/interop/cyclone_forger/cyclone_forger.c" "$WORK/cyclone/fdi.c" -lddsc >"$WORK/cc.log" 2>&1 ||
-  fail "cc of the Cyclone forger failed: $(tail -5 "$WORK/cc.log")"
-cat >"$WORK/cyclone.xml" <<'XML'
-<CycloneDDS><Domain id="any">
-  <General><Interfaces><NetworkInterface autodetermine="true"/></Interfaces><AllowMulticast>false</AllowMulticast></General>
-  <Discovery><ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>120</MaxAutoParticipantIndex>
-    <Peers><Peer address="127.0.0.1"/></Peers></Discovery>
-</Domain></CycloneDDS>
-XML
+source "$REPO/tests/interop/cyclone_lib.sh"
+cyclone_build cyclone_forger "$REPO/tests/interop/cyclone_forger/cyclone_forger.c"
 start service "$SERVICE" --config "$WORK/service.yaml" --domain "$DOMAIN"
 wait_for "$WORK/service.err" "waiting for samples" 20
 # the service's log clock (HH:MM:SS.mmm) of a line, in ms of the day

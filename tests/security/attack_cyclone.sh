@@ -20,20 +20,8 @@ SECURITY=$4
 REPO=$(cd "$5" && pwd)
 source "$(dirname "$0")/attack_checks.sh"
 FORGE_S=6
-for tool in idlc cc; do command -v "$tool" >/dev/null || fail "needs $tool (cyclonedds-tools, gcc: scripts/bootstrap.sh)"; done
-mkdir -p "$WORK/cyclone"
-cp "$REPO/idl/fdi.idl" "$WORK/cyclone/"
-(cd "$WORK/cyclone" && idlc fdi.idl) >"$WORK/idlc.log" 2>&1 || fail "idlc failed: $(tail -5 "$WORK/idlc.log")"
-cc -std=c11 -O2 -Wall -Wextra -Werror -I"$WORK/cyclone" -o "$WORK/cyclone/cyclone_forger" \
-  "$REPO/tests/interop/cyclone_forger/cyclone_forger.c" "$WORK/cyclone/fdi.c" -lddsc >"$WORK/cc.log" 2>&1 ||
-  fail "cc of the Cyclone forger failed: $(tail -5 "$WORK/cc.log")"
-cat >"$WORK/cyclone.xml" <<'XML'
-<CycloneDDS><Domain id="any">
-  <General><Interfaces><NetworkInterface autodetermine="true"/></Interfaces><AllowMulticast>false</AllowMulticast></General>
-  <Discovery><ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>120</MaxAutoParticipantIndex>
-    <Peers><Peer address="127.0.0.1"/></Peers></Discovery>
-</Domain></CycloneDDS>
-XML
+source "$REPO/tests/interop/cyclone_lib.sh"
+cyclone_build cyclone_forger "$REPO/tests/interop/cyclone_forger/cyclone_forger.c"
 hv=$("$BUILD/bin/fdi-forger" --print-shift --group-config "$ATTACK_GROUP" --shift 0.5 0 0) || fail "fdi-forger --print-shift failed"
 read -r -a hv <<<"$hv"
 attack_setup "$SECURITY" "$REPO" 9
