@@ -12,10 +12,19 @@ root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 jobs=$(nproc)
 skip=" ${FDI_SKIP_STAGES:-} "
 t0=$(date +%s)
+# ccache, when the machine has it (not installed by bootstrap.sh: a fresh machine builds
+# everything, ~35 min of the ~65 min on 2 cores): the four builds are compiled from the cache,
+# with paths relative to this tree so that another clone hits it too.
+launcher=()
+if command -v ccache >/dev/null; then
+  export CCACHE_BASEDIR="$root"
+  launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
+  export FDI_CMAKE_LAUNCHER="${launcher[*]}"
+fi
 stage_time() { echo "== $1 done after $(( ($(date +%s) - t0) / 60 )) min $(( ($(date +%s) - t0) % 60 )) s"; }
 
 echo "== release build (-Werror)"
-cmake -S "$root" -B "$root/build/ci" -DCMAKE_BUILD_TYPE=Release -DFDI_WARNINGS_AS_ERRORS=ON >/dev/null
+cmake -S "$root" -B "$root/build/ci" -DCMAKE_BUILD_TYPE=Release -DFDI_WARNINGS_AS_ERRORS=ON "${launcher[@]}" >/dev/null
 cmake --build "$root/build/ci" -j"$jobs"
 ctest --test-dir "$root/build/ci" --output-on-failure -j"$jobs"
 stage_time "release"
@@ -26,7 +35,7 @@ stage_time "release"
 asan_exclude='^dds\.(multihost_|standby_|fleet_|chaos_|late_join_|metrics_)'
 if [[ "$skip" != *" asan "* ]]; then
   echo "== ASan + UBSan build (-Werror)"
-  cmake -S "$root" -B "$root/build/asan" -DCMAKE_BUILD_TYPE=Debug -DFDI_SANITIZE=ON -DFDI_WARNINGS_AS_ERRORS=ON >/dev/null
+  cmake -S "$root" -B "$root/build/asan" -DCMAKE_BUILD_TYPE=Debug -DFDI_SANITIZE=ON -DFDI_WARNINGS_AS_ERRORS=ON "${launcher[@]}" >/dev/null
   cmake --build "$root/build/asan" -j"$jobs"
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     ctest --test-dir "$root/build/asan" --output-on-failure -j"$jobs" -E "$asan_exclude"

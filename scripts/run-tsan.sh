@@ -23,7 +23,9 @@ tests=${FDI_TSAN_TESTS:-'^dds\.'}
 exclude=${FDI_TSAN_EXCLUDE-'^dds\.health_readable_by_a_generated_app$'}
 
 echo "== ThreadSanitizer build (-Werror)"
-cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Debug -DFDI_SANITIZE_THREAD=ON -DFDI_SANITIZE=OFF \
+# (FDI_CMAKE_LAUNCHER: run-tests.sh's ccache launcher flags, when it has ccache)
+# shellcheck disable=SC2086
+cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Debug -DFDI_SANITIZE_THREAD=ON -DFDI_SANITIZE=OFF ${FDI_CMAKE_LAUNCHER:-} \
   -DFDI_WARNINGS_AS_ERRORS=ON >/dev/null
 cmake --build "$build" -j"$jobs" --target fdi_dds_tools
 
