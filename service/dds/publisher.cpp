@@ -9,6 +9,7 @@ dds::OutputQos output_qos(const config::ServiceConfig& cfg) {
   dds::OutputQos q;
   q.ownership_strength = cfg.ownership_strength;
   q.heartbeat_ms = cfg.heartbeat_ms;
+  q.participant_lease_ms = dds::service_participant_lease_ms(cfg.security.enabled());
   return q;
 }
 }  // namespace

@@ -79,7 +79,7 @@ ServiceApp::ServiceApp(const config::ServiceConfig& cfg, int domain)
       store_(state_dir_of(engine_.config()), engine_.config().name),
       restored_(restore()),
       metrics_(make_metrics(engine_.config())),
-      domain_(domain, engine_.config().name, engine_.config().security, dds::kServiceParticipantLeaseMs),
+      domain_(domain, engine_.config().name, engine_.config().security, dds::service_participant_lease_ms(engine_.config().security.enabled())),
       publisher_(domain_, engine_.config()),
       standby_(domain_, engine_.config(), publisher_.health_writer(), dds::steady_ns()),
       commands_(domain_, engine_.config().name),

@@ -101,7 +101,7 @@ DataWriterQos owned_output(DataWriterQos w, const OutputQos& q) {
 
 DataWriterQos health_writer_qos(const OutputQos& q) {
   DataWriterQos w = owned_output(reliable_keep_last(DATAWRITER_QOS_DEFAULT, TRANSIENT_LOCAL_DURABILITY_QOS, 1), q);
-  w.deadline().period = ms(2 * q.heartbeat_ms + kServiceParticipantLeaseMs);
+  w.deadline().period = ms(2 * q.heartbeat_ms + q.participant_lease_ms);
   heartbeat_for_late_joiners(w);
   return w;
 }

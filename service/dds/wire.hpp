@@ -57,10 +57,18 @@ eprosima::fastdds::dds::DataReaderQos sample_reader_qos(const SampleQos& q);
 /// measured not to time out an AUTOMATIC writer of a SIGKILLed process before its participant
 /// lease: tests/standby.)
 inline constexpr long kServiceParticipantLeaseMs = 1000;
+/// With DDS Security: the handshakes (PKI-DH, signatures) of a slow process (an ASan build on a
+/// loaded machine) can take longer than 1 s, and two secured tests were seen not to match in
+/// 20 s with the 1 s lease; secured services announce this one (failover ~5 s).
+inline constexpr long kSecuredServiceParticipantLeaseMs = 5000;
+inline long service_participant_lease_ms(bool secured) {
+  return secured ? kSecuredServiceParticipantLeaseMs : kServiceParticipantLeaseMs;
+}
 struct OutputQos {
   std::uint32_t ownership_strength = 0;  // the highest-strength live writer of a group is its owner
+  long participant_lease_ms = kServiceParticipantLeaseMs;  // service_participant_lease_ms()
   long heartbeat_ms = 1000;              // health of every group at least this often; the offered
-                                         // deadline is 2 x heartbeat_ms + kServiceParticipantLeaseMs:
+                                         // deadline is 2 x heartbeat_ms + participant_lease_ms:
                                          // the longest wait for health, a failover included (the
                                          // owner's last heartbeat, its lease, the next one's)
 };
