@@ -31,8 +31,11 @@ stage_time "release"
 
 # The multi-process scenarios of issue 16 (several hosts, hot standby, fleet, chaos, late
 # joiners) run in the release build and under ThreadSanitizer, not here: under ASan they add
-# ~5 min of the same code paths the other DDS tests already run under ASan.
-asan_exclude='^dds\.(multihost_|standby_|fleet_|chaos_|late_join_|metrics_)'
+# ~5 min of the same code paths the other DDS tests already run under ASan. So do the secured
+# forgery and role tests (their refusals happen inside Fast DDS's access control; under ASan two
+# of them once matched nothing in 20 s on a loaded machine) and three of the five strategy runs
+# (every plugin runs under ASan in the unit tests).
+asan_exclude='^dds\.(multihost_|standby_|fleet_|chaos_|late_join_|metrics_|forgery_[a-z]+_fails_secured|roles_refuse_|step_isolated_by_(knn_cluster|five_principal|parity_glr_cluster)$)'
 if [[ "$skip" != *" asan "* ]]; then
   echo "== ASan + UBSan build (-Werror)"
   cmake -S "$root" -B "$root/build/asan" -DCMAKE_BUILD_TYPE=Debug -DFDI_SANITIZE=ON -DFDI_WARNINGS_AS_ERRORS=ON "${launcher[@]}" >/dev/null
