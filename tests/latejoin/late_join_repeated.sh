@@ -37,23 +37,36 @@ start service "$SERVICE" --config "$WORK/service.yaml" --domain "$DOMAIN"
 start sim "$SIM" --scenario "$WORK/scenario.yaml" --domain "$DOMAIN" --wait-readers 1 --quiet
 wait_for "$WORK/service.err" "group gyro: .* -> NOMINAL" 20
 sleep 1   # settled: with a 10 min heartbeat nothing is written any more
-case "$READER" in
-  fastdds) start probe "$BUILD/bin/fdi-latejoin-probe" --domain "$DOMAIN" --joins "$JOINS" --limit-ms "$LIMIT_MS" ;;
-  cyclone) CYCLONEDDS_URI="file://$WORK/cyclone.xml" start probe "$WORK/cyclone/cyclone_latejoin" "$DOMAIN" "$JOINS" "$LIMIT_MS" "$OWNERSHIP" ;;
-  *) fail "unknown reader $READER" ;;
-esac
-wait_exit probe $((JOINS * 6 + 10))
-probe_status=$STOP_STATUS
-grep -E 'join [0-9]+' "$WORK/probe.out" || true
-summary=$(grep 'summary' "$WORK/probe.out") || fail "the $READER probe printed no summary (status $probe_status)"
-log "$READER ($QOS_NAME): $summary"
 get() { grep -oE "(^| )$1=[^ ]*" <<<"$2" | cut -d= -f2; }
-[ "$probe_status" = 0 ] || fail "the $READER probe exited with $probe_status: $(get missing "$summary") of $JOINS joins got no health"
-[ "$(get joins "$summary")" = "$JOINS" ] || fail "the $READER probe made $(get joins "$summary") joins, not $JOINS"
-if grep -E 'join [0-9]+' "$WORK/probe.out" | grep -vq 'state=NOMINAL'; then fail "a late joiner got a state other than NOMINAL"; fi
+# series K: one probe run of JOINS joins, output in $WORK/probe.out; sets summary
+series() {
+  case "$READER" in
+    fastdds) start probe "$BUILD/bin/fdi-latejoin-probe" --domain "$DOMAIN" --joins "$JOINS" --limit-ms "$LIMIT_MS" ;;
+    cyclone) CYCLONEDDS_URI="file://$WORK/cyclone.xml" start probe "$WORK/cyclone/cyclone_latejoin" "$DOMAIN" "$JOINS" "$LIMIT_MS" "$OWNERSHIP" ;;
+    *) fail "unknown reader $READER" ;;
+  esac
+  wait_exit probe $((JOINS * 6 + 10))
+  probe_status=$STOP_STATUS
+  grep -E 'join [0-9]+' "$WORK/probe.out" || true
+  summary=$(grep 'summary' "$WORK/probe.out") || fail "the $READER probe printed no summary (status $probe_status)"
+  log "$READER ($QOS_NAME), series $1: $summary"
+  [ "$probe_status" = 0 ] || fail "the $READER probe exited with $probe_status: $(get missing "$summary") of $JOINS joins got no health"
+  [ "$(get joins "$summary")" = "$JOINS" ] || fail "the $READER probe made $(get joins "$summary") joins, not $JOINS"
+  if grep -E 'join [0-9]+' "$WORK/probe.out" | grep -vq 'state=NOMINAL'; then fail "a late joiner got a state other than NOMINAL"; fi
+  stop probe
+}
+series 1
+# A join over the limit in one series of 20 was seen about once in seven runs on a loaded
+# 2-core machine (a starved process, not the 3 s wait this test catches: before the fix 4 of
+# 20 Fast DDS and 17 of 20 Cyclone joins were over, in every series). One more series then, and
+# the test fails if that one has a join over the limit too; both series are in the log.
+if [ "$(get over_limit "$summary")" != 0 ]; then
+  log "series 1: $(get over_limit "$summary") of $JOINS joins over $LIMIT_MS ms; a second series of $JOINS"
+  cp "$WORK/probe.out" "$WORK/probe.series1.out"
+  series 2
+fi
 [ "$(get over_limit "$summary")" = 0 ] ||
-  fail "$(get over_limit "$summary") of $JOINS late joins ($READER) got the health more than $LIMIT_MS ms after matching: $summary"
-stop probe
+  fail "$(get over_limit "$summary") of $JOINS late joins ($READER) got the health more than $LIMIT_MS ms after matching, in two series in a row: $summary"
 stop sim
 stop service
 [ "$STOP_STATUS" = 0 ] || fail "fdi-service exited with $STOP_STATUS"
