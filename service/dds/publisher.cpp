@@ -16,9 +16,10 @@ dds::OutputQos output_qos(const config::ServiceConfig& cfg) {
 
 HealthPublisher::HealthPublisher(dds::Domain& domain, const config::ServiceConfig& cfg)
     : cfg_(cfg),
-      health_writer_(domain.make_health_writer(output_qos(cfg))),
-      recovered_writer_(domain.make_recovered_writer(output_qos(cfg))),
-      calibration_writer_(domain.make_calibration_writer(output_qos(cfg))) {}
+      qos_(output_qos(cfg)),
+      health_writer_(domain.make_health_writer(qos_)),
+      recovered_writer_(domain.make_recovered_writer(qos_)),
+      calibration_writer_(domain.make_calibration_writer(qos_)) {}
 
 void HealthPublisher::publish(const EngineOutput& out) {
   for (const RecoveredOut& r : out.recovered) {

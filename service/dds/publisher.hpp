@@ -20,6 +20,7 @@ class HealthPublisher {
 
  private:
   const config::ServiceConfig& cfg_;
+  dds::OutputQos qos_;  // the three output writers' (ownership strength, deadline)
   eprosima::fastdds::dds::DataWriter* health_writer_ = nullptr;
   eprosima::fastdds::dds::DataWriter* recovered_writer_ = nullptr;
   eprosima::fastdds::dds::DataWriter* calibration_writer_ = nullptr;

@@ -48,11 +48,6 @@ std::string state_dir_of(const config::ServiceConfig& cfg) {
   return {};
 }
 
-std::string channels_text(const std::vector<int>& channels) {
-  std::vector<std::string> parts;
-  for (int c : channels) parts.push_back(fmt::format("sensor {} (channel_id {})", c + 1, c));
-  return parts.empty() ? std::string("none") : fmt::format("{}", fmt::join(parts, ", "));
-}
 
 /// The Prometheus endpoint, if the config asks for one (throws std::runtime_error when it cannot
 /// listen: before any DDS entity exists, so that a failing instance never joins the domain).

@@ -1,5 +1,7 @@
 #include "standby.hpp"
 
+#include "state_store.hpp"
+
 #include <fastdds/dds/core/status/LivelinessChangedStatus.hpp>
 #include <fastdds/dds/core/status/SubscriptionMatchedStatus.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
@@ -115,11 +117,9 @@ void StandbyWatch::poll(std::int64_t now_ns, Engine& engine, EngineOutput& out) 
     std::vector<int> theirs(sample_.isolated_channels().begin(), sample_.isolated_channels().end());
     const std::vector<int> taken = engine.adopt_isolations(g, theirs, out);
     if (!taken.empty()) {
-      std::vector<std::string> parts;
-      for (int c : taken) parts.push_back(fmt::format("sensor {} (channel_id {})", c + 1, c));
       out.logs.push_back({LogLevel::warn, fmt::format("group {}: adopted the isolation of {} from '{}', the instance that owns "
                                                       "the group's outputs",
-                                                      cfg_.groups[g].id, fmt::join(parts, ", "),
+                                                      cfg_.groups[g].id, channels_text(taken),
                                                       name.empty() ? std::string("another instance") : name)});
     }
   }

@@ -92,6 +92,12 @@ std::string describe_difference(const HardwareSignature& was, const HardwareSign
   return fmt::format("{}", fmt::join(d, "; "));
 }
 
+std::string channels_text(const std::vector<int>& channels) {
+  std::vector<std::string> parts;
+  for (int c : channels) parts.push_back(fmt::format("sensor {} (channel_id {})", c + 1, c));
+  return parts.empty() ? std::string("none") : fmt::format("{}", fmt::join(parts, ", "));
+}
+
 std::string utc_text(std::int64_t wall_ns) {
   const std::time_t secs = static_cast<std::time_t>(wall_ns / 1'000'000'000);
   std::tm tm{};

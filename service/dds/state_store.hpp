@@ -54,6 +54,8 @@ std::string format_state(const PersistedState& s);
 PersistedState parse_state(const std::string& text, const std::string& file);
 /// "2026-12-18T03:10:04.123Z"
 std::string utc_text(std::int64_t wall_ns);
+/// "sensor 3 (channel_id 2), sensor 4 (channel_id 3)" for log lines; "none" when empty.
+std::string channels_text(const std::vector<int>& channels);
 
 class StateStore {
  public:
