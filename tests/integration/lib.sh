@@ -36,7 +36,7 @@ declare -A PIDS=()
 # segment behind after a clean stop (stop 12), which the leftover check below would report.
 command -v fastdds >/dev/null && fastdds shm clean >/dev/null 2>&1 || true
 SHM_BEFORE=$(ls /dev/shm 2>/dev/null | sort || true)
-KEEP_WORK=0
+KEEP_WORK=${FDI_KEEP_WORK:-0}
 
 log() { echo "[$(date +%H:%M:%S.%N | cut -c1-12)] $*"; }
 

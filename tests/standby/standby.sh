@@ -38,6 +38,25 @@ scenario:
       config: $GROUP
       faults: [{type: step, channel: 3, onset_s: 1.5, magnitude_deg_s: 0.1}]
 YAML
+# check_isolation_kept LINE WHAT: every health after line LINE says ISOLATED with channel 2
+# isolated. Under a sanitizer (FDI_TEST_TIME_SCALE > 1: 4 instrumented processes on 2 cores)
+# the standby's samples were once starved for 270 ms right as the primary's lease expired, and
+# it rightly said STALE for one message, still with channel 2 isolated: there (only) a STALE
+# that keeps the isolation is tolerated and logged. In release the check is strict.
+check_isolation_kept() {
+  local rows bad stale
+  rows=$(health_rows "$1")
+  if (( TIME_SCALE > 1 )); then
+    stale=$(awk '$3 == "STALE" && $4 == "[2]"' <<<"$rows")
+    [ -z "$stale" ] || log "tolerated under the time scale $TIME_SCALE (samples starved, isolation kept): $stale"
+    bad=$(awk '!($3 == "ISOLATED" || $3 == "STALE") || $4 != "[2]"' <<<"$rows")
+  else
+    bad=$(awk '$3 != "ISOLATED" || $4 != "[2]"' <<<"$rows")
+  fi
+  [ -z "$bad" ] || fail "$2: $bad"
+  [ -n "$rows" ] || fail "$2: no health at all"
+  [ "$(tail -n 1 <<<"$rows" | cut -d' ' -f3)" = ISOLATED ] || fail "$2: the last health is not ISOLATED"
+}
 ms_now() { echo $(($(date +%s%N) / 1000000)); }
 # health_from LINE: the health lines after line LINE, "received_ns from state isolated_channels"
 health_rows() {
@@ -64,8 +83,7 @@ last_primary=$(head -n "$lines" "$WORK/monitor.out" | grep '"type":"health","gro
 gap_ms=$(( ($(field "$first" received_ns) - $(field "$last_primary" received_ns)) / 1000000 ))
 log "failover ($MODE): the standby's first health came $gap_ms ms after the primary's last (health deadline $((2 * HEARTBEAT_MS + 1000)) ms: 2 x heartbeat + the service participant lease)"
 (( gap_ms <= 2 * HEARTBEAT_MS + 1000 )) || fail "health gap of $gap_ms ms across the failover (deadline $((2 * HEARTBEAT_MS + 1000)) ms)"
-bad=$(health_rows "$lines" | awk '$3 != "ISOLATED" || $4 != "[2]"')
-[ -z "$bad" ] || fail "health after the failover lost the isolation: $bad"
+check_isolation_kept "$lines" "health after the failover lost the isolation"
 # the gap in fdi/recovered: the largest interval between two estimates around the failover
 rec_gap_ms=$(grep '"type":"recovered","group":"gyro"' "$WORK/monitor.out" | sed -E 's/.*"received_ns":([0-9]+).*/\1/' |
   awk -v lo=$(( (t_fail - 1000) * 1000000 )) -v hi=$(( (t_fail + 2000) * 1000000 )) \
@@ -85,8 +103,7 @@ else
 fi
 wait_for_after "$WORK/monitor.out" "$lines" '"type":"health","group":"gyro".*"from":"primary"' 15 >/dev/null
 sleep 2
-bad=$(health_rows "$lines" | awk '$3 != "ISOLATED" || $4 != "[2]"')
-[ -z "$bad" ] || fail "a flap while the primary took over again: $bad"
+check_isolation_kept "$lines" "a flap while the primary took over again"
 for topic in health recovered; do  # each topic has its own owner: one switch in each
   switches=$(tail -n +$((lines + 1)) "$WORK/monitor.out" | grep "\"type\":\"$topic\"" | grep -o '"from":"[a-z]*"' | uniq | tr '\n' ' ')
   [ "$switches" = '"from":"standby" "from":"primary" ' ] || fail "the $topic writer did not switch back exactly once: $switches"
