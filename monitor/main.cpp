@@ -80,7 +80,8 @@ std::string health_json(const fdi::msg::Health& h, std::int64_t rx_ns, const std
   o["rejected"] = {{"nan", r.nan()}, {"inf", r.inf()}, {"out_of_range", r.out_of_range()}, {"duplicate", r.duplicate()},
                    {"out_of_order", r.out_of_order()}, {"unknown_channel", r.unknown_channel()},
                    {"unknown_group", r.unknown_group()}, {"incomplete_epochs", r.incomplete_epochs()},
-                   {"queue_overrun", r.queue_overrun()}, {"conflicting", r.conflicting()}};
+                   {"queue_overrun", r.queue_overrun()}, {"conflicting", r.conflicting()},
+                   {"undecodable", r.undecodable()}};
   nlohmann::ordered_json fault;
   fault["channel"] = f.channel_id();
   fault["class"] = fd::to_string(f.fault_class());
@@ -298,6 +299,7 @@ class MonitorApp : public DataReaderListener {
         const auto& r = h.rejected();
         const auto rejected = r.nan() + r.inf() + r.out_of_range() + r.duplicate() + r.out_of_order() + r.unknown_channel() + r.conflicting();
         o << "  | rejected " << rejected << " (unknown group " << r.unknown_group() << ")";
+        if (r.undecodable() > 0) o << "  UNDECODABLE: " << r.undecodable() << " sample(s)";
         if (r.conflicting() > 0) o << "  CONFLICTING SOURCES: " << r.conflicting() << " sample(s)";
       } else {
         o << "  (no health yet)";

@@ -37,7 +37,7 @@ fdi_set_warnings(fdi_service_engine)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBSYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 add_library(fdi_service_dds dds/ingest.cpp dds/publisher.cpp dds/systemd_notify.cpp dds/service_app.cpp dds/commands.cpp
-  dds/standby.cpp)
+  dds/standby.cpp dds/stall_clock.cpp)
 target_link_libraries(fdi_service_dds PUBLIC fdi_dds fdi_service_engine spdlog::spdlog Threads::Threads
   PRIVATE PkgConfig::LIBSYSTEMD)
 # The Prometheus endpoint (metrics.hpp: no prometheus type in any header; docs/service.md, "Metrics").

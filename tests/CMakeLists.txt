@@ -85,6 +85,10 @@ add_test(NAME dds.late_joiner_gets_current_health
   COMMAND bash ${FDI_IT}/late_joiner.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/configs 161)
 add_test(NAME dds.killed_simulator_goes_stale_and_recovers
   COMMAND bash ${FDI_IT}/stale_restart.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/configs 162)
+# fdi-garbler (a test tool, never installed): payloads on fdi/sample that do not decode
+add_executable(fdi-garbler ${CMAKE_CURRENT_SOURCE_DIR}/tools/garbler/garbler.cpp)
+target_link_libraries(fdi-garbler PRIVATE fdi_dds_wire)
+fdi_set_warnings(fdi-garbler)
 add_test(NAME dds.bad_samples_counted_never_corrupt
   COMMAND bash ${FDI_IT}/bad_samples.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/configs 163)
 add_test(NAME dds.replayed_imu_log_isolated

@@ -77,8 +77,8 @@ Domain::Domain(int domain, const std::string& participant_name, const config::Se
     : domain_(domain), secured_(security.enabled()) {
   participant_ = create_participant(domain, participant_name, security, &peers_, lease_ms);
   try {
-    sample_type_ = TypeSupport(new Guarded<fdi::msg::SamplePubSubType>());
-    unit_sample_type_ = TypeSupport(new Guarded<fdi::msg::UnitSamplePubSubType>());
+    sample_type_ = TypeSupport(new Guarded<fdi::msg::SamplePubSubType>(&undecodable_samples_));
+    unit_sample_type_ = TypeSupport(new Guarded<fdi::msg::UnitSamplePubSubType>(&undecodable_samples_));
     health_type_ = TypeSupport(new Guarded<fdi::msg::HealthPubSubType>());
     recovered_type_ = TypeSupport(new Guarded<fdi::msg::RecoveredPubSubType>());
     calibration_type_ = TypeSupport(new Guarded<fdi::msg::CalibrationPubSubType>());
@@ -106,6 +106,11 @@ Domain::Domain(int domain, const std::string& participant_name, const config::Se
 }
 
 Domain::~Domain() { destroy_participant(participant_); }
+
+long Domain::announced_lease_ms() const {
+  const auto& d = participant_->get_qos().wire_protocol().builtin.discovery_config.leaseDuration;
+  return static_cast<long>(d.seconds) * 1000 + static_cast<long>(d.nanosec / 1'000'000);
+}
 
 int Domain::requested_participant_id() const { return participant_->get_qos().wire_protocol().participant_id; }
 

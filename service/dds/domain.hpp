@@ -14,6 +14,8 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#include <atomic>
+#include <cstdint>
 #include <map>
 #include <mutex>
 #include <string>
@@ -68,6 +70,11 @@ class Domain {
   /// The participant id asked for (-1: Fast DDS's lowest free one), for the start-up log line.
   int requested_participant_id() const;
   bool secured() const { return secured_; }
+  /// fdi/sample and fdi/unit_sample payloads received that did not decode (dropped), since start.
+  std::uint64_t undecodable_samples() const { return undecodable_samples_.load(); }
+  /// The participant lease this participant announces (ms; its peers drop it after that much
+  /// silence): lease_ms, or the XML profile's, or Fast DDS's 20 s.
+  long announced_lease_ms() const;
   /// Who wrote a sample: see PeerDirectory::subject_of.
   std::string subject_of(const eprosima::fastdds::dds::InstanceHandle_t& publication_handle) const {
     return peers_.subject_of(publication_handle);
@@ -126,6 +133,7 @@ class Domain {
   int domain_;
   bool secured_ = false;
   PeerDirectory peers_;  // before the participant: its listener
+  std::atomic<std::uint64_t> undecodable_samples_{0};  // before the types that count into it
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::TypeSupport sample_type_, unit_sample_type_, health_type_, recovered_type_, calibration_type_,
       command_type_, command_reply_type_;

@@ -62,7 +62,7 @@ void Engine::step(std::int64_t now_ns, const IngestCounters& counters, EngineOut
     if (changed) log_changes(g, h, out.logs);
     log_conflicts(g, h, now_ns, out.logs);
     if (changed || !g.published || now_ns - g.last_health_ns >= heartbeat_ns) {
-      out.health.push_back({gi, h, ++g.health_seq, counters.unknown_group, counters.overrun});
+      out.health.push_back({gi, h, ++g.health_seq, counters.unknown_group, counters.overrun, counters.undecodable});
       g.published = true;
       g.last_health_ns = now_ns;
     }
@@ -91,6 +91,14 @@ void Engine::step(std::int64_t now_ns, const IngestCounters& counters, EngineOut
     unknown_logged_ = counters.unknown_group;
     unknown_ever_logged_ = true;
     last_unknown_log_ns_ = now_ns;
+  }
+  if (counters.undecodable != undecodable_logged_ && (undecodable_logged_ == 0 || now_ns - last_undecodable_log_ns_ >= kLogPeriodNs)) {
+    add(out.logs, LogLevel::warn,
+        fmt::format("{} sample(s) whose payload did not decode (not the CDR of fdi::msg::Sample or UnitSample: a writer "
+                    "with another IDL, or a corrupted one): dropped, counted in rejected.undecodable ({} in all)",
+                    counters.undecodable - undecodable_logged_, counters.undecodable));
+    undecodable_logged_ = counters.undecodable;
+    last_undecodable_log_ns_ = now_ns;
   }
 }
 

@@ -34,7 +34,17 @@ struct Event {
 struct IngestCounters {
   std::uint64_t unknown_group = 0;  // samples for a group id this service does not run
   std::uint64_t overrun = 0;        // samples dropped by the bounded queue
+  std::uint64_t undecodable = 0;    // payloads that did not decode (dropped by the DDS reader)
   std::string last_unknown_group;
+  /// These totals followed by `later`'s (counted since these were taken).
+  IngestCounters plus(const IngestCounters& later) const {
+    IngestCounters c;
+    c.unknown_group = unknown_group + later.unknown_group;
+    c.overrun = overrun + later.overrun;
+    c.undecodable = undecodable + later.undecodable;
+    c.last_unknown_group = later.last_unknown_group.empty() ? last_unknown_group : later.last_unknown_group;
+    return c;
+  }
 };
 
 enum class LogLevel { debug, info, warn, error };
@@ -49,6 +59,7 @@ struct HealthOut {
   std::uint64_t seq = 0;  // 1, 2, ... per group
   std::uint64_t unknown_group = 0;
   std::uint64_t queue_overrun = 0;
+  std::uint64_t undecodable = 0;
 };
 
 struct RecoveredOut {
@@ -170,6 +181,8 @@ class Engine {
   std::vector<RecoveredEstimate> scratch_;
   std::uint64_t overrun_logged_ = 0;
   std::uint64_t unknown_logged_ = 0;
+  std::uint64_t undecodable_logged_ = 0;
+  std::int64_t last_undecodable_log_ns_ = 0;
   bool unknown_ever_logged_ = false;
   std::int64_t last_unknown_log_ns_ = 0;
 };

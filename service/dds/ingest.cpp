@@ -24,7 +24,8 @@ std::uint64_t source_id(const InstanceHandle_t& writer) {
 
 Ingest::Ingest(dds::Domain& domain, std::vector<std::string> group_ids, const dds::SampleQos& q, std::vector<UnitLayout> units,
                bool filter_groups)
-    : ids_(std::move(group_ids)),
+    : domain_(domain),
+      ids_(std::move(group_ids)),
       units_(std::move(units)),
       qos_(q),
       known_(ids_.size() * kMaxChannels),
@@ -56,6 +57,7 @@ IngestCounters Ingest::counters() const {
   IngestCounters c;
   c.unknown_group = unknown_group_.load();
   c.overrun = queue_.overrun();
+  c.undecodable = domain_.undecodable_samples();
   std::lock_guard<std::mutex> lock(name_mu_);
   c.last_unknown_group = last_unknown_;
   return c;

@@ -89,6 +89,7 @@ class Ingest : public eprosima::fastdds::dds::DataReaderListener {
                             const char* what);
   const char* topic_name(eprosima::fastdds::dds::DataReader* reader) const;
 
+  const dds::Domain& domain_;  // counts the payloads that did not decode
   std::vector<std::string> ids_;
   std::vector<UnitLayout> units_;
   dds::SampleQos qos_;

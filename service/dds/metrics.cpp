@@ -73,7 +73,7 @@ struct Metrics::Impl {
   std::shared_ptr<prometheus::Registry> registry = std::make_shared<prometheus::Registry>();
   std::unique_ptr<prometheus::Exposer> exposer;
   std::vector<Group> groups;
-  TotalCounter overruns, unknown_group;
+  TotalCounter overruns, unknown_group, undecodable;
   prometheus::Gauge* queue_depth = nullptr;
   prometheus::Gauge* strength = nullptr;
 };
@@ -113,6 +113,7 @@ Metrics::Metrics(const std::string& listen, const config::ServiceConfig& cfg) : 
   }
   m.overruns.counter = &BuildCounter().Name("fdi_ingest_queue_overruns_total").Help("Samples dropped because the ingest queue was full").Labels(service).Register(r).Add({});
   m.unknown_group.counter = &BuildCounter().Name("fdi_samples_unknown_group_total").Help("Samples for a group id this service does not run").Labels(service).Register(r).Add({});
+  m.undecodable.counter = &BuildCounter().Name("fdi_samples_undecodable_total").Help("Samples whose payload did not decode (dropped)").Labels(service).Register(r).Add({});
   m.queue_depth = &BuildGauge().Name("fdi_ingest_queue_depth").Help("Events waiting in the ingest queue when the worker last took them").Labels(service).Register(r).Add({});
   BuildGauge().Name("fdi_ingest_queue_capacity").Help("Events the ingest queue holds before it drops the oldest").Labels(service).Register(r).Add({}).Set(static_cast<double>(Ingest::kMaxQueue));
   m.strength = &BuildGauge().Name("fdi_ownership_strength").Help("This instance's DDS ownership strength on fdi/health and fdi/recovered").Labels(service).Register(r).Add({});
@@ -140,6 +141,7 @@ void Metrics::update(const std::vector<Event>& batch, const EngineOutput& out, c
   m.queue_depth->Set(static_cast<double>(batch.size()));
   m.overruns.follow(counters.overrun);
   m.unknown_group.follow(counters.unknown_group);
+  m.undecodable.follow(counters.undecodable);
 
   const std::int64_t now = dds::wall_ns();  // as fill_recovered's: the publication just happened
   std::vector<std::uint64_t> epochs(m.groups.size(), 0);

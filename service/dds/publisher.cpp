@@ -31,6 +31,7 @@ void HealthPublisher::publish(const EngineOutput& out) {
     const auto& g = cfg_.groups[h.group];
     dds::fill_health(health_, g.id, g.quantity, h.health, h.unknown_group, h.seq);
     health_.rejected().queue_overrun(h.queue_overrun);
+    health_.rejected().undecodable(h.undecodable);
     health_writer_->write(&health_);
   }
   for (const CalibrationOut& c : out.calibration) {

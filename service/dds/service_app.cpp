@@ -74,18 +74,14 @@ ServiceApp::ServiceApp(const config::ServiceConfig& cfg, int domain)
       store_(state_dir_of(engine_.config()), engine_.config().name),
       restored_(restore()),
       metrics_(make_metrics(engine_.config())),
-      domain_(domain, engine_.config().name, engine_.config().security, dds::service_participant_lease_ms(engine_.config().security.enabled())),
-      publisher_(domain_, engine_.config()),
-      standby_(domain_, engine_.config(), publisher_.health_writer(), dds::steady_ns()),
-      commands_(domain_, engine_.config().name),
-      ingest_(domain_, ids_of(engine_.config()), sample_qos(engine_.config()), units_of(engine_.config()),
-              engine_.config().group_filter) {
+      domain_id_(domain),
+      shell_(std::make_unique<Shell>(engine_.config(), domain, dds::steady_ns())) {
   // Test hook (tests/integration/systemd_notify.sh): the worker loop stalls after this many
   // ms, as a hung worker would, so that the watchdog's silence can be checked. Not for use.
   if (const char* h = std::getenv("FDI_TEST_HANG_WORKER_AFTER_MS"); h && *h)
     hang_after_ns_ = std::strtoll(h, nullptr, 10) * 1'000'000;
   spdlog::info("fdi-service '{}' on domain {} (participant id {} requested): {} group(s), deadline {} ms, heartbeat {} ms",
-               cfg.name, domain, domain_.requested_participant_id(), cfg.groups.size(), cfg.deadline_ms, cfg.heartbeat_ms);
+               cfg.name, domain, shell_->domain.requested_participant_id(), cfg.groups.size(), cfg.deadline_ms, cfg.heartbeat_ms);
   if (cfg.ownership_strength > 0)
     spdlog::info("hot standby: ownership strength {}; outputs held for {} ms after start and after a stall",
                  cfg.ownership_strength, cfg.takeover_warmup_ms);
@@ -99,7 +95,36 @@ ServiceApp::ServiceApp(const config::ServiceConfig& cfg, int domain)
   notifier_.ready(std::to_string(cfg.groups.size()) + " group(s) on domain " + std::to_string(domain));
 }
 
+ServiceApp::Shell::Shell(const config::ServiceConfig& cfg, int domain_id, std::int64_t start_ns)
+    : domain(domain_id, cfg.name, cfg.security, dds::service_participant_lease_ms(cfg.security.enabled())),
+      publisher(domain, cfg),
+      standby(domain, cfg, publisher.health_writer(), start_ns),
+      commands(domain, cfg.name),
+      ingest(domain, ids_of(cfg), sample_qos(cfg), units_of(cfg), cfg.group_filter) {}
+
 ServiceApp::~ServiceApp() = default;
+
+void ServiceApp::rejoin(std::int64_t stalled_ns) {
+  const long lease_ms = shell_->domain.announced_lease_ms();
+  // Its peers dropped this participant after its lease, while it kept them (their leases are
+  // longer, and it was not running to time them out). Fast DDS 2.9.1 did not always match such
+  // a pair again when it resumed: after a 3.3 s SIGSTOP the samples' writer never sent to this
+  // service again in about 1 run of 15 (tests/standby, stop). A new participant is a new peer
+  // to every one of them: discovery starts afresh on both sides.
+  spdlog::warn("the process did not run for {} ms, longer than its participant lease ({} ms): its peers have dropped it; "
+               "leaving the domain and joining again with a new participant",
+               stalled_ns / 1'000'000, lease_ms);
+  carried_ = counters();
+  shell_.reset();  // the old participant leaves (Ingest first: its listener stops)
+  try {
+    shell_ = std::make_unique<Shell>(engine_.config(), domain_id_, dds::steady_ns());
+  } catch (const std::exception& e) {
+    spdlog::critical("joining the domain again failed: {}; stopping", e.what());
+    throw;
+  }
+  engine_.republish_health();  // the new health writer has the current state at once
+  spdlog::info("joined domain {} again (participant id {} requested)", domain_id_, shell_->domain.requested_participant_id());
+}
 
 bool ServiceApp::restore() {
   const auto& cfg = engine_.config();
@@ -169,13 +194,13 @@ void ServiceApp::persist(const EngineOutput& out) {
 }
 
 void ServiceApp::run_commands(EngineOutput& out) {
-  commands_.drain(command_batch_);
+  shell_->commands.drain(command_batch_);
   if (command_batch_.empty()) return;
   std::vector<CommandOutcome> outcomes;
   for (const ReceivedCommand& rc : command_batch_) {
     const auto& c = rc.command;
     CommandRequest req;
-    CommandOutcome o = decode_command(c, domain_.secured(), engine_.config(), req);
+    CommandOutcome o = decode_command(c, shell_->domain.secured(), engine_.config(), req);
     if (o.accepted) o = engine_.execute(req, out);
     std::string what = fmt::format("{} group {}", to_string(c.kind()), c.group_id().c_str());
     if (c.kind() == fdi::msg::CLEAR_ISOLATION) what += fmt::format(" channel_id {}", c.channel_id());
@@ -186,7 +211,7 @@ void ServiceApp::run_commands(EngineOutput& out) {
   }
   persist(out);  // a released isolation is on disk before the reply says it is done
   out.isolations.clear();
-  for (std::size_t i = 0; i < command_batch_.size(); ++i) commands_.reply(command_batch_[i], outcomes[i]);
+  for (std::size_t i = 0; i < command_batch_.size(); ++i) shell_->commands.reply(command_batch_[i], outcomes[i]);
 }
 
 void ServiceApp::run() {
@@ -194,19 +219,22 @@ void ServiceApp::run() {
   EngineOutput out;
   const std::int64_t start_ns = dds::steady_ns();
   while (!stop_.load()) {
-    ingest_.drain(batch, std::chrono::milliseconds(5));
+    shell_->ingest.drain(batch, std::chrono::milliseconds(5));
     for (const Event& e : batch) engine_.consume(e);
+    if (const std::int64_t stalled_ns = stall_clock_.take_stall_ns(); stalled_ns > shell_->domain.announced_lease_ms() * 1'000'000)
+      rejoin(stalled_ns);
+    Shell& sh = *shell_;
     const std::int64_t now = dds::steady_ns();
     out.clear();
     run_commands(out);
-    standby_.poll(now, engine_, out);
-    engine_.step(now, ingest_.counters(), out);
+    sh.standby.poll(now, engine_, out);
+    engine_.step(now, counters(), out);
     persist(out);  // on disk before health says so: a SIGKILL after it cannot lose the isolation
-    if (standby_.holding(dds::steady_ns(), out.logs)) out.drop_outputs();  // hot standby: warming up, another instance serves
-    publisher_.publish(out);
+    if (sh.standby.holding(dds::steady_ns(), out.logs)) out.drop_outputs();  // hot standby: warming up, another instance serves
+    sh.publisher.publish(out);
     if (metrics_) {
-      metrics_->update(batch, out, ingest_.counters(), engine_);
-      for (std::size_t gi = 0; gi < engine_.groups(); ++gi) metrics_->set_owner(gi, standby_.owner(gi));
+      metrics_->update(batch, out, counters(), engine_);
+      for (std::size_t gi = 0; gi < engine_.groups(); ++gi) metrics_->set_owner(gi, sh.standby.owner(gi));
     }
     for (const LogLine& l : out.logs) spdlog::log(level_of(l.level), "{}", l.text);
     notifier_.feed_watchdog(now);

@@ -14,6 +14,7 @@
 #include "ingest.hpp"
 #include "metrics.hpp"
 #include "publisher.hpp"
+#include "stall_clock.hpp"
 #include "standby.hpp"
 #include "state_store.hpp"
 #include "systemd_notify.hpp"
@@ -48,12 +49,26 @@ class ServiceApp {
   std::vector<PersistedState> persisted_;  // per group, as last written (times of each isolation)
   bool restored_ = false;
   std::unique_ptr<Metrics> metrics_;  // the Prometheus endpoint (`metrics:`; null: none), before any DDS entity
-  dds::Domain domain_;
-  HealthPublisher publisher_;
-  StandbyWatch standby_;  // hot standby: who owns each group's outputs, adopted isolations, holds
-  CommandChannel commands_;
+  /// Everything DDS: one participant and what is made on it. Made again (rejoin()) after the
+  /// process was stopped longer than its participant lease.
+  struct Shell {
+    Shell(const config::ServiceConfig& cfg, int domain, std::int64_t start_ns);
+    dds::Domain domain;
+    HealthPublisher publisher;
+    StandbyWatch standby;  // hot standby: who owns each group's outputs, adopted isolations, holds
+    CommandChannel commands;
+    Ingest ingest;  // last: its listener hands events over as soon as the reader exists
+  };
+  /// The ingest's totals since start: the ones of the shells before this one plus its own.
+  IngestCounters counters() const { return carried_.plus(shell_->ingest.counters()); }
+  /// Leaves the domain and joins it again with a new participant (Engine and state kept).
+  void rejoin(std::int64_t stalled_ns);
+
+  int domain_id_;
+  std::unique_ptr<Shell> shell_;
+  IngestCounters carried_;  // the totals of the shells before this one
   std::vector<ReceivedCommand> command_batch_;
-  Ingest ingest_;  // last: its listener hands events over as soon as the reader exists
+  StallClock stall_clock_;
   SystemdNotifier notifier_;
   std::atomic<bool> stop_{false};
   std::int64_t hang_after_ns_ = -1;  // test hook FDI_TEST_HANG_WORKER_AFTER_MS (-1: off)

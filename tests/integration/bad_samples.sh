@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # GIVEN a healthy constant-rate scenario with every kind of bad sample on the wire (NaN, +Inf,
 # -Inf, beyond saturation, a duplicate epoch, an out-of-order epoch, an unknown channel id,
-# a group the service does not run), THEN each is counted under its reason in health, the
+# a group the service does not run), and payloads that are not a Sample's CDR at all (fdi-garbler:
+# a truncated one and one with a bad encapsulation; 2 each), THEN each is counted under its
+# reason in health (the payloads as undecodable, 4: once each), the
 # service neither crashes nor stops, no main is isolated, and every recovered estimate is
 # finite and within 1e-3 deg/s of the truth.
 # usage: bad_samples.sh BUILD_DIR CONFIG_DIR DOMAIN
@@ -37,6 +39,9 @@ YAML
 start service "$SERVICE" --config "$WORK/service.yaml" --domain "$DOMAIN"
 start monitor "$MONITOR" --domain "$DOMAIN" --json
 wait_for "$WORK/monitor.out" '"type":"health","group":"gyro"' 15
+for kind in truncated encapsulation; do
+  "$BUILD/bin/fdi-garbler" --domain "$DOMAIN" --kind $kind --count 2 >>"$WORK/garbler.out" 2>&1 || { cat "$WORK/garbler.out"; fail "fdi-garbler --kind $kind failed"; }
+done
 start sim "$SIM" --scenario "$WORK/scenario.yaml" --domain "$DOMAIN" --wait-readers 1 --quiet
 wait_exit sim 30
 [ "$STOP_STATUS" = 0 ] || fail "fdi-sim exited with $STOP_STATUS"
@@ -52,6 +57,8 @@ expect duplicate 1
 expect out_of_order 1
 expect unknown_channel 1
 expect unknown_group 1
+expect undecodable 4
+grep -q "sample(s) whose payload did not decode" "$WORK/service.err" || fail "the undecodable payloads were not logged"
 [ "$(field "$h" isolated_channel)" = -1 ] || fail "a channel was isolated: $h"
 grep -q 'FAULT_DETECTED' "$WORK/service.err" && fail "a bad sample raised a detection"
 grep -q "OK -> SUSPECT (reasons 0x8)" "$WORK/service.err" || fail "no channel went SUSPECT with the NaN reason bit"

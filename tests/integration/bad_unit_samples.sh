@@ -4,7 +4,10 @@
 # the group does not have, and a duplicate sent per channel on fdi/sample to the same group,
 # THEN each is counted under its reason on its own channel (the unknown unit as
 # unknown_channel), the service neither crashes nor stops, nothing is detected, and every
-# recovered estimate is finite and within 1e-3 deg/s of the truth.
+# recovered estimate is finite and within 1e-3 deg/s of the truth. With the default group filter,
+# of fdi-garbler's payloads the 2 truncated ones (group id "gyro" readable) are counted as
+# undecodable, and the 2 whose group id cannot be read never reach it (filtered, like another
+# group's samples).
 # usage: bad_unit_samples.sh BUILD_DIR CONFIG_DIR DOMAIN
 source "$(dirname "$0")/lib.sh" "$1" "$2" "$3"
 # four FOG triads turned apart, detection only (no strategy)
@@ -43,6 +46,9 @@ YAML
 start service "$SERVICE" --config "$WORK/service.yaml" --domain "$DOMAIN"
 start monitor "$MONITOR" --domain "$DOMAIN" --json
 wait_for "$WORK/monitor.out" '"type":"health","group":"gyro"' 15
+for kind in truncated encapsulation; do
+  "$BUILD/bin/fdi-garbler" --domain "$DOMAIN" --kind $kind --count 2 >>"$WORK/garbler.out" 2>&1 || { cat "$WORK/garbler.out"; fail "fdi-garbler --kind $kind failed"; }
+done
 start sim "$SIM" --scenario "$WORK/scenario.yaml" --domain "$DOMAIN" --wait-readers 1
 wait_exit sim 30
 [ "$STOP_STATUS" = 0 ] || fail "fdi-sim exited with $STOP_STATUS"
@@ -58,6 +64,7 @@ expect out_of_range 1
 expect unknown_channel 1
 expect duplicate 1
 expect out_of_order 0
+expect undecodable 2
 # per channel: the NaN on channel_id 4, the Inf on 8, the beyond-range value on 11, the duplicate on 0
 for c in 0 4 8 11; do
   grep -q "{\"id\":$c,\"state\":\"[A-Z]*\",\"reasons\":[0-9]*,\"rejected\":1," <<<"$h" || fail "channel_id $c: not 1 rejected sample: $h"

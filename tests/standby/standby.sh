@@ -5,7 +5,7 @@
 # (MODE stop, a hung process), THEN the monitor keeps receiving health, now from the standby,
 # within the health deadline (2 x heartbeat), the isolation made before the failover is still
 # reported after it, and the gap in fdi/recovered is measured. WHEN the primary comes back
-# (restarted with its state directory, or SIGCONT), THEN it takes over again once, without a
+# (restarted with its state directory, or SIGCONT: it joins again with a new participant), THEN it takes over again once, without a
 # flap: every health the monitor gets says ISOLATED with channel 2 isolated, and the writer
 # switches from standby to primary exactly once.
 # usage: standby.sh BUILD_DIR CONFIG_DIR DOMAIN MODE
@@ -111,7 +111,9 @@ done
 if [ "$MODE" = kill ]; then
   grep -q "restored isolation of sensor 3 (channel_id 2)" "$back_log" || fail "the restarted primary did not restore the isolation"
 else
-  grep -q "the worker was stalled for" "$back_log" || fail "the resumed primary did not notice its stall"
+  # stopped longer than its 1 s participant lease: its peers dropped it, so it joins again with a
+  # new participant (without that it was, about once in 15 runs, never sent samples again)
+  grep -q "joining again with a new participant" "$back_log" || fail "the resumed primary did not join the domain again"
 fi
 grep -q "outputs on" "$back_log" || fail "no 'outputs on' line from the primary"
 

@@ -1,0 +1,32 @@
+#include "stall_clock.hpp"
+
+namespace fdi::service {
+
+StallClock::StallClock(std::chrono::milliseconds tick) : tick_(tick), thread_([this] { run(); }) {}
+
+StallClock::~StallClock() {
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    stop_ = true;
+  }
+  cv_.notify_all();
+  thread_.join();
+}
+
+std::int64_t StallClock::take_stall_ns() { return max_late_ns_.exchange(0); }
+
+void StallClock::run() {
+  using clock = std::chrono::steady_clock;
+  std::unique_lock<std::mutex> lock(mu_);
+  auto last = clock::now();
+  while (!cv_.wait_for(lock, tick_, [this] { return stop_; })) {
+    const auto now = clock::now();
+    const std::int64_t late = std::chrono::duration_cast<std::chrono::nanoseconds>(now - last - tick_).count();
+    last = now;
+    std::int64_t seen = max_late_ns_.load();
+    while (late > seen && !max_late_ns_.compare_exchange_weak(seen, late)) {
+    }
+  }
+}
+
+}  // namespace fdi::service
