@@ -1,6 +1,7 @@
 #include "commands.hpp"
 
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
 
 #include "fdi/config/group_config.hpp"
 #include "wire.hpp"
@@ -59,7 +60,12 @@ CommandChannel::CommandChannel(dds::Domain& domain, std::string service_name) : 
 }
 
 CommandChannel::~CommandChannel() {
-  if (reader_) reader_->set_listener(nullptr);
+  // The reader is deleted here, not with the Domain, as ~Ingest does: set_listener(nullptr)
+  // alone does not wait for a callback already under way (one that would push into queue_).
+  if (!reader_) return;
+  reader_->set_listener(nullptr);
+  // Fast DDS 2.9.1's DataReader::get_subscriber() is const only; the subscriber is the Domain's
+  const_cast<eprosima::fastdds::dds::Subscriber*>(reader_->get_subscriber())->delete_datareader(reader_);
 }
 
 void CommandChannel::on_data_available(DataReader* reader) {

@@ -64,6 +64,13 @@ class EventQueue {
 /// units), the channel of its x axis (GroupModel's UnitSpec::first_channel; y and z follow).
 using UnitLayout = std::vector<int>;
 
+/// A group's UnitLayout, from its model (its units in the group file's order).
+inline UnitLayout unit_layout_of(const GroupModel& group) {
+  UnitLayout l;
+  for (const auto& u : group.units) l.push_back(u.first_channel);
+  return l;
+}
+
 /// The events of one 3-axis sample (fdi/unit_sample) of group `group`: one sample event per
 /// axis on channel first + axis, so that each value meets the same checks as a per-channel
 /// sample. A unit id the group does not have gives one sample event on channel -1, which the

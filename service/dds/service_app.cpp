@@ -29,11 +29,7 @@ std::vector<std::string> ids_of(const config::ServiceConfig& cfg) {
 /// Per group, where its units' channels are: fdi/unit_sample unit u = channels first + 0..2.
 std::vector<UnitLayout> units_of(const config::ServiceConfig& cfg) {
   std::vector<UnitLayout> layouts;
-  for (const auto& g : cfg.groups) {
-    UnitLayout l;
-    for (const auto& u : g.group.units) l.push_back(u.first_channel);
-    layouts.push_back(std::move(l));
-  }
+  for (const auto& g : cfg.groups) layouts.push_back(unit_layout_of(g.group));
   return layouts;
 }
 

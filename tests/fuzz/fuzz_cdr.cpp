@@ -156,8 +156,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       fdi::service::Engine engine(cfg);
       const int gi = engine.group_index(s.group_id().to_string());
       if (gi < 0) break;
-      fdi::service::UnitLayout layout;  // as the service makes it (service_app.cpp)
-      for (const auto& u : cfg.groups[static_cast<std::size_t>(gi)].group.units) layout.push_back(u.first_channel);
+      const fdi::service::UnitLayout layout = fdi::service::unit_layout_of(cfg.groups[static_cast<std::size_t>(gi)].group);
       std::vector<fdi::service::Event> events;
       fdi::service::append_unit_events(gi, layout, s.unit_id(), s.epoch(), s.value(), s.timestamp_ns(), 1'000'000'000, events);
       FDI_FUZZ_CHECK(events.size() == 1 || events.size() == 3, "a unit sample is one unknown or three axes");
