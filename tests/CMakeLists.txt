@@ -118,7 +118,7 @@ list(APPEND fdi_dds_tests dds.late_joiner_gets_current_health dds.killed_simulat
   dds.xml_profile_honoured_or_refused dds.replay_flight dds.bad_unit_samples_counted)
 set_tests_properties(${fdi_dds_tests} PROPERTIES RESOURCE_LOCK fdi_dds TIMEOUT 240)
 # the tools these tests run
-add_custom_target(fdi_dds_tools ALL DEPENDS fdi-service fdi-sim fdi-monitor)
+add_custom_target(fdi_dds_tools ALL DEPENDS fdi-service fdi-sim fdi-monitor fdi-garbler)
 
 # Install and package. Not in the sanitizer build: the example plugin links the installed static
 # toolkit, built there with the sanitizer runtime, which a plain third-party build lacks.
