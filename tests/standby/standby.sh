@@ -39,17 +39,18 @@ scenario:
       faults: [{type: step, channel: 3, onset_s: 1.5, magnitude_deg_s: 0.1}]
 YAML
 # check_isolation_kept LINE WHAT: every health after line LINE says ISOLATED with channel 2
-# isolated. Under a sanitizer (FDI_TEST_TIME_SCALE > 1: 4 instrumented processes on 2 cores)
-# the standby's samples were once starved for 270 ms right as the primary's lease expired, and
-# it rightly said STALE for one message, still with channel 2 isolated: there (only) a STALE
-# that keeps the isolation is tolerated and logged. In release the check is strict.
+# isolated. Under ThreadSanitizer (FDI_TEST_TIME_SCALE > 1: 4 instrumented processes on 2 cores)
+# the standby's samples were starved for ~270 ms right as the primary's lease expired, in two CI
+# runs of two, and it rightly said STALE, then DEGRADED while its channels came back one by one,
+# still with channel 2 isolated: there (only) such a health that keeps the isolation is tolerated
+# and logged. In release the check is strict (and has passed so in every run).
 check_isolation_kept() {
   local rows bad stale
   rows=$(health_rows "$1")
   if (( TIME_SCALE > 1 )); then
-    stale=$(awk '$3 == "STALE" && $4 == "[2]"' <<<"$rows")
+    stale=$(awk '($3 == "STALE" || $3 == "DEGRADED") && $4 == "[2]"' <<<"$rows")
     [ -z "$stale" ] || log "tolerated under the time scale $TIME_SCALE (samples starved, isolation kept): $stale"
-    bad=$(awk '!($3 == "ISOLATED" || $3 == "STALE") || $4 != "[2]"' <<<"$rows")
+    bad=$(awk '!($3 == "ISOLATED" || $3 == "STALE" || $3 == "DEGRADED") || $4 != "[2]"' <<<"$rows")
   else
     bad=$(awk '$3 != "ISOLATED" || $4 != "[2]"' <<<"$rows")
   fi
