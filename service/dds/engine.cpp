@@ -84,22 +84,14 @@ void Engine::step(std::int64_t now_ns, const IngestCounters& counters, EngineOut
                     counters.overrun - overrun_logged_));
     overrun_logged_ = counters.overrun;
   }
-  if (counters.unknown_group != unknown_logged_ && (!unknown_ever_logged_ || now_ns - last_unknown_log_ns_ >= kLogPeriodNs)) {
+  if (const std::uint64_t n = unknown_log_.take(counters.unknown_group, now_ns, kLogPeriodNs))
     add(out.logs, LogLevel::warn,
-        fmt::format("{} sample(s) for group ids this service does not run (last: '{}')", counters.unknown_group - unknown_logged_,
-                    counters.last_unknown_group));
-    unknown_logged_ = counters.unknown_group;
-    unknown_ever_logged_ = true;
-    last_unknown_log_ns_ = now_ns;
-  }
-  if (counters.undecodable != undecodable_logged_ && (undecodable_logged_ == 0 || now_ns - last_undecodable_log_ns_ >= kLogPeriodNs)) {
+        fmt::format("{} sample(s) for group ids this service does not run (last: '{}')", n, counters.last_unknown_group));
+  if (const std::uint64_t n = undecodable_log_.take(counters.undecodable, now_ns, kLogPeriodNs))
     add(out.logs, LogLevel::warn,
         fmt::format("{} sample(s) whose payload did not decode (not the CDR of fdi::msg::Sample or UnitSample: a writer "
                     "with another IDL, or a corrupted one): dropped, counted in rejected.undecodable ({} in all)",
-                    counters.undecodable - undecodable_logged_, counters.undecodable));
-    undecodable_logged_ = counters.undecodable;
-    last_undecodable_log_ns_ = now_ns;
-  }
+                    n, counters.undecodable));
 }
 
 /// Conflicting sources (two writers, different values for one epoch): a warn line at most once

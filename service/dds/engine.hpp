@@ -180,11 +180,22 @@ class Engine {
   std::vector<Group> groups_;
   std::vector<RecoveredEstimate> scratch_;
   std::uint64_t overrun_logged_ = 0;
-  std::uint64_t unknown_logged_ = 0;
-  std::uint64_t undecodable_logged_ = 0;
-  std::int64_t last_undecodable_log_ns_ = 0;
-  bool unknown_ever_logged_ = false;
-  std::int64_t last_unknown_log_ns_ = 0;
+  /// A service-wide total logged at once when it first moves, then at most once per period.
+  struct TotalLog {
+    std::uint64_t logged = 0;  // the total at the last line
+    bool ever = false;
+    std::int64_t last_ns = 0;
+    /// How much `total` grew since the last line if a line is due now (and it is then taken), else 0.
+    std::uint64_t take(std::uint64_t total, std::int64_t now_ns, std::int64_t period_ns) {
+      if (total == logged || (ever && now_ns - last_ns < period_ns)) return 0;
+      const std::uint64_t grown = total - logged;
+      logged = total;
+      ever = true;
+      last_ns = now_ns;
+      return grown;
+    }
+  };
+  TotalLog unknown_log_, undecodable_log_;
 };
 
 }  // namespace fdi::service

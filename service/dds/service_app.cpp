@@ -93,6 +93,7 @@ ServiceApp::ServiceApp(const config::ServiceConfig& cfg, int domain)
 
 ServiceApp::Shell::Shell(const config::ServiceConfig& cfg, int domain_id, std::int64_t start_ns)
     : domain(domain_id, cfg.name, cfg.security, dds::service_participant_lease_ms(cfg.security.enabled())),
+      lease_ns(static_cast<std::int64_t>(domain.announced_lease_ms()) * 1'000'000),
       publisher(domain, cfg),
       standby(domain, cfg, publisher.health_writer(), start_ns),
       commands(domain, cfg.name),
@@ -101,7 +102,7 @@ ServiceApp::Shell::Shell(const config::ServiceConfig& cfg, int domain_id, std::i
 ServiceApp::~ServiceApp() = default;
 
 void ServiceApp::rejoin(std::int64_t stalled_ns) {
-  const long lease_ms = shell_->domain.announced_lease_ms();
+  const std::int64_t lease_ms = shell_->lease_ns / 1'000'000;
   // Its peers dropped this participant after its lease, while it kept them (their leases are
   // longer, and it was not running to time them out). Fast DDS 2.9.1 did not always match such
   // a pair again when it resumed: after a 3.3 s SIGSTOP the samples' writer never sent to this
@@ -217,19 +218,20 @@ void ServiceApp::run() {
   while (!stop_.load()) {
     shell_->ingest.drain(batch, std::chrono::milliseconds(5));
     for (const Event& e : batch) engine_.consume(e);
-    if (const std::int64_t stalled_ns = stall_clock_.take_stall_ns(); stalled_ns > shell_->domain.announced_lease_ms() * 1'000'000)
+    if (const std::int64_t stalled_ns = stall_clock_.take_stall_ns(); stalled_ns > shell_->lease_ns)
       rejoin(stalled_ns);
     Shell& sh = *shell_;
     const std::int64_t now = dds::steady_ns();
     out.clear();
     run_commands(out);
     sh.standby.poll(now, engine_, out);
-    engine_.step(now, counters(), out);
+    const IngestCounters totals = counters();
+    engine_.step(now, totals, out);
     persist(out);  // on disk before health says so: a SIGKILL after it cannot lose the isolation
     if (sh.standby.holding(dds::steady_ns(), out.logs)) out.drop_outputs();  // hot standby: warming up, another instance serves
     sh.publisher.publish(out);
     if (metrics_) {
-      metrics_->update(batch, out, counters(), engine_);
+      metrics_->update(batch, out, totals, engine_);
       for (std::size_t gi = 0; gi < engine_.groups(); ++gi) metrics_->set_owner(gi, sh.standby.owner(gi));
     }
     for (const LogLine& l : out.logs) spdlog::log(level_of(l.level), "{}", l.text);

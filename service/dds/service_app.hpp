@@ -54,6 +54,7 @@ class ServiceApp {
   struct Shell {
     Shell(const config::ServiceConfig& cfg, int domain, std::int64_t start_ns);
     dds::Domain domain;
+    std::int64_t lease_ns;  // the participant lease it announces (read once: get_qos() copies the whole QoS)
     HealthPublisher publisher;
     StandbyWatch standby;  // hot standby: who owns each group's outputs, adopted isolations, holds
     CommandChannel commands;
