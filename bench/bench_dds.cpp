@@ -23,10 +23,10 @@
 #include <thread>
 #include <vector>
 
-#include "dds_cli.hpp"
-#include "domain.hpp"
+#include "fdi/dds/cli.hpp"
+#include "fdi/dds/domain.hpp"
 #include "fdi/config/security_config.hpp"
-#include "security_check.hpp"
+#include "fdi/dds/security_check.hpp"
 #include "fdi/simulation/rng.hpp"
 
 using namespace eprosima::fastdds::dds;

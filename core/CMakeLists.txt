@@ -8,7 +8,8 @@
 # the same on the sources.
 add_library(fdi_model
   model/src/geometry.cpp model/src/sensor_spec.cpp model/src/filter_spec.cpp
-  model/src/group_model.cpp model/src/fault_estimate.cpp model/src/calibration.cpp)
+  model/src/group_model.cpp model/src/fault_estimate.cpp model/src/calibration.cpp
+  model/src/hardware_signature.cpp)
 add_library(fdi::model ALIAS fdi_model)
 target_include_directories(fdi_model PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/model/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

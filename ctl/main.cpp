@@ -12,10 +12,10 @@
 #include <thread>
 #include <vector>
 
-#include "dds_cli.hpp"
-#include "domain.hpp"
+#include "fdi/dds/cli.hpp"
+#include "fdi/dds/domain.hpp"
 #include "fdi.h"
-#include "security_check.hpp"
+#include "fdi/dds/security_check.hpp"
 
 namespace fd = fdi::dds;
 using eprosima::fastdds::dds::DataReader;

@@ -16,9 +16,9 @@
 #include <sstream>
 #include <thread>
 
-#include "dds_cli.hpp"
-#include "domain.hpp"
-#include "security_check.hpp"
+#include "fdi/dds/cli.hpp"
+#include "fdi/dds/domain.hpp"
+#include "fdi/dds/security_check.hpp"
 
 using namespace eprosima::fastdds::dds;
 namespace fd = fdi::dds;

@@ -9,6 +9,8 @@ target_include_directories(fdi_plugin_sdk INTERFACE $<BUILD_INTERFACE:${CMAKE_CU
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 install(FILES sdk/include/fdi/plugin_sdk.h sdk/include/fdi/plugin_params.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/fdi)
 
+add_subdirectory(host)
+
 include(FdiStrategyPlugin)
 # This project's plugins: the same helper as third parties', plus the toolkit and our warnings.
 function(fdi_add_plugin name)

@@ -1,3 +1,4 @@
+add_subdirectory(config)
 add_subdirectory(recording)
 add_subdirectory(montecarlo)
 
@@ -9,7 +10,7 @@ install(TARGETS fdi-geometry RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # The simulator's scenario schema (sim/scenario_config.hpp), through the generic reader.
 add_library(fdi_scenario_config sim/scenario_config.cpp)
 target_include_directories(fdi_scenario_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/sim)
-target_link_libraries(fdi_scenario_config PUBLIC fdi::config fdi::simulation fdi::recording)
+target_link_libraries(fdi_scenario_config PUBLIC fdi::config fdi::sim_config fdi::simulation fdi::recording)
 fdi_set_warnings(fdi_scenario_config)
 
 find_package(spdlog REQUIRED)

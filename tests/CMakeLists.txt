@@ -42,6 +42,9 @@ add_test(NAME cli.validate_project_configs
           ${PROJECT_SOURCE_DIR}/configs)
 # Library boundaries: what each layer may include (core pure, config without DDS or plugin host).
 add_test(NAME cli.layers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/layers.sh ${PROJECT_SOURCE_DIR})
+# ... and on the build's target graph (cmake --graphviz): monitor and ctl link no runtime or
+# simulation library, the service no simulation library, config only core/model.
+add_test(NAME cli.target_graph COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/target_graph.sh ${PROJECT_SOURCE_DIR})
 add_test(NAME cli.usage_and_help
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/usage_and_help.sh $<TARGET_FILE:fdi-montecarlo>)
 # every subcommand of fdi-montecarlo, fdi-geometry and fdi-bench: --help 0, usage errors 2

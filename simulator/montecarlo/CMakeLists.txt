@@ -6,7 +6,7 @@ fdi_embed_files(${CMAKE_CURRENT_BINARY_DIR}/thesis_tables_embedded.cpp NAMESPACE
 # The experiment schema (experiment_config.hpp), through the generic reader.
 add_library(fdi_experiment_config experiment_config.cpp)
 target_include_directories(fdi_experiment_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(fdi_experiment_config PUBLIC fdi::config fdi::simulation fdi::recording)
+target_link_libraries(fdi_experiment_config PUBLIC fdi::config fdi::sim_config fdi::simulation fdi::recording)
 fdi_set_warnings(fdi_experiment_config)
 
 add_library(fdi_montecarlo runner.cpp csv.cpp tables.cpp compare.cpp gnuplot.cpp real_runner.cpp real_tables.cpp ${CMAKE_CURRENT_BINARY_DIR}/thesis_tables_embedded.cpp)

@@ -3,7 +3,7 @@
 #include <cstdlib>
 #include <limits>
 
-#include "fdi/config/trajectory_config.hpp"
+#include "fdi/sim_config/trajectory_config.hpp"
 #include "fdi/model/error.hpp"
 
 namespace fdi::config {

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "fdi/config/fault_config.hpp"
+#include "fdi/sim_config/fault_config.hpp"
 #include "fdi/config/group_config.hpp"
 #include "fdi/config/reader.hpp"
 #include "fdi/model/group_model.hpp"

@@ -13,7 +13,7 @@
 #include <stdexcept>
 
 #include "commands.hpp"
-#include "fdi/config/fault_config.hpp"
+#include "fdi/sim_config/fault_config.hpp"
 #include "fdi/model/error.hpp"
 #include "fdi/plugin_host.hpp"
 #include "fdi/recording/recording_io.hpp"

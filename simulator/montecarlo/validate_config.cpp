@@ -9,7 +9,7 @@
 #include "fdi/config/reader.hpp"
 #include "fdi/plugin_host.hpp"
 #include "fdi/recording/recording_io.hpp"
-#include "fdi/service_config.hpp"
+#include "fdi/service/service_config.hpp"
 #include "scenario_config.hpp"
 
 namespace fdi::config {

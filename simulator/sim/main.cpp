@@ -15,11 +15,11 @@
 #include <sstream>
 #include <thread>
 
-#include "convert.hpp"
-#include "dds_cli.hpp"
+#include "fdi/dds/convert.hpp"
+#include "fdi/dds/cli.hpp"
 #include "fdi/paths.hpp"
-#include "domain.hpp"
-#include "security_check.hpp"
+#include "fdi/dds/domain.hpp"
+#include "fdi/dds/security_check.hpp"
 #include "fdi/recording/recording_io.hpp"
 #include "fdi/simulation/faults.hpp"
 #include "fdi/simulation/montecarlo.hpp"

@@ -7,8 +7,8 @@
 #include <set>
 #include <utility>
 
-#include "fdi/config/fault_config.hpp"
-#include "fdi/config/trajectory_config.hpp"
+#include "fdi/sim_config/fault_config.hpp"
+#include "fdi/sim_config/trajectory_config.hpp"
 
 namespace fdi::config {
 

@@ -3,7 +3,10 @@
 # at build time; this also catches a system header or a path that happens to resolve):
 #   core/                 pure: no YAML, no DDS, no config, no dlopen, no threads, clocks or streams;
 #   core/model, runtime   never see the simulation layer; core/model never sees the runtime;
-#   config/               no DDS, no plugin host (fdi_config links neither);
+#   config/               no DDS, no plugin host, nothing of the runtime or simulation layers
+#                         (fdi_config links core/model only);
+#   dds/                  the wire: nothing of the pipeline except the conversions (convert.*);
+#   service/engine/       no DDS (the engine is tested without a participant);
 #   yaml-cpp              only inside config/src (not in any header);
 #   programs' schemas     the service and the simulator see only their own.
 # Usage: layers.sh SOURCE_DIR
@@ -28,7 +31,7 @@ forbid() {
   fi
 }
 
-[ -d core/model ] && [ -d core/runtime ] && [ -d config ] || { echo "FAIL $src is not the source tree"; exit 2; }
+[ -d core/model ] && [ -d core/runtime ] && [ -d config ] && [ -d dds ] && [ -d service/engine ] || { echo "FAIL $src is not the source tree"; exit 2; }
 
 forbid core -- 'yaml-cpp/' "core/ includes no yaml-cpp"
 forbid core -- 'fastdds/|fastrtps/|fastcdr/' "core/ includes no Fast DDS"
@@ -40,9 +43,16 @@ forbid core/model core/runtime -- 'fdi/simulation/' "core/model and core/runtime
 forbid core/model -- 'fdi/runtime/' "core/model includes nothing of fdi/runtime/"
 forbid config -- 'fastdds/|fastrtps/|fastcdr/' "config/ includes no Fast DDS"
 forbid config -- 'fdi/plugin_host|dlfcn\.h>' "config/ includes no plugin host and no <dlfcn.h>"
+forbid config -- 'fdi/(runtime|simulation|sim_config)/' "config/ includes nothing of fdi/runtime, fdi/simulation or fdi/sim_config"
+forbid dds/include/fdi/dds/cli.hpp dds/include/fdi/dds/domain.hpp dds/include/fdi/dds/wire.hpp dds/include/fdi/dds/group_filter.hpp \
+  dds/include/fdi/dds/security_check.hpp dds/include/fdi/dds/guarded_type.hpp dds/src/wire.cpp dds/src/domain.cpp \
+  dds/src/group_filter.cpp dds/src/security_check.cpp -- 'fdi/(runtime|simulation|sim_config|service|plugin_host)' \
+  "the DDS wire (dds/, but its conversions) includes nothing of the pipeline"
+forbid service/engine -- 'fastdds/|fastrtps/|fastcdr/|fdi/dds/|fdi\.h"' "service/engine/ includes no DDS"
+forbid service/engine service/shell -- 'fdi/sim_config/|fdi/simulation/' "the service includes nothing of the simulation"
 forbid config/include cli core service simulator monitor bench plugins -- 'yaml-cpp/' \
   "yaml-cpp only inside config/src"
-forbid plugins examples -- 'fdi/(simulation|config|plugin_host|service_config|paths|cli)' \
+forbid $(ls -d plugins/*/ | grep -v "^plugins/host/$") examples -- 'fdi/(simulation|config|plugin_host|service_config|paths|cli)' \
   "plugins use only what the installed SDK offers (fdi/plugin_*, fdi/runtime, fdi/model)"
 forbid monitor -- 'fdi/(runtime|simulation|config|plugin_host)' "fdi-monitor includes nothing of the pipeline"
 forbid service -- '(experiment|scenario|validate)_config\.hpp' "service/ includes no other program's schema"

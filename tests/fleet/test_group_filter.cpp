@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "domain.hpp"
+#include "fdi/dds/domain.hpp"
 #include "fdiPubSubTypes.h"
-#include "group_filter.hpp"
+#include "fdi/dds/group_filter.hpp"
 
 using fdi::dds::group_filter_expression;
 using fdi::dds::parse_group_filter_expression;

@@ -16,14 +16,14 @@
 #include <vector>
 
 #include "commands.hpp"
-#include "convert.hpp"
-#include "engine.hpp"
+#include "fdi/dds/convert.hpp"
+#include "fdi/service/engine.hpp"
 #include "fdi.h"
 #include "fdiPubSubTypes.h"
 #include "fdi/plugin_host.hpp"
-#include "fdi/service_config.hpp"
+#include "fdi/service/service_config.hpp"
 #include "fuzz_common.hpp"
-#include "guarded_type.hpp"
+#include "fdi/dds/guarded_type.hpp"
 #include "ingest_queue.hpp"
 
 namespace {
@@ -156,7 +156,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       fdi::service::Engine engine(cfg);
       const int gi = engine.group_index(s.group_id().to_string());
       if (gi < 0) break;
-      const fdi::service::UnitLayout layout = fdi::service::unit_layout_of(cfg.groups[static_cast<std::size_t>(gi)].group);
+      const fdi::UnitLayout layout = fdi::unit_layout_of(cfg.groups[static_cast<std::size_t>(gi)].group);
       std::vector<fdi::service::Event> events;
       fdi::service::append_unit_events(gi, layout, s.unit_id(), s.epoch(), s.value(), s.timestamp_ns(), 1'000'000'000, events);
       FDI_FUZZ_CHECK(events.size() == 1 || events.size() == 3, "a unit sample is one unknown or three axes");

@@ -14,7 +14,7 @@
 #include "fdi/config/group_config.hpp"
 #include "fdi/config/reader.hpp"
 #include "fdi/recording/recording_io.hpp"
-#include "fdi/service_config.hpp"
+#include "fdi/service/service_config.hpp"
 #include "fuzz_common.hpp"
 #include "scenario_config.hpp"
 

@@ -10,7 +10,7 @@
 #   cyclone: tests/latejoin/cyclone_latejoin.c, Cyclone DDS 0.10 in C, its types generated here
 #            by idlc from idl/fdi.idl alone; reliable, transient-local, keep-last 1, and the
 #            ownership kind of the contract's health reader (`contract`, the default: asked of
-#            fdi-latejoin-probe --print-ownership, from service/dds/wire.cpp), or the one given:
+#            fdi-latejoin-probe --print-ownership, from dds/src/wire.cpp), or the one given:
 #            an EXCLUSIVE reader never matches a SHARED writer, nor the reverse
 # Before the fix (Fast DDS's 3 s default heartbeat period on the health writer) a join whose
 # writer's first heartbeat came before the reader knew the writer waited for the next one.

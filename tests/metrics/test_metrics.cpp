@@ -13,12 +13,12 @@
 #include <stdexcept>
 #include <string>
 
-#include "engine.hpp"
+#include "fdi/service/engine.hpp"
 #include "fdi/config/group_config.hpp"
-#include "fdi/service_config.hpp"
+#include "fdi/service/service_config.hpp"
 #include "fdi/simulation/sensor_model.hpp"
 #include "metrics.hpp"
-#include "wire.hpp"
+#include "fdi/dds/wire.hpp"
 
 using namespace fdi;
 using fdi::service::Engine;

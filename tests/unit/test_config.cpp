@@ -4,7 +4,7 @@
 #include "experiment_config.hpp"
 #include "fdi/config/group_config.hpp"
 #include "fdi/config/reader.hpp"
-#include "fdi/service_config.hpp"
+#include "fdi/service/service_config.hpp"
 #include "scenario_config.hpp"
 #include "validate_config.hpp"
 #include "fdi/model/units.hpp"

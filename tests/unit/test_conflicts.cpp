@@ -8,11 +8,11 @@
 #include <string>
 #include <vector>
 
-#include "engine.hpp"
+#include "fdi/service/engine.hpp"
 #include "fdi/config/group_config.hpp"
 #include "fdi/runtime/group_monitor.hpp"
 #include "fdi/runtime/source_ledger.hpp"
-#include "fdi/service_config.hpp"
+#include "fdi/service/service_config.hpp"
 #include "fdi/simulation/sensor_model.hpp"
 
 using namespace fdi;

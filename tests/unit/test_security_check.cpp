@@ -10,7 +10,7 @@
 #include <string>
 #include <unistd.h>
 
-#include "security_check.hpp"
+#include "fdi/dds/security_check.hpp"
 
 namespace fs = std::filesystem;
 using fdi::config::SecurityConfig;

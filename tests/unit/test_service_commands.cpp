@@ -5,9 +5,9 @@
 #include <fstream>
 #include <string>
 
-#include "engine.hpp"
+#include "fdi/service/engine.hpp"
 #include "fdi/config/group_config.hpp"
-#include "fdi/service_config.hpp"
+#include "fdi/service/service_config.hpp"
 #include "fdi/simulation/montecarlo.hpp"
 #include "fdi/simulation/sensor_model.hpp"
 

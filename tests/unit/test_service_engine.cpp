@@ -6,9 +6,9 @@
 #include <string>
 #include <utility>
 
-#include "engine.hpp"
+#include "fdi/service/engine.hpp"
 #include "fdi/config/group_config.hpp"
-#include "fdi/service_config.hpp"
+#include "fdi/service/service_config.hpp"
 #include "fdi/simulation/sensor_model.hpp"
 
 using namespace fdi;

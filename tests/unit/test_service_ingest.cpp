@@ -8,8 +8,8 @@
 #include <set>
 #include <thread>
 
-#include "domain.hpp"
-#include "engine.hpp"
+#include "fdi/dds/domain.hpp"
+#include "fdi/service/engine.hpp"
 #include "fdi/config/group_config.hpp"
 #include "ingest.hpp"
 #include "ingest_queue.hpp"
@@ -140,8 +140,8 @@ config::ServiceConfig unit_service_config() {
   return cfg;
 }
 
-service::UnitLayout layout_of(const GroupModel& g) {
-  service::UnitLayout l;
+fdi::UnitLayout layout_of(const GroupModel& g) {
+  fdi::UnitLayout l;
   for (const auto& u : g.units) l.push_back(u.first_channel);
   return l;
 }
@@ -150,8 +150,8 @@ service::UnitLayout layout_of(const GroupModel& g) {
 
 SCENARIO("a unit sample becomes its unit's three channels, each through the per-channel checks", "[service][ingest]") {
   const config::ServiceConfig cfg = unit_service_config();
-  const service::UnitLayout layout = layout_of(cfg.groups[0].group);
-  REQUIRE(layout == service::UnitLayout{0, 3, 6, 9});
+  const fdi::UnitLayout layout = layout_of(cfg.groups[0].group);
+  REQUIRE(layout == fdi::UnitLayout{0, 3, 6, 9});
   GIVEN("unit 2 (c) at epoch 7") {
     std::vector<Event> out;
     service::append_unit_events(0, layout, 2, 7, {0.5, -1.5, 2.5}, 1234, 99, out);

@@ -6,10 +6,10 @@
 #include <cstring>
 #include <string>
 
-#include "convert.hpp"
+#include "fdi/dds/convert.hpp"
 #include "fdiPubSubTypes.h"
-#include "guarded_type.hpp"
-#include "wire.hpp"
+#include "fdi/dds/guarded_type.hpp"
+#include "fdi/dds/wire.hpp"
 
 using namespace fdi;
 

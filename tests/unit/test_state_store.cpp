@@ -16,7 +16,7 @@
 #include <thread>
 
 #include "fdi/config/group_config.hpp"
-#include "state_store.hpp"
+#include "fdi/service/state_store.hpp"
 
 using namespace fdi;
 using namespace fdi::service;

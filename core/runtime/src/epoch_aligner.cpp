@@ -9,13 +9,11 @@ namespace fdi {
 const char* to_string(SampleVerdict v) {
   switch (v) {
     case SampleVerdict::accepted: return "accepted";
-    case SampleVerdict::nan: return "nan";
-    case SampleVerdict::inf: return "inf";
-    case SampleVerdict::out_of_range: return "out_of_range";
-    case SampleVerdict::duplicate: return "duplicate";
-    case SampleVerdict::out_of_order: return "out_of_order";
-    case SampleVerdict::unknown_channel: return "unknown_channel";
-    case SampleVerdict::conflicting: return "conflicting";
+#define FDI_VERDICT_NAME(name) \
+  case SampleVerdict::name:    \
+    return #name;
+    FDI_SAMPLE_REJECT_CATEGORIES(FDI_VERDICT_NAME)
+#undef FDI_VERDICT_NAME
   }
   return "unknown";
 }

@@ -106,18 +106,41 @@ std::vector<int> GroupMonitor::isolated_mains() const {
   return out;
 }
 
-void GroupMonitor::count(int channel, SampleVerdict v, std::int64_t now_ns) {
-  RejectCounters& r = health_.rejected;
+std::uint64_t* RejectCounters::of(SampleVerdict v) {
   switch (v) {
-    case SampleVerdict::accepted: return;
-    case SampleVerdict::nan: ++r.nan; break;
-    case SampleVerdict::inf: ++r.inf; break;
-    case SampleVerdict::out_of_range: ++r.out_of_range; break;
-    case SampleVerdict::duplicate: ++r.duplicate; break;
-    case SampleVerdict::out_of_order: ++r.out_of_order; break;
-    case SampleVerdict::conflicting: ++r.conflicting; break;
-    case SampleVerdict::unknown_channel: ++r.unknown_channel; return;  // no channel to blame
+    case SampleVerdict::accepted: return nullptr;
+#define FDI_REJECT_COUNTER(name) \
+  case SampleVerdict::name:      \
+    return &name;
+    FDI_SAMPLE_REJECT_CATEGORIES(FDI_REJECT_COUNTER)
+#undef FDI_REJECT_COUNTER
   }
+  return nullptr;
+}
+
+std::uint64_t RejectCounters::of(SampleVerdict v) const {
+  switch (v) {
+    case SampleVerdict::accepted: return 0;
+#define FDI_REJECT_COUNT(name) \
+  case SampleVerdict::name:    \
+    return name;
+    FDI_SAMPLE_REJECT_CATEGORIES(FDI_REJECT_COUNT)
+#undef FDI_REJECT_COUNT
+  }
+  return 0;
+}
+
+std::uint64_t RejectCounters::total() const {
+  std::uint64_t n = 0;
+  for (SampleVerdict v : kRejectVerdicts) n += of(v);
+  return n;
+}
+
+void GroupMonitor::count(int channel, SampleVerdict v, std::int64_t now_ns) {
+  std::uint64_t* counter = health_.rejected.of(v);
+  if (counter == nullptr) return;  // accepted
+  ++*counter;
+  if (v == SampleVerdict::unknown_channel) return;  // no channel to blame
   const auto c = static_cast<std::size_t>(channel);
   ++health_.channels[c].rejected;
   last_reject_reason_[c] = reason_of(v);

@@ -27,8 +27,8 @@
 #include <thread>
 #include <vector>
 
-#include "dds_cli.hpp"
-#include "domain.hpp"
+#include "fdi/dds/cli.hpp"
+#include "fdi/dds/domain.hpp"
 #include "fdi/config/group_config.hpp"
 
 using namespace eprosima::fastdds::dds;

@@ -23,8 +23,8 @@
 #include <thread>
 #include <vector>
 
-#include "dds_cli.hpp"
-#include "wire.hpp"
+#include "fdi/dds/cli.hpp"
+#include "fdi/dds/wire.hpp"
 
 using namespace eprosima::fastdds::dds;
 namespace fd = fdi::dds;

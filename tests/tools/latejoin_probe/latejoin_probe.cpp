@@ -21,8 +21,8 @@
 #include <thread>
 #include <vector>
 
-#include "dds_cli.hpp"
-#include "domain.hpp"
+#include "fdi/dds/cli.hpp"
+#include "fdi/dds/domain.hpp"
 
 using namespace eprosima::fastdds::dds;
 namespace fd = fdi::dds;

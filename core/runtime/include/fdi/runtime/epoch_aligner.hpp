@@ -2,12 +2,17 @@
 // Aligns one group's per-channel samples into epochs (service side, pure: arrival times are
 // passed in). A bounded buffer, a timeout for incomplete epochs, validation of every sample,
 // and channel staleness. Nothing here blocks: a missing channel becomes stale, never a wait.
+#include <cstddef>
 #include <cstdint>
 #include <map>
 #include <vector>
 
+#include "fdi/model/reject_categories.hpp"
+
 namespace fdi {
 
+/// What became of one sample. The reject verdicts are FDI_SAMPLE_REJECT_CATEGORIES, in its
+/// order (checked below); to_string gives each its category's name.
 enum class SampleVerdict : std::uint8_t {
   accepted,
   nan,              // value is NaN
@@ -20,6 +25,12 @@ enum class SampleVerdict : std::uint8_t {
                     // (GroupMonitor's verdict: the aligner does not know sources)
 };
 const char* to_string(SampleVerdict v);
+/// Every reject verdict, in FDI_SAMPLE_REJECT_CATEGORIES's order.
+#define FDI_REJECT_VERDICT(name) SampleVerdict::name,
+inline constexpr SampleVerdict kRejectVerdicts[] = {FDI_SAMPLE_REJECT_CATEGORIES(FDI_REJECT_VERDICT)};
+#undef FDI_REJECT_VERDICT
+static_assert(sizeof kRejectVerdicts == static_cast<std::size_t>(SampleVerdict::conflicting),
+              "SampleVerdict: accepted, then the reject categories in FDI_SAMPLE_REJECT_CATEGORIES's order");
 
 struct AlignerConfig {
   int buffer_epochs = 64;                  // epochs held at most; the oldest is forced out beyond

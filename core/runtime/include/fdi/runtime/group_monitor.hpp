@@ -46,11 +46,18 @@ struct ChannelHealth {
   std::uint64_t last_epoch = 0;
 };
 
+/// Samples rejected, per category (fdi/model/reject_categories.hpp: SampleVerdict's comments
+/// say what each means), and epochs processed with a channel missing.
 struct RejectCounters {
-  std::uint64_t nan = 0, inf = 0, out_of_range = 0, duplicate = 0, out_of_order = 0, unknown_channel = 0;
-  std::uint64_t conflicting = 0;  // an epoch already received, from another source, another value
+#define FDI_REJECT_FIELD(name) std::uint64_t name = 0;
+  FDI_SAMPLE_REJECT_CATEGORIES(FDI_REJECT_FIELD)
+#undef FDI_REJECT_FIELD
   std::uint64_t incomplete_epochs = 0;
-  std::uint64_t total() const { return nan + inf + out_of_range + duplicate + out_of_order + unknown_channel + conflicting; }
+  /// The counter of a reject verdict; nullptr for accepted.
+  std::uint64_t* of(SampleVerdict v);
+  std::uint64_t of(SampleVerdict v) const;
+  /// Every rejected sample (the categories above; not incomplete_epochs).
+  std::uint64_t total() const;
 };
 
 struct GroupHealth {

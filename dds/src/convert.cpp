@@ -1,0 +1,129 @@
+#include "fdi/dds/convert.hpp"
+
+#include <algorithm>
+
+#include "fdi/dds/wire.hpp"
+
+namespace fdi::dds {
+
+// The core's reason bits are the IDL's REASON_* constants.
+static_assert(fdi::msg::REASON_TIMEOUT == reason::timeout && fdi::msg::REASON_DEADLINE_MISSED == reason::lost_timeout &&
+              fdi::msg::REASON_NOT_ALIVE == reason::writer_gone && fdi::msg::REASON_NAN == reason::nan &&
+              fdi::msg::REASON_INF == reason::inf && fdi::msg::REASON_OUT_OF_RANGE == reason::out_of_range &&
+              fdi::msg::REASON_DUPLICATE == reason::duplicate && fdi::msg::REASON_OUT_OF_ORDER == reason::out_of_order &&
+              fdi::msg::REASON_ACCUSED == reason::accused && fdi::msg::REASON_ISOLATED == reason::isolated &&
+              fdi::msg::REASON_HELPER_FAULT == reason::helper_fault && fdi::msg::REASON_WARMING_UP == reason::warming_up &&
+              fdi::msg::REASON_CONFLICTING_SOURCES == reason::conflicting_sources);
+
+fdi::msg::Quantity to_msg(config::Quantity q) {
+  return q == config::Quantity::angular_rate ? fdi::msg::ANGULAR_RATE_DEG_S : fdi::msg::SPECIFIC_FORCE_M_S2;
+}
+
+fdi::msg::GroupState to_msg(GroupState s) { return static_cast<fdi::msg::GroupState>(s); }
+fdi::msg::ChannelState to_msg(ChannelState s) { return static_cast<fdi::msg::ChannelState>(s); }
+
+// The IDL's enumerators are the core's, in the same order (checked at build time).
+static_assert(fdi::msg::NOMINAL == static_cast<int>(GroupState::nominal) &&
+              fdi::msg::FAULT_DETECTED == static_cast<int>(GroupState::fault_detected) &&
+              fdi::msg::ISOLATED == static_cast<int>(GroupState::isolated) &&
+              fdi::msg::DEGRADED == static_cast<int>(GroupState::degraded) &&
+              fdi::msg::STALE == static_cast<int>(GroupState::stale));
+static_assert(fdi::msg::CHANNEL_OK == static_cast<int>(ChannelState::ok) &&
+              fdi::msg::CHANNEL_SUSPECT == static_cast<int>(ChannelState::suspect) &&
+              fdi::msg::CHANNEL_ISOLATED == static_cast<int>(ChannelState::isolated) &&
+              fdi::msg::CHANNEL_STALE == static_cast<int>(ChannelState::stale));
+static_assert(fdi::msg::FAULT_NONE == static_cast<int>(FaultClass::none) &&
+              fdi::msg::FAULT_STEP == static_cast<int>(FaultClass::step) &&
+              fdi::msg::FAULT_RAMP == static_cast<int>(FaultClass::ramp) &&
+              fdi::msg::FAULT_STUCK == static_cast<int>(FaultClass::stuck) &&
+              fdi::msg::FAULT_SPIKE == static_cast<int>(FaultClass::spike) &&
+              fdi::msg::FAULT_NOISE_INCREASE == static_cast<int>(FaultClass::noise_increase));
+
+static_assert(fdi::msg::CALIBRATION_NONE == static_cast<int>(CalibrationState::none) &&
+              fdi::msg::CALIBRATING == static_cast<int>(CalibrationState::calibrating) &&
+              fdi::msg::TRACKING == static_cast<int>(CalibrationState::tracking) &&
+              fdi::msg::FROZEN == static_cast<int>(CalibrationState::frozen));
+
+void fill_health(fdi::msg::Health& m, const std::string& group_id, config::Quantity q, const GroupHealth& h,
+                 std::uint64_t unknown_group, std::uint64_t seq) {
+  m.group_id(group_id);
+  m.message_seq(seq);
+  m.timestamp_ns(wall_ns());
+  m.state(to_msg(h.state));
+  m.quantity(to_msg(q));
+  m.statistic(h.statistic);
+  m.threshold(h.threshold);
+  m.can_detect(h.can_detect);
+  m.isolated_channel(static_cast<std::int16_t>(h.isolated_channel));
+  std::vector<std::uint16_t> iso;
+  for (int c : h.isolated_channels) iso.push_back(static_cast<std::uint16_t>(c));
+  m.isolated_channels(iso);
+  m.isolation_delay_s(h.isolation_delay_s);
+  m.detection_epoch(h.detection_epoch);
+  m.last_epoch(h.last_epoch);
+  m.strategy(h.strategy.substr(0, 31));
+  m.strategy_disabled(h.strategy_disabled);
+  m.strategy_error(h.strategy_error.substr(0, 127));
+  std::vector<fdi::msg::ChannelStatus> chans;
+  for (std::size_t c = 0; c < h.channels.size(); ++c) {
+    fdi::msg::ChannelStatus cs;
+    cs.channel_id(static_cast<std::uint16_t>(c));
+    cs.state(to_msg(h.channels[c].state));
+    cs.reason_mask(h.channels[c].reasons);
+    cs.rejected_samples(h.channels[c].rejected);
+    cs.last_epoch(h.channels[c].last_epoch);
+    chans.push_back(cs);
+  }
+  m.channels(chans);
+  fdi::msg::RejectCounts r;
+#define FDI_SET_REJECTED(name) r.name(h.rejected.name);
+  FDI_SAMPLE_REJECT_CATEGORIES(FDI_SET_REJECTED)
+#undef FDI_SET_REJECTED
+  r.unknown_group(unknown_group);
+  r.incomplete_epochs(h.rejected.incomplete_epochs);
+  m.rejected(r);
+  m.gdop(h.gdop);
+  fdi::msg::FaultEstimate f;
+  f.channel_id(static_cast<std::int16_t>(h.fault.channel));
+  f.fault_class(static_cast<fdi::msg::FaultClass>(h.fault.kind));
+  f.onset_epoch(static_cast<std::uint64_t>(h.fault.onset_k < 0 ? 0 : h.fault.onset_k));
+  f.onset_timestamp_ns(h.fault_onset_timestamp_ns);
+  f.magnitude(h.fault.magnitude);
+  f.slope_per_s(h.fault.slope_per_s);
+  m.fault(f);
+}
+
+void fill_recovered(fdi::msg::Recovered& m, const std::string& group_id, config::Quantity q, const RecoveredEstimate& e) {
+  m.group_id(group_id);
+  m.epoch(e.epoch);
+  m.input_epoch(e.input_epoch);
+  m.source_timestamp_ns(e.source_timestamp_ns);
+  const std::int64_t now = wall_ns();
+  m.timestamp_ns(now);
+  m.latency_ns(now - e.source_timestamp_ns);
+  m.quantity(to_msg(q));
+  m.estimate({e.estimate(0), e.estimate(1), e.estimate(2)});
+  m.channels_used_mask(e.used_mask);
+  m.gdop(e.gdop);
+  m.state(to_msg(e.state));
+}
+
+void fill_calibration(fdi::msg::Calibration& m, const std::string& group_id, const CalibrationReport& r) {
+  constexpr std::size_t kMaxItems = 256;  // the IDL's sequence bound
+  m.group_id(group_id);
+  m.epoch(static_cast<std::uint64_t>(r.k < 0 ? 0 : r.k));
+  m.timestamp_ns(wall_ns());
+  m.state(static_cast<fdi::msg::CalibrationState>(r.state));
+  auto& items = m.items();
+  items.resize(std::min(r.entries.size(), kMaxItems));
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    const CalibrationEntry& e = r.entries[i];
+    items[i].name(e.name.substr(0, 31));
+    items[i].unit_id(static_cast<std::int16_t>(e.unit));
+    items[i].channel_id(static_cast<std::int16_t>(e.channel));
+    items[i].value(e.value);
+    items[i].sigma(e.sigma);
+  }
+}
+
+}  // namespace fdi::dds

@@ -1,0 +1,86 @@
+#include "fdi/service/service_config.hpp"
+
+#include <algorithm>
+#include <set>
+
+namespace fdi::config {
+
+ServiceConfig service_from(const Node& c) {
+  c.allow_only({"name", "domain_id", "log_level", "heartbeat_ms", "deadline_ms", "liveliness_lease_ms",
+                "alignment", "groups", "security", "state_dir", "allow_unsecured_commands", "group_filter", "ownership_strength",
+                "takeover_warmup_ms", "adopt_unsecured_isolations", "metrics"});
+  ServiceConfig s;
+  s.config_dir = c.source().dir;
+  if (auto n = c.opt("name")) s.name = n->text();
+  if (auto d = c.opt("domain_id")) s.domain_id = static_cast<int>(d->integer(0, 232));
+  if (auto l = c.opt("log_level")) {
+    s.log_level = l->text();
+    static const std::set<std::string> levels{"trace", "debug", "info", "warn", "error", "critical", "off"};
+    if (!levels.count(s.log_level)) l->fail("unknown level '" + s.log_level + "' (expected trace, debug, info, warn, error, critical or off)");
+  }
+  if (auto h = c.opt("heartbeat_ms")) s.heartbeat_ms = h->integer(10, 3600000);
+  if (auto d = c.opt("deadline_ms")) s.deadline_ms = d->integer(1, 3600000);
+  if (auto l = c.opt("liveliness_lease_ms")) s.liveliness_lease_ms = l->integer(10, 3600000);
+  if (auto a = c.opt("alignment")) {
+    a->allow_only({"buffer_epochs", "timeout_ms", "max_ahead_epochs"});
+    if (auto b = a->opt("buffer_epochs")) s.alignment.buffer_epochs = static_cast<int>(b->integer(1, 100000));
+    if (auto t = a->opt("timeout_ms")) s.alignment.timeout_ns = t->integer(0, 3600000) * 1'000'000;
+    if (auto m = a->opt("max_ahead_epochs")) s.alignment.max_ahead_epochs = m->integer(1, 1000000000);
+  }
+  s.alignment.stale_ns = s.deadline_ms * 1'000'000;
+  const Node groups = c.at("groups");
+  std::set<std::string> ids;
+  for (const auto& item : groups.items()) {
+    item.allow_only({"id", "quantity", "config"});
+    ServiceGroup g;
+    wire_group_from(item, ids, g);
+    g.source = item.source().file + ":" + std::to_string(item.line());
+    s.groups.push_back(std::move(g));
+  }
+  if (s.groups.empty()) groups.fail("the service needs at least one group");
+  if (auto sec = c.opt("security")) s.security = security_value(*sec);
+  if (auto d = c.opt("state_dir")) {
+    if (d->text().empty()) d->fail("an empty state directory");
+    s.state_dir = d->resolve(d->text());
+  }
+  if (auto a = c.opt("allow_unsecured_commands")) s.allow_unsecured_commands = a->boolean();
+  if (auto f = c.opt("group_filter")) s.group_filter = f->boolean();
+  if (auto m = c.opt("metrics")) {  // the Prometheus endpoint (docs/service.md, "Metrics")
+    m->allow_only({"listen"});
+    const Node l = m->at("listen");
+    s.metrics_listen = l.text();
+    if (const std::string why = listen_address_problem(s.metrics_listen); !why.empty()) l.fail(why);
+  }
+  if (auto o = c.opt("ownership_strength")) s.ownership_strength = static_cast<std::uint32_t>(o->integer(0, 2147483647));
+  if (auto w = c.opt("takeover_warmup_ms")) s.takeover_warmup_ms = w->integer(0, 600000);
+  if (auto a = c.opt("adopt_unsecured_isolations")) s.adopt_unsecured_isolations = a->boolean();
+  return s;
+}
+
+std::string listen_address_problem(const std::string& address) {
+  const std::string expected = "expected IPV4:PORT, e.g. 127.0.0.1:9464 (0.0.0.0: every interface; port 0: any free one)";
+  const auto colon = address.rfind(':');
+  if (colon == std::string::npos) return "'" + address + "' has no port: " + expected;
+  const std::string host = address.substr(0, colon), port = address.substr(colon + 1);
+  int parts = 0;
+  std::size_t i = 0;
+  while (i <= host.size()) {
+    const std::size_t dot = std::min(host.find('.', i), host.size());
+    const std::string octet = host.substr(i, dot - i);
+    if (octet.empty() || octet.size() > 3 || octet.find_first_not_of("0123456789") != std::string::npos || std::stoi(octet) > 255)
+      return "'" + host + "' is not an IPv4 address: " + expected;
+    ++parts;
+    i = dot + 1;
+  }
+  if (parts != 4) return "'" + host + "' is not an IPv4 address: " + expected;
+  if (port.empty() || port.size() > 5 || port.find_first_not_of("0123456789") != std::string::npos || std::stol(port) > 65535)
+    return "port '" + port + "' is not 0..65535: " + expected;
+  return {};
+}
+
+ServiceConfig parse_service(const std::string& yaml, const std::string& file, const std::string& base_dir) {
+  return service_from(Document::parse(yaml, file, base_dir).top("service"));
+}
+ServiceConfig load_service(const std::string& path) { return service_from(Document::load(path).top("service")); }
+
+}  // namespace fdi::config
