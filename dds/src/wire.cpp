@@ -33,8 +33,7 @@ void limits(Qos& q, int depth) {
 // Late joiners of the TRANSIENT_LOCAL outputs (health, calibration) get the stored sample only
 // after a writer heartbeat that they receive once they know the writer: the writer's first one
 // often arrives before the reader has discovered it and is dropped, and Fast DDS's default
-// period then left the reader waiting up to 3 s (issue 16, tests/latejoin: 4 of 20 Fast DDS and
-// 17 of 20 Cyclone joins > 200 ms after matching; with 50 ms none, the worst 84 ms). What it
+// period then left the reader waiting up to 3 s (measured: docs/wire-contract.md, "Late joiners"). What it
 // costs: Fast DDS sends the periodic heartbeat only while some matched reader has not
 // acknowledged the history (StatefulWriter::send_periodic_heartbeat), i.e. one small message
 // per 50 ms per writer while a reader is joining or a write is in flight, none when all acked.

@@ -1,4 +1,4 @@
-// Strategy 'imu_array' (issue 14, docs/real-data.md): fault detection and isolation for groups
+// Strategy 'imu_array' (docs/real-data.md): fault detection and isolation for groups
 // of 3-axis MEMS units (and mixed groups), with online calibration of each unit's time offset,
 // each channel's bias and the noise actually seen. The method lives in the core toolkit
 // (fdi::UnitArrayMonitor, core/runtime/include/fdi/runtime/unit_array.hpp); this file maps it

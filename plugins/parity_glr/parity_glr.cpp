@@ -1,4 +1,4 @@
-// Strategy 'parity_glr' (beyond the thesis; issue 5, docs/parity.md). It owns detection:
+// Strategy 'parity_glr' (beyond the thesis; docs/parity.md). It owns detection:
 //   - the 5th measurement (aux sensor, or the mean of the cluster members) and the active
 //     mains, unfiltered, are whitened by their noise sigmas from the sensor specs;
 //   - calibration: for the first calibration_s of healthy data the mean parity vector is

@@ -104,10 +104,9 @@ ServiceApp::~ServiceApp() = default;
 void ServiceApp::rejoin(std::int64_t stalled_ns) {
   const std::int64_t lease_ms = shell_->lease_ns / 1'000'000;
   // Its peers dropped this participant after its lease, while it kept them (their leases are
-  // longer, and it was not running to time them out). Fast DDS 2.9.1 did not always match such
-  // a pair again when it resumed: after a 3.3 s SIGSTOP the samples' writer never sent to this
-  // service again in about 1 run of 15 (tests/standby, stop). A new participant is a new peer
-  // to every one of them: discovery starts afresh on both sides.
+  // longer, and it was not running to time them out). Fast DDS 2.9.1 does not always match such
+  // a pair again when it resumes (docs/service.md, "Hot standby"). A new participant is a new
+  // peer to every one of them: discovery starts afresh on both sides.
   spdlog::warn("the process did not run for {} ms, longer than its participant lease ({} ms): its peers have dropped it; "
                "leaving the domain and joining again with a new participant",
                stalled_ns / 1'000'000, lease_ms);

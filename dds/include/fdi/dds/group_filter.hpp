@@ -1,6 +1,6 @@
 #pragma once
-// The content filter that lets a sample reader receive only the groups it serves (issue 16, a
-// sharded fleet). A custom Fast DDS filter class, not the DDS-SQL one, because:
+// The content filter that lets a sample reader receive only the groups it serves (a sharded
+// fleet). A custom Fast DDS filter class, not the DDS-SQL one, because:
 //  - Fast DDS 2.9.1's DDS-SQL filter needs the type's TypeObject (fastddsgen -typeobject, not
 //    generated here) and evaluates every sample through DynamicData; this one reads the first
 //    CDR member (group_id, the first key of fdi::msg::Sample and UnitSample) in place;

@@ -1,6 +1,6 @@
 #pragma once
 // Whitened parity space of a redundant set of single-axis sensors with heterogeneous noise:
-// groundwork for the noise-weighted strategy of issue 5 (beyond the thesis, whose rules
+// groundwork for the noise-weighted strategy parity_glr (docs/parity.md; beyond the thesis, whose rules
 // compare triad estimates in deg/s and ignore that the 5th sensor is 100x noisier).
 //
 //   m = H w + e,  e ~ N(0, diag(sigma^2))       (n channels, mains and helpers alike)

@@ -1,6 +1,6 @@
 #pragma once
-// Attitude from body rates: what an angular-rate error costs once it is integrated (issue 14,
-// docs/results/attitude_cost.md). A unit quaternion maps body vectors to the reference frame;
+// Attitude from body rates: what an angular-rate error costs once it is integrated
+// (docs/results/attitude_cost.md). A unit quaternion maps body vectors to the reference frame;
 // body rates move it by q <- q * exp(w dt / 2), the exact rotation of a rate held constant over
 // the step, so a constant rate about a fixed axis gives exactly rate * t whatever dt.
 // Pure: no state beyond the attitude.

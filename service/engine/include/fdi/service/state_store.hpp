@@ -1,5 +1,5 @@
 #pragma once
-// Persisted isolations (issue 15): each group's isolated main channels in a small file of the
+// Persisted isolations: each group's isolated main channels in a small file of the
 // service's state directory, `<service name>.<group id>.state`, rewritten atomically on every
 // change of the set (temp file in the same directory, fsync, rename, fsync of the directory),
 // so that a SIGKILL at any moment leaves either the old file or the new one, never a torn one.
