@@ -45,7 +45,7 @@ static_assert(fdi::msg::CALIBRATION_NONE == static_cast<int>(CalibrationState::n
               fdi::msg::FROZEN == static_cast<int>(CalibrationState::frozen));
 
 void fill_health(fdi::msg::Health& m, const std::string& group_id, config::Quantity q, const GroupHealth& h,
-                 std::uint64_t unknown_group, std::uint64_t seq) {
+                 const ServiceWideCounts& counts, std::uint64_t seq) {
   m.group_id(group_id);
   m.message_seq(seq);
   m.timestamp_ns(wall_ns());
@@ -79,7 +79,9 @@ void fill_health(fdi::msg::Health& m, const std::string& group_id, config::Quant
 #define FDI_SET_REJECTED(name) r.name(h.rejected.name);
   FDI_SAMPLE_REJECT_CATEGORIES(FDI_SET_REJECTED)
 #undef FDI_SET_REJECTED
-  r.unknown_group(unknown_group);
+  r.unknown_group(counts.unknown_group);
+  r.queue_overrun(counts.queue_overrun);
+  r.undecodable(counts.undecodable);
   r.incomplete_epochs(h.rejected.incomplete_epochs);
   m.rejected(r);
   m.gdop(h.gdop);

@@ -29,9 +29,7 @@ void HealthPublisher::publish(const EngineOutput& out) {
   }
   for (const HealthOut& h : out.health) {
     const auto& g = cfg_.groups[h.group];
-    dds::fill_health(health_, g.id, g.quantity, h.health, h.unknown_group, h.seq);
-    health_.rejected().queue_overrun(h.queue_overrun);
-    health_.rejected().undecodable(h.undecodable);
+    dds::fill_health(health_, g.id, g.quantity, h.health, {h.unknown_group, h.queue_overrun, h.undecodable}, h.seq);
     health_writer_->write(&health_);
   }
   for (const CalibrationOut& c : out.calibration) {

@@ -12,6 +12,21 @@
 
 namespace fdi::service {
 
+/// The one stall rule: how long passed between two consecutive ticks (ns; 0 at the first).
+/// StallClock ticks it from a thread of its own (the whole process stopped); the hot standby
+/// from the worker loop's passes (the worker stalled).
+class TickGap {
+ public:
+  std::int64_t tick(std::int64_t now_ns) {
+    const std::int64_t gap_ns = last_ns_ > 0 ? now_ns - last_ns_ : 0;
+    last_ns_ = now_ns;
+    return gap_ns;
+  }
+
+ private:
+  std::int64_t last_ns_ = 0;
+};
+
 class StallClock {
  public:
   explicit StallClock(std::chrono::milliseconds tick = std::chrono::milliseconds(50));

@@ -60,8 +60,7 @@ void StandbyWatch::note_owner(std::size_t gi, bool own, const std::string& name,
 void StandbyWatch::check_stall(std::int64_t now_ns, std::vector<LogLine>& logs) {
   // A stalled worker (SIGSTOP, starvation): another instance has served meanwhile, and this
   // one's pipeline is behind; it holds its outputs again while it catches up.
-  const std::int64_t gap_ns = last_poll_ns_ > 0 ? now_ns - last_poll_ns_ : 0;
-  last_poll_ns_ = now_ns;
+  const std::int64_t gap_ns = worker_gap_.tick(now_ns);
   if (cfg_.ownership_strength == 0 || cfg_.takeover_warmup_ms == 0 || gap_ns <= kStallMs * kMs) return;
   if (!held_) hold_started_ns_ = now_ns;
   hold_until_ns_ = std::max(hold_until_ns_, now_ns + cfg_.takeover_warmup_ms * kMs);

@@ -83,7 +83,7 @@ void publish(const fdi::service::EngineOutput& out) {
   for (const auto& h : out.health) {
     const auto& g = cfg.groups[h.group];
     fdi::msg::Health m;
-    fdi::dds::fill_health(m, g.id, g.quantity, h.health, h.unknown_group, h.seq);
+    fdi::dds::fill_health(m, g.id, g.quantity, h.health, {h.unknown_group, h.queue_overrun, h.undecodable}, h.seq);
     fdi::msg::HealthPubSubType type;
     SerializedPayload_t p;
     FDI_FUZZ_CHECK(serialize(type, m, p), "a filled Health serializes");

@@ -15,9 +15,16 @@ fdi::msg::Quantity to_msg(config::Quantity q);
 fdi::msg::GroupState to_msg(GroupState s);
 fdi::msg::ChannelState to_msg(ChannelState s);
 
-/// Fills a Health message from the core's report (timestamp: the wall clock now).
+/// What a service counts for all its groups at once, as health's `rejected` reports it.
+struct ServiceWideCounts {
+  std::uint64_t unknown_group = 0;  // samples for group ids this service does not run
+  std::uint64_t queue_overrun = 0;  // samples dropped by the bounded queue
+  std::uint64_t undecodable = 0;    // payloads that did not decode
+};
+/// Fills a whole Health message (every field) from the core's report and the service-wide
+/// counts (timestamp: the wall clock now).
 void fill_health(fdi::msg::Health& m, const std::string& group_id, config::Quantity q, const GroupHealth& h,
-                 std::uint64_t unknown_group, std::uint64_t seq);
+                 const ServiceWideCounts& counts, std::uint64_t seq);
 /// Fills a Calibration message from a strategy's report (timestamp: the wall clock now); entries
 /// past the IDL's bound (256) are left out.
 void fill_calibration(fdi::msg::Calibration& m, const std::string& group_id, const CalibrationReport& r);
