@@ -41,7 +41,6 @@ set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "Fault detection and isolation service for
 set(CPACK_PACKAGE_DESCRIPTION "fdi-service watches redundant gyros and accelerometers over DDS, isolates a faulty channel with a plugin strategy and publishes health and recovered measurements; with fdi-sim, fdi-monitor, fdi-ctl, fdi-montecarlo, fdi-geometry, the strategy plugins, the DDS Security PKI maker and the plugin SDK (find_package(fdi)).")
 set(CPACK_PACKAGE_CONTACT "FDI maintainers <fdi-maintainers@lists.example.org>")
 set(CPACK_DEBIAN_PACKAGE_MAINTAINER "${CPACK_PACKAGE_CONTACT}")
-set(CPACK_DEBIAN_PACKAGE_HOMEPAGE "https://fdi.example.org/")
 set(CPACK_RESOURCE_FILE_LICENSE ${PROJECT_SOURCE_DIR}/LICENSE)
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
