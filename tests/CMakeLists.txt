@@ -27,7 +27,7 @@ catch_discover_tests(fdi-unit-tests PROPERTIES TIMEOUT 900)
 # channels; two cases over DDS in this process, domains 170 and 193), the wire's names.
 add_executable(fdi-service-tests unit/test_service_engine.cpp unit/test_service_ingest.cpp unit/test_service_wire.cpp
   unit/sanitizer_fastdds.cpp)
-target_link_libraries(fdi-service-tests PRIVATE fdi_test_main fdi_service_dds Catch2::Catch2)
+target_link_libraries(fdi-service-tests PRIVATE fdi_test_main fdi_service_dds fdi::simulation Catch2::Catch2)  # the simulation: sensor samples to feed it
 target_compile_definitions(fdi-service-tests PRIVATE FDI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 fdi_set_warnings(fdi-service-tests)
 add_dependencies(fdi-service-tests fdi_strategy_imu_array)  # the calibration case loads it

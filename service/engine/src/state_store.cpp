@@ -26,9 +26,6 @@ std::uint64_t fnv1a(const std::string& s) { return fnv1a64(s.data(), s.size()); 
 
 std::string hex(std::uint64_t v) { return fmt::format("{:016x}", v); }
 
-/// Exact text of a double (round-trips).
-std::string num(double v) { return fmt::format("{:.17g}", v + 0.0); }
-
 std::string errno_text() { return std::strerror(errno); }
 
 /// Letters, digits, '_', '-' and '.' kept; anything else '_' (a name that is a file name).
