@@ -22,6 +22,7 @@
 #include "runner.hpp"
 #include "fdi/config/reader.hpp"
 #include "fdi/recording/recording_io.hpp"
+#include "fdi/model/error.hpp"
 #include "fdi/simulation/recording_trial.hpp"
 #include <optional>
 #include "fdi/cli.hpp"
@@ -221,6 +222,9 @@ double real_time_factor(const GroupModel& g, const std::vector<Recording>& recs,
 
 }  // namespace
 
+/// The measurements, after the command line.
+static int bench(int reps, const std::string& real_dir);
+
 int main(int argc, char** argv) {
   int reps = 7;
   std::string real_dir;
@@ -234,6 +238,11 @@ int main(int argc, char** argv) {
                  "horizontal/ folder, data/quadrotor-mimu/horizontal in the source tree)")
       ->type_name("DIR");
   if (int rc = fdi::cli::parse(app, argc, argv); rc >= 0) return rc;
+  return fdi::run_main<config::ConfigError, recording::RecordingError, PluginError, ModelError>(
+      "fdi-bench", [&] { return bench(reps, real_dir); });
+}
+
+static int bench(int reps, const std::string& real_dir) {
   if (!real_dir.empty()) {
     // issue 14's target: the real-data Monte Carlo >= 1000x faster than real time per core
     const GroupModel g = config::load_group(paths::find_config("groups/quadrotor_mimu.yaml"));

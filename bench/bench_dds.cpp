@@ -15,7 +15,6 @@
 
 #include <algorithm>
 #include <atomic>
-#include <csignal>
 #include <cstdio>
 #include <iostream>
 #include <map>
@@ -33,9 +32,6 @@ using namespace eprosima::fastdds::dds;
 namespace fd = fdi::dds;
 
 namespace {
-
-std::atomic<bool> g_stop{false};
-void on_signal(int) { g_stop.store(true); }
 
 fd::SampleQos bench_sample_qos() {
   fd::SampleQos q;
@@ -78,7 +74,7 @@ class Relay : public DataReaderListener {
     }
   }
   void run() {
-    while (!g_stop.load()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    while (!fdi::StopSignal::requested()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
 
  private:
@@ -121,7 +117,7 @@ class Driver : public DataReaderListener {
 
   int run(double rate_hz, double duration_s, int channels) {
     // discovery: wait until the recovered writer and the sample reader matched
-    for (int i = 0; i < 1000 && !g_stop.load(); ++i) {
+    for (int i = 0; i < 1000 && !fdi::StopSignal::requested(); ++i) {
       PublicationMatchedStatus ps;
       SubscriptionMatchedStatus ss;
       writer_->get_publication_matched_status(ps);
@@ -143,7 +139,7 @@ class Driver : public DataReaderListener {
     const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / rate_hz));
     const auto t0 = std::chrono::steady_clock::now();
     std::uint64_t k = 0;
-    for (; k < epochs && !g_stop.load(); ++k) {
+    for (; k < epochs && !fdi::StopSignal::requested(); ++k) {
       std::this_thread::sleep_until(t0 + period * static_cast<std::int64_t>(k));
       for (int c = 0; c < channels; ++c) {
         s.channel_id(static_cast<std::uint16_t>(c));
@@ -197,7 +193,7 @@ int main(int argc, char** argv) {
   CLI::App cli("End-to-end latency and sustained rate over Fast DDS (bench/run_dds_bench.sh runs it).", "fdi-bench-dds");
   fdi::cli::conventions(cli);
   cli.require_subcommand(1);
-  int domain = 0, channels = 5;
+  int domain = -1, channels = 5;
   double rate = 1000, duration = 10;
   std::string group = "bench";
   std::string security_file, reader_security_file;
@@ -210,7 +206,7 @@ int main(int argc, char** argv) {
       "publishes epochs of C channels at HZ for S seconds and receives fdi/recovered from whichever is running\n"
       "(fdi-service or the relay): prints one line of results");
   for (CLI::App* sub : {relay, drive}) {
-    fd::add_domain_option(*sub, domain, "DDS domain id 0..232 (default 0)");
+    fd::add_domain_option(*sub, domain);
     sub->add_option("--channels", channels, "channels per epoch (default 5)")
         ->type_name("C")
         ->transform(fd::whole_number(1, 64, "a whole number of channels from 1 to 64"));
@@ -224,21 +220,15 @@ int main(int argc, char** argv) {
   drive->add_option("--duration", duration, "seconds of sending (default 10)")->type_name("S")->check(fd::positive_number());
   drive->add_option("--group", group, "group id of the samples (default bench)")->type_name("ID");
   if (int rc = fdi::cli::parse(cli, argc, argv); rc >= 0) return rc;
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
-  fdi::config::SecurityConfig security, reader_security;
-  try {
-    if (!security_file.empty()) security = fdi::config::load_security(security_file);
-    reader_security = reader_security_file.empty() ? security : fdi::config::load_security(reader_security_file);
-    fd::load_profiles();
-  } catch (const fdi::config::ConfigError& e) {
-    std::cerr << "fdi-bench-dds: " << e.what() << "\n";
-    return 2;
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "fdi-bench-dds: " << e.what() << "\n";
-    return 2;
-  }
-  try {
+  fdi::StopSignal signals;  // SIGINT/SIGTERM: StopSignal::requested() ends the loops
+  return fdi::run_main<fdi::config::ConfigError, fd::SecurityError>("fdi-bench-dds", [&] {
+    fdi::config::SecurityConfig security, reader_security;
+    fdi::setup([&] {
+      domain = fd::resolve_domain(domain);
+      if (!security_file.empty()) security = fdi::config::load_security(security_file);
+      reader_security = reader_security_file.empty() ? security : fdi::config::load_security(reader_security_file);
+      fd::load_profiles();
+    });
     if (relay->parsed()) {
       Relay r(domain, channels, security);
       r.run();
@@ -246,11 +236,5 @@ int main(int argc, char** argv) {
     }
     Driver d(domain, group, security, reader_security);
     return d.run(rate, duration, channels);
-  } catch (const fd::SecurityError& e) {  // a bad security file: a config error
-    std::cerr << "fdi-bench-dds: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "fdi-bench-dds: " << e.what() << "\n";
-    return 1;
-  }
+  });
 }

@@ -31,7 +31,7 @@ XML
 fi
 start service "$SERVICE" --config "$WORK/service.yaml" --domain "$DOMAIN"
 start monitor "$MONITOR" --domain "$DOMAIN" --json --recovered-every 1000
-wait_for "$WORK/monitor.out" '"type":"health","group":"gyro"' 15
+wait_for "$WORK/monitor.out" '"type":"health","group_id":"gyro"' 15
 times=() lost=0
 for i in $(seq 0 "$cycles"); do
   from=$(wc -l <"$WORK/monitor.out")
@@ -39,7 +39,7 @@ for i in $(seq 0 "$cycles"); do
   start sim "${profile[@]}" "$SIM" --scenario "$WORK/scenario.yaml" --domain "$DOMAIN" --wait-readers 1 --quiet
   hit=""
   for _ in $(seq 300); do
-    hit=$(tail -n +$((from + 1)) "$WORK/monitor.out" | grep -m1 '"group":"gyro","state":"NOMINAL"')
+    hit=$(tail -n +$((from + 1)) "$WORK/monitor.out" | grep -m1 '"group_id":"gyro","state":"NOMINAL"')
     [ -n "$hit" ] && break
     sleep 0.05
   done

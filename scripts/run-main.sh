@@ -84,9 +84,9 @@ grep -E "NOMINAL|FAULT_DETECTED|ISOLATED|isolated sensor|stopped" "$out/service.
 # (FAULT_DETECTED lasts a few epochs; the health topic keeps the current state, so the service
 # log, one line per change, is where it is certain to be)
 detected=$(grep -c 'group gyro: NOMINAL -> FAULT_DETECTED' "$out/service.log" || true)
-iso=$(grep -m1 '"type":"health","group":"gyro","state":"ISOLATED"' "$out/monitor.jsonl" || true)
-after=$(grep '"type":"recovered","group":"gyro"' "$out/monitor.jsonl" | grep '"state":"ISOLATED"' | grep -c '"channels_used_mask":13,' || true)
-accel=$(grep '"type":"recovered","group":"accel"' "$out/monitor.jsonl" | grep -c '"state":"NOMINAL"' || true)
+iso=$(grep -m1 '"type":"health","group_id":"gyro","state":"ISOLATED"' "$out/monitor.jsonl" || true)
+after=$(grep '"type":"recovered","group_id":"gyro"' "$out/monitor.jsonl" | grep '"state":"ISOLATED"' | grep -c '"channels_used_mask":13,' || true)
+accel=$(grep '"type":"recovered","group_id":"accel"' "$out/monitor.jsonl" | grep -c '"state":"NOMINAL"' || true)
 ok=1
 [ "$detected" -ge 1 ] || { echo "demo: the fault was not detected" >&2; ok=0; }
 grep -q '"isolated_channel":1,' <<<"$iso" || { echo "demo: sensor 2 was not isolated" >&2; ok=0; }

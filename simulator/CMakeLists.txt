@@ -13,7 +13,7 @@ target_link_libraries(fdi_scenario_config PUBLIC fdi::config fdi::simulation fdi
 fdi_set_warnings(fdi_scenario_config)
 
 find_package(spdlog REQUIRED)
-add_executable(fdi-sim sim/main.cpp)
+add_executable(fdi-sim sim/main.cpp sim/sim_app.cpp)
 target_link_libraries(fdi-sim PRIVATE fdi_dds fdi_scenario_config fdi::recording spdlog::spdlog Threads::Threads)
 fdi_set_warnings(fdi-sim)
 install(TARGETS fdi-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,6 +1,7 @@
 #pragma once
 // The DDS tools' shared command-line pieces on top of fdi/cli.hpp (whose whole_number and
-// positive_number they use): the --domain option.
+// positive_number they use): the --domain option and the one rule for the domain id.
+#include <cstdlib>
 #include <string>
 
 #include "fdi/cli.hpp"
@@ -10,11 +11,31 @@ namespace fdi::dds {
 using cli::positive_number;
 using cli::whole_number;
 
-/// --domain N, a DDS domain id 0..232.
-inline CLI::Option* add_domain_option(CLI::App& app, int& domain, const std::string& description) {
-  return app.add_option("--domain", domain, description)
+/// The variable a DDS tool's domain id comes from when --domain is not given.
+inline constexpr const char* kDomainEnv = "FDI_DOMAIN_ID";
+
+/// --domain N, a DDS domain id 0..232. Leave `domain` at -1 and pass it to resolve_domain.
+/// `fallback` says where the id comes from without --domain and FDI_DOMAIN_ID ("0", "the
+/// config's domain_id, else 0"): the help reads "DDS domain id 0..232 (default: $FDI_DOMAIN_ID,
+/// else <fallback>)".
+inline CLI::Option* add_domain_option(CLI::App& app, int& domain, const std::string& fallback = "0") {
+  return app.add_option("--domain", domain, "DDS domain id 0..232 (default: $FDI_DOMAIN_ID, else " + fallback + ")")
       ->type_name("N")
       ->transform(whole_number(0, 232, "a DDS domain id from 0 to 232"));
+}
+
+/// The one rule for every DDS tool's domain id: --domain (domain_arg, -1 when not given), else
+/// FDI_DOMAIN_ID, else `fallback` (the config's domain_id where the tool has one, else 0).
+/// FDI_DOMAIN_ID is read only when it is used; one that is not a whole number 0..232 is a
+/// SetupError (exit 2, one line naming the variable).
+inline int resolve_domain(int domain_arg, int fallback = 0) {
+  if (domain_arg >= 0) return domain_arg;
+  const char* env = std::getenv(kDomainEnv);
+  if (env == nullptr || *env == '\0') return fallback;  // unset, or set to nothing
+  std::string v = env;
+  const std::string why = whole_number(0, 232, "a DDS domain id from 0 to 232")(v);
+  if (!why.empty()) throw SetupError(std::string(kDomainEnv) + ": " + why);
+  return std::stoi(v);
 }
 
 /// --security FILE: DDS Security's files for this process (a YAML file with a `security:`

@@ -56,7 +56,7 @@ int main(int argc, char** argv) {
                "eq. 3.6 (what a noisy helper such as a MEMS cluster needs;\n"
                "see docs/isolation.md)");
   if (int rc = fdi::cli::parse(app, argc, argv); rc >= 0) return rc;
-  try {
+  return fdi::run_main<config::ConfigError, ModelError>("fdi-geometry", [&] {
     const GroupModel g = config::load_group(cfg);
     const MatrixX3 all = g.h_with_helper();
     const int n = static_cast<int>(all.rows());
@@ -179,12 +179,6 @@ int main(int argc, char** argv) {
                       helper_noise_gain(all));
       }
     }
-  } catch (const config::ConfigError& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 2;
-  }
-  return 0;
+    return 0;
+  });
 }

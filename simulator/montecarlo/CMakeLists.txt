@@ -11,7 +11,7 @@ fdi_set_warnings(fdi_experiment_config)
 
 add_library(fdi_montecarlo runner.cpp csv.cpp tables.cpp compare.cpp gnuplot.cpp real_runner.cpp real_tables.cpp ${CMAKE_CURRENT_BINARY_DIR}/thesis_tables_embedded.cpp)
 target_include_directories(fdi_montecarlo PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(fdi_montecarlo PUBLIC fdi::simulation fdi_experiment_config fdi::plugin_host Threads::Threads)
+target_link_libraries(fdi_montecarlo PUBLIC fdi::simulation fdi_experiment_config fdi::plugin_host fdi_app Threads::Threads)  # fdi_app: commands.hpp's UsageError
 fdi_set_warnings(fdi_montecarlo)
 
 # `validate`: every schema and the plugin host (kept out of fdi::config).

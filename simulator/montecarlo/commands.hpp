@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "fdi/app.hpp"
+
 namespace fdi::mc {
 
 /// What the command line gave; each command reads the fields its subcommand takes.
@@ -23,10 +25,8 @@ struct Options {
 };
 
 /// Arguments that parse but cannot be run (an unknown table, 'all' with --out): exit 2, like
-/// a parse error.
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+/// a parse error (fdi::run_main prints it with the hint to --help).
+using UsageError = fdi::UsageError;
 
 int cmd_list();
 int cmd_reproduce(const Options& o);

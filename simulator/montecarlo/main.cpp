@@ -203,23 +203,8 @@ int main(int argc, char** argv) {
     if (sub->count("--seed")) o.seed_given = true;
   }
   if (o.threads == 0) o.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  try {
+  return fdi::run_main<config::ConfigError, PluginError, ModelError>("fdi-montecarlo", [&] {
     if (app.got_subcommand("attitude")) return mc::cmd_attitude(ao);
     return dispatch(app, o, k, n);
-  } catch (const mc::UsageError& e) {
-    std::fprintf(stderr, "%s: %s\nRun with --help for more information.\n", app.get_name().c_str(), e.what());
-    return fdi::cli::kUsageError;
-  } catch (const config::ConfigError& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return fdi::cli::kUsageError;
-  } catch (const PluginError& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return fdi::cli::kUsageError;
-  } catch (const ModelError& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return fdi::cli::kUsageError;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "fdi-montecarlo: %s\n", e.what());
-    return 1;
-  }
+  });
 }

@@ -77,7 +77,7 @@ launch() {  # launch ROLE: a new incarnation of the role on its host
 health_rows() {
   local f
   for f in "$WORK"/monitor_*.out; do
-    grep '"type":"health","group":"gyro"' "$f" |
+    grep '"type":"health","group_id":"gyro"' "$f" |
       sed -E "s|.*\"state\":\"([A-Z_]+)\".*\"received_ns\":([0-9]+).*\"isolated_channels\":\[([0-9,]*)\].*\"from\":\"([^\"]*)\".*|$(basename "$f") \2 \4 \1 [\3]|" || true
   done
 }
@@ -108,15 +108,15 @@ check_invariants() {  # check_invariants EVENT_TEXT: fails with what broke
 
 # ---- start: services, monitor, simulator; the fault isolated by every instance
 for role in primary standby monitor; do has_role "$role" && launch "$role"; done
-wait_for "$(MON_OUT)" '"type":"health","group":"gyro"' 20
+wait_for "$(MON_OUT)" '"type":"health","group_id":"gyro"' 20
 launch sim
-wait_for "$(MON_OUT)" '"group":"gyro","state":"ISOLATED"' 20
+wait_for "$(MON_OUT)" '"group_id":"gyro","state":"ISOLATED"' 20
 for role in primary standby; do
   has_role "$role" && wait_for "$WORK/$(cur "$role").err" "isolated sensor 3 \(channel_id 2\)" 10
 done
 no_domain_shm
 # (one grep -m1 reading the file: under pipefail, a writer cut off by an early exit fails the line)
-ISOLATED_NS=$(grep -E -m1 '"type":"health","group":"gyro".*"isolated_channels":\[([0-9]+,)*2[],]' "$(MON_OUT)" | sed -E 's/.*"received_ns":([0-9]+).*/\1/')
+ISOLATED_NS=$(grep -E -m1 '"type":"health","group_id":"gyro".*"isolated_channels":\[([0-9]+,)*2[],]' "$(MON_OUT)" | sed -E 's/.*"received_ns":([0-9]+).*/\1/')
 [ -n "$ISOLATED_NS" ] || fail "no health with channel_id 2 isolated"
 check_invariants start
 log "chaos: sensor 3 (channel_id 2) isolated; hosts: sim h1, primary h2, standby h3, monitor h4"
@@ -160,7 +160,7 @@ for ev in "${EVENTS[@]}"; do
   # the first health received after the event is over (a restarted monitor: its first line)
   hit=""
   while (( ($(date +%s%N) - t_over) / 1000000 <= DEADLINE_MS * TIME_SCALE )); do
-    hit=$(grep '"type":"health","group":"gyro"' "$mon" 2>/dev/null | awk -v t="$t_over" -F'"received_ns":' '{split($2, a, ","); if (a[1] > t) {print; exit}}' || true)
+    hit=$(grep '"type":"health","group_id":"gyro"' "$mon" 2>/dev/null | awk -v t="$t_over" -F'"received_ns":' '{split($2, a, ","); if (a[1] > t) {print; exit}}' || true)
     [ -n "$hit" ] && break
     sleep 0.05
   done
@@ -175,7 +175,7 @@ done
 
 # ---- the end: the group served again (the last event may have cut the samples), then everyone
 # stops cleanly
-wait_for_after "$(MON_OUT)" "$(wc -l <"$(MON_OUT)")" '"type":"health","group":"gyro","state":"ISOLATED"' 10 >/dev/null
+wait_for_after "$(MON_OUT)" "$(wc -l <"$(MON_OUT)")" '"type":"health","group_id":"gyro","state":"ISOLATED"' 10 >/dev/null
 check_invariants end
 for role in sim monitor standby primary; do
   has_role "$role" || continue

@@ -54,11 +54,11 @@ isolated_line() { grep -E '^isolated( |$)' "$STATE_FILE" || true; }
 
 start service "$SERVICE" --config "$WORK/service.yaml" --domain "$DOMAIN"
 start monitor "$MONITOR" --domain "$DOMAIN" --json --recovered-every 10
-wait_for "$WORK/monitor.out" '"type":"health","group":"gyro"' 15
+wait_for "$WORK/monitor.out" '"type":"health","group_id":"gyro"' 15
 grep -q "isolations persisted in $STATE" "$WORK/service.err" || fail "no 'isolations persisted in' line"
 start sim "$SIM" --scenario "$WORK/scenario.yaml" --domain "$DOMAIN" --wait-readers 1 --quiet
 t_sim=$(date +%s%N)   # before the first epoch: elapsed since then bounds the scenario time from above
-wait_for "$WORK/monitor.out" '"group":"gyro","state":"ISOLATED"' 15
+wait_for "$WORK/monitor.out" '"group_id":"gyro","state":"ISOLATED"' 15
 t_iso=$(date +%s%N)   # the step (3.0 s) began before this, so it is over 3.0 s after it
 [ "$(isolated_line)" = "isolated 2" ] || fail "state file: '$(isolated_line)', expected 'isolated 2'"
 
@@ -67,15 +67,15 @@ lines=$(wc -l <"$WORK/monitor.out")
 stop service KILL
 t_restart=$(date +%s%N)
 start service2 "$SERVICE" --config "$WORK/service.yaml" --domain "$DOMAIN"
-first=$(wait_for_after "$WORK/monitor.out" "$lines" '"type":"health","group":"gyro"' 15)
-grep -q '{"id":2,"state":"ISOLATED"' <<<"$first" || fail "the restarted service's first health has no channel 2 ISOLATED: $first"
-iso=$(wait_for_after "$WORK/monitor.out" "$lines" '"group":"gyro","state":"ISOLATED"' 10)
+first=$(wait_for_after "$WORK/monitor.out" "$lines" '"type":"health","group_id":"gyro"' 15)
+grep -q '{"channel_id":2,"state":"ISOLATED"' <<<"$first" || fail "the restarted service's first health has no channel 2 ISOLATED: $first"
+iso=$(wait_for_after "$WORK/monitor.out" "$lines" '"group_id":"gyro","state":"ISOLATED"' 10)
 ms=$(( ($(field "$iso" received_ns) - t_restart) / 1000000 ))
 grep -q '"isolated_channels":\[2\]' <<<"$iso" || fail "restored health: $iso"
 grep -q "restored isolation of sensor 3 (channel_id 2) from $STATE_FILE, isolated at 20" "$WORK/service2.err" ||
   fail "no 'restored isolation' line"
 tail -n +$((lines + 1)) "$WORK/monitor.out" | grep -q '"state":"FAULT_DETECTED"' && fail "the restored service detected the fault again"
-rec=$(wait_for_after "$WORK/monitor.out" "$lines" '"type":"recovered","group":"gyro"' 10)
+rec=$(wait_for_after "$WORK/monitor.out" "$lines" '"type":"recovered","group_id":"gyro"' 10)
 mask=$(field "$rec" channels_used_mask)
 (( (mask & 4) == 0 )) || fail "the restored service's estimate uses channel 2 (mask $mask)"
 log "restart: first health with channel 2 ISOLATED, group ISOLATED $ms ms after the restart, estimate mask $mask"
@@ -90,7 +90,7 @@ grep -q "sender as the service saw it: unauthenticated" "$WORK/clear.ctl" || fai
 grep -q "command .* from an unauthenticated sender: CLEAR_ISOLATION group gyro channel_id 2: ACCEPTED" "$WORK/service2.err" ||
   fail "no command log line"
 [ "$(isolated_line)" = "isolated" ] || fail "state file after the clear: '$(isolated_line)'"
-wait_for_after "$WORK/monitor.out" "$lines" '"group":"gyro","state":"NOMINAL"' 10 >/dev/null
+wait_for_after "$WORK/monitor.out" "$lines" '"group_id":"gyro","state":"NOMINAL"' 10 >/dev/null
 sleep 0.3
 rec=$(tail -n 5 "$WORK/monitor.out" | grep '"type":"recovered"' | tail -n 1)
 (( ($(field "$rec" channels_used_mask) & 4) != 0 )) || fail "channel 2 not back in the estimate: $rec"
@@ -111,7 +111,7 @@ CTL_TIMEOUT=2 ctl othername --service someone-else clear gyro
 (( ($(date +%s%N) - t_sim) / 1000000 < 19500 )) || fail "the refusals took too long: the second fault has begun"
 # the old strategy still runs, and detects: the second step (channel_id 0 at 20 s)
 lines=$(wc -l <"$WORK/monitor.out")
-iso=$(wait_for_after "$WORK/monitor.out" "$lines" '"group":"gyro","state":"ISOLATED"' 20)
+iso=$(wait_for_after "$WORK/monitor.out" "$lines" '"group_id":"gyro","state":"ISOLATED"' 20)
 grep -q '"isolated_channels":\[0\]' <<<"$iso" && grep -q '"strategy":"aux_sensor"' <<<"$iso" || fail "second step: $iso"
 [ "$(isolated_line)" = "isolated 0" ] || fail "state file: '$(isolated_line)'"
 
@@ -119,7 +119,7 @@ grep -q '"isolated_channels":\[0\]' <<<"$iso" && grep -q '"strategy":"aux_sensor
 lines=$(wc -l <"$WORK/monitor.out")
 ctl switch switch gyro "$CONFIGS/groups/parity_glr.yaml"
 [ "$CTL_STATUS" = 0 ] && grep -q "ACCEPTED: strategy aux_sensor -> parity_glr" "$WORK/switch.ctl" || fail "switch to parity_glr"
-h=$(wait_for_after "$WORK/monitor.out" "$lines" '"type":"health","group":"gyro".*"strategy":"parity_glr"' 5)
+h=$(wait_for_after "$WORK/monitor.out" "$lines" '"type":"health","group_id":"gyro".*"strategy":"parity_glr"' 5)
 grep -q '"isolated_channels":\[0\]' <<<"$h" || fail "the isolation did not stay across the switch: $h"
 [ "$(isolated_line)" = "isolated 0" ] || fail "state file after the switch: '$(isolated_line)'"
 

@@ -34,9 +34,9 @@ YAML
 STATE_FILE="$WORK/state/it-service.gyro.state"
 start service "$SERVICE" --config "$WORK/service.yaml" --domain "$DOMAIN"
 start monitor "$MONITOR" --domain "$DOMAIN" --json --recovered-every 100 --security "$WORK/pki/monitor.yaml"
-wait_for "$WORK/monitor.out" '"type":"health","group":"gyro"' 20
+wait_for "$WORK/monitor.out" '"type":"health","group_id":"gyro"' 20
 start sim "$SIM" --scenario "$WORK/scenario.yaml" --domain "$DOMAIN" --wait-readers 1 --quiet --security "$WORK/pki/sensor.yaml"
-wait_for "$WORK/monitor.out" '"group":"gyro","state":"ISOLATED"' 20
+wait_for "$WORK/monitor.out" '"group_id":"gyro","state":"ISOLATED"' 20
 t_iso=$(date +%s%N)
 grep -qE '^isolated 2$' "$STATE_FILE" || fail "state file: $(grep -E '^isolated( |$)' "$STATE_FILE")"
 # the fault lasts 2.0 s from an onset before the isolation, so it is over 2.0 s after the
@@ -69,7 +69,7 @@ grep -q "sender as the service saw it: .*CN=fdi-operator" "$WORK/op.out" || fail
 grep -qE "command [^ ]+ from [^:]*CN=fdi-operator[^:]*: CLEAR_ISOLATION group gyro channel_id 2: ACCEPTED" "$WORK/service.err" ||
   fail "no command line with the operator's subject name in the service log"
 grep -qE '^isolated$' "$STATE_FILE" || fail "state file after the clear: $(grep -E '^isolated( |$)' "$STATE_FILE")"
-wait_for_after "$WORK/monitor.out" "$lines" '"group":"gyro","state":"NOMINAL"' 10 >/dev/null
+wait_for_after "$WORK/monitor.out" "$lines" '"group_id":"gyro","state":"NOMINAL"' 10 >/dev/null
 
 # no credentials at all: the secured service is not even discovered (after the operator's
 # command, so that nothing of this participant is in the way of the operator's)

@@ -16,11 +16,11 @@ steady_scenario "$WORK/sim_b.yaml" writer-b 12 12 "$GROUP"
 steady_scenario "$WORK/alone.yaml" alone 8 13 "$GROUP"
 
 # the health lines of one monitor's output
-health_lines() { grep '"type":"health","group":"gyro"' "$WORK/$1.out" || true; }
+health_lines() { grep '"type":"health","group_id":"gyro"' "$WORK/$1.out" || true; }
 # how many channels of a health line carry the conflict bit
 flagged() {
   local n=0 r
-  for r in $(grep -o '"reasons":[0-9]*' <<<"$1" | sed 's/.*://'); do
+  for r in $(grep -o '"reason_mask":[0-9]*' <<<"$1" | sed 's/.*://'); do
     (( r & CONFLICT_BIT )) && n=$((n + 1))
   done
   echo "$n"
@@ -30,8 +30,8 @@ start service "$SERVICE" --config "$WORK/service.yaml" --domain "$DOMAIN"
 start monitor "$MONITOR" --domain "$DOMAIN" --json --recovered-every 1000
 start service_alone "$SERVICE" --config "$WORK/service.yaml" --domain "$DOMAIN_B"
 start monitor_alone "$MONITOR" --domain "$DOMAIN_B" --json --recovered-every 1000
-wait_for "$WORK/monitor.out" '"type":"health","group":"gyro"' 15
-wait_for "$WORK/monitor_alone.out" '"type":"health","group":"gyro"' 15
+wait_for "$WORK/monitor.out" '"type":"health","group_id":"gyro"' 15
+wait_for "$WORK/monitor_alone.out" '"type":"health","group_id":"gyro"' 15
 # both writers wait for the service's reader, then start together (epochs from 0, real time)
 start sim_a "$SIM" --scenario "$WORK/sim_a.yaml" --domain "$DOMAIN" --wait-readers 1 --quiet
 start sim_b "$SIM" --scenario "$WORK/sim_b.yaml" --domain "$DOMAIN" --wait-readers 1 --quiet
@@ -71,7 +71,7 @@ while IFS= read -r h; do
   [ "$(field "$h" conflicting)" = 0 ] || fail "one writer: conflicting $(field "$h" conflicting): $h"
 done < <(health_lines monitor_alone)
 grep -q "conflicting sources" "$WORK/service_alone.err" && fail "one writer: the service logged conflicting sources"
-grep -q '"type":"health","group":"gyro","state":"NOMINAL"' "$WORK/monitor_alone.out" || fail "one writer: never NOMINAL"
+grep -q '"type":"health","group_id":"gyro","state":"NOMINAL"' "$WORK/monitor_alone.out" || fail "one writer: never NOMINAL"
 
 stop sim_a
 for p in monitor monitor_alone service service_alone; do

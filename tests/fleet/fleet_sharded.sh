@@ -46,8 +46,8 @@ run() {
   for g in $(seq 1 "$COUNT"); do
     id=$(printf "veh%02d" "$g")
     want=$((g <= COUNT / 2 ? 1 : 2))
-    all=$(grep "\"type\":\"health\",\"group\":\"$id\"" "$WORK/monitor_$mode.snapshot" || true)
-    line=$(tail -n +$((from + 1)) "$WORK/monitor_$mode.snapshot" | grep "\"type\":\"health\",\"group\":\"$id\"" | tail -n 1 || true)
+    all=$(grep "\"type\":\"health\",\"group_id\":\"$id\"" "$WORK/monitor_$mode.snapshot" || true)
+    line=$(tail -n +$((from + 1)) "$WORK/monitor_$mode.snapshot" | grep "\"type\":\"health\",\"group_id\":\"$id\"" | tail -n 1 || true)
     [ -n "$line" ] || fail "$mode: no health for $id in the middle of the run"
     state=$(field "$line" state)
     source=$(field "$line" from)

@@ -41,16 +41,16 @@ fi
 SERVICE=/usr/bin/fdi-service SIM=/usr/bin/fdi-sim MONITOR=/usr/bin/fdi-monitor
 start service "$SERVICE" --domain "$DOMAIN"
 start monitor "$MONITOR" --domain "$DOMAIN" --json
-wait_for "$WORK/monitor.out" '"type":"health","group":"gyro"' 15
+wait_for "$WORK/monitor.out" '"type":"health","group_id":"gyro"' 15
 start sim "$SIM" --domain "$DOMAIN" --wait-readers 1 --quiet
 wait_exit sim 40
 [ "$STOP_STATUS" = 0 ] || fail "installed fdi-sim exited with $STOP_STATUS"
-wait_for "$WORK/monitor.out" '"type":"health","group":"gyro","state":"ISOLATED"' 5
+wait_for "$WORK/monitor.out" '"type":"health","group_id":"gyro","state":"ISOLATED"' 5
 stop monitor
 stop service
 [ "$STOP_STATUS" = 0 ] || fail "installed fdi-service exited with $STOP_STATUS"
 grep -q '/etc/fdi/service.yaml' "$WORK/service.err" || fail "the service's log does not say it read /etc/fdi/service.yaml"
-iso=$(grep -m1 '"type":"health","group":"gyro","state":"ISOLATED"' "$WORK/monitor.out")
+iso=$(grep -m1 '"type":"health","group_id":"gyro","state":"ISOLATED"' "$WORK/monitor.out")
 [ "$(field "$iso" isolated_channel)" = 1 ] || fail "isolated channel $(field "$iso" isolated_channel), expected 1: $iso"
 
 trap - EXIT

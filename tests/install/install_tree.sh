@@ -69,15 +69,15 @@ scenario:
 YAML
 start service "$SERVICE" --config "$WORK/service.yaml" --domain "$DOMAIN"
 start monitor "$MONITOR" --domain "$DOMAIN" --json
-wait_for "$WORK/monitor.out" '"type":"health","group":"gyro"' 15
+wait_for "$WORK/monitor.out" '"type":"health","group_id":"gyro"' 15
 start sim "$SIM" --scenario "$WORK/scenario.yaml" --domain "$DOMAIN" --wait-readers 1 --quiet
 wait_exit sim 30
 [ "$STOP_STATUS" = 0 ] || fail "installed fdi-sim exited with $STOP_STATUS"
-wait_for "$WORK/monitor.out" '"type":"health","group":"gyro","state":"ISOLATED"' 5
+wait_for "$WORK/monitor.out" '"type":"health","group_id":"gyro","state":"ISOLATED"' 5
 stop monitor
 stop service
 [ "$STOP_STATUS" = 0 ] || fail "installed fdi-service exited with $STOP_STATUS on SIGINT"
-iso=$(grep -m1 '"type":"health","group":"gyro","state":"ISOLATED"' "$WORK/monitor.out")
+iso=$(grep -m1 '"type":"health","group_id":"gyro","state":"ISOLATED"' "$WORK/monitor.out")
 [ "$(field "$iso" strategy)" = parity_vote ] || fail "strategy $(field "$iso" strategy) in health, expected parity_vote"
 [ "$(field "$iso" isolated_channel)" = 3 ] || fail "isolated channel $(field "$iso" isolated_channel), expected 3 (sensor 4): $iso"
 log "PASS: installed, moved to '$P2', example plugin built against it and isolating sensor 4 over DDS"

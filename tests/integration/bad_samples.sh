@@ -38,7 +38,7 @@ scenario:
 YAML
 start service "$SERVICE" --config "$WORK/service.yaml" --domain "$DOMAIN"
 start monitor "$MONITOR" --domain "$DOMAIN" --json
-wait_for "$WORK/monitor.out" '"type":"health","group":"gyro"' 15
+wait_for "$WORK/monitor.out" '"type":"health","group_id":"gyro"' 15
 for kind in truncated encapsulation; do
   "$BUILD/bin/fdi-garbler" --domain "$DOMAIN" --kind $kind --count 2 >>"$WORK/garbler.out" 2>&1 || { cat "$WORK/garbler.out"; fail "fdi-garbler --kind $kind failed"; }
 done
@@ -47,7 +47,7 @@ wait_exit sim 30
 [ "$STOP_STATUS" = 0 ] || fail "fdi-sim exited with $STOP_STATUS"
 sleep 1
 kill -0 "$(pid_of service)" 2>/dev/null || fail "the service died"
-h=$(grep '"type":"health","group":"gyro"' "$WORK/monitor.out" | grep '"last_epoch":399' | tail -n 1)
+h=$(grep '"type":"health","group_id":"gyro"' "$WORK/monitor.out" | grep '"last_epoch":399' | tail -n 1)
 [ -n "$h" ] || h=$(last_health gyro)
 expect() { local got; got=$(sed -n "s/.*\"rejected\":{[^}]*\"$1\":\([0-9]*\).*/\1/p" <<<"$h"); [ "$got" = "$2" ] || fail "rejected.$1 = $got, expected $2: $h"; }
 expect nan 2
@@ -62,9 +62,9 @@ grep -q "sample(s) whose payload did not decode" "$WORK/service.err" || fail "th
 [ "$(field "$h" isolated_channel)" = -1 ] || fail "a channel was isolated: $h"
 grep -q 'FAULT_DETECTED' "$WORK/service.err" && fail "a bad sample raised a detection"
 grep -q "OK -> SUSPECT (reasons 0x8)" "$WORK/service.err" || fail "no channel went SUSPECT with the NaN reason bit"
-n=$(grep -c '"type":"recovered","group":"gyro"' "$WORK/monitor.out")
+n=$(grep -c '"type":"recovered","group_id":"gyro"' "$WORK/monitor.out")
 (( n >= 390 )) || fail "only $n recovered estimates for 400 epochs"
-bad=$(grep '"type":"recovered","group":"gyro"' "$WORK/monitor.out" |
+bad=$(grep '"type":"recovered","group_id":"gyro"' "$WORK/monitor.out" |
   sed -n 's/.*"estimate":\[\([^]]*\)\].*/\1/p' |
   awk -F, '{ if ($1 == "null" || $2 == "null" || $3 == "null") { print; next }
              d = ($1 - 1) ^ 2 + ($2 - 2) ^ 2 + ($3 - 3) ^ 2; if (d > 1e-6 && ++n <= 3) print }')

@@ -45,7 +45,7 @@ scenario:
 YAML
 start service "$SERVICE" --config "$WORK/service.yaml" --domain "$DOMAIN"
 start monitor "$MONITOR" --domain "$DOMAIN" --json
-wait_for "$WORK/monitor.out" '"type":"health","group":"gyro"' 15
+wait_for "$WORK/monitor.out" '"type":"health","group_id":"gyro"' 15
 for kind in truncated encapsulation; do
   "$BUILD/bin/fdi-garbler" --domain "$DOMAIN" --kind $kind --count 2 >>"$WORK/garbler.out" 2>&1 || { cat "$WORK/garbler.out"; fail "fdi-garbler --kind $kind failed"; }
 done
@@ -55,7 +55,7 @@ wait_exit sim 30
 grep -q "readers of fdi/unit_sample matched: 1" "$WORK/sim.err" || fail "the service's unit sample reader did not match"
 sleep 1
 kill -0 "$(pid_of service)" 2>/dev/null || fail "the service died"
-h=$(grep '"type":"health","group":"gyro"' "$WORK/monitor.out" | grep '"last_epoch":399' | tail -n 1)
+h=$(grep '"type":"health","group_id":"gyro"' "$WORK/monitor.out" | grep '"last_epoch":399' | tail -n 1)
 [ -n "$h" ] || h=$(last_health gyro)
 expect() { local got; got=$(sed -n "s/.*\"rejected\":{[^}]*\"$1\":\([0-9]*\).*/\1/p" <<<"$h"); [ "$got" = "$2" ] || fail "rejected.$1 = $got, expected $2: $h"; }
 expect nan 1
@@ -67,16 +67,16 @@ expect out_of_order 0
 expect undecodable 2
 # per channel: the NaN on channel_id 4, the Inf on 8, the beyond-range value on 11, the duplicate on 0
 for c in 0 4 8 11; do
-  grep -q "{\"id\":$c,\"state\":\"[A-Z]*\",\"reasons\":[0-9]*,\"rejected\":1," <<<"$h" || fail "channel_id $c: not 1 rejected sample: $h"
+  grep -q "{\"channel_id\":$c,\"state\":\"[A-Z]*\",\"reason_mask\":[0-9]*,\"rejected_samples\":1," <<<"$h" || fail "channel_id $c: not 1 rejected sample: $h"
 done
-n_rejected=$(grep -o '"rejected":[0-9]*,' <<<"$h" | grep -vc '"rejected":0,' || true)
+n_rejected=$(grep -o '"rejected_samples":[0-9]*,' <<<"$h" | grep -vc '"rejected_samples":0,' || true)
 [ "$n_rejected" = 4 ] || fail "$n_rejected channels with rejected samples, expected 4: $h"
 [ "$(field "$h" isolated_channel)" = -1 ] || fail "a channel was isolated: $h"
 grep -q 'FAULT_DETECTED' "$WORK/service.err" && fail "a bad sample raised a detection"
 grep -q "channel_id 4 OK -> SUSPECT (reasons 0x8)" "$WORK/service.err" || fail "channel_id 4 did not go SUSPECT with the NaN reason bit"
-n=$(grep -c '"type":"recovered","group":"gyro"' "$WORK/monitor.out")
+n=$(grep -c '"type":"recovered","group_id":"gyro"' "$WORK/monitor.out")
 (( n >= 390 )) || fail "only $n recovered estimates for 400 epochs"
-bad=$(grep '"type":"recovered","group":"gyro"' "$WORK/monitor.out" |
+bad=$(grep '"type":"recovered","group_id":"gyro"' "$WORK/monitor.out" |
   sed -n 's/.*"estimate":\[\([^]]*\)\].*/\1/p' |
   awk -F, '{ if ($1 == "null" || $2 == "null" || $3 == "null") { print; next }
              d = ($1 - 1) ^ 2 + ($2 - 2) ^ 2 + ($3 - 3) ^ 2; if (d > 1e-6 && ++n <= 3) print }')

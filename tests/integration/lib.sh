@@ -133,7 +133,7 @@ field() {
 }
 
 # last_health GROUP: the last health line of a group the monitor printed
-last_health() { grep "\"type\":\"health\",\"group\":\"$1\"" "$WORK/monitor.out" | tail -n 1; }
+last_health() { grep "\"type\":\"health\",\"group_id\":\"$1\"" "$WORK/monitor.out" | tail -n 1; }
 
 # Removes the shared-memory files of this test's own domain left by a process killed with -9.
 # Only once every process of the domain has stopped: a live participant's port files must stay.

@@ -39,7 +39,7 @@ scenario:
 YAML
 start service "$SERVICE" --config "$WORK/service.yaml" --domain "$DOMAIN"
 start monitor "$MONITOR" --domain "$DOMAIN" --json
-wait_for "$WORK/monitor.out" '"type":"health","group":"clean"' 15
+wait_for "$WORK/monitor.out" '"type":"health","group_id":"clean"' 15
 start sim "$SIM" --scenario "$WORK/scenario.yaml" --domain "$DOMAIN" --wait-readers 1
 wait_exit sim 40
 [ "$STOP_STATUS" = 0 ] || fail "fdi-sim exited with $STOP_STATUS"
@@ -49,14 +49,14 @@ grep -q "published 2221 epochs x 24 channel(s)" "$WORK/sim.err" || fail "the rep
 sleep 1  # the last epochs' health
 
 # the faulty group: calibrated first, isolated on imu2 y after the onset (epoch 12 s x 120 Hz = 1440)
-iso=$(wait_for_after "$WORK/monitor.out" 0 '"type":"health","group":"imu","state":"ISOLATED"' 5)
+iso=$(wait_for_after "$WORK/monitor.out" 0 '"type":"health","group_id":"imu","state":"ISOLATED"' 5)
 [ "$(field "$iso" isolated_channel)" = 4 ] || fail "isolated channel $(field "$iso" isolated_channel), expected 4 (imu2 y): $iso"
 det=$(field "$iso" detection_epoch)
 (( det >= 1440 )) || fail "detected at epoch $det, before the fault's onset at epoch 1440"
 grep -q 'group imu: isolated sensor 5 (channel_id 4, unit imu2 y) by imu_array' "$WORK/service.err" ||
   fail "the service did not log the isolation of imu2 y"
 # calibration: messages on fdi/calibration, calibrating then tracking, with estimates
-cal=$(grep '"type":"calibration","group":"imu"' "$WORK/monitor.out" || true)
+cal=$(grep '"type":"calibration","group_id":"imu"' "$WORK/monitor.out" || true)
 [ -n "$cal" ] || fail "no calibration message for group imu"
 grep -q '"state":"calibrating"' <<<"$cal" || fail "no calibrating message"
 track=$(grep -m1 '"state":"tracking"' <<<"$cal") || fail "no tracking message: calibration never completed"
@@ -66,13 +66,13 @@ grep -q 'group imu: calibrated unit imu2 (unit_id 1): .*y (channel_id 4): bias_d
   fail "the calibration's estimates (value ± sigma) of imu2 are not in the log"
 
 # the clean group: NOMINAL to the end of the flight, never detected, never isolated
-clean=$(grep '"type":"health","group":"clean"' "$WORK/monitor.out")
+clean=$(grep '"type":"health","group_id":"clean"' "$WORK/monitor.out")
 bad=$(grep -E '"state":"(FAULT_DETECTED|ISOLATED)"|"isolated_channel":[0-9]' <<<"$clean" || true)
 [ -z "$bad" ] || fail "the fault-free flight was not NOMINAL throughout: ${bad%%$'\n'*}"
 grep -q 'group clean: .*FAULT_DETECTED\|group clean: isolated' "$WORK/service.err" && fail "the service logged a detection on the fault-free flight"
 end=$(grep '"state":"NOMINAL"' <<<"$clean" | tail -n 1)
 (( $(field "$end" last_epoch) >= 2150 )) || fail "the fault-free group's last NOMINAL health is at epoch $(field "$end" last_epoch), before the end"
-grep -q '"type":"calibration","group":"clean","state":"tracking"' "$WORK/monitor.out" || fail "the fault-free group never calibrated"
+grep -q '"type":"calibration","group_id":"clean","state":"tracking"' "$WORK/monitor.out" || fail "the fault-free group never calibrated"
 stop monitor
 stop service
 [ "$STOP_STATUS" = 0 ] || fail "fdi-service exited with $STOP_STATUS"

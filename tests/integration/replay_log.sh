@@ -25,15 +25,15 @@ scenario:
 YAML
 start service "$SERVICE" --config "$WORK/service.yaml" --domain "$DOMAIN"
 start monitor "$MONITOR" --domain "$DOMAIN" --json
-wait_for "$WORK/monitor.out" '"type":"health","group":"gyro"' 15
+wait_for "$WORK/monitor.out" '"type":"health","group_id":"gyro"' 15
 start sim "$SIM" --scenario "$WORK/scenario.yaml" --domain "$DOMAIN" --wait-readers 1
 wait_exit sim 30
 [ "$STOP_STATUS" = 0 ] || fail "fdi-sim exited with $STOP_STATUS"
 grep -q "500 epochs" "$WORK/sim.err" || fail "the replay did not last the log's 500 rows"
-iso=$(wait_for_after "$WORK/monitor.out" 0 '"group":"gyro","state":"ISOLATED"' 5)
+iso=$(wait_for_after "$WORK/monitor.out" 0 '"group_id":"gyro","state":"ISOLATED"' 5)
 [ "$(field "$iso" isolated_channel)" = 0 ] || fail "isolated channel $(field "$iso" isolated_channel), expected 0"
 # the last estimate against the log: (0.01, -0.02 + 0.001 t, 0.03) rad/s at t = epoch / 100
-last=$(grep '"type":"recovered","group":"gyro"' "$WORK/monitor.out" | tail -n 1)
+last=$(grep '"type":"recovered","group_id":"gyro"' "$WORK/monitor.out" | tail -n 1)
 ep=$(field "$last" epoch)
 est=$(sed -n 's/.*"estimate":\[\([^]]*\)\].*/\1/p' <<<"$last")
 awk -F, -v e="$est" -v ep="$ep" 'BEGIN { split(e, v, ","); r = 57.29577951308232; t = ep / 100;

@@ -15,9 +15,9 @@ service_config "$WORK/service.yaml" "$GROUP" 1000 "$DEADLINE_MS"
 steady_scenario "$WORK/scenario.yaml" stale-restart 60 7 "$GROUP"
 start service "$SERVICE" --config "$WORK/service.yaml" --domain "$DOMAIN"
 start monitor "$MONITOR" --domain "$DOMAIN" --json --recovered-every 1000
-wait_for "$WORK/monitor.out" '"type":"health","group":"gyro"' 15
+wait_for "$WORK/monitor.out" '"type":"health","group_id":"gyro"' 15
 start sim "$SIM" --scenario "$WORK/scenario.yaml" --domain "$DOMAIN" --wait-readers 1 --quiet
-wait_for "$WORK/monitor.out" '"group":"gyro","state":"NOMINAL"' 15
+wait_for "$WORK/monitor.out" '"group_id":"gyro","state":"NOMINAL"' 15
 # the participant id a simulator asked for (its first log line)
 sim_id() {
   wait_for "$WORK/sim.err" 'participant id -?[0-9]+ requested' 10
@@ -34,10 +34,10 @@ for round in 1 2 3; do
   # it and the group is STALE at once, its missing channels with REASON_TIMEOUT (1) or, after a
   # gap, REASON_WARMING_UP (2048). Whichever comes first must say why, and the deadline-missed
   # reason (2) must follow within the deadline.
-  first=$(wait_for_after "$WORK/monitor.out" "$lines_before" '"group":"gyro","state":"STALE"' 5)
-  grep -qE '"reasons":[1-9]' <<<"$first" || fail "round $round: STALE health without any channel's reason: $first"
-  if grep -q '"reasons":2,' <<<"$first"; then order="DDS deadline first"; else order="own timer first, deadline reason published after"; fi
-  stale=$(wait_for_after "$WORK/monitor.out" "$lines_before" '"group":"gyro","state":"STALE".*"reasons":2,' 5)
+  first=$(wait_for_after "$WORK/monitor.out" "$lines_before" '"group_id":"gyro","state":"STALE"' 5)
+  grep -qE '"reason_mask":[1-9]' <<<"$first" || fail "round $round: STALE health without any channel's reason: $first"
+  if grep -q '"reason_mask":2,' <<<"$first"; then order="DDS deadline first"; else order="own timer first, deadline reason published after"; fi
+  stale=$(wait_for_after "$WORK/monitor.out" "$lines_before" '"group_id":"gyro","state":"STALE".*"reason_mask":2,' 5)
   rx=$(field "$stale" received_ns)
   ms=$(( (rx - t_kill) / 1000000 ))
   (( ms <= DEADLINE_MS + 300 )) || fail "round $round: STALE with the deadline-missed reason seen $ms ms after the kill (deadline $DEADLINE_MS ms)"
@@ -45,7 +45,7 @@ for round in 1 2 3; do
   lines_before=$(wc -l <"$WORK/monitor.out")
   t_start=$(date +%s%N)
   start sim "$SIM" --scenario "$WORK/scenario.yaml" --domain "$DOMAIN" --wait-readers 1 --quiet
-  back=$(wait_for_after "$WORK/monitor.out" "$lines_before" '"group":"gyro","state":"NOMINAL"' 10)
+  back=$(wait_for_after "$WORK/monitor.out" "$lines_before" '"group_id":"gyro","state":"NOMINAL"' 10)
   rec=$(( ($(field "$back" received_ns) - t_start) / 1000000 ))
   ids+=("$(sim_id)")
   log "round $round: NOMINAL $rec ms after the restart (participant id ${ids[round - 1]} killed, ${ids[round]} started)"

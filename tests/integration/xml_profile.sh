@@ -44,9 +44,9 @@ export FASTRTPS_DEFAULT_PROFILES_FILE="$WORK/profile.xml"
 start service "$SERVICE" --config "$WORK/service.yaml" --domain "$DOMAIN"
 wait_for "$WORK/service.err" "on domain $DOMAIN \(participant id 37 requested\)" 15
 start monitor "$MONITOR" --domain "$DOMAIN" --json
-wait_for "$WORK/monitor.out" '"type":"health","group":"gyro"' 15
+wait_for "$WORK/monitor.out" '"type":"health","group_id":"gyro"' 15
 start sim "$SIM" --scenario "$WORK/scenario.yaml" --domain "$DOMAIN" --wait-readers 1 --quiet
-wait_for "$WORK/monitor.out" '"group":"gyro","state":"NOMINAL"' 15
+wait_for "$WORK/monitor.out" '"group_id":"gyro","state":"NOMINAL"' 15
 # participant 37's shared-memory port would be 7410 + 250 domain + 2 x 37 (its unicast ones)
 port=$((7410 + 250 * DOMAIN + 2 * 37))
 [ ! -e "/dev/shm/fastrtps_port$port" ] || fail "participant 37 opened a shared-memory port (/dev/shm/fastrtps_port$port): the profile's UDP-only transport was not used"

@@ -34,12 +34,12 @@ export ROS_DISCOVERY_SERVER="$SERVER"
 t0=$(date +%s%N)
 start_on service h2 "$SERVICE" --config "$WORK/service.yaml" --domain "$DOMAIN"
 start_on monitor h3 "$MONITOR" --domain "$DOMAIN" --json
-wait_for "$WORK/monitor.out" '"type":"health","group":"gyro"' 15
+wait_for "$WORK/monitor.out" '"type":"health","group_id":"gyro"' 15
 t_match=$(( ($(date +%s%N) - t0) / 1000000 ))
 start_on sim h1 "$SIM" --scenario "$WORK/scenario.yaml" --domain "$DOMAIN" --wait-readers 1 --quiet
-wait_for "$WORK/monitor.out" '"group":"gyro","state":"NOMINAL"' 15
+wait_for "$WORK/monitor.out" '"group_id":"gyro","state":"NOMINAL"' 15
 no_domain_shm
-iso=$(wait_for_after "$WORK/monitor.out" 0 '"group":"gyro","state":"ISOLATED"' 15)
+iso=$(wait_for_after "$WORK/monitor.out" 0 '"group_id":"gyro","state":"ISOLATED"' 15)
 grep -q '"isolated_channels":\[2\]' <<<"$iso" || fail "isolated something else than channel_id 2: $iso"
 wait_exit sim 15
 [ "$STOP_STATUS" = 0 ] || fail "fdi-sim exited with $STOP_STATUS"

@@ -25,15 +25,15 @@ instance_config "$WORK/standby.yaml" standby 10
 step_scenario "$WORK/scenario.yaml" multihost-standby 40 29 "$GROUP" 1.5
 # health_rows LINE: "received_ns from state [isolated_channels]" of the health after line LINE
 health_rows() {
-  tail -n +$(($1 + 1)) "$WORK/monitor.out" | grep '"type":"health","group":"gyro"' |
+  tail -n +$(($1 + 1)) "$WORK/monitor.out" | grep '"type":"health","group_id":"gyro"' |
     sed -E 's/.*"state":"([A-Z_]+)".*"received_ns":([0-9]+).*"isolated_channels":\[([0-9,]*)\].*"from":"([^"]*)".*/\2 \4 \1 [\3]/'
 }
 start_on primary h2 "$SERVICE" --config "$WORK/primary.yaml" --domain "$DOMAIN"
 start_on standby h3 "$SERVICE" --config "$WORK/standby.yaml" --domain "$DOMAIN"
 start_on monitor h4 "$MONITOR" --domain "$DOMAIN" --json --recovered-every 1
-wait_for "$WORK/monitor.out" '"type":"health","group":"gyro"' 20
+wait_for "$WORK/monitor.out" '"type":"health","group_id":"gyro"' 20
 start_on sim h1 "$SIM" --scenario "$WORK/scenario.yaml" --domain "$DOMAIN" --wait-readers 2 --quiet
-wait_for "$WORK/monitor.out" '"group":"gyro","state":"ISOLATED".*"from":"primary"' 20
+wait_for "$WORK/monitor.out" '"group_id":"gyro","state":"ISOLATED".*"from":"primary"' 20
 wait_for "$WORK/standby.err" "isolated sensor 3 \(channel_id 2\)|adopted the isolation of sensor 3" 10
 no_domain_shm
 sleep 1
@@ -43,8 +43,8 @@ lines=$(wc -l <"$WORK/monitor.out")
 t_cut=$(date +%s%N)
 cut h2
 log "h2 (primary) cut"
-first=$(wait_for_after "$WORK/monitor.out" "$lines" '"type":"health","group":"gyro".*"from":"standby"' 10)
-last_primary=$(head -n "$lines" "$WORK/monitor.out" | grep '"type":"health","group":"gyro".*"from":"primary"' | tail -n 1)
+first=$(wait_for_after "$WORK/monitor.out" "$lines" '"type":"health","group_id":"gyro".*"from":"standby"' 10)
+last_primary=$(head -n "$lines" "$WORK/monitor.out" | grep '"type":"health","group_id":"gyro".*"from":"primary"' | tail -n 1)
 gap_ms=$(( ($(field "$first" received_ns) - $(field "$last_primary" received_ns)) / 1000000 ))
 # the standby notices the primary gone at its participant's lease (logged by the service as its
 # failover lease), then publishes at once; a heartbeat period before, and slack for a loaded machine
@@ -58,8 +58,8 @@ n_standby=$(grep -c ' standby ' <<<"$during" || true)
 bad=$(awk '$3 != "ISOLATED" || $4 != "[2]"' <<<"$during")
 [ -z "$bad" ] || fail "health during the cut says the group is not served as before: $bad"
 (( n_standby >= 3 )) || fail "only $n_standby health sample(s) from the standby during the ${CUT_S} s cut"
-rec_during=$(tail -n +$((lines + 1)) "$WORK/monitor.out" | grep -c '"type":"recovered","group":"gyro"' || true)
-rec_mask=$(field "$(tail -n +$((lines + 1)) "$WORK/monitor.out" | grep '"type":"recovered","group":"gyro"' | tail -n 1)" channels_used_mask)
+rec_during=$(tail -n +$((lines + 1)) "$WORK/monitor.out" | grep -c '"type":"recovered","group_id":"gyro"' || true)
+rec_mask=$(field "$(tail -n +$((lines + 1)) "$WORK/monitor.out" | grep '"type":"recovered","group_id":"gyro"' | tail -n 1)" channels_used_mask)
 (( rec_during >= 100 )) || fail "only $rec_during estimates on h4 during the ${CUT_S} s cut (100 Hz)"
 (( (rec_mask & 4) == 0 )) || fail "the standby's estimate uses the isolated channel_id 2 (mask $rec_mask)"
 restore h2
@@ -67,7 +67,7 @@ log "h2 restored"
 
 # ---- the primary back
 lines=$(wc -l <"$WORK/monitor.out")
-back=$(wait_for_after "$WORK/monitor.out" "$lines" '"type":"health","group":"gyro".*"from":"primary"' 15)
+back=$(wait_for_after "$WORK/monitor.out" "$lines" '"type":"health","group_id":"gyro".*"from":"primary"' 15)
 back_ms=$(( ($(field "$back" received_ns) - t_restore) / 1000000 ))
 sleep 2
 after=$(health_rows "$lines")

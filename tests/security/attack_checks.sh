@@ -23,8 +23,8 @@ attack_setup() {
   start service "$SERVICE" --config "$WORK/service.yaml" --domain "$DOMAIN"
   start monitor "$MONITOR" --domain "$DOMAIN" --json --group gyro "${MON_SEC[@]}"
   start sim "$SIM" --scenario "$WORK/scenario.yaml" --domain "$DOMAIN" --wait-readers 1 --quiet "${sim_sec[@]}"
-  wait_for "$WORK/monitor.out" '"type":"health","group":"gyro","state":"NOMINAL"' 20
-  wait_for "$WORK/monitor.out" '"type":"recovered","group":"gyro"' 10
+  wait_for "$WORK/monitor.out" '"type":"health","group_id":"gyro","state":"NOMINAL"' 20
+  wait_for "$WORK/monitor.out" '"type":"recovered","group_id":"gyro"' 10
   sleep 2   # a settled NOMINAL before the forgery
 }
 
@@ -57,7 +57,7 @@ path, lo, hi, late = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), sys.argv[4
 lines = open(path).read().splitlines()
 before = [m for m in (json.loads(l) for l in lines[:lo] if l.startswith("{")) if m["type"] == "health"]
 window = [json.loads(l) for l in lines[lo:hi] if l.startswith("{")]
-def forged(m): return m["type"] == "health" and (m["seq"] >= 1000000 or m["strategy"] == "forged")
+def forged(m): return m["type"] == "health" and (m["message_seq"] >= 1000000 or m["strategy"] == "forged")
 health = [m for m in window if m["type"] == "health" and not forged(m)]
 rec = [m for m in window if m["type"] == "recovered"]
 base = before[-1]["rejected"] if before else {}
@@ -65,8 +65,8 @@ last = health[-1] if health else (before[-1] if before else None)
 moved = {k: last["rejected"][k] - base.get(k, 0) for k in last["rejected"] if last["rejected"][k] != base.get(k, 0)} if last else {}
 reasons = 0
 for m in health:
-    for c in m["channels"]: reasons |= c["reasons"]
-conflict_ch0 = any(c["id"] == 0 and c["reasons"] & 4096 for m in health for c in m["channels"])
+    for c in m["channels"]: reasons |= c["reason_mask"]
+conflict_ch0 = any(c["channel_id"] == 0 and c["reason_mask"] & 4096 for m in health for c in m["channels"])
 truth = tuple(float(x) for x in sys.argv[5].split())
 nominal_rec = [m for m in rec if m["state"] == "NOMINAL"]
 dx = max((m["estimate"][0] - truth[0] for m in nominal_rec), default=0.0)

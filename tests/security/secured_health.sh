@@ -41,9 +41,9 @@ stop monitor
 stop service
 [ "$STOP_STATUS" = 0 ] || fail "fdi-service exited with $STOP_STATUS"
 
-iso=$(grep -m1 '"type":"health","group":"gyro","state":"ISOLATED"' "$WORK/monitor.out" || true)
+iso=$(grep -m1 '"type":"health","group_id":"gyro","state":"ISOLATED"' "$WORK/monitor.out" || true)
 [ -n "$iso" ] || fail "the secured monitor saw no ISOLATED health"
 [ "$(field "$iso" isolated_channel)" = 1 ] || fail "the secured monitor saw channel $(field "$iso" isolated_channel) isolated: $iso"
-recovered=$(grep -c '"type":"recovered","group":"gyro"' "$WORK/monitor.out" || true)
+recovered=$(grep -c '"type":"recovered","group_id":"gyro"' "$WORK/monitor.out" || true)
 [ "$recovered" -ge 200 ] || fail "the secured monitor got only $recovered recovered estimates"
 log "PASS: secured monitor got ISOLATED (sensor 2) and $recovered recovered estimates; the unsecured monitor got 0 messages"

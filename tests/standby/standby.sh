@@ -61,16 +61,16 @@ check_isolation_kept() {
 ms_now() { echo $(($(date +%s%N) / 1000000)); }
 # health_from LINE: the health lines after line LINE, "received_ns from state isolated_channels"
 health_rows() {
-  tail -n +$(($1 + 1)) "$WORK/monitor.out" | grep '"type":"health","group":"gyro"' |
+  tail -n +$(($1 + 1)) "$WORK/monitor.out" | grep '"type":"health","group_id":"gyro"' |
     sed -E 's/.*"state":"([A-Z_]+)".*"received_ns":([0-9]+).*"isolated_channels":\[([0-9,]*)\].*"from":"([^"]*)".*/\2 \4 \1 [\3]/'
 }
 
 start primary "$SERVICE" --config "$WORK/primary.yaml" --domain "$DOMAIN"
 start standby "$SERVICE" --config "$WORK/standby.yaml" --domain "$DOMAIN"
 start monitor "$MONITOR" --domain "$DOMAIN" --json --recovered-every 1
-wait_for "$WORK/monitor.out" '"type":"health","group":"gyro"' 20
+wait_for "$WORK/monitor.out" '"type":"health","group_id":"gyro"' 20
 start sim "$SIM" --scenario "$WORK/scenario.yaml" --domain "$DOMAIN" --wait-readers 2 --quiet
-wait_for "$WORK/monitor.out" '"group":"gyro","state":"ISOLATED".*"from":"primary"' 20
+wait_for "$WORK/monitor.out" '"group_id":"gyro","state":"ISOLATED".*"from":"primary"' 20
 wait_for "$WORK/standby.err" "isolated sensor 3 \(channel_id 2\)|adopted the isolation of sensor 3" 10
 sleep 1
 
@@ -78,15 +78,15 @@ sleep 1
 lines=$(wc -l <"$WORK/monitor.out")
 t_fail=$(ms_now)
 if [ "$MODE" = kill ]; then stop primary KILL; else kill -STOP "$(pid_of primary)"; fi
-first=$(wait_for_after "$WORK/monitor.out" "$lines" '"type":"health","group":"gyro".*"from":"standby"' 10)
+first=$(wait_for_after "$WORK/monitor.out" "$lines" '"type":"health","group_id":"gyro".*"from":"standby"' 10)
 sleep 2
-last_primary=$(head -n "$lines" "$WORK/monitor.out" | grep '"type":"health","group":"gyro".*"from":"primary"' | tail -n 1)
+last_primary=$(head -n "$lines" "$WORK/monitor.out" | grep '"type":"health","group_id":"gyro".*"from":"primary"' | tail -n 1)
 gap_ms=$(( ($(field "$first" received_ns) - $(field "$last_primary" received_ns)) / 1000000 ))
 log "failover ($MODE): the standby's first health came $gap_ms ms after the primary's last (health deadline $((2 * HEARTBEAT_MS + 1000)) ms: 2 x heartbeat + the service participant lease)"
 (( gap_ms <= 2 * HEARTBEAT_MS + 1000 )) || fail "health gap of $gap_ms ms across the failover (deadline $((2 * HEARTBEAT_MS + 1000)) ms)"
 check_isolation_kept "$lines" "health after the failover lost the isolation"
 # the gap in fdi/recovered: the largest interval between two estimates around the failover
-rec_gap_ms=$(grep '"type":"recovered","group":"gyro"' "$WORK/monitor.out" | sed -E 's/.*"received_ns":([0-9]+).*/\1/' |
+rec_gap_ms=$(grep '"type":"recovered","group_id":"gyro"' "$WORK/monitor.out" | sed -E 's/.*"received_ns":([0-9]+).*/\1/' |
   awk -v lo=$(( (t_fail - 1000) * 1000000 )) -v hi=$(( (t_fail + 2000) * 1000000 )) \
     '$1 >= lo && $1 <= hi { if (p) { d = $1 - p; if (d > m) m = d } p = $1 } END { printf "%d", m / 1000000 }')
 log "failover ($MODE): largest gap in fdi/recovered: $rec_gap_ms ms (participant lease 1000 ms; the group runs at 100 Hz)"
@@ -102,7 +102,7 @@ else
   kill -CONT "$(pid_of primary)"
   back_log="$WORK/primary.err"
 fi
-wait_for_after "$WORK/monitor.out" "$lines" '"type":"health","group":"gyro".*"from":"primary"' 15 >/dev/null
+wait_for_after "$WORK/monitor.out" "$lines" '"type":"health","group_id":"gyro".*"from":"primary"' 15 >/dev/null
 sleep 2
 check_isolation_kept "$lines" "a flap while the primary took over again"
 for topic in health recovered; do  # each topic has its own owner: one switch in each

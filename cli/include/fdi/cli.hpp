@@ -2,7 +2,8 @@
 // The one rule every executable follows for its command line (CLI11): --help prints and exits
 // 0; any usage error (an unknown option, an option the subcommand does not take, a number that
 // does not parse whole, a missing value) prints one line and the hint to --help on stderr and
-// exits 2, like a configuration error.
+// exits 2, like a configuration error. --version prints "<name> <version> (<git revision>)" and
+// exits 0. After parsing, main runs its body through fdi::run_main (fdi/app.hpp).
 #include <CLI/CLI.hpp>
 
 #include <cerrno>
@@ -10,6 +11,8 @@
 #include <cstdlib>
 #include <iostream>
 #include <string>
+
+#include "fdi/app.hpp"
 
 namespace fdi::cli {
 
@@ -36,9 +39,10 @@ inline int parse(CLI::App& app, int argc, char** argv) {
 }
 
 /// A new application with the project's conventions: a description, --help on every
-/// subcommand, and the usage-error footer.
+/// subcommand, --version, and the usage-error footer.
 inline void conventions(CLI::App& app) {
   app.set_help_flag("-h,--help", "print this help and exit");
+  app.set_version_flag("--version", app::version_line(app.get_name()), "print the version and the git revision and exit");
   app.footer("Exit status: 0 ok, 1 runtime failure, 2 bad arguments or configuration.");
 }
 

@@ -1,0 +1,264 @@
+#include "monitor_app.hpp"
+
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+#include <thread>
+
+#include "json_output.hpp"
+
+using namespace eprosima::fastdds::dds;
+namespace fd = fdi::dds;
+
+namespace fdi::monitor {
+
+namespace {
+
+std::string num(double v) {
+  if (!std::isfinite(v)) return "null";  // JSON has no NaN/Inf
+  char b[40];
+  std::snprintf(b, sizeof b, "%.9g", v);
+  return b;
+}
+
+std::string fault_text(const fdi::msg::Health& h) {
+  const auto& f = h.fault();
+  if (f.channel_id() < 0 || f.fault_class() == fdi::msg::FAULT_NONE) return "";
+  const char* unit = h.quantity() == fdi::msg::ANGULAR_RATE_DEG_S ? " deg/s" : " m/s^2";
+  std::ostringstream o;
+  o << "  fault: " << fd::to_string(f.fault_class()) << " in channel_id " << f.channel_id() << " from epoch "
+    << f.onset_epoch() << ", " << num(f.magnitude()) << unit;
+  if (f.fault_class() == fdi::msg::FAULT_RAMP) o << ", " << num(f.slope_per_s()) << unit << " per s";
+  return o.str();
+}
+
+std::string event_line(const fdi::msg::Health& h) {
+  std::ostringstream o;
+  o << ">> " << h.group_id().to_string() << ": " << fd::to_string(h.state());
+  if (h.state() == fdi::msg::FAULT_DETECTED)
+    o << "  (statistic " << num(h.statistic()) << " > threshold " << num(h.threshold()) << ", epoch " << h.detection_epoch() << ")";
+  if (h.isolated_channel() >= 0)
+    o << "  isolated sensor " << h.isolated_channel() + 1 << " (channel_id " << h.isolated_channel() << ") by "
+      << h.strategy().to_string() << " after " << num(h.isolation_delay_s()) << " s";
+  o << fault_text(h);
+  return o.str();
+}
+
+std::string calibration_event_line(const fdi::msg::Calibration& c) {
+  std::ostringstream o;
+  o << ">> " << c.group_id().to_string() << ": calibration " << fd::to_string(c.state()) << " (epoch " << c.epoch() << ", "
+    << c.items().size() << " estimates)";
+  return o.str();
+}
+
+/// The calibration's estimates, one line per unit (or per channel outside a unit).
+std::string calibration_text(const fdi::msg::Calibration& c) {
+  std::ostringstream o;
+  o << "\n  calibration: " << fd::to_string(c.state()) << " at epoch " << c.epoch();
+  std::map<std::pair<int, int>, std::string> lines;  // (unit_id, channel_id of a channel outside a unit)
+  for (const auto& i : c.items()) {
+    std::string& l = lines[{i.unit_id(), i.unit_id() >= 0 ? -1 : i.channel_id()}];
+    l += (l.empty() ? "" : ", ") + std::string(i.channel_id() >= 0 && i.unit_id() >= 0 ? "ch " + std::to_string(i.channel_id()) + " " : "") +
+         i.name().to_string() + " " + num(i.value()) + " +- " + num(i.sigma());
+  }
+  for (const auto& [key, text] : lines) {
+    o << "\n    ";
+    if (key.first >= 0) o << "unit_id " << key.first << ": ";
+    else if (key.second >= 0) o << "channel_id " << key.second << ": ";
+    o << text;
+  }
+  return o.str();
+}
+
+std::string used(std::uint64_t mask) {
+  std::string s = "{";
+  for (int i = 0; i < 64; ++i)
+    if ((mask >> i) & 1U) s += (s.size() > 1 ? "," : "") + std::to_string(i + 1);
+  return s + "}";
+}
+
+}  // namespace
+
+MonitorApp::MonitorApp(Options opt) : opt_(std::move(opt)), domain_(opt_.domain, "fdi-monitor", opt_.security) {
+  health_reader_ = domain_.make_health_reader(this, StatusMask::data_available());
+  rec_reader_ = domain_.make_recovered_reader(this, StatusMask::data_available());
+  calibration_reader_ = domain_.make_calibration_reader(this, StatusMask::data_available());
+}
+
+MonitorApp::~MonitorApp() {
+  // As ~Ingest: the readers are deleted here, before the Domain deletes the rest. set_listener(nullptr)
+  // alone does not wait for a callback already under way, which would then run into this object's
+  // destroyed members; delete_datareader does. All listeners off first, the pointers kept until each
+  // reader is gone (on_data_available tells the readers apart by them).
+  const std::initializer_list<std::atomic<DataReader*>*> readers{&health_reader_, &rec_reader_, &calibration_reader_};
+  for (auto* r : readers)
+    if (DataReader* p = r->load()) p->set_listener(nullptr);
+  for (auto* r : readers)
+    if (DataReader* p = r->load()) {
+      // Fast DDS 2.9.1's DataReader::get_subscriber() is const only; the subscriber is ours (Domain's)
+      const_cast<Subscriber*>(p->get_subscriber())->delete_datareader(p);
+      r->store(nullptr);
+    }
+}
+
+void MonitorApp::on_data_available(DataReader* reader) {
+  SampleInfo info;
+  std::lock_guard<std::mutex> lock(mu_);
+  const std::int64_t rx = fd::wall_ns();
+  if (reader == health_reader_) {
+    fdi::msg::Health h;
+    while (reader->take_next_sample(&h, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data || !wanted(h.group_id().to_string())) continue;
+      GroupView& v = groups_[h.group_id().to_string()];
+      const bool changed = !v.has_health || v.health.state() != h.state() ||
+                           v.health.isolated_channels().size() != h.isolated_channels().size();
+      v.health = h;
+      v.has_health = true;
+      if (opt_.json) lines_.push_back(health_json(h, rx, domain_.name_of(info.publication_handle)));
+      else if (changed) events_.push_back(event_line(h));
+    }
+  } else if (reader == calibration_reader_) {
+    fdi::msg::Calibration c;
+    while (reader->take_next_sample(&c, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data || !wanted(c.group_id().to_string())) continue;
+      GroupView& v = groups_[c.group_id().to_string()];
+      const bool changed = !v.has_calibration || v.calibration.state() != c.state();
+      v.calibration = c;
+      v.has_calibration = true;
+      if (opt_.json) lines_.push_back(calibration_json(c, rx));
+      else if (changed) events_.push_back(calibration_event_line(c));
+    }
+  } else if (reader == rec_reader_) {
+    fdi::msg::Recovered m;
+    while (reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data || !wanted(m.group_id().to_string())) continue;
+      GroupView& v = groups_[m.group_id().to_string()];
+      v.rec = m;
+      v.has_rec = true;
+      v.last_e2e_ns = rx - m.source_timestamp_ns();
+      if (opt_.json && v.rec_count % opt_.recovered_every == 0) lines_.push_back(recovered_json(m, rx, domain_.name_of(info.publication_handle)));
+      ++v.rec_count;
+    }
+  }
+}
+
+int MonitorApp::run() {
+  const bool tty = !opt_.json && isatty(STDOUT_FILENO);
+  const auto t0 = std::chrono::steady_clock::now();
+  auto last_draw = t0 - std::chrono::seconds(10);
+  if (!opt_.json)
+    std::cout << "fdi-monitor: domain " << opt_.domain << ", waiting for fdi/health, fdi/recovered and fdi/calibration..." << std::endl;
+  bool met = false;  // --expect's state reached, as of the lines printed
+  bool timed_out = false;
+  while (!stop_.load()) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    const auto now = std::chrono::steady_clock::now();
+    const double elapsed = std::chrono::duration<double>(now - t0).count();
+    std::deque<std::string> lines, events;
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      lines.swap(lines_);
+      events.swap(events_);
+      met = !opt_.expect.empty() && expectation_met_locked();
+    }
+    for (const auto& l : lines) std::cout << l << '\n';
+    if (!lines.empty()) std::cout.flush();
+    if (!opt_.json) {
+      for (const auto& e : events) std::cout << e << '\n';
+      if (now - last_draw >= std::chrono::milliseconds(tty ? 250 : 1000)) {
+        draw(tty, std::chrono::duration<double>(now - last_draw).count());
+        last_draw = now;
+      }
+    }
+    if (met) break;
+    if (opt_.duration_s > 0 && elapsed >= opt_.duration_s) {
+      timed_out = true;
+      break;
+    }
+  }
+  if (!opt_.json) draw(false, 1.0);
+  std::cout.flush();
+  const std::string within = "on domain " + std::to_string(opt_.domain) + (opt_.group.empty() ? "" : " for group " + opt_.group) +
+                             (timed_out ? " within " + num(opt_.duration_s) + " s" : " before the stop");
+  if (!opt_.expect.empty()) {
+    if (met) return 0;
+    const std::string seen = states_seen();
+    std::cerr << "fdi-monitor: " << (opt_.group.empty() ? "not every group " : "group " + opt_.group + " not ") << opt_.expect << " "
+              << within << (seen.empty() ? ": no health message" : "; last seen: " + seen) << std::endl;
+    return 1;
+  }
+  if (timed_out && !any_health()) {
+    std::cerr << "fdi-monitor: no health message " << within << std::endl;
+    return 1;
+  }
+  return 0;
+}
+
+bool MonitorApp::any_health() {
+  std::lock_guard<std::mutex> lock(mu_);
+  for (const auto& [id, v] : groups_)
+    if (v.has_health) return true;
+  return false;
+}
+
+bool MonitorApp::expectation_met_locked() const {
+  bool any = false;
+  for (const auto& [id, v] : groups_) {
+    if (!v.has_health) continue;
+    if (opt_.expect != fd::to_string(v.health.state())) return false;
+    any = true;
+  }
+  return any;
+}
+
+std::string MonitorApp::states_seen() {
+  std::lock_guard<std::mutex> lock(mu_);
+  std::string s;
+  for (const auto& [id, v] : groups_)
+    if (v.has_health) s += (s.empty() ? "" : ", ") + id + " " + fd::to_string(v.health.state());
+  return s;
+}
+
+void MonitorApp::draw(bool tty, double period_s) {
+  std::ostringstream o;
+  std::lock_guard<std::mutex> lock(mu_);
+  if (tty) o << "\x1b[H\x1b[2J";
+  for (auto& [id, v] : groups_) {
+    o << "group " << id;
+    if (v.has_health) {
+      const auto& h = v.health;
+      const bool gyro = h.quantity() == fdi::msg::ANGULAR_RATE_DEG_S;
+      o << "  [" << fd::to_string(h.state()) << "]  strategy " << (h.strategy().size() ? h.strategy().to_string() : "none")
+        << "  statistic " << num(h.statistic()) << " / threshold " << num(h.threshold()) << (gyro ? " deg/s" : " m/s^2");
+      if (h.isolated_channel() >= 0) o << "  isolated sensor " << h.isolated_channel() + 1 << " after " << num(h.isolation_delay_s()) << " s";
+      o << fault_text(h);
+      o << "\n  sensors:";
+      for (const auto& c : h.channels()) o << "  " << c.channel_id() + 1 << ":" << fd::to_string(c.state());
+      const auto& r = h.rejected();
+      const auto rejected = r.nan() + r.inf() + r.out_of_range() + r.duplicate() + r.out_of_order() + r.unknown_channel() + r.conflicting();
+      o << "  | rejected " << rejected << " (unknown group " << r.unknown_group() << ")";
+      if (r.undecodable() > 0) o << "  UNDECODABLE: " << r.undecodable() << " sample(s)";
+      if (r.conflicting() > 0) o << "  CONFLICTING SOURCES: " << r.conflicting() << " sample(s)";
+    } else {
+      o << "  (no health yet)";
+    }
+    if (v.has_rec) {
+      const auto& e = v.rec.estimate();
+      const double rate = static_cast<double>(v.rec_count - v.rec_count_at_last_draw) / std::max(period_s, 1e-3);
+      o << "\n  recovered epoch " << v.rec.epoch() << ": [" << num(e[0]) << ", " << num(e[1]) << ", " << num(e[2]) << "]"
+        << "  sensors used " << used(v.rec.channels_used_mask()) << "  GDOP " << num(v.rec.gdop()) << "  "
+        << static_cast<long>(rate) << " msg/s  latency " << num(static_cast<double>(v.last_e2e_ns) * 1e-6) << " ms";
+      v.rec_count_at_last_draw = v.rec_count;
+    }
+    if (v.has_calibration) o << calibration_text(v.calibration);
+    o << "\n";
+  }
+  std::cout << o.str() << std::flush;
+}
+
+}  // namespace fdi::monitor

@@ -1,0 +1,356 @@
+#include "sim_app.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <limits>
+#include <sstream>
+#include <thread>
+
+#include "convert.hpp"
+#include "fdi/recording/recording_io.hpp"
+#include "fdi/simulation/faults.hpp"
+#include "fdi/simulation/montecarlo.hpp"
+#include "fdi/simulation/rng.hpp"
+#include "fdi/simulation/sensor_model.hpp"
+
+using namespace eprosima::fastdds::dds;
+namespace fd = fdi::dds;
+using fdi::config::BadSampleSpec;
+
+namespace fdi::sim {
+
+namespace {
+
+/// A 3-axis log: one row per epoch, the x, y, z columns scaled to the group's unit.
+std::vector<Eigen::Vector3d> read_log(const fdi::config::ReplaySpec& r) {
+  std::ifstream in(r.file);
+  if (!in) throw std::runtime_error("cannot open replay log " + r.file);
+  std::vector<Eigen::Vector3d> rows;
+  std::string line;
+  long ln = 0;
+  while (std::getline(in, line)) {
+    ++ln;
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) cells.push_back(cell);
+    Eigen::Vector3d v;
+    bool ok = true;
+    for (int a = 0; a < 3 && ok; ++a) {
+      const auto col = static_cast<std::size_t>(r.columns[static_cast<std::size_t>(a)]);
+      if (col >= cells.size()) {
+        ok = false;
+        break;
+      }
+      char* end = nullptr;
+      v(a) = std::strtod(cells[col].c_str(), &end);
+      ok = end != cells[col].c_str() && std::isfinite(v(a));
+    }
+    if (!ok) {
+      if (rows.empty()) continue;  // a header line
+      throw std::runtime_error(r.file + ":" + std::to_string(ln) + ": expected numbers in columns " +
+                               std::to_string(r.columns[0]) + ", " + std::to_string(r.columns[1]) + ", " +
+                               std::to_string(r.columns[2]));
+    }
+    rows.push_back(v * r.scale);
+  }
+  if (rows.empty()) throw std::runtime_error(r.file + ": no data rows");
+  return rows;
+}
+
+}  // namespace
+
+/// Produces the channels of one group, epoch by epoch (mains, then helpers).
+class GroupSource {
+ public:
+  /// recording: the group's loaded recording, if it replays one (it must outlive the source).
+  GroupSource(const fdi::config::ScenarioGroup& g, double dt_s, std::uint64_t seed, const fdi::Recording* recording)
+      : cfg_(g),
+        n_main_(static_cast<int>(g.group.h.rows())),
+        n_helper_(g.group.helper_count),
+        mains_(g.group.h, g.group.sensors, dt_s, fdi::derive_seed(seed, 1)),
+        helpers_(fdi::make_helper_array(g.group, dt_s, fdi::derive_seed(seed, 2))),
+        values_(static_cast<std::size_t>(n_main_ + n_helper_)),
+        present_(static_cast<std::size_t>(n_main_ + n_helper_), 1),
+        recording_(recording) {
+    if (g.replay || recording_) {
+      if (g.replay) log_ = read_log(*g.replay);
+      for (int c = 0; c < n_main_ + n_helper_; ++c) noise_.emplace_back(fdi::derive_seed(seed, 3, static_cast<std::uint64_t>(c)));
+      for (std::size_t i = 0; i < g.faults.size(); ++i)
+        injectors_.emplace_back(g.faults[i], dt_s, fdi::derive_seed(seed, 4, i));
+    } else {
+      for (std::size_t i = 0; i < g.faults.size(); ++i) {
+        if (g.faults[i].channel < n_main_) mains_.add_fault(g.faults[i], fdi::derive_seed(seed, 4, i));
+        else {  // a fault in a helper channel
+          fdi::FaultSpec f = g.faults[i];
+          f.channel -= n_main_;
+          helpers_.add_fault(f, fdi::derive_seed(seed, 4, i));
+        }
+      }
+    }
+  }
+  int channels() const { return n_main_ + n_helper_; }
+  long log_rows() const { return static_cast<long>(log_.size()); }
+  bool replay() const { return !log_.empty(); }
+  const fdi::Recording* recording() const { return recording_; }
+  /// Whether channel c has a sample at the epoch at() last produced (a recording's unit can
+  /// drop one: it is then not published).
+  bool present(int c) const { return present_[static_cast<std::size_t>(c)] != 0; }
+
+  const std::vector<double>& at(long k, double t_s) {
+    if (recording_) return from_recording(k);
+    if (log_.empty()) {
+      const Eigen::Vector3d w = cfg_.trajectory.at(t_s);
+      mains_.sample(k, w, values_.data());
+      helpers_.sample(k, w, values_.data() + n_main_);
+      return values_;
+    }
+    // sec. 4.8: m4 = H m3; white noise of 1/3 the log's variance raises it by 2/sqrt(3)
+    const Eigen::Vector3d& m3 = log_[static_cast<std::size_t>(k) % log_.size()];
+    const double add_sigma = cfg_.replay->log_noise_sigma / std::sqrt(3.0);
+    for (int c = 0; c < n_main_; ++c)
+      values_[static_cast<std::size_t>(c)] = cfg_.group.h.row(c).dot(m3) + add_sigma * noise_[static_cast<std::size_t>(c)].normal();
+    for (int c = 0; c < n_helper_; ++c)
+      values_[static_cast<std::size_t>(n_main_ + c)] = cfg_.group.helper_axis.dot(m3) +
+          cfg_.group.helper_spec.noise_sigma_deg_s * noise_[static_cast<std::size_t>(n_main_ + c)].normal();
+    for (auto& inj : injectors_) {
+      auto& v = values_[static_cast<std::size_t>(inj.spec().channel)];
+      v = inj.apply(k, v);
+    }
+    return values_;
+  }
+  /// The recording's epoch k: unit u's x, y, z are the group's unit u's channels.
+  const std::vector<double>& from_recording(long k) {
+    const auto& units = cfg_.group.units;
+    for (std::size_t u = 0; u < units.size(); ++u) {
+      const double* v = recording_->at(k, static_cast<int>(u));
+      const bool has = recording_->has(k, static_cast<int>(u));
+      for (int a = 0; a < 3; ++a) {
+        const auto c = static_cast<std::size_t>(units[u].first_channel + a);
+        values_[c] = v[a];
+        present_[c] = has ? 1 : 0;
+      }
+    }
+    for (auto& inj : injectors_) {
+      const auto c = static_cast<std::size_t>(inj.spec().channel);
+      if (present_[c]) values_[c] = inj.apply(k, values_[c]);  // a dropped sample carries no fault
+    }
+    return values_;
+  }
+  double range(int c) const {
+    return c < n_main_ ? cfg_.group.sensors[static_cast<std::size_t>(c)].range_deg_s : cfg_.group.helper_spec.range_deg_s;
+  }
+
+ private:
+  const fdi::config::ScenarioGroup& cfg_;
+  int n_main_, n_helper_;
+  fdi::SensorArray mains_, helpers_;
+  std::vector<double> values_;
+  std::vector<std::uint8_t> present_;
+  const fdi::Recording* recording_ = nullptr;
+  std::vector<Eigen::Vector3d> log_;
+  std::vector<fdi::Rng> noise_;
+  std::vector<fdi::FaultInjector> injectors_;
+};
+
+SimApp::SimApp(fdi::config::ScenarioConfig sc, Options opt, std::vector<std::optional<fdi::Recording>> recordings)
+    : sc_(std::move(sc)), opt_(std::move(opt)), recordings_(std::move(recordings)), domain_(opt_.domain, "fdi-sim", opt_.security) {
+  fd::SampleQos q;
+  q.deadline_ms = opt_.deadline_ms;
+  q.liveliness_lease_ms = opt_.lease_ms;
+  q.depth = opt_.history_depth;
+  q.keep_all = opt_.fast || !sc_.real_time;  // as fast as possible, but never faster than the readers
+  // each topic's writer only if something goes out on it (the readers to wait for, below)
+  for (const auto& g : sc_.groups) {
+    const bool unit = g.wire == fdi::config::WireMode::unit;
+    uses_unit_ = uses_unit_ || unit;
+    uses_channel_ = uses_channel_ || !unit || g.group.single_axis_count() > 0 || g.group.helper_count > 0;
+    for (const BadSampleSpec& b : g.bad_samples) uses_channel_ = uses_channel_ || b.kind != BadSampleSpec::Kind::unknown_unit;
+  }
+  if (uses_channel_) writer_ = domain_.make_sample_writer(q, this, StatusMask::publication_matched());
+  if (uses_unit_) unit_writer_ = domain_.make_unit_sample_writer(q, this, StatusMask::publication_matched());
+  spdlog::info("fdi-sim on domain {} (participant id {} requested)", opt_.domain, domain_.requested_participant_id());
+}
+
+SimApp::~SimApp() {
+  // As ~Ingest: the writers are deleted here, before the Domain goes: set_listener(nullptr) alone
+  // does not wait for a matched callback already under way; delete_datawriter does.
+  for (DataWriter* w : {writer_, unit_writer_})
+    if (w) w->set_listener(nullptr);
+  for (DataWriter** w : {&writer_, &unit_writer_})
+    if (*w) {
+      // Fast DDS 2.9.1's DataWriter::get_publisher() is const only; the publisher is ours (Domain's)
+      const_cast<Publisher*>((*w)->get_publisher())->delete_datawriter(*w);
+      *w = nullptr;
+    }
+}
+
+void SimApp::on_publication_matched(DataWriter* w, const PublicationMatchedStatus& s) {
+  // by topic: this can run inside make_*_writer, before the pointer is stored
+  const bool unit = w->get_topic()->get_name() == fd::kUnitSampleTopic;
+  (unit ? unit_matched_ : matched_).store(s.current_count);
+  if (!opt_.quiet) spdlog::info("readers of {} matched: {}", unit ? fd::kUnitSampleTopic : fd::kSampleTopic, s.current_count);
+}
+
+int SimApp::run() {
+  const double rate = opt_.rate_hz > 0 ? opt_.rate_hz : sc_.effective_rate_hz();
+  const double dt = 1.0 / rate;
+  const bool real_time = sc_.real_time && !opt_.fast;
+  double duration = opt_.duration_s > 0 ? opt_.duration_s : sc_.duration_s;
+  std::vector<GroupSource> sources;
+  sources.reserve(sc_.groups.size());
+  for (std::size_t i = 0; i < sc_.groups.size(); ++i)
+    sources.emplace_back(sc_.groups[i], dt, fdi::derive_seed(sc_.seed, i, 0x51), recordings_[i] ? &*recordings_[i] : nullptr);
+  for (const auto& s : sources)
+    if (s.replay()) duration = std::min(duration, static_cast<double>(s.log_rows()) * dt);
+  auto epochs = static_cast<long>(std::llround(duration * rate));
+  for (std::size_t i = 0; i < sources.size(); ++i) {
+    const fdi::Recording* r = sources[i].recording();
+    if (!r) continue;
+    epochs = std::min(epochs, r->epochs);
+    for (const auto& f : sc_.groups[i].faults)
+      if (fdi::onset_index(f.onset_s, 1.0 / r->sample_rate_hz) >= r->epochs)
+        spdlog::warn("group {}: the fault on channel {} starts at {} s, after the recording's {:.1f} s: it never shows",
+                     sc_.groups[i].id, f.channel + 1, f.onset_s, r->duration_s());
+  }
+  // discovery: wait for readers (or the scenario's start delay)
+  const auto t_wait = std::chrono::steady_clock::now();
+  auto readers_matched = [&] {
+    return (!writer_ || matched_.load() >= opt_.wait_readers) && (!unit_writer_ || unit_matched_.load() >= opt_.wait_readers);
+  };
+  while (!stop_.load()) {
+    const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_wait).count();
+    if (opt_.wait_readers > 0 ? (readers_matched() && waited >= 0.2) || waited > 10.0 : waited >= sc_.start_delay_s) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  if (opt_.wait_readers > 0 && !readers_matched() && !stop_.load()) {
+    std::cerr << fmt::format("fdi-sim: only {} of {} sample readers{} matched within 10 s on domain {}; nothing published",
+                             writer_ ? matched_.load() : unit_matched_.load(), opt_.wait_readers,
+                             writer_ && unit_writer_ ? fmt::format(" ({} unit sample readers)", unit_matched_.load()) : "", opt_.domain)
+              << std::endl;
+    return 1;
+  }
+  if (!opt_.quiet)
+    spdlog::info("scenario '{}': {} group(s), {} epochs at {} Hz ({}), {} s", sc_.name, sources.size(), epochs, rate,
+                 real_time ? "real time" : "as fast as possible", static_cast<double>(epochs) * dt);
+  fdi::msg::Sample m;
+  fdi::msg::UnitSample um;
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::int64_t t0_wall_ns = fd::wall_ns();
+  long last_report = -1;
+  long k = 0;
+  for (; k < epochs && !stop_.load(); ++k) {
+    if (real_time) std::this_thread::sleep_until(t0 + std::chrono::nanoseconds(static_cast<std::int64_t>(static_cast<double>(k) * dt * 1e9)));
+    const double t_s = static_cast<double>(k) * dt;
+    for (std::size_t gi = 0; gi < sources.size(); ++gi) {
+      const auto& g = sc_.groups[gi];
+      GroupSource& src = sources[gi];
+      std::vector<double> v = src.at(k, t_s);
+      const auto q = fd::to_msg(g.quantity);
+      // a recording's samples carry the times of its grid; simulated ones the wall clock
+      const fdi::Recording* rec = src.recording();
+      const std::int64_t ts = rec ? t0_wall_ns + std::llround(static_cast<double>(k) * 1e9 / rec->sample_rate_hz) : fd::wall_ns();
+      for (const BadSampleSpec& b : g.bad_samples) {  // value replacements
+        if (b.epoch != k || b.kind == BadSampleSpec::Kind::unknown_unit) continue;
+        auto& x = v[static_cast<std::size_t>(b.channel)];
+        if (b.kind == BadSampleSpec::Kind::nan) x = std::numeric_limits<double>::quiet_NaN();
+        if (b.kind == BadSampleSpec::Kind::pos_inf) x = std::numeric_limits<double>::infinity();
+        if (b.kind == BadSampleSpec::Kind::neg_inf) x = -std::numeric_limits<double>::infinity();
+        if (b.kind == BadSampleSpec::Kind::beyond_range) x = 2.0 * src.range(b.channel);
+      }
+      const bool by_unit = g.wire == fdi::config::WireMode::unit;
+      const auto& units = g.group.units;
+      const auto epoch = static_cast<std::uint64_t>(k);
+      for (int c = 0; c < src.channels(); ++c) {
+        const bool in_unit = static_cast<std::size_t>(c) < g.group.channel_unit.size() && g.group.channel_unit[static_cast<std::size_t>(c)] >= 0;
+        if ((by_unit && in_unit) || !src.present(c)) continue;
+        write(m, g.id, c, epoch, q, v[static_cast<std::size_t>(c)], ts);
+      }
+      if (by_unit)
+        for (std::size_t u = 0; u < units.size(); ++u)
+          if (src.present(units[u].first_channel))
+            write_unit(um, g.id, static_cast<int>(u), epoch, q, &v[static_cast<std::size_t>(units[u].first_channel)], ts);
+      for (const BadSampleSpec& b : g.bad_samples) {  // extra samples (per channel, but an unknown unit's)
+        if (b.epoch != k) continue;
+        if (b.kind == BadSampleSpec::Kind::unknown_unit) {
+          write_unit(um, g.id, static_cast<int>(units.size()) + 5, epoch, q, &v[static_cast<std::size_t>(units[0].first_channel)], ts);
+          continue;
+        }
+        const double x = v[static_cast<std::size_t>(b.channel)];
+        switch (b.kind) {
+          case BadSampleSpec::Kind::duplicate_epoch: write(m, g.id, b.channel, epoch, q, x + 1000.0, ts); break;
+          case BadSampleSpec::Kind::old_epoch: write(m, g.id, b.channel, static_cast<std::uint64_t>(k - 50), q, x + 1000.0, ts); break;
+          case BadSampleSpec::Kind::unknown_channel: write(m, g.id, src.channels() + 5, epoch, q, x, ts); break;
+          case BadSampleSpec::Kind::wrong_group: write(m, "not_a_configured_group", b.channel, epoch, q, x, ts); break;
+          default: break;
+        }
+      }
+    }
+    const long second = static_cast<long>(t_s);
+    if (!opt_.quiet && real_time && second != last_report) {
+      last_report = second;
+      spdlog::info("t = {:>5.1f} s  epoch {:>7} / {}", t_s, k, epochs);
+    }
+  }
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!opt_.quiet)
+    spdlog::info("published {} epochs x {} channel(s) in {:.2f} s ({:.0f} epochs/s){}", k, total_channels(sources), elapsed,
+                 static_cast<double>(k) / std::max(elapsed, 1e-9), stop_.load() ? " (interrupted)" : "");
+  if (write_failures_ > 0) spdlog::warn("{} sample(s) could not be written (a reader stopped acknowledging)", write_failures_);
+  // let reliable traffic drain before the participant goes
+  for (DataWriter* w : {writer_, unit_writer_})
+    if (w) w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2.0));
+  return 0;
+}
+
+int SimApp::total_channels(const std::vector<GroupSource>& s) {
+  int n = 0;
+  for (const auto& g : s) n += g.channels();
+  return n;
+}
+void SimApp::write(fdi::msg::Sample& m, const std::string& group, int channel, std::uint64_t epoch, fdi::msg::Quantity q, double value,
+           std::int64_t timestamp_ns) {
+  m.group_id(group);
+  m.channel_id(static_cast<std::uint16_t>(channel));
+  m.epoch(epoch);
+  m.quantity(q);
+  m.value(value);
+  m.timestamp_ns(timestamp_ns);
+  if (!writer_->write(&m)) ++write_failures_;  // KEEP_ALL: a reader that stopped acking for 2 s
+}
+void SimApp::write_unit(fdi::msg::UnitSample& m, const std::string& group, int unit, std::uint64_t epoch, fdi::msg::Quantity q,
+                const double* xyz, std::int64_t timestamp_ns) {
+  m.group_id(group);
+  m.unit_id(static_cast<std::uint16_t>(unit));
+  m.epoch(epoch);
+  m.quantity(q);
+  m.value({xyz[0], xyz[1], xyz[2]});
+  m.timestamp_ns(timestamp_ns);
+  if (!unit_writer_->write(&m)) ++write_failures_;
+}
+
+/// Loads each group's recording, logging what the loader found; RecordingError names the file.
+std::vector<std::optional<fdi::Recording>> load_recordings(const fdi::config::ScenarioConfig& sc) {
+  std::vector<std::optional<fdi::Recording>> out(sc.groups.size());
+  for (std::size_t i = 0; i < sc.groups.size(); ++i) {
+    const auto& g = sc.groups[i];
+    if (!g.recording) continue;
+    out[i] = fdi::recording::load_recording(g.recording->format, g.recording->path);
+    const fdi::Recording& r = *out[i];
+    spdlog::info("group {}: recording {} ({}), format {}: {} epochs at {} Hz ({:.1f} s)", g.id, r.name, r.source,
+                 g.recording->format.name, r.epochs, r.sample_rate_hz, r.duration_s());
+    std::istringstream lines(fdi::recording::describe(r));
+    for (std::string line; std::getline(lines, line);) spdlog::info("group {}:   {}", g.id, line);
+    for (std::size_t u = 0; u < g.group.units.size() && u < r.unit_names.size(); ++u)
+      spdlog::info("group {}: recording unit {} -> unit {} (unit_id {}, channel_id {}..{}), published {}", g.id, r.unit_names[u],
+                   g.group.units[u].name, u, g.group.units[u].first_channel, g.group.units[u].first_channel + 2,
+                   g.wire == fdi::config::WireMode::unit ? "as fdi/unit_sample" : "per channel on fdi/sample");
+  }
+  return out;
+}
+
+}  // namespace fdi::sim

@@ -1,0 +1,73 @@
+#pragma once
+// fdi-sim's Application (the hello_world shape): the constructor makes the participant and the
+// sample writers, run() waits for the readers, then publishes the scenario's epochs until the
+// end or stop(); the Domain deletes the entities.
+#include <atomic>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "domain.hpp"
+#include "fdi/simulation/recording.hpp"
+#include "scenario_config.hpp"
+
+namespace fdi::sim {
+
+struct Options {
+  std::string scenario;
+  int domain = 0;           // resolved: --domain, FDI_DOMAIN_ID, 0
+  bool fast = false;        // as fast as possible (overrides the scenario's real_time)
+  double rate_hz = 0.0;     // overrides the scenario's rate
+  double duration_s = 0.0;  // overrides the scenario's duration
+  int wait_readers = 0;     // wait until this many sample readers matched (max 10 s), else exit 1
+  long deadline_ms = 100;   // offered deadline (<= the service's requested one)
+  long lease_ms = 1000;     // offered liveliness lease (<= the service's)
+  int history_depth = 256;  // samples kept per instance for retransmission
+  bool quiet = false;
+  std::string security_file;           // --security FILE
+  fdi::config::SecurityConfig security; // loaded from it (off when none)
+};
+
+class GroupSource;
+
+class SimApp : public eprosima::fastdds::dds::DataWriterListener {
+ public:
+  /// recordings[i]: group i's loaded recording, if it replays one.
+  SimApp(fdi::config::ScenarioConfig sc, Options opt, std::vector<std::optional<fdi::Recording>> recordings);
+  ~SimApp() override;
+  SimApp(const SimApp&) = delete;
+  SimApp& operator=(const SimApp&) = delete;
+
+  void on_publication_matched(eprosima::fastdds::dds::DataWriter* w,
+                              const eprosima::fastdds::dds::PublicationMatchedStatus& s) override;
+
+  /// 0 once the scenario was published (or stop() came); 1 when --wait-readers' readers did not
+  /// all match within 10 s (one line on stderr, nothing published).
+  int run();
+  /// From any thread or a signal handler.
+  void stop() { stop_.store(true); }
+
+ private:
+  static int total_channels(const std::vector<GroupSource>& s);
+  void write(fdi::msg::Sample& m, const std::string& group, int channel, std::uint64_t epoch, fdi::msg::Quantity q, double value,
+             std::int64_t timestamp_ns);
+  void write_unit(fdi::msg::UnitSample& m, const std::string& group, int unit, std::uint64_t epoch, fdi::msg::Quantity q,
+                  const double* xyz, std::int64_t timestamp_ns);
+
+  fdi::config::ScenarioConfig sc_;
+  Options opt_;
+  std::vector<std::optional<fdi::Recording>> recordings_;
+  fdi::dds::Domain domain_;
+  bool uses_channel_ = false, uses_unit_ = false;
+  eprosima::fastdds::dds::DataWriter* writer_ = nullptr;       // fdi/sample
+  eprosima::fastdds::dds::DataWriter* unit_writer_ = nullptr;  // fdi/unit_sample
+  std::atomic<int> matched_{0}, unit_matched_{0};
+  std::atomic<bool> stop_{false};
+  std::uint64_t write_failures_ = 0;
+};
+
+/// Loads each group's recording, logging what the loader found; RecordingError names the file.
+std::vector<std::optional<fdi::Recording>> load_recordings(const fdi::config::ScenarioConfig& sc);
+
+}  // namespace fdi::sim
