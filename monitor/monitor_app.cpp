@@ -183,17 +183,18 @@ int MonitorApp::run() {
   }
   if (!opt_.json) draw(false, 1.0);
   std::cout.flush();
-  const std::string within = "on domain " + std::to_string(opt_.domain) + (opt_.group.empty() ? "" : " for group " + opt_.group) +
-                             (timed_out ? " within " + num(opt_.duration_s) + " s" : " before the stop");
+  const std::string domain = "on domain " + std::to_string(opt_.domain);
+  const std::string when = timed_out ? " within " + num(opt_.duration_s) + " s" : " before the stop";
   if (!opt_.expect.empty()) {
     if (met) return 0;
     const std::string seen = states_seen();
     std::cerr << "fdi-monitor: " << (opt_.group.empty() ? "not every group " : "group " + opt_.group + " not ") << opt_.expect << " "
-              << within << (seen.empty() ? ": no health message" : "; last seen: " + seen) << std::endl;
+              << domain << when << (seen.empty() ? ": no health message" : "; last seen: " + seen) << std::endl;
     return 1;
   }
   if (timed_out && !any_health()) {
-    std::cerr << "fdi-monitor: no health message " << within << std::endl;
+    std::cerr << "fdi-monitor: no health message " << domain << (opt_.group.empty() ? "" : " for group " + opt_.group) << when
+              << std::endl;
     return 1;
   }
   return 0;

@@ -76,7 +76,7 @@ timeout 40 "$MONITOR" --json --expect NOMINAL --duration 20 >"$WORK/monitor.out"
 [ "$rc" = 0 ] || fail "fdi-monitor --expect NOMINAL with FDI_DOMAIN_ID=$DOMAIN exited $rc: $(cat "$WORK/expect.err")"
 grep -q '^{"schema":1,"type":"health","group_id":"gyro","state":"NOMINAL","message_seq":' "$WORK/monitor.out" ||
   fail "no schema-1 NOMINAL health of gyro: $(head -c 600 "$WORK/monitor.out")"
-grep -q '"channels":\[{"channel_id":0,"state":"CHANNEL_OK","reason_mask":0,"rejected_samples":0,' "$WORK/monitor.out" ||
+grep -q '"channels":\[{"channel_id":0,"state":"OK","reason_mask":0,"rejected_samples":0,' "$WORK/monitor.out" ||
   fail "channels not by their IDL names: $(head -c 600 "$WORK/monitor.out")"
 grep -q '"fault":{"channel_id":-1,"fault_class":"none"' "$WORK/monitor.out" || fail "fault not by its IDL names"
 grep -q '^{"schema":1,"type":"recovered","group_id":"gyro",' "$WORK/monitor.out" || fail "no schema-1 recovered line"
