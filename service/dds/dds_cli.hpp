@@ -14,12 +14,11 @@ using cli::whole_number;
 /// The variable a DDS tool's domain id comes from when --domain is not given.
 inline constexpr const char* kDomainEnv = "FDI_DOMAIN_ID";
 
-/// --domain N, a DDS domain id 0..232. Leave `domain` at -1 and pass it to resolve_domain.
-/// `fallback` says where the id comes from without --domain and FDI_DOMAIN_ID ("0", "the
-/// config's domain_id, else 0"): the help reads "DDS domain id 0..232 (default: $FDI_DOMAIN_ID,
-/// else <fallback>)".
-inline CLI::Option* add_domain_option(CLI::App& app, int& domain, const std::string& fallback = "0") {
-  return app.add_option("--domain", domain, "DDS domain id 0..232 (default: $FDI_DOMAIN_ID, else " + fallback + ")")
+/// --domain N, a DDS domain id 0..232. A tool that follows the rule below leaves `domain` at -1,
+/// passes it to resolve_domain, and keeps the default description (the service says its config).
+inline CLI::Option* add_domain_option(CLI::App& app, int& domain,
+                                      const std::string& description = "DDS domain id 0..232 (default: $FDI_DOMAIN_ID, else 0)") {
+  return app.add_option("--domain", domain, description)
       ->type_name("N")
       ->transform(whole_number(0, 232, "a DDS domain id from 0 to 232"));
 }

@@ -24,7 +24,7 @@ int main(int argc, char** argv) {
   std::string config_path, level_arg, security_path, state_dir, metrics_listen;
   int domain_arg = -1;
   cli.add_option("--config", config_path, "service config (default: /etc/fdi/service.yaml when installed as a package,\nelse share/fdi/configs/service.yaml beside bin/)")->type_name("FILE");
-  fdi::dds::add_domain_option(cli, domain_arg, "the config's domain_id, else 0");
+  fdi::dds::add_domain_option(cli, domain_arg, "DDS domain id 0..232 (default: $FDI_DOMAIN_ID, else the config's domain_id, else 0)");
   cli.add_option("--log-level", level_arg, "trace, debug, info, warn, error, critical, off (default: the config's)")
       ->type_name("LEVEL");
   fdi::dds::add_security_option(cli, security_path)->description(
