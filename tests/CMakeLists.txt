@@ -68,6 +68,13 @@ add_test(NAME cli.attitude_study
 add_test(NAME cli.real_data_run
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/real_run.sh $<TARGET_FILE:fdi-montecarlo> ${PROJECT_SOURCE_DIR})
 
+# Every executable's --version; FDI_DOMAIN_ID's precedence (a service, simulator and monitor
+# that meet on a domain given only by the variable); fdi-monitor's exit statuses (--duration
+# with nothing received, --expect); fdi-sim --wait-readers with no reader. Domains 214-216.
+add_test(NAME cli.version_and_domain
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/version_and_domain.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/configs 214)
+set_tests_properties(cli.version_and_domain PROPERTIES RESOURCE_LOCK fdi_dds TIMEOUT 240)
+
 # DDS tools: arguments and config errors (no network traffic).
 add_test(NAME cli.dds_tools
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/dds_tools_cli.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/configs)
