@@ -18,7 +18,9 @@ fdi_set_warnings(fdi_model)
 
 add_library(fdi_runtime
   runtime/src/filters.cpp runtime/src/detection.cpp runtime/src/isolation.cpp runtime/src/parity.cpp
-  runtime/src/pipeline.cpp runtime/src/epoch_aligner.cpp runtime/src/group_monitor.cpp runtime/src/unit_array.cpp
+  runtime/src/pipeline.cpp runtime/src/epoch_aligner.cpp runtime/src/group_monitor.cpp
+  runtime/src/unit_array.cpp runtime/src/unit_array_alignment.cpp runtime/src/unit_array_calibration.cpp
+  runtime/src/unit_array_residuals.cpp runtime/src/unit_array_isolation.cpp
   runtime/src/source_ledger.cpp)
 add_library(fdi::runtime ALIAS fdi_runtime)
 target_include_directories(fdi_runtime PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/runtime/include>

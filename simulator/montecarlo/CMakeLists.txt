@@ -21,12 +21,13 @@ target_link_libraries(fdi_config_validate PUBLIC fdi_experiment_config fdi_scena
 fdi_set_warnings(fdi_config_validate)
 
 # `attitude`: what a rate fault costs the attitude on real flights (attitude_config.hpp: the
-# `attitude_study:` schema, validated like every config; attitude_study.hpp: the study).
+# `attitude_study:` schema, validated like every config; attitude_study.hpp: the study; its files
+# by job: the runs, the tables, the figures, the command).
 add_library(fdi_attitude_config attitude_config.cpp)
 target_link_libraries(fdi_attitude_config PUBLIC fdi_experiment_config fdi::recording)
 fdi_set_warnings(fdi_attitude_config)
 target_link_libraries(fdi_config_validate PUBLIC fdi_attitude_config)
-add_library(fdi_attitude_study attitude_study.cpp)
+add_library(fdi_attitude_study attitude_study.cpp attitude_report.cpp attitude_plots.cpp attitude_commands.cpp)
 target_link_libraries(fdi_attitude_study PUBLIC fdi_attitude_config fdi_montecarlo fdi::recording)
 fdi_set_warnings(fdi_attitude_study)
 

@@ -1,6 +1,6 @@
 #pragma once
-// `fdi-montecarlo attitude`: what a rate fault costs the attitude on real flights (issue 14;
-// docs/results/attitude_cost.md). Each run replays one recording with a step on one unit axis
+// `fdi-montecarlo attitude`: what a rate fault costs the attitude on real flights
+// (docs/results/attitude_cost.md). Each run replays one recording with a step on one unit axis
 // and integrates the attitude from the onset (core/simulation/attitude.hpp) with several
 // estimators of the body rate, each against ITS OWN fault-free twin (the same estimator on the
 // recording's clean values), so that the angle between the two is what the fault costs:
@@ -97,7 +97,7 @@ struct AttitudeOptions {
 };
 
 /// The study (tables on stdout, files in --out-dir), or with --figure the figure of one flight
-/// (real_flight_step.png in --figures-dir or --out-dir, a summary on stdout).
+/// (real_flight_step.png in --figures-dir or --out-dir, a summary on stdout). attitude_commands.cpp.
 int cmd_attitude(const AttitudeOptions& o);
 
 }  // namespace fdi::mc

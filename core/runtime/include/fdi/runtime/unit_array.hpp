@@ -1,5 +1,5 @@
 #pragma once
-// Fault detection and isolation on an array of 3-axis MEMS IMUs (issue 14; docs/real-data.md),
+// Fault detection and isolation on an array of 3-axis MEMS IMUs (docs/real-data.md),
 // the core of the `imu_array` strategy. Beyond the thesis, which assumes white noise and exact
 // timing: on real units the dominant errors are a time offset between units (1-4 samples in the
 // quadrotor data, > 10 deg/s of disagreement under fast rotation), per-unit offsets of a few
@@ -32,6 +32,7 @@
 //     of its axes also fires, or at once when all its axes stop changing (stuck_epochs identical
 //     raw outputs: a frozen or dead unit).
 //   recovery: least squares on the calibrated (time-aligned, bias-corrected) healthy channels.
+#include <cstddef>
 #include <cstdint>
 #include <map>
 #include <string>
@@ -101,15 +102,50 @@ class UnitArrayMonitor {
     std::vector<Matrix3X> others;        // per group: 3 x n, without that group's channels
     std::vector<std::uint8_t> can;       // per group: the others span 3 dimensions
   };
+  using History = std::vector<std::vector<double>>;  // per channel, in time order
+  static constexpr std::size_t kMaxWindows = 16;       // windows pooled per epoch
+
+  // unit_array.cpp: construction, reset, the epoch's order of work, the report
   const Estimators& estimators(std::uint64_t mask);  // cached per set of available channels
   Estimators make_estimators(std::uint64_t mask) const;
-  double aligned(int c) const;
-  void finish_calibration(long k);
-  void estimate_offsets(const std::vector<std::vector<double>>& x, long count, bool refine_only);
-  /// Epoch t of a stored history, every channel time-aligned (and debiased): false if one is missing.
-  bool aligned_at(const std::vector<std::vector<double>>& x, long t, bool debias, Eigen::VectorXd& m) const;
-  void estimate_scale(const std::vector<std::vector<double>>& x, long count);
+  void begin_epoch();
+  void store_samples(const double* raw, const std::uint8_t* active);
   void reset_statistics();
+
+  // unit_array_alignment.cpp: the time offsets between units, samples at the aligned epoch
+  double aligned(int c) const;
+  /// The calibrated samples at the aligned epoch into y_; the mask of the channels that have one.
+  std::uint64_t aligned_samples();
+  void estimate_offsets(const History& x, long count, bool refine_only);
+  /// Epoch t of a stored history, every channel time-aligned (and debiased): false if one is missing.
+  bool aligned_at(const History& x, long t, bool debias, Eigen::VectorXd& m) const;
+
+  // unit_array_calibration.cpp: biases, noise, thresholds, scale; their tracking while healthy
+  void finish_calibration(long k);
+  History lsq_residuals(const History& x, long count, const Estimators& est, long margin) const;
+  History loo_residuals(const History& x, long count, const Estimators& est, long margin) const;
+  void calibrate_biases(const History& e_hist, long samples);
+  void calibrate_noise(const History& r_hist, long samples);
+  void calibrate_windows(const History& r_hist);
+  void estimate_scale(const History& x, long count);
+  void estimate_unit_scale(const History& x, long count, int g, std::size_t slot, long margin);
+  void track_noise(std::uint64_t mask, const Eigen::Vector3d& w, double gain);
+  void track_windows(const double* pooled, std::size_t nw, std::uint64_t mask, double gain);
+  void retime_if_due();
+
+  // unit_array_residuals.cpp: leave-one-unit-out residuals and the detection statistics
+  Eigen::Vector3d recover(const Estimators& est);
+  void residuals(const Estimators& est, std::uint64_t mask);
+  void integrate_residuals(double* pooled, std::size_t nw);
+  void score_noise();
+
+  // unit_array_isolation.cpp: the culprit, its confirmation, frozen units, the commit
+  bool isolate_frozen_unit(long k);
+  int best_channel(double& best, double& second) const;
+  void update_alarm(bool fired, double best);
+  int accuse(long k, int acc, std::size_t nw);
+  void estimate_fault(long k, int acc, std::size_t nw);
+  void commit(long k, int acc);
   void isolate(std::uint64_t mask, long k, FaultClass kind);
 
   // configuration
