@@ -35,9 +35,8 @@ double calibration_s(const GroupModel& g) {
   return c ? std::strtod(c->c_str(), nullptr) : 0.0;
 }
 
-int cmd_figure(const AttitudeOptions& o, const config::AttitudeStudy& s, const std::string& dir) {
-  namespace fs = std::filesystem;
-  const GroupModel& g = s.group;
+/// The options of --figure against the group: the axis index (0, 1, 2); throws UsageError.
+int figure_axis(const AttitudeOptions& o, const GroupModel& g) {
   const int units = static_cast<int>(g.units.size());
   if (o.unit < 1 || o.unit > units)
     throw UsageError("--unit: the group '" + g.name + "' has units 1 to " + std::to_string(units));
@@ -48,16 +47,22 @@ int cmd_figure(const AttitudeOptions& o, const config::AttitudeStudy& s, const s
   if (!(o.onset_s >= cal))
     throw UsageError("--onset: at or after the strategy's calibration (" + num("%g", cal) +
                      " s): a fault injected while it calibrates would be learnt as normal");
-  const std::string png = (fs::path(dir) / "real_flight_step.png").string();
-  if (const std::string why = gnuplot_output_problem(png); !why.empty()) throw UsageError("--out-dir: " + why);
-  std::error_code ec;
-  fs::create_directories(dir, ec);
+  return axis;
+}
+
+/// The flight of --figure, read with the study's format; throws UsageError when the onset is past its end.
+Recording figure_recording(const AttitudeOptions& o, const config::AttitudeStudy& s) {
   const recording::RecordingFormat& format = s.format ? *s.format : s.recordings.front().format;
-  const Recording rec = recording::load_recording(format, o.figure);
-  check_recording_fits(g, rec);
+  Recording rec = recording::load_recording(format, o.figure);
+  check_recording_fits(s.group, rec);
   if (!(o.onset_s < rec.duration_s()))
     throw UsageError("--onset: the recording '" + rec.name + "' lasts " + num("%.2f", rec.duration_s()) + " s");
+  return rec;
+}
 
+/// The flight replayed with the step of --figure (and once without it, the twin of (c)).
+FlightTrace replay_flight(const GroupModel& g, const Recording& rec, const AttitudeOptions& o, int axis) {
+  const int units = static_cast<int>(g.units.size());
   const StrategyFactory factory = make_strategy_factory(g);
   const double dt = g.dt_s();
   RecordingFault f;
@@ -70,9 +75,23 @@ int cmd_figure(const AttitudeOptions& o, const config::AttitudeStudy& s, const s
   const long onset_k = onset_index(o.onset_s, dt);
   const CleanReplay twin = replay_clean(g, rec, factory, 1);
   CostTracker t(g, f.unit, {}, {}, dt);
-  std::vector<std::array<double, 4>> rate(static_cast<std::size_t>(rec.epochs));  // up to 4 units drawn
-  std::vector<double> stat(static_cast<std::size_t>(rec.epochs), kNaN), thr(stat), diff(stat);
-  std::vector<std::array<double, kAttitudeEstimators>> err(static_cast<std::size_t>(rec.epochs));
+  FlightTrace tr;
+  tr.group = &g;
+  tr.recording = &rec;
+  tr.unit = f.unit;
+  tr.axis = o.axis;
+  tr.magnitude_deg_s = o.magnitude_deg_s;
+  tr.onset_k = onset_k;
+  auto& rate = tr.rate;
+  auto& stat = tr.stat;
+  auto& thr = tr.thr;
+  auto& diff = tr.diff;
+  auto& err = tr.err;
+  rate.resize(static_cast<std::size_t>(rec.epochs));  // up to 4 units drawn
+  stat.assign(static_cast<std::size_t>(rec.epochs), kNaN);
+  thr = stat;
+  diff = stat;
+  err.resize(static_cast<std::size_t>(rec.epochs));
   RecordingTrialOptions opt;
   opt.stop_at_first_isolation = false;
   opt.on_epoch = [&](long k, const double* raw, const double* cl, const std::uint8_t* present, const PipelineOutput& out) {
@@ -101,13 +120,22 @@ int cmd_figure(const AttitudeOptions& o, const config::AttitudeStudy& s, const s
     t.step(raw, cl, present, out.estimate_deg_s, twin.estimate[ku]);
     for (int e = 0; e < kAttitudeEstimators; ++e) err[ku][static_cast<std::size_t>(e)] = t.error_deg(e);
   };
-  const RecordingOutcome out = run_recording_trial(g, rec, factory(), f, 1, opt);
+  tr.outcome = run_recording_trial(g, rec, factory(), f, 1, opt);
+  return tr;
+}
 
-  // the summary
-  const std::string uname = g.units[static_cast<std::size_t>(f.unit)].name;
+/// What --figure prints: the isolation and each estimator's error after the onset (Markdown).
+std::string flight_summary(const FlightTrace& t) {
+  const GroupModel& g = *t.group;
+  const Recording& rec = *t.recording;
+  const RecordingOutcome& out = t.outcome;
+  const double dt = g.dt_s();
+  const long onset_k = t.onset_k;
+  const auto& err = t.err;
+  const std::string uname = g.units[static_cast<std::size_t>(t.unit)].name;
   std::ostringstream md;
-  md << "Flight " << rec.name << " (" << num("%.1f", rec.duration_s()) << " s): a step of " << num("%g", o.magnitude_deg_s)
-     << " deg/s on " << uname << " " << o.axis << " from " << num("%.3f", static_cast<double>(onset_k) * dt) << " s. ";
+  md << "Flight " << rec.name << " (" << num("%.1f", rec.duration_s()) << " s): a step of " << num("%g", t.magnitude_deg_s)
+     << " deg/s on " << uname << " " << t.axis << " from " << num("%.3f", static_cast<double>(onset_k) * dt) << " s. ";
   if (out.isolate_k >= onset_k) {
     std::string ch;
     for (int c : out.first_isolated) ch += (ch.empty() ? "" : ", ") + std::to_string(c + 1);
@@ -132,23 +160,21 @@ int cmd_figure(const AttitudeOptions& o, const config::AttitudeStudy& s, const s
       md << " " << deg(err[static_cast<std::size_t>(onset_k + std::lround(ts / dt) - 1)][static_cast<std::size_t>(e)]) << " |";
     md << " " << deg(err.back()[static_cast<std::size_t>(e)]) << " |\n";
   }
-  const std::string text = md.str();
+  return md.str();
+}
+
+int cmd_figure(const AttitudeOptions& o, const config::AttitudeStudy& s, const std::string& dir) {
+  namespace fs = std::filesystem;
+  const int axis = figure_axis(o, s.group);
+  const std::string png = (fs::path(dir) / "real_flight_step.png").string();
+  if (const std::string why = gnuplot_output_problem(png); !why.empty()) throw UsageError("--out-dir: " + why);
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  const Recording rec = figure_recording(o, s);
+  const FlightTrace trace = replay_flight(s.group, rec, o, axis);
+  const std::string text = flight_summary(trace);
   std::fwrite(text.data(), 1, text.size(), stdout);
   std::fflush(stdout);
-
-  FlightTrace trace;
-  trace.group = &g;
-  trace.recording = &rec;
-  trace.unit = f.unit;
-  trace.axis = o.axis;
-  trace.magnitude_deg_s = o.magnitude_deg_s;
-  trace.onset_k = onset_k;
-  trace.isolate_k = out.isolate_k;
-  trace.rate = std::move(rate);
-  trace.stat = std::move(stat);
-  trace.thr = std::move(thr);
-  trace.diff = std::move(diff);
-  trace.err = std::move(err);
   attitude_detail::plot_flight(trace, png);
   if (!o.quiet) std::fprintf(stderr, "wrote %s\n", png.c_str());
   return 0;

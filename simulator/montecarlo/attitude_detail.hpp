@@ -182,7 +182,7 @@ struct FlightTrace {
   std::string axis;              // x | y | z
   double magnitude_deg_s = 0.0;
   long onset_k = 0;
-  long isolate_k = -1;           // the service's first commit (-1: none)
+  RecordingOutcome outcome;      // the service's replay with the step
   std::vector<std::array<double, 4>> rate;  // the axis' rate of up to 4 units (NaN: no sample)
   std::vector<double> stat, thr, diff;      // statistic, threshold, faulty unit - the others' mean
   std::vector<std::array<double, kAttitudeEstimators>> err;  // attitude errors from the onset (NaN before)

@@ -152,7 +152,7 @@ void plot_flight(const FlightTrace& t, const std::string& png) {
   }
   gp << "EOD\n";
   const double onset_t = static_cast<double>(onset_k) * dt;
-  const double iso_t = t.isolate_k >= 0 ? static_cast<double>(t.isolate_k) * dt : kNaN;
+  const double iso_t = t.outcome.isolate_k >= 0 ? static_cast<double>(t.outcome.isolate_k) * dt : kNaN;
   gp << "set terminal pngcairo size 1200,1400 enhanced font 'sans,11'\nset output " << gnuplot_output(png) << "\n";
   gp << "set multiplot layout 4,1 title " << gnuplot_quote(
       rec.name + ": a step of " + num("%g", t.magnitude_deg_s) + " deg/s on " + uname + " " + t.axis + " at " +
