@@ -53,10 +53,8 @@ namespace {
 constexpr double kRatioLow = 0.2;
 constexpr double kRatioHigh = 0.3;
 
-}  // namespace
-
-std::string attitude_markdown(const config::AttitudeStudy& s, const AttitudeResult& r, const std::vector<std::string>& plots) {
-  std::ostringstream o;
+/// The study, its group, its runs and what the estimators are.
+void markdown_intro(std::ostream& o, const config::AttitudeStudy& s, const AttitudeResult& r) {
   const std::size_t units = s.group.units.size();
   double recorded = 0.0;
   for (double d : r.durations_s) recorded += d;
@@ -72,64 +70,71 @@ std::string attitude_markdown(const config::AttitudeStudy& s, const AttitudeResu
        "costs: (a) the faulty unit alone; (b) the plain mean of the "
     << units << " units; (c) the service's recovered rate (the pipeline's estimate; its twin is a second replay of "
        "the recording without the fault). Errors in deg, median / max over the runs.\n\n";
-  const auto steps = report_steps(s, r);
-  for (std::size_t m = 0; m < s.magnitudes_deg_s.size(); ++m) {
-    const double mag = s.magnitudes_deg_s[m];
-    const auto runs = runs_of(s, r, m);
-    o << "## Step of " << num("%g", mag) << " deg/s (" << runs.size() << " runs)\n\n";
-    o << "| estimator |";
-    for (const auto& st : steps) o << " at " << st.second << " |";
-    o << " at " << num("%g", s.horizon_s) << " s / (M x " << num("%g", s.horizon_s) << " s) |\n|---|";
-    for (std::size_t i = 0; i <= steps.size(); ++i) o << "---|";
-    o << "\n";
-    for (int e = 0; e < kAttitudeEstimators; ++e) {
-      o << "| " << estimator_label(e) << " |";
-      for (const auto& st : steps) {
-        const auto v = errors_at(runs, e, st.first);
-        o << " " << deg(median(v)) << " / " << deg(max_of(v)) << " |";
-      }
-      o << " " << num("%.3f", median(errors_at(runs, e, r.horizon_n)) / (mag * s.horizon_s)) << " |\n";
-    }
-    std::vector<double> delays;
-    long correct = 0, wrong = 0, missed = 0, false_alarms = 0;
-    for (const auto* run : runs) {
-      if (run->false_alarm) ++false_alarms;
-      if (run->isolate_k < 0) {
-        ++missed;
-        continue;
-      }
-      if (run->correct) {
-        ++correct;
-        delays.push_back(static_cast<double>(run->isolate_k - run->onset_k) * r.dt_s);
-      } else {
-        ++wrong;
-      }
-    }
-    o << "\n(c) the service isolated the faulty channel in " << correct << " of " << runs.size()
-      << " runs within the horizon";
-    if (wrong) o << " (" << wrong << " wrong first commit(s))";
-    if (missed) o << " (" << missed << " not isolated within " << num("%g", s.horizon_s) << " s)";
-    if (false_alarms) o << " (" << false_alarms << " with an alarm before the onset)";
-    o << "; isolation delay median " << num("%.3f", median(delays)) << " s, max " << num("%.3f", max_of(delays)) << " s";
-    // what (c) had lost by its isolation, against a quarter of the step over the delay, and after
-    std::vector<double> at_iso, quarter, rest;
-    for (const auto* run : runs) {
-      if (!run->correct) continue;
-      const long k = run->isolate_k - run->onset_k;
-      const double e_iso = run->error_deg[kService][static_cast<std::size_t>(k)];
-      at_iso.push_back(e_iso);
-      quarter.push_back(mag * static_cast<double>(k) * r.dt_s / static_cast<double>(units));
-      rest.push_back(static_cast<double>(run->error_deg[kService][static_cast<std::size_t>(r.horizon_n)]) - e_iso);
-    }
-    if (!at_iso.empty())
-      o << ". At its isolation (c) had lost " << deg(median(at_iso)) << " deg (median; M x delay / " << units << ": "
-        << deg(median(quarter)) << " deg), and from there to the horizon " << deg(median(rest)) << " deg more";
-    o << ".\n";
-    if (mag * s.horizon_s > 180.0)
-      o << "\nThe angle between two attitudes is at most 180 deg: (a)'s error folds back once M t passes 180 deg.\n";
-    o << "\n";
-  }
+}
 
+/// One magnitude: each estimator's error at the report times, (c)'s isolation.
+void markdown_magnitude(std::ostream& o, const config::AttitudeStudy& s, const AttitudeResult& r, std::size_t m,
+                        const std::vector<std::pair<long, std::string>>& steps) {
+  const std::size_t units = s.group.units.size();
+  const double mag = s.magnitudes_deg_s[m];
+  const auto runs = runs_of(s, r, m);
+  o << "## Step of " << num("%g", mag) << " deg/s (" << runs.size() << " runs)\n\n";
+  o << "| estimator |";
+  for (const auto& st : steps) o << " at " << st.second << " |";
+  o << " at " << num("%g", s.horizon_s) << " s / (M x " << num("%g", s.horizon_s) << " s) |\n|---|";
+  for (std::size_t i = 0; i <= steps.size(); ++i) o << "---|";
+  o << "\n";
+  for (int e = 0; e < kAttitudeEstimators; ++e) {
+    o << "| " << estimator_label(e) << " |";
+    for (const auto& st : steps) {
+      const auto v = errors_at(runs, e, st.first);
+      o << " " << deg(median(v)) << " / " << deg(max_of(v)) << " |";
+    }
+    o << " " << num("%.3f", median(errors_at(runs, e, r.horizon_n)) / (mag * s.horizon_s)) << " |\n";
+  }
+  std::vector<double> delays;
+  long correct = 0, wrong = 0, missed = 0, false_alarms = 0;
+  for (const auto* run : runs) {
+    if (run->false_alarm) ++false_alarms;
+    if (run->isolate_k < 0) {
+      ++missed;
+      continue;
+    }
+    if (run->correct) {
+      ++correct;
+      delays.push_back(static_cast<double>(run->isolate_k - run->onset_k) * r.dt_s);
+    } else {
+      ++wrong;
+    }
+  }
+  o << "\n(c) the service isolated the faulty channel in " << correct << " of " << runs.size()
+    << " runs within the horizon";
+  if (wrong) o << " (" << wrong << " wrong first commit(s))";
+  if (missed) o << " (" << missed << " not isolated within " << num("%g", s.horizon_s) << " s)";
+  if (false_alarms) o << " (" << false_alarms << " with an alarm before the onset)";
+  o << "; isolation delay median " << num("%.3f", median(delays)) << " s, max " << num("%.3f", max_of(delays)) << " s";
+  // what (c) had lost by its isolation, against a quarter of the step over the delay, and after
+  std::vector<double> at_iso, quarter, rest;
+  for (const auto* run : runs) {
+    if (!run->correct) continue;
+    const long k = run->isolate_k - run->onset_k;
+    const double e_iso = run->error_deg[kService][static_cast<std::size_t>(k)];
+    at_iso.push_back(e_iso);
+    quarter.push_back(mag * static_cast<double>(k) * r.dt_s / static_cast<double>(units));
+    rest.push_back(static_cast<double>(run->error_deg[kService][static_cast<std::size_t>(r.horizon_n)]) - e_iso);
+  }
+  if (!at_iso.empty())
+    o << ". At its isolation (c) had lost " << deg(median(at_iso)) << " deg (median; M x delay / " << units << ": "
+      << deg(median(quarter)) << " deg), and from there to the horizon " << deg(median(rest)) << " deg more";
+  o << ".\n";
+  if (mag * s.horizon_s > 180.0)
+    o << "\nThe angle between two attitudes is at most 180 deg: (a)'s error folds back once M t passes 180 deg.\n";
+  o << "\n";
+}
+
+/// (d): the faulty unit dropped d seconds after the onset, every magnitude and delay, the ratio check.
+void markdown_drop(std::ostream& o, const config::AttitudeStudy& s, const AttitudeResult& r) {
+  const std::size_t units = s.group.units.size();
   // (d)
   o << "## (d) The faulty unit dropped d seconds after the onset\n\n";
   o << "The mean of the " << units << " units, each channel corrected by its bias relative to the array (the strategy's "
@@ -183,8 +188,10 @@ std::string attitude_markdown(const config::AttitudeStudy& s, const AttitudeResu
       << units << " when the body turns during d (column 'turned'); a unit without a sample leaves the mean to the "
          "others, which weighs the faulty unit more.\n";
   }
+}
 
-  // the fault-free replays should not isolate anything
+/// The fault-free replays (they should not isolate anything) and the plots.
+void markdown_clean(std::ostream& o, const AttitudeResult& r, const std::vector<std::string>& plots) {
   long clean_iso = 0;
   for (const auto& c : r.clean_isolated) clean_iso += c.empty() ? 0 : 1;
   o << "\nFault-free replays (the twins of (c)): " << clean_iso << " of " << r.recordings.size()
@@ -193,6 +200,17 @@ std::string attitude_markdown(const config::AttitudeStudy& s, const AttitudeResu
     o << "\n";
     for (const auto& p : plots) o << "![" << std::filesystem::path(p).stem().string() << "](" << p << ")\n";
   }
+}
+
+}  // namespace
+
+std::string attitude_markdown(const config::AttitudeStudy& s, const AttitudeResult& r, const std::vector<std::string>& plots) {
+  std::ostringstream o;
+  markdown_intro(o, s, r);
+  const auto steps = report_steps(s, r);
+  for (std::size_t m = 0; m < s.magnitudes_deg_s.size(); ++m) markdown_magnitude(o, s, r, m, steps);
+  markdown_drop(o, s, r);
+  markdown_clean(o, r, plots);
   return o.str();
 }
 
