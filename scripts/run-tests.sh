@@ -21,16 +21,48 @@ if command -v ccache >/dev/null; then
   launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
   export FDI_CMAKE_LAUNCHER="${launcher[*]}"
 fi
-stage_time() { echo "== $1 done after $(( ($(date +%s) - t0) / 60 )) min $(( ($(date +%s) - t0) % 60 )) s"; }
+stage_t0=$t0
+stage_time() {
+  local now; now=$(date +%s)
+  echo "== $1 done after $(( (now - t0) / 60 )) min $(( (now - t0) % 60 )) s (this stage $(( (now - stage_t0) / 60 )) min $(( (now - stage_t0) % 60 )) s)"
+  stage_t0=$now
+}
+# Every ctest run writes its per-test times as JUnit XML (build/<stage>/ctest-junit.xml); the
+# ten slowest tests of each stage are printed at the end, also when a stage fails.
+junits=()
+slowest() {
+  [ ${#junits[@]} -gt 0 ] || return 0
+  echo "== the ten slowest tests of each stage (seconds)"
+  python3 - "${junits[@]}" <<'PY' || true
+import sys, xml.etree.ElementTree as ET
+for path in sys.argv[1:]:
+    try:
+        cases = ET.parse(path).getroot().iter("testcase")
+    except (OSError, ET.ParseError):
+        continue
+    times = sorted(((float(c.get("time", 0)), c.get("name")) for c in cases), reverse=True)
+    print(f"-- {path.split('/')[-2]}: {len(times)} tests, {sum(t for t, _ in times):.0f} s in all")
+    for t, name in times[:10]:
+        print(f"  {t:8.1f}  {name}")
+PY
+}
+trap slowest EXIT
 
+# The release build is configured for /usr: install.deb_installs_runs_purges packages this very
+# tree with CPack (no build of its own); install.tree_moved_and_example_plugin installs it
+# into a root of its own (DESTDIR) and moves that.
 echo "== release build (-Werror)"
-cmake -S "$root" -B "$root/build/ci" -DCMAKE_BUILD_TYPE=Release -DFDI_WARNINGS_AS_ERRORS=ON "${launcher[@]}" >/dev/null
+cmake -S "$root" -B "$root/build/ci" -DCMAKE_BUILD_TYPE=Release -DFDI_WARNINGS_AS_ERRORS=ON -DCMAKE_INSTALL_PREFIX=/usr \
+  "${launcher[@]}" >/dev/null
 cmake --build "$root/build/ci" -j"$jobs"
-ctest --test-dir "$root/build/ci" --output-on-failure -j"$jobs"
-stage_time "release"
+stage_time "release build"
+# DDS tests run side by side (each on its own domains with its own /dev/shm, tests/cmake/
+# FdiDdsTest.cmake), but for those labelled `serial` (RUN_SERIAL: timing on a quiet machine).
+junits+=("$root/build/ci/ctest-junit.xml")
+ctest --test-dir "$root/build/ci" --output-on-failure -j"$jobs" --output-junit "$root/build/ci/ctest-junit.xml"
+stage_time "release tests"
 
-# The multi-process scenarios of issue 16 (several hosts, hot standby, fleet, chaos, late
-# joiners) run in the release build and under ThreadSanitizer, not here: under ASan they add
+# The multi-process scenarios (several hosts, hot standby, fleet, chaos, late joiners) run in the release build and under ThreadSanitizer, not here: under ASan they add
 # ~5 min of the same code paths the other DDS tests already run under ASan. So do the secured
 # forgery and role tests (their refusals happen inside Fast DDS's access control; under ASan two
 # of them once matched nothing in 20 s on a loaded machine) and three of the five strategy runs
@@ -40,17 +72,22 @@ if [[ "$skip" != *" asan "* ]]; then
   echo "== ASan + UBSan build (-Werror)"
   cmake -S "$root" -B "$root/build/asan" -DCMAKE_BUILD_TYPE=Debug -DFDI_SANITIZE=ON -DFDI_WARNINGS_AS_ERRORS=ON "${launcher[@]}" >/dev/null
   cmake --build "$root/build/asan" -j"$jobs"
+  stage_time "ASan + UBSan build"
+  # (the [slow] Monte Carlo cases are not registered in a sanitizer build: tests/CMakeLists.txt)
+  junits+=("$root/build/asan/ctest-junit.xml")
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    ctest --test-dir "$root/build/asan" --output-on-failure -j"$jobs" -E "$asan_exclude"
-  stage_time "ASan + UBSan"
+    ctest --test-dir "$root/build/asan" --output-on-failure -j"$jobs" -E "$asan_exclude" \
+      --output-junit "$root/build/asan/ctest-junit.xml"
+  stage_time "ASan + UBSan tests"
 fi
 
 # ThreadSanitizer: the DDS tests whose processes run the most threads against each other (ingest
 # listener and worker, commands, hot standby, the group filter, the metrics exposer, restarts).
 # FDI_TSAN_TESTS='^dds\.' runs every DDS test (scripts/run-tsan.sh; ~3x slower than release).
 if [[ "$skip" != *" tsan "* ]]; then
+  junits+=("$root/build/tsan/ctest-junit.xml")
   FDI_TSAN_TESTS=${FDI_TSAN_TESTS:-'^dds\.(step_isolated_by_aux_sensor|bad_samples_counted_never_corrupt|killed_simulator_goes_stale_and_recovers|commands_restart_clear_switch|conflicting_sources_flagged|standby_takes_over_primary_killed|standby_takes_over_primary_stopped|fleet_two_shards_no_unknown_group|metrics_scraped_by_prometheus_alert_fires|writer_leaving_cleanly_logged_at_once|multihost_link_cut_stale_and_back)$'} \
-    bash "$root/scripts/run-tsan.sh"
+    FDI_TSAN_JUNIT="$root/build/tsan/ctest-junit.xml" bash "$root/scripts/run-tsan.sh"
   stage_time "ThreadSanitizer"
 fi
 

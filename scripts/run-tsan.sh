@@ -9,6 +9,7 @@
 #   FDI_TSAN_TESTS=REGEX   the tests to run (default: every DDS test, '^dds\.')
 #   FDI_TSAN_JOBS=N        build jobs (default: nproc)
 #   FDI_TEST_TIME_SCALE=N  the tests' timeouts x N (default 3: TSan runs several times slower)
+#   FDI_TSAN_JUNIT=FILE    ctest's per-test times as JUnit XML there (run-tests.sh prints the slowest)
 # The tests' DDS domains are moved by FDI_TEST_DOMAIN_OFFSET (default -120: 120..227 -> 0..107),
 # so that this stage can run beside the release or ASan suite of the same machine.
 set -euo pipefail
@@ -38,7 +39,8 @@ export FDI_TEST_DOMAIN_OFFSET=${FDI_TEST_DOMAIN_OFFSET:--120}
 
 echo "== DDS tests under ThreadSanitizer ($tests${exclude:+, not $exclude}; reports in $reports)"
 status=0
-ctest --test-dir "$build" --output-on-failure -R "$tests" ${exclude:+-E "$exclude"} || status=$?
+ctest --test-dir "$build" --output-on-failure -R "$tests" ${exclude:+-E "$exclude"} \
+  ${FDI_TSAN_JUNIT:+--output-junit "$FDI_TSAN_JUNIT"} || status=$?
 
 shopt -s nullglob
 found=("$reports"/tsan.*)

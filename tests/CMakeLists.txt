@@ -19,9 +19,14 @@ add_dependencies(fdi-unit-tests fdi_strategy_aux_sensor fdi_strategy_knn_cluster
   fdi_strategy_fixture_evaluate_throws fdi_strategy_fixture_wrong_name fdi_strategy_parity_glr fdi_strategy_fixture_abi_4_0
   fdi_strategy_fixture_short_descriptor fdi_strategy_fixture_bad_mask fdi_strategy_imu_array)
 fdi_set_warnings(fdi-unit-tests)
-target_sources(fdi-unit-tests PRIVATE unit/test_attitude.cpp)  # attitude from body rates (issue 14)
-# Each TEST_CASE becomes one CTest test; the slow reproduction tests carry the [slow] tag.
-catch_discover_tests(fdi-unit-tests PROPERTIES TIMEOUT 900)
+target_sources(fdi-unit-tests PRIVATE unit/test_attitude.cpp)  # attitude from body rates
+# Each TEST_CASE becomes one CTest test. The Monte Carlo reproductions carry the [slow] tag: in
+# the release build they are tests labelled `slow`; a sanitizer build (ASan/UBSan, TSan) does
+# not register them (the same code paths run there in the other cases, in a fraction of the time).
+catch_discover_tests(fdi-unit-tests TEST_SPEC "~[slow]" PROPERTIES TIMEOUT 900)
+if(NOT FDI_SANITIZE AND NOT FDI_SANITIZE_THREAD)
+  catch_discover_tests(fdi-unit-tests TEST_SPEC "[slow]" PROPERTIES TIMEOUT 900 LABELS slow)
+endif()
 
 # The service's pieces alone: engine (no DDS), ingest (its queue and rules, a unit sample's
 # channels; two cases over DDS in this process, domains 170 and 193), the wire's names.
@@ -69,75 +74,60 @@ add_test(NAME cli.real_data_run
 add_test(NAME cli.dds_tools
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/dds_tools_cli.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/configs)
 
-# End to end over Fast DDS: service + simulator + monitor as separate processes. Each test has
-# its own domain id; they share the RESOURCE_LOCK so that they do not run concurrently (CPU
-# timing on 2 cores, and the shared-memory leftover check).
-set(FDI_IT ${CMAKE_CURRENT_SOURCE_DIR}/integration)
+# End to end over Fast DDS: service + simulator + monitor as separate processes, each test on
+# DDS domains of its own, with a /dev/shm of its own (tests/cmake/FdiDdsTest.cmake): they run
+# side by side, except the SERIAL ones (timing that needs a quiet machine).
+include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/FdiDdsTest.cmake)
+# the tools these tests run (the test tools below add theirs)
+add_custom_target(fdi_dds_tools ALL DEPENDS fdi-service fdi-sim fdi-monitor)
+# test tools, never installed: fdi-garbler (payloads on fdi/sample that do not decode),
+# fdi-forger (forged samples, health, commands), fdi-latejoin-probe (joins late N times)
+foreach(tool garbler forger latejoin_probe)
+  add_subdirectory(tools/${tool})
+endforeach()
+
 set(fdi_domain 151)
-set(fdi_dds_tests)  # every test below: they all get the lock
 foreach(strategy aux_sensor knn_cluster five_principal parity_glr parity_glr_cluster)
-  add_test(NAME dds.step_isolated_by_${strategy}
-    COMMAND bash ${FDI_IT}/e2e_strategy.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/configs ${fdi_domain} ${strategy})
-  list(APPEND fdi_dds_tests dds.step_isolated_by_${strategy})
+  fdi_add_dds_test(NAME dds.step_isolated_by_${strategy} SCRIPT integration/e2e_strategy.sh DOMAIN ${fdi_domain}
+    ARGS ${strategy})
   math(EXPR fdi_domain "${fdi_domain} + 1")
 endforeach()
-add_test(NAME dds.late_joiner_gets_current_health
-  COMMAND bash ${FDI_IT}/late_joiner.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/configs 161)
-add_test(NAME dds.killed_simulator_goes_stale_and_recovers
-  COMMAND bash ${FDI_IT}/stale_restart.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/configs 162)
-# fdi-garbler (a test tool, never installed): payloads on fdi/sample that do not decode
-add_executable(fdi-garbler ${CMAKE_CURRENT_SOURCE_DIR}/tools/garbler/garbler.cpp)
-target_link_libraries(fdi-garbler PRIVATE fdi_dds_wire)
-fdi_set_warnings(fdi-garbler)
-add_test(NAME dds.bad_samples_counted_never_corrupt
-  COMMAND bash ${FDI_IT}/bad_samples.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/configs 163)
-add_test(NAME dds.replayed_imu_log_isolated
-  COMMAND bash ${FDI_IT}/replay_log.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/configs 164)
+fdi_add_dds_test(NAME dds.late_joiner_gets_current_health SCRIPT integration/late_joiner.sh DOMAIN 161)
+fdi_add_dds_test(NAME dds.killed_simulator_goes_stale_and_recovers SCRIPT integration/stale_restart.sh DOMAIN 162)
+fdi_add_dds_test(NAME dds.bad_samples_counted_never_corrupt SCRIPT integration/bad_samples.sh DOMAIN 163)
+fdi_add_dds_test(NAME dds.replayed_imu_log_isolated SCRIPT integration/replay_log.sh DOMAIN 164)
 # 3-axis units: a real flight replayed as fdi/unit_sample, one group faulty and one clean; bad
 # unit samples counted per channel.
-add_test(NAME dds.replay_flight
-  COMMAND bash ${FDI_IT}/replay_flight.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/configs 190)
-add_test(NAME dds.bad_unit_samples_counted
-  COMMAND bash ${FDI_IT}/bad_unit_samples.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/configs 191)
-add_test(NAME dds.xml_profile_honoured_or_refused
-  COMMAND bash ${FDI_IT}/xml_profile.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/configs 166)
+fdi_add_dds_test(NAME dds.replay_flight SCRIPT integration/replay_flight.sh DOMAIN 190)
+fdi_add_dds_test(NAME dds.bad_unit_samples_counted SCRIPT integration/bad_unit_samples.sh DOMAIN 191)
+fdi_add_dds_test(NAME dds.xml_profile_honoured_or_refused SCRIPT integration/xml_profile.sh DOMAIN 166)
 # systemd: the notify protocol (READY, WATCHDOG from the worker loop, STOPPING) and the unit file.
-add_test(NAME dds.systemd_notify_ready_watchdog_stopping
-  COMMAND bash ${FDI_IT}/systemd_notify.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/configs 171)
-list(APPEND fdi_dds_tests dds.systemd_notify_ready_watchdog_stopping)
+fdi_add_dds_test(NAME dds.systemd_notify_ready_watchdog_stopping SCRIPT integration/systemd_notify.sh DOMAIN 171)
 include(GNUInstallDirs)
 add_test(NAME cli.systemd_unit_verify
-  COMMAND bash ${FDI_IT}/systemd_unit_verify.sh ${PROJECT_BINARY_DIR}/service/fdi-service.service ${CMAKE_INSTALL_FULL_BINDIR})
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/systemd_unit_verify.sh ${PROJECT_BINARY_DIR}/service/fdi-service.service ${CMAKE_INSTALL_FULL_BINDIR})
 set_tests_properties(cli.systemd_unit_verify PROPERTIES ENVIRONMENT "FDI_SERVICE_BINARY=$<TARGET_FILE:fdi-service>")
 # Interoperability: a reader generated by fastddsgen from the IDL alone (none of our sources).
-add_test(NAME dds.health_readable_by_a_generated_app
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/interop/generated_reader.sh ${PROJECT_BINARY_DIR}
-          ${PROJECT_SOURCE_DIR}/configs 165 ${PROJECT_SOURCE_DIR}/idl/fdi.idl)
-list(APPEND fdi_dds_tests dds.late_joiner_gets_current_health dds.killed_simulator_goes_stale_and_recovers
-  dds.bad_samples_counted_never_corrupt dds.replayed_imu_log_isolated dds.health_readable_by_a_generated_app
-  dds.xml_profile_honoured_or_refused dds.replay_flight dds.bad_unit_samples_counted)
-set_tests_properties(${fdi_dds_tests} PROPERTIES RESOURCE_LOCK fdi_dds TIMEOUT 240)
-# the tools these tests run
-add_custom_target(fdi_dds_tools ALL DEPENDS fdi-service fdi-sim fdi-monitor fdi-garbler)
+fdi_add_dds_test(NAME dds.health_readable_by_a_generated_app SCRIPT interop/generated_reader.sh DOMAIN 165
+  ARGS ${PROJECT_SOURCE_DIR}/idl/fdi.idl)
 
 # Install and package. Not in the sanitizer build: the example plugin links the installed static
 # toolkit, built there with the sanitizer runtime, which a plain third-party build lacks.
+# The .deb is CPack's from this very build tree (configured with CMAKE_INSTALL_PREFIX=/usr, as
+# scripts/run-tests.sh does; with another prefix the test fails saying so), no build of its own.
 if(NOT FDI_SANITIZE)
-  add_test(NAME install.tree_moved_and_example_plugin
-    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_tree.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 180)
-  add_test(NAME install.deb_installs_runs_purges
-    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/deb_package.sh ${PROJECT_SOURCE_DIR} 181 ${PROJECT_BINARY_DIR}/deb)
-  set_tests_properties(install.tree_moved_and_example_plugin install.deb_installs_runs_purges PROPERTIES
-    RESOURCE_LOCK fdi_dds TIMEOUT 1200)
+  fdi_add_dds_test(NAME install.tree_moved_and_example_plugin SCRIPT install/install_tree.sh DOMAIN 180
+    COMMAND_ARGS ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 180 TIMEOUT 600 LABELS install)
+  # SERIAL: it installs the package into this machine's /usr and /etc (its /etc/fdi/service.yaml is
+  # what this /usr build's fdi-service reads without --config) and purges it again
+  fdi_add_dds_test(NAME install.deb_installs_runs_purges SCRIPT install/deb_package.sh DOMAIN 181
+    COMMAND_ARGS ${PROJECT_SOURCE_DIR} 181 ${PROJECT_BINARY_DIR} ${PROJECT_BINARY_DIR}/deb TIMEOUT 600 SERIAL LABELS install)
 endif()
 
-# Issue 15 (DDS Security, operator commands, persisted isolations, conflicting sources): each
-# part registers its own tests in its own file.
-foreach(part security/startup security/attacks commands/commands conflicts/conflicts)
-  include(${CMAKE_CURRENT_SOURCE_DIR}/${part}.cmake OPTIONAL)
-endforeach()
-
-# Issue 16 (late joiners, hot standby, hosts, fleet, chaos, metrics, fuzzing): likewise.
-foreach(part latejoin/latejoin standby/standby multihost/multihost fleet/fleet metrics/metrics fuzz/fuzz chaos/chaos)
-  include(${CMAKE_CURRENT_SOURCE_DIR}/${part}.cmake OPTIONAL)
+# DDS Security (start-up, attacks), operator commands and persisted isolations, conflicting
+# sources; late joiners, hot standby, hosts from network namespaces, a sharded fleet, metrics,
+# fuzzing, chaos: each part registers its tests in its own file (a missing file is an error).
+foreach(part security/startup security/attacks commands/commands conflicts/conflicts
+             latejoin/latejoin standby/standby multihost/multihost fleet/fleet metrics/metrics fuzz/fuzz chaos/chaos)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/${part}.cmake)
 endforeach()

@@ -1,12 +1,10 @@
-# Conflicting sources without security (issue 15, Deliver 5): the core's rule and the engine's
-# log lines (no DDS), then two simulators publishing one group at once over DDS (domain 225)
-# against one alone (domain 226).
+# Conflicting sources without security: the core's rule and the engine's log lines (no DDS),
+# then two simulators publishing one group at once over DDS (domain 225) against one alone
+# (domain 226).
 add_executable(fdi-conflict-tests unit/test_conflicts.cpp)
 target_link_libraries(fdi-conflict-tests PRIVATE fdi_test_main fdi_service_engine fdi::simulation fdi::config Catch2::Catch2)
 target_compile_definitions(fdi-conflict-tests PRIVATE FDI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 fdi_set_warnings(fdi-conflict-tests)
 catch_discover_tests(fdi-conflict-tests TEST_PREFIX "conflicts." PROPERTIES TIMEOUT 120)
 
-add_test(NAME dds.conflicting_sources_flagged
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/conflicts/two_writers.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/configs 225 226)
-set_tests_properties(dds.conflicting_sources_flagged PROPERTIES RESOURCE_LOCK fdi_dds TIMEOUT 240)
+fdi_add_dds_test(NAME dds.conflicting_sources_flagged SCRIPT conflicts/two_writers.sh DOMAIN 225 226 ARGS 226)

@@ -1,4 +1,4 @@
-# Issue 16, deliverable 4 (included by tests/CMakeLists.txt): a sharded fleet. Domain 110.
+# A sharded fleet (included by tests/CMakeLists.txt). Domain 110.
 #  - fleet.group_filter_unit: the filter expression, its parsing and the payload's group_id
 #    (no DDS);
 #  - dds.fleet_two_shards_no_unknown_group: two services with disjoint halves of a 20-vehicle
@@ -9,7 +9,5 @@ target_link_libraries(fdi-fleet-tests PRIVATE fdi_test_main fdi_dds_wire Catch2:
 fdi_set_warnings(fdi-fleet-tests)
 catch_discover_tests(fdi-fleet-tests TEST_PREFIX "fleet." PROPERTIES TIMEOUT 60)
 
-add_test(NAME dds.fleet_two_shards_no_unknown_group
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fleet/fleet_sharded.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/configs 110
-          ${PROJECT_SOURCE_DIR})
-set_tests_properties(dds.fleet_two_shards_no_unknown_group PROPERTIES RESOURCE_LOCK fdi_dds TIMEOUT 240)
+fdi_add_dds_test(NAME dds.fleet_two_shards_no_unknown_group SCRIPT fleet/fleet_sharded.sh DOMAIN 110
+  ARGS ${PROJECT_SOURCE_DIR} SERIAL)

@@ -1,4 +1,4 @@
-# libFuzzer targets (issue 16): tests/fuzz/README.md. Each harness defines LLVMFuzzerTestOneInput.
+# libFuzzer targets: tests/fuzz/README.md. Each harness defines LLVMFuzzerTestOneInput.
 #  - every build: fuzz-replay-<target>, the harness with a small main() that feeds it every file
 #    of tests/fuzz/corpus/<target>/ and tests/fuzz/regressions/<target>/, as ctest
 #    fuzz.replay_<target> (a crash found once stays a test);

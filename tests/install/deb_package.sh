@@ -1,21 +1,25 @@
 #!/usr/bin/env bash
-# GIVEN a .deb built by CPack from a /usr build of this tree (scripts/make-deb.sh),
+# GIVEN a .deb made by CPack from the build tree this test runs in (configured with
+# -DCMAKE_INSTALL_PREFIX=/usr, as scripts/run-tests.sh's release build is; no build of its own),
 # WHEN it is installed with dpkg -i,
 # THEN the dedicated user exists, the unit verifies, the installed fdi-service started without
 # arguments reads /etc/fdi/service.yaml, and with the installed fdi-sim (its default scenario)
 # and fdi-monitor it isolates gyro sensor 2; dpkg --purge then leaves nothing behind (files,
 # config, user).
 # Needs root and dpkg; refuses to run over an fdi package someone else installed.
-# usage: deb_package.sh SOURCE_DIR DOMAIN WORK_BUILD_DIR
+# usage: deb_package.sh SOURCE_DIR DOMAIN BUILD_DIR PACKAGE_DIR
 SRC=$(cd "$1" && pwd)
-source "$SRC/tests/integration/lib.sh" "$SRC" "$SRC/configs" "$2"
-DEBBUILD=$3
+source "$SRC/tests/integration/lib.sh" "$3" "$SRC/configs" "$2"
+DEBBUILD=$4
+prefix=$(sed -n 's/^CMAKE_INSTALL_PREFIX:PATH=//p' "$BUILD/CMakeCache.txt")
+[ "$prefix" = /usr ] || fail "the build tree $BUILD is configured for $prefix: the .deb needs -DCMAKE_INSTALL_PREFIX=/usr (scripts/run-tests.sh's release build; or scripts/make-deb.sh)"
 [ "$(id -u)" = 0 ] || fail "needs root (dpkg -i)"
 dpkg-query -W -f='${Status}' fdi 2>/dev/null | grep -q 'install ok installed' &&
   fail "a package 'fdi' is already installed on this machine; not touching it"
 purge() { dpkg --purge fdi >"$WORK/purge.out" 2>&1 || true; }
-trap 'purge' EXIT
-bash "$SRC/scripts/make-deb.sh" "$DEBBUILD" >"$WORK/make-deb.out" 2>&1 || fail "make-deb.sh failed: $(tail -20 "$WORK/make-deb.out")"
+trap 'purge; cleanup' EXIT
+rm -rf "$DEBBUILD" && mkdir -p "$DEBBUILD"
+(cd "$BUILD" && cpack -G DEB -B "$DEBBUILD") >"$WORK/cpack.out" 2>&1 || fail "cpack failed: $(tail -20 "$WORK/cpack.out")"
 DEB=$(ls "$DEBBUILD"/fdi_*.deb | head -n 1)
 [ -f "$DEB" ] || fail "no .deb in $DEBBUILD"
 dpkg-deb -I "$DEB" >"$WORK/deb-info.out"
@@ -53,7 +57,7 @@ grep -q '/etc/fdi/service.yaml' "$WORK/service.err" || fail "the service's log d
 iso=$(grep -m1 '"type":"health","group":"gyro","state":"ISOLATED"' "$WORK/monitor.out")
 [ "$(field "$iso" isolated_channel)" = 1 ] || fail "isolated channel $(field "$iso" isolated_channel), expected 1: $iso"
 
-trap - EXIT
+trap cleanup EXIT
 dpkg --purge fdi >"$WORK/purge.out" 2>&1 || fail "dpkg --purge failed: $(cat "$WORK/purge.out")"
 dpkg-query -W fdi >/dev/null 2>&1 && dpkg-query -W -f='${Status}' fdi | grep -q installed && fail "still installed after purge"
 for f in /usr/bin/fdi-service "$LIBDIR/fdi" /etc/fdi "$UNIT" /usr/include/fdi "$LIBDIR/cmake/fdi" /usr/share/fdi /var/lib/fdi; do

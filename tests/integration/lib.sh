@@ -31,12 +31,52 @@ SIM="$BUILD/bin/fdi-sim"
 MONITOR="$BUILD/bin/fdi-monitor"
 WORK=$(mktemp -d "${TMPDIR:-/tmp}/fdi-it.XXXXXX")
 declare -A PIDS=()
-# Segments of processes killed earlier (SIGKILL, by this suite's restart test or by anyone)
-# are removed first: with such zombies in /dev/shm, a new participant was seen to leave one
-# segment behind after a clean stop (stop 12), which the leftover check below would report.
-command -v fastdds >/dev/null && fastdds shm clean >/dev/null 2>&1 || true
-SHM_BEFORE=$(ls /dev/shm 2>/dev/null | sort || true)
 KEEP_WORK=${FDI_KEEP_WORK:-0}
+# Shared memory: each test accounts for its own files in /dev/shm only, so that DDS tests can
+# run side by side. Fast DDS keeps there the ports of a domain (fastrtps_port<N>, its _el/_sl
+# lock files, sem.fastrtps_port<N>_mutex; N in 7400+250*DOMAIN .. +249) and each participant's
+# segment (fastrtps_<16 characters> and its _el lock).
+# - Under private_shm.sh (FDI_PRIVATE_SHM=1, what ctest runs as root): this test has a /dev/shm
+#   of its own, empty at the start; every file in it is this test's.
+# - Otherwise (the machine's /dev/shm): this test's files are its domain's ports and the
+#   segments its own processes had open (shm_note reads /proc/PID/maps and fds when `stop`,
+#   `wait_exit` and `cleanup` see them alive; $WORK/shm_owned).
+# Zombies of this test's domain (a port whose owner died, e.g. an earlier run killed -9) are
+# removed first: with such zombies a new participant was seen to leave one segment behind after
+# a clean stop (stop 12), which the leftover check would report.
+SHM_OWNED="$WORK/shm_owned"
+: >"$SHM_OWNED"
+shm_stem() { sed -E 's/^sem\.//; s/_(el|sl|mutex)$//'; }
+# shm_note PID: records the /dev/shm files the (live) process PID has mapped or open
+shm_note() {
+  [ "${FDI_PRIVATE_SHM:-0}" = 1 ] && return 0
+  { grep -o '/dev/shm/[^ ]*' "/proc/$1/maps" 2>/dev/null || true
+    ls -l "/proc/$1/fd" 2>/dev/null | grep -o '/dev/shm/[^ ]*' || true; } |
+    sed 's|^/dev/shm/||' | shm_stem | sort -u >>"$SHM_OWNED" || true
+}
+# shm_mine: the names in /dev/shm that are this test's (see above)
+shm_mine() {
+  local lo=$((7400 + 250 * DOMAIN)) hi=$((7400 + 250 * DOMAIN + 249))
+  if [ "${FDI_PRIVATE_SHM:-0}" = 1 ]; then ls /dev/shm 2>/dev/null || true; return 0; fi
+  ls /dev/shm 2>/dev/null | awk -v lo="$lo" -v hi="$hi" -v owned="$SHM_OWNED" '
+    BEGIN { while ((getline l < owned) > 0) mine[l] = 1 }
+    { stem = $0; sub(/^sem\./, "", stem); sub(/_(el|sl|mutex)$/, "", stem)
+      if (stem in mine) { print; next }
+      if (stem ~ /^fastrtps_port[0-9]+$/) { n = substr(stem, 14) + 0; if (n >= lo && n <= hi) print } }' || true
+}
+# shm_clean_zombies: removes this test's files whose lock file nobody holds (their owner is gone)
+shm_clean_zombies() {
+  local f stem
+  for f in $(shm_mine); do
+    case "$f" in *_el|*_sl) ;; *) continue ;; esac
+    [ -e "/dev/shm/$f" ] || continue
+    flock -n -x "/dev/shm/$f" true 2>/dev/null || continue   # held: its owner is alive
+    stem=$(shm_stem <<<"$f")
+    rm -f "/dev/shm/$stem" "/dev/shm/${stem}_el" "/dev/shm/${stem}_sl" "/dev/shm/sem.${stem}_mutex"
+  done
+}
+shm_clean_zombies
+SHM_BEFORE=$(shm_mine | sort || true)
 
 log() { echo "[$(date +%H:%M:%S.%N | cut -c1-12)] $*"; }
 
@@ -70,6 +110,7 @@ stop() {
   local name=$1 sig=${2:-INT} pid=${PIDS[$1]:-}
   STOP_STATUS=0
   [ -n "$pid" ] || return 0
+  shm_note "$pid"
   kill -s "$sig" "$pid" 2>/dev/null || true
   for _ in $(seq $((150 * TIME_SCALE))); do
     kill -0 "$pid" 2>/dev/null || break
@@ -91,6 +132,7 @@ wait_exit() {
   local name=$1 t=$2 pid=${PIDS[$1]}
   for _ in $(seq $((t * 10 * TIME_SCALE))); do
     kill -0 "$pid" 2>/dev/null || break
+    shm_note "$pid"
     sleep 0.1
   done
   kill -0 "$pid" 2>/dev/null && fail "$name did not finish within $t s"
@@ -135,24 +177,23 @@ field() {
 # last_health GROUP: the last health line of a group the monitor printed
 last_health() { grep "\"type\":\"health\",\"group\":\"$1\"" "$WORK/monitor.out" | tail -n 1; }
 
-# Removes the shared-memory files of this test's own domain left by a process killed with -9.
-# Only once every process of the domain has stopped: a live participant's port files must stay.
+# Removes this test's shared-memory files left by a process killed with -9: its domain's ports
+# and its processes' segments. Only once every process of the domain has stopped: a live
+# participant's port files must stay.
 clean_domain_shm() {
-  local lo=$((7400 + 250 * DOMAIN)) hi=$((7400 + 250 * DOMAIN + 249)) f n
-  for f in /dev/shm/fastrtps_port* /dev/shm/sem.fastrtps_port*; do
-    [ -e "$f" ] || continue
-    n=$(basename "$f" | sed -n 's/.*fastrtps_port\([0-9]*\).*/\1/p')
-    [ -n "$n" ] && [ "$n" -ge "$lo" ] && [ "$n" -le "$hi" ] && rm -f "$f"
-  done
-  command -v fastdds >/dev/null && fastdds shm clean >/dev/null 2>&1 || true
+  local f
+  for f in $(shm_mine); do rm -f "/dev/shm/$f"; done
 }
 
-# New files in /dev/shm since the test started (must be none after a clean shutdown).
-new_shm_files() { comm -13 <(echo "$SHM_BEFORE") <(ls /dev/shm 2>/dev/null | sort || true) | grep -v '^$' || true; }
+# This test's new files in /dev/shm since it started (must be none after a clean shutdown).
+new_shm_files() { comm -13 <(echo "$SHM_BEFORE") <(shm_mine | sort) | grep -v '^$' || true; }
 
 cleanup() {
   local name
-  for name in "${!PIDS[@]}"; do kill -INT "${PIDS[$name]}" 2>/dev/null || true; done
+  for name in "${!PIDS[@]}"; do
+    shm_note "${PIDS[$name]}"
+    kill -INT "${PIDS[$name]}" 2>/dev/null || true
+  done
   sleep 0.5
   for name in "${!PIDS[@]}"; do
     kill -9 "${PIDS[$name]}" 2>/dev/null || true

@@ -1,4 +1,4 @@
-# Issue 16, deliverable 7 (included by tests/CMakeLists.txt): the service's Prometheus endpoint.
+# The service's Prometheus endpoint (included by tests/CMakeLists.txt).
 # Unit: the /metrics text over a plain HTTP GET on loopback, the `metrics:` key (no DDS).
 # DDS: the real Prometheus server scrapes fdi-service and evaluates an alert rule. Domain 108.
 add_executable(fdi-metrics-tests ${CMAKE_CURRENT_LIST_DIR}/test_metrics.cpp)
@@ -7,6 +7,4 @@ target_compile_definitions(fdi-metrics-tests PRIVATE FDI_SOURCE_DIR="${PROJECT_S
 fdi_set_warnings(fdi-metrics-tests)
 catch_discover_tests(fdi-metrics-tests TEST_PREFIX "metrics." PROPERTIES TIMEOUT 60)
 
-add_test(NAME dds.metrics_scraped_by_prometheus_alert_fires
-  COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/prometheus_scrape.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/configs 108)
-set_tests_properties(dds.metrics_scraped_by_prometheus_alert_fires PROPERTIES RESOURCE_LOCK fdi_dds TIMEOUT 240)
+fdi_add_dds_test(NAME dds.metrics_scraped_by_prometheus_alert_fires SCRIPT metrics/prometheus_scrape.sh DOMAIN 108)

@@ -1,8 +1,5 @@
-# Issue 16, hot standby (included by tests/CMakeLists.txt): two instances, exclusive ownership,
-# the primary SIGKILLed or SIGSTOPped and coming back. Domains 117-118.
-add_test(NAME dds.standby_takes_over_primary_killed
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/standby/standby.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/configs 117 kill)
-add_test(NAME dds.standby_takes_over_primary_stopped
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/standby/standby.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/configs 118 stop)
-set_tests_properties(dds.standby_takes_over_primary_killed dds.standby_takes_over_primary_stopped PROPERTIES
-  RESOURCE_LOCK fdi_dds TIMEOUT 240)
+# Hot standby (included by tests/CMakeLists.txt): two instances, exclusive ownership, the
+# primary SIGKILLed or SIGSTOPped and coming back. Domains 117-118. Alone: the takeover's
+# deadline is a timing.
+fdi_add_dds_test(NAME dds.standby_takes_over_primary_killed SCRIPT standby/standby.sh DOMAIN 117 ARGS kill SERIAL)
+fdi_add_dds_test(NAME dds.standby_takes_over_primary_stopped SCRIPT standby/standby.sh DOMAIN 118 ARGS stop SERIAL)
