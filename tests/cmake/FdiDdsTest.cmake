@@ -11,7 +11,7 @@
 #    (FDI_TEST_DOMAIN_OFFSET moves them all, tests/integration/lib.sh);
 #  - TIMEOUT: default 240 s;
 #  - SERIAL: RUN_SERIAL (nothing else runs meanwhile), for a test whose timing assertions need a
-#    quiet machine (measured: tests/integration/README.md, "Side by side");
+#    quiet machine (the reason is given beside each);
 #  - NETNS: it makes hosts from network namespaces (root only), exit 77 = skipped;
 #  - LABELS: besides `dds` (and `serial`, `netns`).
 include_guard(GLOBAL)
