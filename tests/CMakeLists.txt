@@ -73,13 +73,6 @@ add_test(NAME cli.attitude_study
 add_test(NAME cli.real_data_run
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/real_run.sh $<TARGET_FILE:fdi-montecarlo> ${PROJECT_SOURCE_DIR})
 
-# Every executable's --version; FDI_DOMAIN_ID's precedence (a service, simulator and monitor
-# that meet on a domain given only by the variable); fdi-monitor's exit statuses (--duration
-# with nothing received, --expect); fdi-sim --wait-readers with no reader. Domains 214-216.
-add_test(NAME cli.version_and_domain
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/version_and_domain.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/configs 214)
-set_tests_properties(cli.version_and_domain PROPERTIES RESOURCE_LOCK fdi_dds TIMEOUT 240)
-
 # DDS tools: arguments and config errors (no network traffic).
 add_test(NAME cli.dds_tools
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/dds_tools_cli.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/configs)
@@ -102,6 +95,10 @@ foreach(strategy aux_sensor knn_cluster five_principal parity_glr parity_glr_clu
     ARGS ${strategy})
   math(EXPR fdi_domain "${fdi_domain} + 1")
 endforeach()
+# Every executable's --version; FDI_DOMAIN_ID's precedence (a service, simulator and monitor
+# that meet on a domain given only by the variable); fdi-monitor's exit statuses (--duration
+# with nothing received, --expect); fdi-sim --wait-readers with no reader.
+fdi_add_dds_test(NAME cli.version_and_domain SCRIPT cli/version_and_domain.sh DOMAIN 227 228 229)
 fdi_add_dds_test(NAME dds.late_joiner_gets_current_health SCRIPT integration/late_joiner.sh DOMAIN 161)
 fdi_add_dds_test(NAME dds.killed_simulator_goes_stale_and_recovers SCRIPT integration/stale_restart.sh DOMAIN 162)
 fdi_add_dds_test(NAME dds.bad_samples_counted_never_corrupt SCRIPT integration/bad_samples.sh DOMAIN 163)
