@@ -18,6 +18,7 @@ packages=(
   prometheus-cpp-dev  # the service's /metrics endpoint (prometheus-cpp pull exposer)
   prometheus          # a test scrapes /metrics with the real server and evaluates an alert rule
   clang libclang-rt-14-dev iproute2  # libFuzzer and ThreadSanitizer builds; network namespaces (multi-host tests)
+  ccache              # the test command's four builds compile from the cache when it is warm
 )
 missing=()
 for p in "${packages[@]}"; do

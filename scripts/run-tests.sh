@@ -12,9 +12,9 @@ root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 jobs=$(nproc)
 skip=" ${FDI_SKIP_STAGES:-} "
 t0=$(date +%s)
-# ccache, when the machine has it (not installed by bootstrap.sh: a fresh machine builds
-# everything, ~35 min of the ~65 min on 2 cores): the four builds are compiled from the cache,
-# with paths relative to this tree so that another clone hits it too.
+# ccache (bootstrap.sh installs it): the four builds compile from the cache once it is warm,
+# with paths relative to this tree so that another clone hits it too. A fresh machine's cache
+# is empty: that run compiles everything (README, "Test times").
 launcher=()
 if command -v ccache >/dev/null; then
   export CCACHE_BASEDIR="$root"
