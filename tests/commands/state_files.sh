@@ -18,19 +18,7 @@ echo "  state_dir: state" >>"$WORK/aux.yaml"
 service_config "$WORK/five.yaml" "$CONFIGS/groups/five_main.yaml"
 echo "  state_dir: state" >>"$WORK/five.yaml"
 service_config "$WORK/plain.yaml" "$AUX"
-cat >"$WORK/scenario.yaml" <<YAML
-scenario:
-  name: state-files
-  duration_s: 4
-  real_time: true
-  start_delay_s: 0
-  seed: 19
-  trajectory: thesis_eq_4_1
-  groups:
-    - id: gyro
-      config: $AUX
-      faults: [{type: step, channel: 3, onset_s: 0.5, magnitude_deg_s: 0.1}]
-YAML
+step_scenario "$WORK/scenario.yaml" state-files 4 19 "$AUX" 3 0.5
 start service "$SERVICE" --config "$WORK/aux.yaml" --domain "$DOMAIN"
 wait_for "$WORK/service.err" "group gyro: STALE \(waiting for samples\)" 15
 start sim "$SIM" --scenario "$WORK/scenario.yaml" --domain "$DOMAIN" --wait-readers 1 --quiet

@@ -63,19 +63,7 @@ grep -q "bad_group.yaml:[0-9]*: key 'group.isolation.margin'" "$WORK/validate_ba
 # end to end over DDS with the installed tools
 SERVICE="$P2/bin/fdi-service" SIM="$P2/bin/fdi-sim" MONITOR="$P2/bin/fdi-monitor"
 service_config "$WORK/service.yaml" "$GROUP"
-cat >"$WORK/scenario.yaml" <<YAML
-scenario:
-  name: install-e2e
-  duration_s: 8
-  real_time: true
-  start_delay_s: 0
-  seed: 9
-  trajectory: thesis_eq_4_1
-  groups:
-    - id: gyro
-      config: $GROUP
-      faults: [{type: step, channel: 4, onset_s: 4.0, magnitude_deg_s: 0.01}]
-YAML
+step_scenario "$WORK/scenario.yaml" install-e2e 8 9 "$GROUP" 4 4.0 0.01
 start service "$SERVICE" --config "$WORK/service.yaml" --domain "$DOMAIN"
 start monitor "$MONITOR" --domain "$DOMAIN" --json
 wait_for "$WORK/monitor.out" '"type":"health","group_id":"gyro"' 15

@@ -10,19 +10,8 @@ GROUP="$CONFIGS/groups/$4.yaml"
 STRATEGY=$(sed -n '/^ *plugin:/{s/^ *plugin: *\([a-z_0-9]*\).*/\1/p;q;}' "$GROUP")   # the plugin the group names
 [ -n "$STRATEGY" ] || fail "no plugin named in $GROUP"
 service_config "$WORK/service.yaml" "$GROUP"
-cat >"$WORK/scenario.yaml" <<YAML
-scenario:
-  name: e2e-$4
-  duration_s: 9
-  real_time: true
-  start_delay_s: 0
-  seed: 5
-  trajectory: thesis_eq_4_1
-  groups:
-    - id: gyro
-      config: $GROUP
-      faults: [{type: step, channel: 3, onset_s: 6.0, magnitude_deg_s: 0.1}]   # after parity_glr's 5 s calibration
-YAML
+# after parity_glr's 5 s calibration
+step_scenario "$WORK/scenario.yaml" e2e-$4 9 5 "$GROUP" 3 6.0
 start service "$SERVICE" --config "$WORK/service.yaml" --domain "$DOMAIN"
 start monitor "$MONITOR" --domain "$DOMAIN" --json
 wait_for "$WORK/monitor.out" '"type":"health","group_id":"gyro"' 15   # discovery done both ways

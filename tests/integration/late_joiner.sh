@@ -6,19 +6,7 @@
 source "$(dirname "$0")/lib.sh" "$1" "$2" "$3"
 GROUP="$CONFIGS/groups/aux_sensor.yaml"
 service_config "$WORK/service.yaml" "$GROUP" 600000 400
-cat >"$WORK/scenario.yaml" <<YAML
-scenario:
-  name: late-joiner
-  duration_s: 30
-  real_time: true
-  start_delay_s: 0
-  seed: 6
-  trajectory: thesis_eq_4_1
-  groups:
-    - id: gyro
-      config: $GROUP
-      faults: [{type: step, channel: 2, onset_s: 1.5, magnitude_deg_s: 0.1}]
-YAML
+step_scenario "$WORK/scenario.yaml" late-joiner 30 6 "$GROUP" 2 1.5
 start service "$SERVICE" --config "$WORK/service.yaml" --domain "$DOMAIN"
 start sim "$SIM" --scenario "$WORK/scenario.yaml" --domain "$DOMAIN" --wait-readers 1 --quiet
 wait_for "$WORK/service.err" "isolated sensor 2" 20

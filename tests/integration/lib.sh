@@ -219,6 +219,25 @@ scenario:
 YAML
 }
 
+# step_scenario FILE NAME DURATION_S SEED GROUP_CONFIG CHANNEL ONSET_S [MAGNITUDE_DEG_S]: one group
+# "gyro", real time, the thesis's trajectory (eq. 4.1), a step of MAGNITUDE_DEG_S (default 0.1)
+# on sensor CHANNEL (1-based) from ONSET_S on
+step_scenario() {
+  cat >"$1" <<YAML
+scenario:
+  name: $2
+  duration_s: $3
+  real_time: true
+  start_delay_s: 0
+  seed: $4
+  trajectory: thesis_eq_4_1
+  groups:
+    - id: gyro
+      config: $5
+      faults: [{type: step, channel: $6, onset_s: $7, magnitude_deg_s: ${8:-0.1}}]
+YAML
+}
+
 # service_config FILE GROUP_CONFIG [HEARTBEAT_MS] [DEADLINE_MS]
 service_config() {
   cat >"$1" <<YAML

@@ -24,19 +24,8 @@ app=$(find "$WORK/app/build" -maxdepth 1 -type f -name fdi -perm -u+x -print -qu
 
 GROUP="$CONFIGS/groups/aux_sensor.yaml"
 service_config "$WORK/service.yaml" "$GROUP"
-cat >"$WORK/scenario.yaml" <<YAML
-scenario:
-  name: interop
-  duration_s: 4
-  real_time: true
-  start_delay_s: 0
-  seed: 5   # an assembly whose aux turn-on bias lets the thesis rule isolate sensor 4 (docs/service.md)
-  trajectory: thesis_eq_4_1
-  groups:
-    - id: gyro
-      config: $GROUP
-      faults: [{type: step, channel: 4, onset_s: 1.5, magnitude_deg_s: 0.1}]
-YAML
+# an assembly whose aux turn-on bias lets the thesis rule isolate sensor 4 (docs/service.md)
+step_scenario "$WORK/scenario.yaml" interop 4 5 "$GROUP" 4 1.5
 start service "$SERVICE" --config "$WORK/service.yaml" --domain "$DOMAIN"
 # the example stops when its stdin closes
 start reader bash -c "sleep 9 | '$app' subscriber"

@@ -60,19 +60,7 @@ rc=0; "$SERVICE" --config "$WORK/service.yaml" --domain "$DOMAIN" --metrics-list
 [ "$rc" = 2 ] && grep -q -- "--metrics-listen: 'localhost' is not an IPv4 address" "$WORK/bad.out" ||
   fail "--metrics-listen localhost:1 exited $rc: $(cat "$WORK/bad.out")"
 
-cat >"$WORK/scenario.yaml" <<YAML
-scenario:
-  name: metrics
-  duration_s: 11
-  real_time: true
-  start_delay_s: 0
-  seed: 5
-  trajectory: thesis_eq_4_1
-  groups:
-    - id: gyro
-      config: $GROUP
-      faults: [{type: step, channel: 3, onset_s: 5.0, magnitude_deg_s: 0.1}]
-YAML
+step_scenario "$WORK/scenario.yaml" metrics 11 5 "$GROUP" 3 5.0
 # Prometheus first: it scrapes its targets only from its first target reload, ~5 s after start
 start prometheus prometheus --config.file "$WORK/prometheus.yml" --storage.tsdb.path "$WORK/tsdb" \
   --web.listen-address "127.0.0.1:$PPORT"

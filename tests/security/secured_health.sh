@@ -11,19 +11,7 @@ GROUP="$CONFIGS/groups/aux_sensor.yaml"
 bash "$MAKE_PKI" "$WORK/pki" --domain "$DOMAIN" 2>/dev/null
 service_config "$WORK/service.yaml" "$GROUP"
 echo "  security: $WORK/pki/service.yaml" >>"$WORK/service.yaml"
-cat >"$WORK/scenario.yaml" <<YAML
-scenario:
-  name: secured
-  duration_s: 5
-  real_time: true
-  start_delay_s: 0
-  seed: 15
-  trajectory: thesis_eq_4_1
-  groups:
-    - id: gyro
-      config: $GROUP
-      faults: [{type: step, channel: 2, onset_s: 1.5, magnitude_deg_s: 0.1}]
-YAML
+step_scenario "$WORK/scenario.yaml" secured 5 15 "$GROUP" 2 1.5
 start service "$SERVICE" --config "$WORK/service.yaml" --domain "$DOMAIN"
 start monitor "$MONITOR" --domain "$DOMAIN" --json --security "$WORK/pki/monitor.yaml"
 start plain "$MONITOR" --domain "$DOMAIN" --json

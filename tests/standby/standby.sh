@@ -25,19 +25,7 @@ YAML
 }
 instance_config "$WORK/primary.yaml" primary 20
 instance_config "$WORK/standby.yaml" standby 10
-cat >"$WORK/scenario.yaml" <<YAML
-scenario:
-  name: standby-$MODE
-  duration_s: 60
-  real_time: true
-  start_delay_s: 0
-  seed: 23
-  trajectory: thesis_eq_4_1
-  groups:
-    - id: gyro
-      config: $GROUP
-      faults: [{type: step, channel: 3, onset_s: 1.5, magnitude_deg_s: 0.1}]
-YAML
+step_scenario "$WORK/scenario.yaml" standby-$MODE 60 23 "$GROUP" 3 1.5
 # check_isolation_kept LINE WHAT: every health after line LINE says ISOLATED with channel 2
 # isolated. Under ThreadSanitizer (FDI_TEST_TIME_SCALE > 1: 4 instrumented processes on 2 cores)
 # the standby's samples were starved for ~270 ms right as the primary's lease expired, in two CI
