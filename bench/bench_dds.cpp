@@ -49,7 +49,7 @@ class Relay : public DataReaderListener {
   }
   Relay(const Relay&) = delete;
   Relay& operator=(const Relay&) = delete;
-  ~Relay() override { reader_->set_listener(nullptr); }
+  ~Relay() override { fdi::dds::Domain::retire({reader_}); }
   void on_data_available(DataReader* r) override {
     fdi::msg::Sample s;
     SampleInfo info;
@@ -98,7 +98,7 @@ class Driver : public DataReaderListener {
   }
   Driver(const Driver&) = delete;
   Driver& operator=(const Driver&) = delete;
-  ~Driver() override { reader_->set_listener(nullptr); }
+  ~Driver() override { fdi::dds::Domain::retire({reader_}); }
 
   void on_data_available(DataReader* r) override {
     fdi::msg::Recovered m;

@@ -92,19 +92,10 @@ MonitorApp::MonitorApp(Options opt) : opt_(std::move(opt)), domain_(opt_.domain,
 }
 
 MonitorApp::~MonitorApp() {
-  // As ~Ingest: the readers are deleted here, before the Domain deletes the rest. set_listener(nullptr)
-  // alone does not wait for a callback already under way, which would then run into this object's
-  // destroyed members; delete_datareader does. All listeners off first, the pointers kept until each
-  // reader is gone (on_data_available tells the readers apart by them).
-  const std::initializer_list<std::atomic<DataReader*>*> readers{&health_reader_, &rec_reader_, &calibration_reader_};
-  for (auto* r : readers)
-    if (DataReader* p = r->load()) p->set_listener(nullptr);
-  for (auto* r : readers)
-    if (DataReader* p = r->load()) {
-      // Fast DDS 2.9.1's DataReader::get_subscriber() is const only; the subscriber is ours (Domain's)
-      const_cast<Subscriber*>(p->get_subscriber())->delete_datareader(p);
-      r->store(nullptr);
-    }
+  // Domain::retire: every listener off, then each reader deleted; the pointers are kept until
+  // then (on_data_available tells the readers apart by them)
+  fd::Domain::retire({health_reader_.load(), rec_reader_.load(), calibration_reader_.load()});
+  for (auto* r : {&health_reader_, &rec_reader_, &calibration_reader_}) r->store(nullptr);
 }
 
 void MonitorApp::on_data_available(DataReader* reader) {

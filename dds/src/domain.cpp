@@ -107,6 +107,18 @@ Domain::Domain(int domain, const std::string& participant_name, const config::Se
 
 Domain::~Domain() { destroy_participant(participant_); }
 
+void Domain::retire(std::initializer_list<DataReader*> readers, std::initializer_list<DataWriter*> writers) {
+  for (DataReader* r : readers)
+    if (r) r->set_listener(nullptr);
+  for (DataWriter* w : writers)
+    if (w) w->set_listener(nullptr);
+  // Fast DDS 2.9.1's get_subscriber()/get_publisher() are const only; they are the Domain's own
+  for (DataReader* r : readers)
+    if (r) const_cast<Subscriber*>(r->get_subscriber())->delete_datareader(r);
+  for (DataWriter* w : writers)
+    if (w) const_cast<Publisher*>(w->get_publisher())->delete_datawriter(w);
+}
+
 long Domain::announced_lease_ms() const {
   const auto& d = participant_->get_qos().wire_protocol().builtin.discovery_config.leaseDuration;
   return static_cast<long>(d.seconds) * 1000 + static_cast<long>(d.nanosec / 1'000'000);

@@ -60,12 +60,7 @@ CommandChannel::CommandChannel(dds::Domain& domain, std::string service_name) : 
 }
 
 CommandChannel::~CommandChannel() {
-  // The reader is deleted here, not with the Domain, as ~Ingest does: set_listener(nullptr)
-  // alone does not wait for a callback already under way (one that would push into queue_).
-  if (!reader_) return;
-  reader_->set_listener(nullptr);
-  // Fast DDS 2.9.1's DataReader::get_subscriber() is const only; the subscriber is the Domain's
-  const_cast<eprosima::fastdds::dds::Subscriber*>(reader_->get_subscriber())->delete_datareader(reader_);
+  dds::Domain::retire({reader_});  // the listener pushes into queue_ (Domain::retire)
 }
 
 void CommandChannel::on_data_available(DataReader* reader) {

@@ -42,15 +42,8 @@ Ingest::Ingest(dds::Domain& domain, std::vector<std::string> group_ids, const dd
 }
 
 Ingest::~Ingest() {
-  // The readers are deleted here, not with the Domain: set_listener(nullptr) alone does not wait
-  // for a callback already under way (TSan: a deadline-missed callback pushed into queue_ while
-  // this destructor destroyed it); delete_datareader does (it stops the reader's timers first).
-  for (auto* r : {unit_reader_.exchange(nullptr), reader_.exchange(nullptr)})
-    if (r) {
-      r->set_listener(nullptr);
-      // Fast DDS 2.9.1's DataReader::get_subscriber() is const only; the subscriber is ours (Domain's)
-      const_cast<eprosima::fastdds::dds::Subscriber*>(r->get_subscriber())->delete_datareader(r);
-    }
+  // the listener pushes into queue_: retired before it goes (Domain::retire)
+  dds::Domain::retire({unit_reader_.exchange(nullptr), reader_.exchange(nullptr)});
 }
 
 IngestCounters Ingest::counters() const {

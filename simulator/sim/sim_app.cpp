@@ -177,16 +177,8 @@ SimApp::SimApp(fdi::config::ScenarioConfig sc, Options opt, std::vector<std::opt
 }
 
 SimApp::~SimApp() {
-  // As ~Ingest: the writers are deleted here, before the Domain goes: set_listener(nullptr) alone
-  // does not wait for a matched callback already under way; delete_datawriter does.
-  for (DataWriter* w : {writer_, unit_writer_})
-    if (w) w->set_listener(nullptr);
-  for (DataWriter** w : {&writer_, &unit_writer_})
-    if (*w) {
-      // Fast DDS 2.9.1's DataWriter::get_publisher() is const only; the publisher is ours (Domain's)
-      const_cast<Publisher*>((*w)->get_publisher())->delete_datawriter(*w);
-      *w = nullptr;
-    }
+  fdi::dds::Domain::retire({}, {writer_, unit_writer_});  // their matched callbacks count into this
+  writer_ = unit_writer_ = nullptr;
 }
 
 void SimApp::on_publication_matched(DataWriter* w, const PublicationMatchedStatus& s) {

@@ -97,9 +97,7 @@ class Forger : public DataReaderListener, public DataWriterListener {
     }
   }
   ~Forger() override {
-    for (DataWriter* w : {sample_writer_, health_writer_, command_writer_})
-      if (w) w->set_listener(nullptr);
-    if (sample_reader_) sample_reader_->set_listener(nullptr);
+    fdi::dds::Domain::retire({sample_reader_}, {sample_writer_, health_writer_, command_writer_});
   }
   Forger(const Forger&) = delete;
   Forger& operator=(const Forger&) = delete;

@@ -16,6 +16,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <initializer_list>
 #include <map>
 #include <mutex>
 #include <string>
@@ -85,8 +86,17 @@ class Domain {
     return peers_.name_of(publication_handle);
   }
 
+  /// The one teardown rule for readers and writers whose listener is their owner (or lives in
+  /// it): called from the owner's destructor, before the Domain goes. Every listener is switched
+  /// off first, then each entity is deleted: set_listener(nullptr) alone does not wait for a
+  /// callback already under way (it would run into the owner's destroyed members: ThreadSanitizer
+  /// saw one), delete_datareader/delete_datawriter does, and stops the entity's timers (deadline,
+  /// liveliness). Null pointers are skipped.
+  static void retire(std::initializer_list<eprosima::fastdds::dds::DataReader*> readers,
+                     std::initializer_list<eprosima::fastdds::dds::DataWriter*> writers = {});
+
   /// Readers and writers with the contract's QoS; each throws std::runtime_error naming it.
-  /// The listener, if any, must outlive the entity or be removed first (set_listener(nullptr)).
+  /// The listener, if any, must outlive the entity or be retired (retire()) before it goes.
   /// only_groups (sample readers): receive only these groups' samples, through a content
   /// filter (group_filter.hpp); empty: every group.
   eprosima::fastdds::dds::DataReader* make_sample_reader(
