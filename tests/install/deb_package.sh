@@ -30,6 +30,19 @@ LIBDIR=$(dpkg-architecture -qDEB_HOST_MULTIARCH 2>/dev/null || true)
 LIBDIR=/usr/lib${LIBDIR:+/$LIBDIR}   # GNUInstallDirs' multiarch libdir for a /usr install
 grep -q " \.$LIBDIR/fdi/plugins/fdi_strategy_aux_sensor\.so\$" "$WORK/deb-contents.out" || fail "no plugins in $LIBDIR/fdi/plugins"
 grep -q 'fixture' "$WORK/deb-contents.out" && fail "test fixtures in the package"
+# what a Debian user and docs/security.md expect: the copyright file, the licence, every doc, the
+# PKI script (executable)
+for f in /usr/share/doc/fdi/copyright /usr/share/doc/fdi/LICENSE /usr/share/doc/fdi/changelog.md \
+         /usr/share/doc/fdi/security.md /usr/share/doc/fdi/service.md /usr/share/doc/fdi/figures/real_flight_step.png; do
+  grep -q " \.$f\$" "$WORK/deb-contents.out" || fail "no $f in the package"
+done
+for d in "$SRC"/docs/*.md; do
+  grep -q " \./usr/share/doc/fdi/$(basename "$d")\$" "$WORK/deb-contents.out" || fail "docs/$(basename "$d") is not in the package"
+done
+grep -qE '^-rwxr-xr-x .* \./usr/share/fdi/scripts/make-pki\.sh$' "$WORK/deb-contents.out" ||
+  fail "no executable /usr/share/fdi/scripts/make-pki.sh in the package"
+grep -q '^Maintainer: .*<.*@.*>' "$WORK/deb-info.out" && ! grep -q '@localhost' "$WORK/deb-info.out" ||
+  fail "no real Maintainer field: $(grep Maintainer "$WORK/deb-info.out")"
 dpkg -i "$DEB" >"$WORK/dpkg-i.out" 2>&1 || fail "dpkg -i failed: $(tail -10 "$WORK/dpkg-i.out")"
 getent passwd fdi >/dev/null || fail "no user fdi after install"
 grep -qx '/etc/fdi/service.yaml' /var/lib/dpkg/info/fdi.conffiles || fail "/etc/fdi/service.yaml is not a conffile"
@@ -39,6 +52,10 @@ if command -v systemd-analyze >/dev/null; then
   systemd-analyze verify "$UNIT" >"$WORK/verify.out" 2>&1 || fail "systemd-analyze verify: $(cat "$WORK/verify.out")"
   [ -s "$WORK/verify.out" ] && fail "systemd-analyze verify printed: $(cat "$WORK/verify.out")"
 fi
+head -n 1 /usr/share/doc/fdi/copyright | grep -qx 'Format: https://www.debian.org/doc/packaging-manuals/copyright-format/1.0/' ||
+  fail "/usr/share/doc/fdi/copyright is not a DEP-5 copyright file"
+[ -x /usr/share/fdi/scripts/make-pki.sh ] || fail "the installed make-pki.sh is not executable"
+/usr/bin/fdi-service --version | grep -qE '^fdi-service [0-9]+\.[0-9]+\.[0-9]+ \(' || fail "installed fdi-service --version: $(/usr/bin/fdi-service --version 2>&1)"
 /usr/bin/fdi-montecarlo validate /etc/fdi/service.yaml >"$WORK/validate.out" 2>&1 || fail "installed config invalid: $(cat "$WORK/validate.out")"
 
 # the installed tools, each with its defaults (no --config, no --scenario)
@@ -60,7 +77,7 @@ iso=$(grep -m1 '"type":"health","group_id":"gyro","state":"ISOLATED"' "$WORK/mon
 trap cleanup EXIT
 dpkg --purge fdi >"$WORK/purge.out" 2>&1 || fail "dpkg --purge failed: $(cat "$WORK/purge.out")"
 dpkg-query -W fdi >/dev/null 2>&1 && dpkg-query -W -f='${Status}' fdi | grep -q installed && fail "still installed after purge"
-for f in /usr/bin/fdi-service "$LIBDIR/fdi" /etc/fdi "$UNIT" /usr/include/fdi "$LIBDIR/cmake/fdi" /usr/share/fdi /var/lib/fdi; do
+for f in /usr/bin/fdi-service "$LIBDIR/fdi" /etc/fdi "$UNIT" /usr/include/fdi "$LIBDIR/cmake/fdi" /usr/share/fdi /usr/share/doc/fdi /var/lib/fdi; do
   [ -e "$f" ] && fail "$f left after purge"
 done
 getent passwd fdi >/dev/null && fail "user fdi left after purge"
