@@ -11,7 +11,7 @@ if(FDI_FUZZ)
   if(FDI_SANITIZE)
     message(FATAL_ERROR "FDI_FUZZ=ON already instruments with ASan and UBSan: leave FDI_SANITIZE off")
   endif()
-  # -O1 as FDI_SANITIZE's: a Debug build (asserts, Eigen's index checks on) that compiles and runs fast enough
-  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -O1 -g)
+  # -O1: fuzzing wants executions per second (a Debug build: asserts, Eigen's index checks on); -g1: line tables
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -O1 -g1)
   add_link_options(-fsanitize=address,undefined)
 endif()

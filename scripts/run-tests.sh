@@ -73,10 +73,11 @@ if [[ "$skip" != *" asan "* ]]; then
   cmake -S "$root" -B "$root/build/asan" -DCMAKE_BUILD_TYPE=Debug -DFDI_SANITIZE=ON -DFDI_WARNINGS_AS_ERRORS=ON "${launcher[@]}" >/dev/null
   cmake --build "$root/build/asan" -j"$jobs"
   stage_time "ASan + UBSan build"
-  # (the [slow] Monte Carlo cases are not registered in a sanitizer build: tests/CMakeLists.txt)
+  # (the [slow] Monte Carlo cases are not registered in a sanitizer build, and the Monte Carlo
+  # runs through the command line, label `slow`, are left out: tests/CMakeLists.txt)
   junits+=("$root/build/asan/ctest-junit.xml")
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    ctest --test-dir "$root/build/asan" --output-on-failure -j"$jobs" -E "$asan_exclude" \
+    ctest --test-dir "$root/build/asan" --output-on-failure -j"$jobs" -E "$asan_exclude" -LE slow \
       --output-junit "$root/build/asan/ctest-junit.xml"
   stage_time "ASan + UBSan tests"
 fi

@@ -72,6 +72,11 @@ add_test(NAME cli.attitude_study
 # `run` on recordings (real data): tables, threads, calibration reports, config errors.
 add_test(NAME cli.real_data_run
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/real_run.sh $<TARGET_FILE:fdi-montecarlo> ${PROJECT_SOURCE_DIR})
+# The Monte Carlo runs through the command line are `slow` like the [slow] cases: the release stage
+# runs them; the ASan stage (its build at -O0) leaves them out (`-LE slow`), as their code runs
+# under ASan in the unit tests.
+set_tests_properties(cli.reproduce_4_1_csv_and_plot cli.compare_strategies cli.table_4_7_knife_edge
+  cli.switch_strategies_by_config cli.attitude_study cli.real_data_run PROPERTIES LABELS slow)
 
 # DDS tools: arguments and config errors (no network traffic).
 add_test(NAME cli.dds_tools
@@ -100,7 +105,9 @@ endforeach()
 # with nothing received, --expect); fdi-sim --wait-readers with no reader.
 fdi_add_dds_test(NAME cli.version_and_domain SCRIPT cli/version_and_domain.sh DOMAIN 227 228 229)
 fdi_add_dds_test(NAME dds.late_joiner_gets_current_health SCRIPT integration/late_joiner.sh DOMAIN 161)
-fdi_add_dds_test(NAME dds.killed_simulator_goes_stale_and_recovers SCRIPT integration/stale_restart.sh DOMAIN 162)
+# SERIAL: it times the deadline (200 ms) against the liveliness lease (1 s) after a SIGKILL; beside
+# other ASan tests on 2 cores the deadline was once seen only after the lease
+fdi_add_dds_test(NAME dds.killed_simulator_goes_stale_and_recovers SCRIPT integration/stale_restart.sh DOMAIN 162 SERIAL)
 fdi_add_dds_test(NAME dds.bad_samples_counted_never_corrupt SCRIPT integration/bad_samples.sh DOMAIN 163)
 fdi_add_dds_test(NAME dds.replayed_imu_log_isolated SCRIPT integration/replay_log.sh DOMAIN 164)
 # 3-axis units: a real flight replayed as fdi/unit_sample, one group faulty and one clean; bad
