@@ -192,7 +192,7 @@ double ns_per_epoch_pipeline(const GroupModel& g, bool strategy, long epochs, in
   return dt / static_cast<double>(epochs) * 1e9;
 }
 
-/// The real-data Monte Carlo's cost (issue 14): every recording of the quadrotor dataset
+/// The real-data Monte Carlo's cost: every recording of the quadrotor dataset
 /// replayed once through run_recording_trial on one core, as `fdi-montecarlo run` does per
 /// run; returns the real-time factor (data seconds / wall seconds). strategy = false: the
 /// pipeline alone (the baseline); fault: a 10 deg/s step in imu2 y at 10 s, replayed to the end.
@@ -244,7 +244,7 @@ int main(int argc, char** argv) {
 
 static int bench(int reps, const std::string& real_dir) {
   if (!real_dir.empty()) {
-    // issue 14's target: the real-data Monte Carlo >= 1000x faster than real time per core
+    // the target: the real-data Monte Carlo >= 1000x faster than real time per core
     const GroupModel g = config::load_group(paths::find_config("groups/quadrotor_mimu.yaml"));
     const config::Document doc = config::Document::parse("recordings: [\"" + real_dir + "/path_*\"]\n", "--real-data", ".");
     const config::Node list = doc.top("recordings");

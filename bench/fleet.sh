@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The sharded-fleet benchmark (issue 16; BENCHMARKS.md, "Sharded fleet"). Not a test.
+# The sharded-fleet benchmark (BENCHMARKS.md, "Sharded fleet"). Not a test.
 # For each fleet size N (vehicles of 5 channels at 100 Hz from one fdi-sim, --history-depth 8)
 # and each of ROUNDS interleaved rounds, three targets on the same fleet, D seconds each:
 #   relay  fdi-bench-dds relay: the raw two-hop baseline (no FDI), one process, all N groups

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The cost of DDS Security (issue 15, Deliver 7): fdi-service's end-to-end latency (p50/p99) and
+# The cost of DDS Security: fdi-service's end-to-end latency (p50/p99) and
 # its highest zero-loss epoch rate with security off and on, interleaved in one run (rounds
 # alternate the order: off/on, on/off, ...), then the medians per mode and the on/off ratios.
 # A benchmark, not a test. It makes its own PKI (scripts/make-pki.sh) in a temporary folder.

@@ -1,4 +1,4 @@
-# fdi-ctl: the operator's command line (issue 15). It needs only the wire: the IDL types, the
+# fdi-ctl: the operator's command line. It needs only the wire: the IDL types, the
 # QoS and the participant, like fdi-monitor.
 find_package(nlohmann_json 3 REQUIRED)
 add_executable(fdi-ctl main.cpp ctl_app.cpp)

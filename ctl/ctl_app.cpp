@@ -38,22 +38,6 @@ const char* kind_name(fdi::msg::CommandKind k) {
   return "?";
 }
 
-const char* idl_name(fdi::msg::CommandKind k) {
-  switch (k) {
-    case fdi::msg::CLEAR_ISOLATION: return "CLEAR_ISOLATION";
-    case fdi::msg::RECALIBRATE: return "RECALIBRATE";
-    case fdi::msg::SWITCH_STRATEGY: return "SWITCH_STRATEGY";
-  }
-  return "UNKNOWN";
-}
-
-const char* idl_name(fdi::msg::CommandResult r) {
-  switch (r) {
-    case fdi::msg::COMMAND_ACCEPTED: return "COMMAND_ACCEPTED";
-    case fdi::msg::COMMAND_REFUSED: return "COMMAND_REFUSED";
-  }
-  return "UNKNOWN";
-}
 
 }  // namespace
 
@@ -63,8 +47,8 @@ std::string reply_json(const fdi::msg::CommandReply& r) {
   o["request_id"] = r.request_id().to_string();
   o["service"] = r.service().to_string();
   o["group_id"] = r.group_id().to_string();
-  o["kind"] = idl_name(r.kind());
-  o["result"] = idl_name(r.result());
+  o["kind"] = fd::to_string(r.kind());
+  o["result"] = fd::to_string(r.result());
   o["reason"] = r.reason().to_string();
   o["sender"] = r.sender().to_string();
   o["timestamp_ns"] = r.timestamp_ns();

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Soak run (issue 16, part 5; not a test, not in CI): one fdi-service with its Prometheus
+# Soak run (not a test, not in CI): one fdi-service with its Prometheus
 # endpoint, fdi-sim publishing one group (configs/groups/aux_sensor.yaml, no fault, a constant
 # turn) at RATE_HZ in real time, fdi-monitor --json printing every 10th recovered estimate.
 # Every 60 s it records one CSV row (soak.csv): the service's RSS (VmRSS) and CPU, the epochs

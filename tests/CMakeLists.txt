@@ -8,7 +8,8 @@ add_executable(fdi-unit-tests
   unit/test_geometry.cpp unit/test_sensor_model.cpp unit/test_faults.cpp unit/test_filters.cpp
   unit/test_detection.cpp unit/test_statistics.cpp unit/test_config.cpp unit/test_montecarlo.cpp
   unit/test_tables.cpp unit/test_plugins.cpp unit/test_epoch_aligner.cpp unit/test_group_monitor.cpp unit/test_parity.cpp unit/test_parity_glr.cpp unit/test_scenario_units.cpp
-  unit/test_recording.cpp unit/test_recording_trial.cpp unit/test_unit_array.cpp)
+  unit/test_recording.cpp unit/test_recording_trial.cpp unit/test_unit_array.cpp unit/test_attitude.cpp
+  unit/test_isolation_restore.cpp)
 target_link_libraries(fdi-unit-tests PRIVATE fdi_test_main fdi::simulation fdi::config fdi_config_validate fdi::plugin_host fdi_montecarlo fdi::plugin_sdk fdi::recording Catch2::Catch2)
 target_compile_definitions(fdi-unit-tests PRIVATE
   FDI_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FDI_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
@@ -19,7 +20,6 @@ add_dependencies(fdi-unit-tests fdi_strategy_aux_sensor fdi_strategy_knn_cluster
   fdi_strategy_fixture_evaluate_throws fdi_strategy_fixture_wrong_name fdi_strategy_parity_glr fdi_strategy_fixture_abi_4_0
   fdi_strategy_fixture_short_descriptor fdi_strategy_fixture_bad_mask fdi_strategy_imu_array)
 fdi_set_warnings(fdi-unit-tests)
-target_sources(fdi-unit-tests PRIVATE unit/test_attitude.cpp)  # attitude from body rates
 # Each TEST_CASE becomes one CTest test. The Monte Carlo reproductions carry the [slow] tag: in
 # the release build they are tests labelled `slow`; a sanitizer build (ASan/UBSan, TSan) does
 # not register them (the same code paths run there in the other cases, in a fraction of the time).
@@ -29,13 +29,14 @@ if(NOT FDI_SANITIZE AND NOT FDI_SANITIZE_THREAD)
 endif()
 
 # The service's pieces alone: engine (no DDS), ingest (its queue and rules, a unit sample's
-# channels; two cases over DDS in this process, domains 170 and 193), the wire's names.
+# channels; two cases over DDS in this process, domains 170 and 193), the wire's names, the state
+# store and the commands' rules, the security files' start-up check.
 add_executable(fdi-service-tests unit/test_service_engine.cpp unit/test_service_ingest.cpp unit/test_service_wire.cpp
-  unit/sanitizer_fastdds.cpp)
+  unit/test_state_store.cpp unit/test_service_commands.cpp unit/test_security_check.cpp unit/sanitizer_fastdds.cpp)
 target_link_libraries(fdi-service-tests PRIVATE fdi_test_main fdi_service_dds fdi::simulation Catch2::Catch2)  # the simulation: sensor samples to feed it
 target_compile_definitions(fdi-service-tests PRIVATE FDI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 fdi_set_warnings(fdi-service-tests)
-add_dependencies(fdi-service-tests fdi_strategy_imu_array)  # the calibration case loads it
+add_dependencies(fdi-service-tests fdi_strategy_imu_array fdi_strategy_aux_sensor fdi_strategy_parity_glr)  # the cases load them
 catch_discover_tests(fdi-service-tests TEST_PREFIX "service." PROPERTIES TIMEOUT 120)
 
 # CLI behaviour: exit status 2 and a 'file:line: key' message for every malformed config.

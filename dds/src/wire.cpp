@@ -254,6 +254,23 @@ const char* to_string(fdi::msg::CalibrationState s) {
   return "?";
 }
 
+const char* to_string(fdi::msg::CommandKind k) {
+  switch (k) {
+    case fdi::msg::CLEAR_ISOLATION: return "CLEAR_ISOLATION";
+    case fdi::msg::RECALIBRATE: return "RECALIBRATE";
+    case fdi::msg::SWITCH_STRATEGY: return "SWITCH_STRATEGY";
+  }
+  return "UNKNOWN";
+}
+
+const char* to_string(fdi::msg::CommandResult r) {
+  switch (r) {
+    case fdi::msg::COMMAND_ACCEPTED: return "COMMAND_ACCEPTED";
+    case fdi::msg::COMMAND_REFUSED: return "COMMAND_REFUSED";
+  }
+  return "UNKNOWN";
+}
+
 const char* to_string(fdi::msg::Quantity q) {
   return q == fdi::msg::ANGULAR_RATE_DEG_S ? "angular_rate_deg_s" : "specific_force_m_s2";
 }

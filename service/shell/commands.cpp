@@ -11,15 +11,6 @@ namespace fdi::service {
 using eprosima::fastdds::dds::DataReader;
 using eprosima::fastdds::dds::SampleInfo;
 
-const char* to_string(fdi::msg::CommandKind k) {
-  switch (k) {
-    case fdi::msg::CLEAR_ISOLATION: return "CLEAR_ISOLATION";
-    case fdi::msg::RECALIBRATE: return "RECALIBRATE";
-    case fdi::msg::SWITCH_STRATEGY: return "SWITCH_STRATEGY";
-  }
-  return "UNKNOWN";
-}
-
 std::string sender_text(const std::string& subject) { return subject.empty() ? "an unauthenticated sender" : subject; }
 
 CommandOutcome decode_command(const fdi::msg::Command& c, bool secured, const config::ServiceConfig& cfg, CommandRequest& req) {

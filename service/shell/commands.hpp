@@ -25,8 +25,6 @@ struct ReceivedCommand {
   std::string sender;  // authenticated subject name, "" = unknown (unsecured domain)
 };
 
-/// "CLEAR_ISOLATION", "RECALIBRATE", "SWITCH_STRATEGY".
-const char* to_string(fdi::msg::CommandKind k);
 /// How the service names a sender in its log: the subject name, or "an unauthenticated sender".
 std::string sender_text(const std::string& subject);
 

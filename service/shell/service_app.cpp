@@ -131,7 +131,7 @@ void ServiceApp::run_commands(EngineOutput& out) {
     CommandRequest req;
     CommandOutcome o = decode_command(c, shell_->domain.secured(), engine_.config(), req);
     if (o.accepted) o = engine_.execute(req, out);
-    std::string what = fmt::format("{} group {}", to_string(c.kind()), c.group_id().c_str());
+    std::string what = fmt::format("{} group {}", dds::to_string(c.kind()), c.group_id().c_str());
     if (c.kind() == fdi::msg::CLEAR_ISOLATION) what += fmt::format(" channel_id {}", c.channel_id());
     if (c.kind() == fdi::msg::SWITCH_STRATEGY) what += fmt::format(" '{}'", c.argument().c_str());
     spdlog::log(o.accepted ? spdlog::level::info : spdlog::level::warn, "command {} from {}: {}: {}: {}", c.request_id().c_str(),

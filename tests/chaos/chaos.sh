@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Chaos (issue 16, part 5). GIVEN four hosts from network namespaces (tests/multihost/netns.sh):
+# Chaos. GIVEN four hosts from network namespaces (tests/multihost/netns.sh):
 # fdi-sim on h1, a primary fdi-service on h2 (ownership strength 20, state_dir), a hot standby
 # on h3 (10, its own state_dir), fdi-monitor --json on h4, and gyro sensor 3 (channel_id 2)
 # isolated after a step early in the run (latched), WHEN a seeded random sequence of events

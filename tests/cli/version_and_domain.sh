@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Issue 20: what users of any open-source tool expect.
+# What users of any open-source tool expect.
 # GIVEN every executable, WHEN run with --version, THEN it prints "<name> <version> (<revision>)"
 # and exits 0. GIVEN the DDS tools, THEN the domain id comes from --domain, else FDI_DOMAIN_ID,
 # else the service config's domain_id, else 0; a bad FDI_DOMAIN_ID is one line and exit 2.

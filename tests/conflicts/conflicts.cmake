@@ -1,7 +1,7 @@
 # Conflicting sources without security: the core's rule and the engine's log lines (no DDS),
 # then two simulators publishing one group at once over DDS (domain 225) against one alone
 # (domain 226).
-add_executable(fdi-conflict-tests unit/test_conflicts.cpp)
+add_executable(fdi-conflict-tests ${CMAKE_CURRENT_LIST_DIR}/test_conflicts.cpp)
 target_link_libraries(fdi-conflict-tests PRIVATE fdi_test_main fdi_service_engine fdi::simulation fdi::config Catch2::Catch2)
 target_compile_definitions(fdi-conflict-tests PRIVATE FDI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 fdi_set_warnings(fdi-conflict-tests)

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Conflicting sources without security (issue 15, Deliver 5).
+# Conflicting sources without security.
 # GIVEN a service without security, WHEN two fdi-sim processes with different seeds publish the
 # same group at the same time (domain A), THEN health shows REASON_CONFLICTING_SOURCES (4096)
 # on the channels and rejected.conflicting > 0, the service logs the conflict, and once the

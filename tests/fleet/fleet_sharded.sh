@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# A sharded fleet (issue 16, deliverable 4): 20 vehicles (veh01..veh20, 5 channels each at
+# A sharded fleet: 20 vehicles (veh01..veh20, 5 channels each at
 # 100 Hz, one fdi-sim) and two fdi-services serving disjoint halves (scripts/fleet-configs.sh).
 # With the group filter (the default) each service has every one of its groups NOMINAL in the
 # health it publishes and counts rejected.unknown_group == 0; the same run with

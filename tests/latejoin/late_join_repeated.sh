@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Issue 16, deliverable 1: "late joiners get the state within 200 ms, every time".
+# Late joiners get the state within 200 ms of matching, every time.
 # GIVEN a service running with a simulator (one group, NOMINAL) whose application heartbeat is
 # 10 min (so health is written once, and a late joiner can only get it from the writer's
 # TRANSIENT_LOCAL history: the reliability protocol alone must deliver it), WHEN a reader joins

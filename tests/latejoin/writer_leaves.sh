@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Issue 16: "a third-party sample writer that exits cleanly is still counted as matched for
+# "A third-party sample writer that exits cleanly is still counted as matched for
 # 7-10 s (the service does not act on its dispose messages); the log says the wrong thing."
 # GIVEN a service, WHEN a sample writer that fed channel_id 0 of group gyro for 2 s deletes its
 # entities and exits cleanly, THEN within 1 s of its exit the service logs that the writer left

@@ -1,4 +1,4 @@
-# Hosts from Linux network namespaces, for the multi-host DDS tests (issue 16). Sourced after
+# Hosts from Linux network namespaces, for the multi-host DDS tests. Sourced after
 # tests/integration/lib.sh (it uses $WORK, $DOMAIN, start, stop, fail, log):
 #   source "$(dirname "$0")/../integration/lib.sh" BUILD_DIR CONFIG_DIR DOMAIN
 #   source "$(dirname "$0")/netns.sh"

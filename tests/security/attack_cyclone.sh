@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # "A participant of another DDS implementation (not Fast DDS) without credentials tries the three
-# forgeries against a secured service and changes nothing" (issue 15, How it will be checked).
+# forgeries against a secured service and changes nothing" (docs/security.md).
 # The forger is Eclipse Cyclone DDS 0.10 in C (tests/interop/cyclone_forger/cyclone_forger.c),
 # its types generated here by idlc from idl/fdi.idl alone and compiled with cc against libddsc;
 # it runs the three forgeries at once: channel 0 mirrored two epochs ahead +1.0 deg/s, channels

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Issue 15's three forgeries by a third-party participant (fdi-forger, no credentials), against
+# The three forgeries (docs/security.md) by a third-party participant (fdi-forger, no credentials), against
 # service + simulator + monitor on one domain, steady turn (0.1, 0.2, 0.3) deg/s, aux_sensor group:
 #   channel  mirrors gyro channel 0 two epochs ahead +1.0 deg/s
 #   shift    mirrors all five channels two epochs ahead + H v, v = (0.5, 0, 0) deg/s

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Role limits (issue 15, Deliver 6): on a secured domain (service, sim, monitor with their roles'
+# Role limits: on a secured domain (service, sim, monitor with their roles'
 # files; PKI made here), fdi-forger given a real identity of the PKI:
 #   monitor identity: its writers of fdi/sample, fdi/health and fdi/command are refused at
 #     create_datawriter by the access control (and its reader of fdi/sample too), it writes

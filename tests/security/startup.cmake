@@ -5,6 +5,6 @@
 fdi_add_dds_test(NAME security.startup_refused_one_line SCRIPT security/startup_refused.sh DOMAIN 200 LABELS security)
 fdi_add_dds_test(NAME security.secured_health_unsecured_sees_nothing SCRIPT security/secured_health.sh DOMAIN 201
   LABELS security)
-# check_security's cases beyond the end-to-end ones (not yet valid, a CA of the same name, files
-# that do not parse, the grant's attribute order and validity), in the service's unit tests.
-target_sources(fdi-service-tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_security_check.cpp)
+# (check_security's cases beyond the end-to-end ones, not yet valid, a CA of the same name, files
+# that do not parse, the grant's attribute order and validity: unit/test_security_check.cpp in
+# fdi-service-tests)

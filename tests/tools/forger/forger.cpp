@@ -1,5 +1,5 @@
 // fdi-forger: a test tool (built by tests/security/attacks.cmake, never installed) that plays
-// the third-party participant of issue 15 ("What was found"): it forges what any writer on the
+// the third-party participant of docs/security.md ("What DDS Security does here"): it forges what any writer on the
 // domain could write, so that the attack tests can show the forgeries bite without DDS
 // Security and fail with it.
 //   channel: mirrors one channel of fdi/sample `lead` epochs ahead, + offset (deg/s)
@@ -277,7 +277,7 @@ class Forger : public DataReaderListener, public DataWriterListener {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App cli("Forges what any participant of the domain could write (issue 15's attacks; a test tool).", "fdi-forger");
+  CLI::App cli("Forges what any participant of the domain could write (the attacks of docs/security.md; a test tool).", "fdi-forger");
   fdi::cli::conventions(cli);
   Options opt;
   fd::add_domain_option(cli, opt.domain, "DDS domain id 0..232 (default 0)");

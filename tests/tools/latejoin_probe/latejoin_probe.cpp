@@ -1,6 +1,6 @@
 // fdi-latejoin-probe: a test tool (built by tests/latejoin/latejoin.cmake, never installed) that
 // joins a running service's domain late, again and again, and measures how soon each join gets
-// the current fdi/health (issue 16: "late joiners get the state within 200 ms, every time").
+// the current fdi/health (docs/wire-contract.md, "Late joiners": the state within 200 ms of matching, every time).
 // Each join is a new participant (fdi::dds::Domain) with a health reader from
 // Domain::make_health_reader, i.e. the contract's QoS, whatever they are. Per join it prints
 //   latejoin-probe: join I matched_ms=M after_match_ms=A after_create_ms=C state=S

@@ -117,5 +117,8 @@ const char* to_string(fdi::msg::ChannelState s);
 const char* to_string(fdi::msg::Quantity q);
 const char* to_string(fdi::msg::FaultClass c);
 const char* to_string(fdi::msg::CalibrationState s);
+/// The IDL's enumerator names ("CLEAR_ISOLATION", "COMMAND_ACCEPTED", ...).
+const char* to_string(fdi::msg::CommandKind k);
+const char* to_string(fdi::msg::CommandResult r);
 
 }  // namespace fdi::dds

@@ -1,4 +1,4 @@
-// Conflicting sources (issue 15): two writers of one channel delivering different values for
+// Conflicting sources: two writers of one channel delivering different values for
 // the same epoch are counted `conflicting`, flag the channel (reason::conflicting_sources,
 // SUSPECT) for a hold after the last one, and are logged by the engine; the estimate keeps the
 // first value. Pure: the core's SourceLedger and GroupMonitor, then the engine without DDS.
