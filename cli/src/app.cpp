@@ -37,11 +37,10 @@ StopSignal::StopSignal() {
   std::signal(SIGTERM, on_stop_signal);
 }
 
-StopSignal::~StopSignal() {
-  detach();
-  std::signal(SIGINT, SIG_DFL);
-  std::signal(SIGTERM, SIG_DFL);
-}
+// The handlers stay until the process exits: a second SIGINT or SIGTERM during the teardown
+// after main's app is gone (a test's stop after its kill -INT, a second Ctrl-C, systemd's
+// SIGTERM after a stop request) only sets the flag, never kills the process half torn down.
+StopSignal::~StopSignal() { detach(); }
 
 bool StopSignal::requested() { return g_requested.load(); }
 

@@ -41,7 +41,7 @@ for d in "$SRC"/docs/*.md; do
 done
 grep -qE '^-rwxr-xr-x .* \./usr/share/fdi/scripts/make-pki\.sh$' "$WORK/deb-contents.out" ||
   fail "no executable /usr/share/fdi/scripts/make-pki.sh in the package"
-grep -q '^Maintainer: .*<.*@.*>' "$WORK/deb-info.out" && ! grep -q '@localhost' "$WORK/deb-info.out" ||
+grep -q '^ *Maintainer: .*<.*@.*>' "$WORK/deb-info.out" && ! grep -q '@localhost' "$WORK/deb-info.out" ||
   fail "no real Maintainer field: $(grep Maintainer "$WORK/deb-info.out")"
 dpkg -i "$DEB" >"$WORK/dpkg-i.out" 2>&1 || fail "dpkg -i failed: $(tail -10 "$WORK/dpkg-i.out")"
 getent passwd fdi >/dev/null || fail "no user fdi after install"

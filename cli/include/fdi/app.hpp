@@ -95,7 +95,8 @@ decltype(auto) setup(F&& f) {
 /// SIGINT and SIGTERM for as long as it lives: each sets requested() and calls the attached
 /// app's stop() (from the signal handler: stop() must only store atomics or do what is
 /// async-signal-safe). A signal before attach() is remembered and stops the app as it attaches.
-/// One per process (main's); the handlers go back to the default when it goes.
+/// One per process (main's); its handlers stay installed until the process exits (a signal after
+/// it went only sets requested()).
 class StopSignal {
  public:
   StopSignal();
