@@ -18,6 +18,9 @@ t0=$(date +%s)
 launcher=()
 if command -v ccache >/dev/null; then
   export CCACHE_BASEDIR="$root"
+  # the sanitizer and fuzz builds carry debug info (-g1): without this their cache entries are
+  # keyed on the clone's directory, and a clone in another folder misses every one of them
+  export CCACHE_NOHASHDIR=1
   launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
   export FDI_CMAKE_LAUNCHER="${launcher[*]}"
 fi
