@@ -14,7 +14,7 @@ namespace fdi::ctl {
 inline constexpr int kAccepted = 0, kRefused = 1, kUsage = 2, kNoReply = 3;
 
 /// The "schema" of --json's replies (docs/service.md, "Operator commands").
-inline constexpr int kJsonSchema = 1;
+using fdi::dds::kJsonSchema;
 
 struct Options {
   int domain = 0;  // resolved: --domain, FDI_DOMAIN_ID, 0

@@ -8,11 +8,11 @@
 #include <string>
 
 #include "fdi.h"
+#include "fdi/dds/wire.hpp"
 
 namespace fdi::monitor {
 
-/// The "schema" of every line; raised when a field is renamed or removed (adding one is not).
-inline constexpr int kJsonSchema = 1;
+using fdi::dds::kJsonSchema;  // the "schema" of every line
 
 std::string health_json(const fdi::msg::Health& h, std::int64_t rx_ns, const std::string& from);
 std::string recovered_json(const fdi::msg::Recovered& m, std::int64_t rx_ns, const std::string& from);

@@ -117,6 +117,9 @@ const char* to_string(fdi::msg::ChannelState s);
 const char* to_string(fdi::msg::Quantity q);
 const char* to_string(fdi::msg::FaultClass c);
 const char* to_string(fdi::msg::CalibrationState s);
+/// The version of the JSON the tools print (fdi-monitor --json, fdi-ctl --json): `"schema"`,
+/// the first field of every object; raised when a field is renamed or removed.
+inline constexpr int kJsonSchema = 1;
 /// The IDL's enumerator names ("CLEAR_ISOLATION", "COMMAND_ACCEPTED", ...).
 const char* to_string(fdi::msg::CommandKind k);
 const char* to_string(fdi::msg::CommandResult r);

@@ -11,26 +11,16 @@
 
 namespace fdi {
 
-/// What became of one sample. The reject verdicts are FDI_SAMPLE_REJECT_CATEGORIES, in its
-/// order (checked below); to_string gives each its category's name.
-enum class SampleVerdict : std::uint8_t {
-  accepted,
-  nan,              // value is NaN
-  inf,              // value is +-Inf
-  out_of_range,     // |value| beyond the channel's saturation range
-  duplicate,        // (channel, epoch) already received
-  out_of_order,     // epoch already processed, or implausibly far ahead
-  unknown_channel,  // channel id not in the group
-  conflicting,      // (channel, epoch) already received from another source with another value
-                    // (GroupMonitor's verdict: the aligner does not know sources)
-};
+/// What became of one sample: accepted, or rejected in one of FDI_SAMPLE_REJECT_CATEGORIES
+/// (fdi/model/reject_categories.hpp says what each means); to_string gives each its name.
+#define FDI_VERDICT_ENUMERATOR(name) name,
+enum class SampleVerdict : std::uint8_t { accepted, FDI_SAMPLE_REJECT_CATEGORIES(FDI_VERDICT_ENUMERATOR) };
+#undef FDI_VERDICT_ENUMERATOR
 const char* to_string(SampleVerdict v);
 /// Every reject verdict, in FDI_SAMPLE_REJECT_CATEGORIES's order.
 #define FDI_REJECT_VERDICT(name) SampleVerdict::name,
 inline constexpr SampleVerdict kRejectVerdicts[] = {FDI_SAMPLE_REJECT_CATEGORIES(FDI_REJECT_VERDICT)};
 #undef FDI_REJECT_VERDICT
-static_assert(sizeof kRejectVerdicts == static_cast<std::size_t>(SampleVerdict::conflicting),
-              "SampleVerdict: accepted, then the reject categories in FDI_SAMPLE_REJECT_CATEGORIES's order");
 
 struct AlignerConfig {
   int buffer_epochs = 64;                  // epochs held at most; the oldest is forced out beyond
