@@ -85,17 +85,38 @@ std::string used(std::uint64_t mask) {
 
 }  // namespace
 
-MonitorApp::MonitorApp(Options opt) : opt_(std::move(opt)), domain_(opt_.domain, "fdi-monitor", opt_.security) {
-  health_reader_ = domain_.make_health_reader(this, StatusMask::data_available());
-  rec_reader_ = domain_.make_recovered_reader(this, StatusMask::data_available());
-  calibration_reader_ = domain_.make_calibration_reader(this, StatusMask::data_available());
+MonitorApp::MonitorApp(Options opt) : opt_(std::move(opt)) { join(); }
+
+MonitorApp::~MonitorApp() { leave(); }
+
+void MonitorApp::join() {
+  // The services' lease, and a new participant after a stall longer than it: as fdi-sim
+  // (SimApp::join).
+  auto d = std::make_unique<fd::Domain>(opt_.domain, "fdi-monitor", opt_.security, fd::service_participant_lease_ms(opt_.security.enabled()));
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    domain_ = std::move(d);
+  }
+  health_reader_ = domain_->make_health_reader(this, StatusMask::data_available());
+  rec_reader_ = domain_->make_recovered_reader(this, StatusMask::data_available());
+  calibration_reader_ = domain_->make_calibration_reader(this, StatusMask::data_available());
 }
 
-MonitorApp::~MonitorApp() {
+void MonitorApp::leave() {
   // Domain::retire: every listener off, then each reader deleted; the pointers are kept until
   // then (on_data_available tells the readers apart by them)
   fd::Domain::retire({health_reader_.load(), rec_reader_.load(), calibration_reader_.load()});
   for (auto* r : {&health_reader_, &rec_reader_, &calibration_reader_}) r->store(nullptr);
+  std::lock_guard<std::mutex> lock(mu_);
+  domain_.reset();
+}
+
+void MonitorApp::rejoin(std::int64_t stalled_ns) {
+  std::cerr << "fdi-monitor: the process did not run for " << stalled_ns / 1'000'000 << " ms, longer than its participant lease ("
+            << domain_->announced_lease_ms() << " ms): its peers have dropped it; leaving the domain and joining again with a new participant"
+            << std::endl;
+  leave();
+  join();
 }
 
 void MonitorApp::on_data_available(DataReader* reader) {
@@ -111,7 +132,7 @@ void MonitorApp::on_data_available(DataReader* reader) {
                            v.health.isolated_channels().size() != h.isolated_channels().size();
       v.health = h;
       v.has_health = true;
-      if (opt_.json) lines_.push_back(health_json(h, rx, domain_.name_of(info.publication_handle)));
+      if (opt_.json) lines_.push_back(health_json(h, rx, domain_->name_of(info.publication_handle)));
       else if (changed) events_.push_back(event_line(h));
     }
   } else if (reader == calibration_reader_) {
@@ -133,7 +154,7 @@ void MonitorApp::on_data_available(DataReader* reader) {
       v.rec = m;
       v.has_rec = true;
       v.last_e2e_ns = rx - m.source_timestamp_ns();
-      if (opt_.json && v.rec_count % opt_.recovered_every == 0) lines_.push_back(recovered_json(m, rx, domain_.name_of(info.publication_handle)));
+      if (opt_.json && v.rec_count % opt_.recovered_every == 0) lines_.push_back(recovered_json(m, rx, domain_->name_of(info.publication_handle)));
       ++v.rec_count;
     }
   }
@@ -149,6 +170,8 @@ int MonitorApp::run() {
   bool timed_out = false;
   while (!stop_.load()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    if (const std::int64_t stalled_ns = stall_clock_.take_stall_ns(); stalled_ns > domain_->announced_lease_ms() * 1'000'000)
+      rejoin(stalled_ns);
     const auto now = std::chrono::steady_clock::now();
     const double elapsed = std::chrono::duration<double>(now - t0).count();
     std::deque<std::string> lines, events;

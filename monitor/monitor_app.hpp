@@ -6,10 +6,12 @@
 #include <cstdint>
 #include <deque>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <string>
 
 #include "fdi/dds/domain.hpp"
+#include "fdi/dds/stall_clock.hpp"
 
 namespace fdi::monitor {
 
@@ -63,8 +65,14 @@ class MonitorApp : public eprosima::fastdds::dds::DataReaderListener {
   bool any_health();
   void draw(bool tty, double period_s);
 
+  /// The participant and its readers (again after a stall longer than its lease: rejoin()).
+  void join();
+  void leave();
+  void rejoin(std::int64_t stalled_ns);
+
   Options opt_;
-  fdi::dds::Domain domain_;
+  std::unique_ptr<fdi::dds::Domain> domain_;  // replaced under mu_ (on_data_available reads it under mu_)
+  fdi::dds::StallClock stall_clock_;
   // atomic: the first readers' callbacks compare against the later ones while the constructor
   // still makes them (TSan: on_data_available read calibration_reader_ as it was written)
   std::atomic<eprosima::fastdds::dds::DataReader*> health_reader_{nullptr};

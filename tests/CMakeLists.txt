@@ -109,6 +109,9 @@ fdi_add_dds_test(NAME dds.late_joiner_gets_current_health SCRIPT integration/lat
 # SERIAL: it times the deadline (200 ms) against the liveliness lease (1 s) after a SIGKILL; beside
 # other ASan tests on 2 cores the deadline was once seen only after the lease
 fdi_add_dds_test(NAME dds.killed_simulator_goes_stale_and_recovers SCRIPT integration/stale_restart.sh DOMAIN 162 SERIAL)
+# A simulator and a monitor stopped longer than their participant lease join again (as the
+# service does): SERIAL, it times its recoveries after SIGCONT.
+fdi_add_dds_test(NAME dds.sim_and_monitor_rejoin_after_stall SCRIPT integration/stall_rejoin.sh DOMAIN 230 SERIAL)
 fdi_add_dds_test(NAME dds.bad_samples_counted_never_corrupt SCRIPT integration/bad_samples.sh DOMAIN 163)
 fdi_add_dds_test(NAME dds.replayed_imu_log_isolated SCRIPT integration/replay_log.sh DOMAIN 164)
 # 3-axis units: a real flight replayed as fdi/unit_sample, one group faulty and one clean; bad

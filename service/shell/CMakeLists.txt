@@ -5,7 +5,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBSYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 find_package(prometheus-cpp REQUIRED)
 add_library(fdi_service_dds ingest.cpp publisher.cpp systemd_notify.cpp service_app.cpp commands.cpp
-  standby.cpp stall_clock.cpp metrics.cpp)  # metrics.hpp: no prometheus type in any header
+  standby.cpp metrics.cpp)  # metrics.hpp: no prometheus type in any header
 target_include_directories(fdi_service_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fdi_service_dds PUBLIC fdi_dds fdi_service_engine spdlog::spdlog Threads::Threads
   PRIVATE PkgConfig::LIBSYSTEMD prometheus-cpp::pull prometheus-cpp::core)

@@ -14,7 +14,7 @@
 #include "ingest.hpp"
 #include "metrics.hpp"
 #include "publisher.hpp"
-#include "stall_clock.hpp"
+#include "fdi/dds/stall_clock.hpp"
 #include "standby.hpp"
 #include "fdi/service/isolation_keeper.hpp"
 #include "systemd_notify.hpp"
@@ -64,7 +64,7 @@ class ServiceApp {
   std::unique_ptr<Shell> shell_;
   IngestCounters carried_;  // the totals of the shells before this one
   std::vector<ReceivedCommand> command_batch_;
-  StallClock stall_clock_;
+  dds::StallClock stall_clock_;
   SystemdNotifier notifier_;
   std::atomic<bool> stop_{false};
   std::int64_t hang_after_ns_ = -1;  // test hook FDI_TEST_HANG_WORKER_AFTER_MS (-1: off)

@@ -22,7 +22,7 @@
 #include <vector>
 
 #include "fdi/dds/domain.hpp"
-#include "stall_clock.hpp"
+#include "fdi/dds/stall_clock.hpp"
 #include "fdi/service/engine.hpp"
 #include "fdi.h"
 
@@ -75,7 +75,7 @@ class StandbyWatch {
   std::int64_t hold_until_ns_ = 0;
   std::int64_t hold_started_ns_ = 0;
   bool held_ = false;                    // a hold is on (its end is logged once)
-  TickGap worker_gap_;  // between two checks: a stalled worker
+  dds::TickGap worker_gap_;  // between two checks: a stalled worker
   std::vector<std::int64_t> republish_at_ns_;  // pending extra republishes after a takeover
   std::int32_t not_alive_seen_ = 0;
   fdi::msg::Health sample_;  // reused

@@ -158,12 +158,11 @@ class GroupSource {
 };
 
 SimApp::SimApp(fdi::config::ScenarioConfig sc, Options opt, std::vector<std::optional<fdi::Recording>> recordings)
-    : sc_(std::move(sc)), opt_(std::move(opt)), recordings_(std::move(recordings)), domain_(opt_.domain, "fdi-sim", opt_.security) {
-  fd::SampleQos q;
-  q.deadline_ms = opt_.deadline_ms;
-  q.liveliness_lease_ms = opt_.lease_ms;
-  q.depth = opt_.history_depth;
-  q.keep_all = opt_.fast || !sc_.real_time;  // as fast as possible, but never faster than the readers
+    : sc_(std::move(sc)), opt_(std::move(opt)), recordings_(std::move(recordings)) {
+  qos_.deadline_ms = opt_.deadline_ms;
+  qos_.liveliness_lease_ms = opt_.lease_ms;
+  qos_.depth = opt_.history_depth;
+  qos_.keep_all = opt_.fast || !sc_.real_time;  // as fast as possible, but never faster than the readers
   // each topic's writer only if something goes out on it (the readers to wait for, below)
   for (const auto& g : sc_.groups) {
     const bool unit = g.wire == fdi::config::WireMode::unit;
@@ -171,14 +170,39 @@ SimApp::SimApp(fdi::config::ScenarioConfig sc, Options opt, std::vector<std::opt
     uses_channel_ = uses_channel_ || !unit || g.group.single_axis_count() > 0 || g.group.helper_count > 0;
     for (const BadSampleSpec& b : g.bad_samples) uses_channel_ = uses_channel_ || b.kind != BadSampleSpec::Kind::unknown_unit;
   }
-  if (uses_channel_) writer_ = domain_.make_sample_writer(q, this, StatusMask::publication_matched());
-  if (uses_unit_) unit_writer_ = domain_.make_unit_sample_writer(q, this, StatusMask::publication_matched());
-  spdlog::info("fdi-sim on domain {} (participant id {} requested)", opt_.domain, domain_.requested_participant_id());
+  join();
+  spdlog::info("fdi-sim on domain {} (participant id {} requested)", opt_.domain, domain_->requested_participant_id());
 }
 
-SimApp::~SimApp() {
+SimApp::~SimApp() { leave(); }
+
+void SimApp::join() {
+  // The services' lease (1 s; 5 s secured), not Fast DDS's 20 s: a participant cut off from the
+  // others (a link down for seconds) is then dropped by them and drops them in turn, and both
+  // sides discover each other afresh once the link is back. With leases this far apart, only
+  // the side with the short lease is dropped: Fast DDS 2.9.1 then often never matches the pair
+  // again (docs/wire-contract.md, "Leases"). A stall of this process longer than the lease:
+  // rejoin().
+  domain_ = std::make_unique<fd::Domain>(opt_.domain, "fdi-sim", opt_.security, fd::service_participant_lease_ms(opt_.security.enabled()));
+  matched_.store(0);
+  unit_matched_.store(0);
+  if (uses_channel_) writer_ = domain_->make_sample_writer(qos_, this, StatusMask::publication_matched());
+  if (uses_unit_) unit_writer_ = domain_->make_unit_sample_writer(qos_, this, StatusMask::publication_matched());
+}
+
+void SimApp::leave() {
   fdi::dds::Domain::retire({}, {writer_, unit_writer_});  // their matched callbacks count into this
   writer_ = unit_writer_ = nullptr;
+  domain_.reset();
+}
+
+void SimApp::rejoin(std::int64_t stalled_ns) {
+  spdlog::warn("the process did not run for {} ms, longer than its participant lease ({} ms): its peers have dropped it; "
+               "leaving the domain and joining again with a new participant",
+               stalled_ns / 1'000'000, domain_->announced_lease_ms());
+  leave();
+  join();
+  spdlog::info("joined domain {} again (participant id {} requested)", opt_.domain, domain_->requested_participant_id());
 }
 
 void SimApp::on_publication_matched(DataWriter* w, const PublicationMatchedStatus& s) {
@@ -237,6 +261,8 @@ int SimApp::run() {
   long k = 0;
   for (; k < epochs && !stop_.load(); ++k) {
     if (real_time) std::this_thread::sleep_until(t0 + std::chrono::nanoseconds(static_cast<std::int64_t>(static_cast<double>(k) * dt * 1e9)));
+    if (const std::int64_t stalled_ns = stall_clock_.take_stall_ns(); stalled_ns > domain_->announced_lease_ms() * 1'000'000)
+      rejoin(stalled_ns);
     const double t_s = static_cast<double>(k) * dt;
     for (std::size_t gi = 0; gi < sources.size(); ++gi) {
       const auto& g = sc_.groups[gi];

@@ -4,11 +4,13 @@
 // end or stop(); the Domain deletes the entities.
 #include <atomic>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "fdi/dds/domain.hpp"
+#include "fdi/dds/stall_clock.hpp"
 #include "fdi/simulation/recording.hpp"
 #include "scenario_config.hpp"
 
@@ -58,7 +60,14 @@ class SimApp : public eprosima::fastdds::dds::DataWriterListener {
   fdi::config::ScenarioConfig sc_;
   Options opt_;
   std::vector<std::optional<fdi::Recording>> recordings_;
-  fdi::dds::Domain domain_;
+  /// The participant and its writers (again after a stall longer than its lease: rejoin()).
+  void join();
+  void leave();
+  void rejoin(std::int64_t stalled_ns);
+
+  fdi::dds::SampleQos qos_;
+  std::unique_ptr<fdi::dds::Domain> domain_;
+  fdi::dds::StallClock stall_clock_;
   bool uses_channel_ = false, uses_unit_ = false;
   eprosima::fastdds::dds::DataWriter* writer_ = nullptr;       // fdi/sample
   eprosima::fastdds::dds::DataWriter* unit_writer_ = nullptr;  // fdi/unit_sample

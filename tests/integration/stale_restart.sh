@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # GIVEN a running simulator and service (deadline 200 ms), WHEN the simulator is killed with
 # SIGKILL, THEN the group turns STALE within the deadline (plus processing slack); WHEN it is
-# restarted (epochs from 0 again) while the service still holds the dead participant (its
-# 20 s lease), THEN the group is NOMINAL again within 10 s. Three kills and restarts.
+# restarted (epochs from 0 again) while the service still holds the dead participant (for
+# its 1 s lease), THEN the group is NOMINAL again within 10 s. Three kills and restarts.
 # Each restarted simulator must also have drawn a participant id other than the killed one's
 # (all 3 may not, by chance, 1 in 100 each: at least 2 of 3 must). With Fast DDS's lowest free
 # id it took the dead one's ports, was matched only after 1-5 s, and now and then never

@@ -1,6 +1,6 @@
-#include "stall_clock.hpp"
+#include "fdi/dds/stall_clock.hpp"
 
-namespace fdi::service {
+namespace fdi::dds {
 
 StallClock::StallClock(std::chrono::milliseconds tick) : tick_(tick), thread_([this] { run(); }) {}
 
@@ -32,4 +32,4 @@ void StallClock::run() {
   }
 }
 
-}  // namespace fdi::service
+}  // namespace fdi::dds

@@ -10,7 +10,7 @@
 #include <mutex>
 #include <thread>
 
-namespace fdi::service {
+namespace fdi::dds {
 
 /// The one stall rule: how long passed between two consecutive ticks (ns; 0 at the first).
 /// StallClock ticks it from a thread of its own (the whole process stopped); the hot standby
@@ -49,4 +49,4 @@ class StallClock {
   std::thread thread_;  // last: it starts once the members above exist
 };
 
-}  // namespace fdi::service
+}  // namespace fdi::dds
