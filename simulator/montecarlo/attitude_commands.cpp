@@ -198,13 +198,15 @@ int cmd_attitude(const AttitudeOptions& o) {
       throw UsageError("--figures-dir: " + why);
   const StrategyFactory factory = make_strategy_factory(s.group);  // fails before the recordings are read
   const double t0 = monotonic_seconds();
-  const std::vector<Recording> recs = load_fitting_recordings(s.recordings, s.group, &s.fault, s.fault_source, "attitude_study", threads);
+  const FittingRecordings loaded = load_fitting_recordings(s.recordings, s.group, &s.fault, s.fault_source, "attitude_study", threads);
+  const std::vector<Recording>& recs = loaded.recordings;
   if (!o.quiet) {
     double d = 0.0;
     for (const auto& r : recs) d += r.duration_s();
-    std::fprintf(stderr, "attitude study %s: %zu recording(s), %.1f min of data, loaded in %.2f s\n", s.name.c_str(),
-                 recs.size(), d / 60.0, monotonic_seconds() - t0);
+    std::fprintf(stderr, "attitude study %s: %zu recording(s), %.1f min of data, loaded in %.2f s; %zu skipped\n", s.name.c_str(),
+                 recs.size(), d / 60.0, monotonic_seconds() - t0, loaded.skipped.size());
   }
+  std::fputs(skipped_lines(loaded.skipped, "  ").c_str(), stderr);  // also with --quiet: a run left out is news
   ProgressBar bar("attitude " + s.name);
   const AttitudeResult res = run_attitude_study(s, recs, factory, threads, o.quiet ? ProgressFn{} : ProgressFn(std::ref(bar)));
   if (!o.quiet) bar.finish();

@@ -43,11 +43,12 @@ double process_cpu_seconds() {
   return s(u.ru_utime) + s(u.ru_stime);
 }
 
-std::vector<Recording> load_fitting_recordings(const std::vector<recording::RecordingRef>& refs, const GroupModel& group,
-                                               const RecordingFaultPlan* window, const std::string& fault_source,
-                                               const std::string& top_key, int threads) {
-  std::vector<Recording> out(refs.size());
-  run_jobs(static_cast<long>(out.size()), threads, {}, [&](long j) {
+FittingRecordings load_fitting_recordings(const std::vector<recording::RecordingRef>& refs, const GroupModel& group,
+                                          const RecordingFaultPlan* window, const std::string& fault_source,
+                                          const std::string& top_key, int threads) {
+  std::vector<Recording> all(refs.size());
+  std::vector<std::string> too_short(refs.size());  // the reason, or "" when it fits
+  run_jobs(static_cast<long>(all.size()), threads, {}, [&](long j) {
     const recording::RecordingRef& ref = refs[static_cast<std::size_t>(j)];
     Recording r = recording::load_recording(ref.format, ref.path);
     try {
@@ -56,18 +57,35 @@ std::vector<Recording> load_fitting_recordings(const std::vector<recording::Reco
       fail_at(ref.source, top_key + ".recordings", std::string(err.what()) + " (" + ref.path + ")");
     }
     if (window && !(r.duration_s() - window->onset_end_margin_s >= window->onset_start_s))
-      fail_at(fault_source, top_key + ".fault.onset_window_s",
-              "recording '" + r.name + "' (" + ref.path + ") lasts " + fmt_seconds(r.duration_s()) +
-                  ", too short for onsets from " + fmt_seconds(window->onset_start_s) + " to " +
-                  fmt_seconds(window->onset_end_margin_s) + " before its end");
-    out[static_cast<std::size_t>(j)] = std::move(r);
+      too_short[static_cast<std::size_t>(j)] = "lasts " + fmt_seconds(r.duration_s()) + ", too short for onsets from " +
+                                               fmt_seconds(window->onset_start_s) + " to " +
+                                               fmt_seconds(window->onset_end_margin_s) + " before its end";
+    all[static_cast<std::size_t>(j)] = std::move(r);
   });
+  FittingRecordings out;
+  for (std::size_t j = 0; j < all.size(); ++j) {
+    if (too_short[j].empty()) out.recordings.push_back(std::move(all[j]));
+    else out.skipped.push_back({all[j].name, refs[j].path, too_short[j]});
+  }
+  if (out.recordings.empty() && !out.skipped.empty()) {
+    const SkippedRecording& first = out.skipped.front();
+    fail_at(fault_source, top_key + ".fault.onset_window_s",
+            "recording '" + first.name + "' (" + first.path + ") " + first.reason +
+                (out.skipped.size() > 1 ? ", and so is every other of the " + std::to_string(out.skipped.size()) : "") +
+                ": nothing to run");
+  }
   return out;
 }
 
-std::vector<Recording> load_experiment_recordings(const config::ExperimentConfig& e, int threads) {
+FittingRecordings load_experiment_recordings(const config::ExperimentConfig& e, int threads) {
   return load_fitting_recordings(e.recordings, e.group, e.recording_fault ? &*e.recording_fault : nullptr, e.fault_source,
                                  "experiment", threads);
+}
+
+std::string skipped_lines(const std::vector<SkippedRecording>& skipped, const std::string& indent) {
+  std::string s;
+  for (const auto& k : skipped) s += indent + "skipped recording '" + k.name + "' (" + k.path + "): " + k.reason + "\n";
+  return s;
 }
 
 RealResult run_real_experiment(const config::ExperimentConfig& e, const std::vector<Recording>& recs,
@@ -163,16 +181,21 @@ int cmd_run_real(const Options& o, const config::ExperimentConfig& e) {
   // a strategy that cannot be made fails before the recordings are read
   const StrategyFactory factory = e.group.isolation.plugin.empty() ? StrategyFactory{} : make_strategy_factory(e.group);
   const double t0 = monotonic_seconds();
-  const std::vector<Recording> recs = load_experiment_recordings(e, o.threads);
-  if (!o.quiet)
-    std::fprintf(stderr, "experiment %s: %zu recording(s), %.1f min of data, loaded in %.2f s\n", e.name.c_str(),
+  const FittingRecordings loaded = load_experiment_recordings(e, o.threads);
+  const std::vector<Recording>& recs = loaded.recordings;
+  if (!o.quiet) {
+    std::fprintf(stderr, "experiment %s: %zu recording(s), %.1f min of data, loaded in %.2f s%s\n", e.name.c_str(),
                  recs.size(), [&] {
                    double d = 0.0;
                    for (const auto& r : recs) d += r.duration_s();
                    return d / 60.0;
-                 }(), monotonic_seconds() - t0);
+                 }(), monotonic_seconds() - t0,
+                 loaded.skipped.empty() ? "" : ("; " + std::to_string(loaded.skipped.size()) + " skipped").c_str());
+    std::fputs(skipped_lines(loaded.skipped, "  ").c_str(), stderr);
+  }
   ProgressBar bar("experiment " + e.name);
-  const RealResult res = run_real_experiment(e, recs, factory, s, std::ref(bar));
+  RealResult res = run_real_experiment(e, recs, factory, s, std::ref(bar));
+  res.skipped = loaded.skipped;
   bar.finish();
   const bool isolation = e.protocol == config::Protocol::isolation;
   std::string md = isolation ? real_isolation_markdown(e, res, s) : real_false_alarm_markdown(e, res, s);

@@ -23,17 +23,33 @@ struct Options;
 /// CPU seconds used by this process so far (user + system).
 double process_cpu_seconds();
 
+/// A recording left out of a run, and why (too short for the onset window).
+struct SkippedRecording {
+  std::string name;
+  std::string path;
+  std::string reason;
+};
+struct FittingRecordings {
+  std::vector<Recording> recordings;     // the list's order, the skipped ones left out
+  std::vector<SkippedRecording> skipped;  // the list's order
+};
+
 /// Recordings in memory, in the list's order (loaded on `threads` threads), each checked against
-/// the group; with an onset window, each long enough for it. Errors name `top_key`.recordings
-/// or `top_key`.fault.onset_window_s at the entry's / the fault's line.
-std::vector<Recording> load_fitting_recordings(const std::vector<recording::RecordingRef>& refs, const GroupModel& group,
-                                               const RecordingFaultPlan* window, const std::string& fault_source,
-                                               const std::string& top_key, int threads);
+/// the group. With an onset window, one too short for it is skipped (its reason kept); when
+/// every one is, that is an error. Errors name `top_key`.recordings or
+/// `top_key`.fault.onset_window_s at the entry's / the fault's line.
+FittingRecordings load_fitting_recordings(const std::vector<recording::RecordingRef>& refs, const GroupModel& group,
+                                          const RecordingFaultPlan* window, const std::string& fault_source,
+                                          const std::string& top_key, int threads);
 
 /// The experiment's recordings in memory, in the list's order (loaded on `threads` threads).
-/// Throws a ConfigError naming the list entry when one does not fit the group (units, rate) or
-/// is too short for the fault's onset window; RecordingError on unreadable data.
-std::vector<Recording> load_experiment_recordings(const config::ExperimentConfig& e, int threads);
+/// Throws a ConfigError naming the list entry when one does not fit the group (units, rate), or
+/// when every one is too short for the fault's onset window (those that are are skipped);
+/// RecordingError on unreadable data.
+FittingRecordings load_experiment_recordings(const config::ExperimentConfig& e, int threads);
+
+/// "skipped recording 'x' (path): why" lines, one per skipped recording, for stderr and reports.
+std::string skipped_lines(const std::vector<SkippedRecording>& skipped, const std::string& indent);
 
 /// One fault-free replay of a recording (false_alarm protocol; the calibration report).
 struct RecordingReplay {
@@ -66,6 +82,7 @@ struct RealResult {
   long trials = 0;
   long recordings = 0;
   double recorded_s = 0.0;  // total length of the recordings
+  std::vector<SkippedRecording> skipped;  // recordings of the list left out (not in `recordings`)
 };
 
 struct RealRunSettings {

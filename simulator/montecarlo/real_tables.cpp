@@ -53,7 +53,14 @@ std::string setup_line(const config::ExperimentConfig& e, const RealResult& r) {
   std::snprintf(b, sizeof b, "strategy `%s`, group `%s` (%zu units, %ld channels, %g Hz); %ld recording(s), %.1f min of data",
                 strategy_name(e).c_str(), g.name.c_str(), g.units.size(), static_cast<long>(g.h.rows()), g.sample_rate_hz,
                 r.recordings, r.recorded_s / 60.0);
-  return b;
+  std::string line = b;
+  if (!r.skipped.empty()) {
+    line += "; " + std::to_string(r.skipped.size()) + " skipped (";
+    for (std::size_t i = 0; i < r.skipped.size(); ++i)
+      line += (i ? "; " : "") + ("`" + r.skipped[i].name + "` " + r.skipped[i].reason);
+    line += ")";
+  }
+  return line;
 }
 
 std::string list_channels(const GroupModel& g, const std::vector<int>& cs) {

@@ -1,6 +1,7 @@
 #include <catch2/catch.hpp>
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -115,7 +116,7 @@ SCENARIO("the per-path layout: one CSV per unit, gzip or plain, row i is epoch i
         CHECK(r.report[3].dropped == 0);
         const std::string d = describe(r);
         CHECK_THAT(d, Contains("imu4: 7 rows, 6 on the grid; not used: 0 start-up zero, 0 repeated, 0 out of grid, "
-                               "1 outside the common span; 0 epochs dropped"));
+                               "1 outside the common span; bad samples: 0 non-finite, 0 time not after the last; 0 epochs dropped"));
         CHECK_THAT(d, StartsWith("mimu_path: 4 units, 6 epochs at 120 Hz"));
       }
     }
@@ -177,14 +178,16 @@ SCENARIO("a raw Xsens DOT session is matched by SampleTimeFine across the 2^32 u
       THEN("the grid runs from dot4's first sample (k = 6) to dot7's last, every row counted") {
         CHECK(r.unit_names == std::vector<std::string>{"dot1", "dot2", "dot4", "dot7"});
         CHECK(r.epochs == 9);
+        // dot4's repeat of sample 9 is at the same time: a time not after the last (a bad sample)
         const long rows[] = {17, 18, 14, 16}, zero[] = {1, 1, 2, 0}, dropped[] = {0, 1, 0, 0},
-                   repeated[] = {0, 0, 1, 0}, off[] = {0, 0, 0, 1};
+                   repeated[] = {0, 0, 0, 0}, not_after[] = {0, 0, 1, 0}, off[] = {0, 0, 0, 1};
         for (int u = 0; u < 4; ++u) {
           INFO("unit " << r.unit_names[u]);
           CHECK(r.report[u].rows == rows[u]);
           CHECK(r.report[u].zero_rows == zero[u]);
           CHECK(r.report[u].dropped == dropped[u]);
           CHECK(r.report[u].repeated == repeated[u]);
+          CHECK(r.report[u].time_not_after == not_after[u]);
           CHECK(r.report[u].out_of_grid == off[u]);
         }
         const double id[] = {1, 2, 4, 7};
@@ -202,7 +205,7 @@ SCENARIO("a raw Xsens DOT session is matched by SampleTimeFine across the 2^32 u
             CHECK(r.at(e, u)[2] == 100.0);  // of dot4's repeated rows (100, 200) the first is kept
           }
         CHECK_THAT(describe(r), Contains("dot2: 18 rows, 8 on the grid; not used: 1 start-up zero, 0 repeated, "
-                                         "0 out of grid, 9 outside the common span; 1 epochs dropped"));
+                                         "0 out of grid, 9 outside the common span; bad samples: 0 non-finite, 0 time not after the last; 1 epochs dropped"));
       }
     }
   }
@@ -227,7 +230,7 @@ SCENARIO("a wide CSV: every unit's columns in one file", "[recording]") {
           CHECK(r.at(6, 2)[2] == Approx(units::rad_to_deg(0.21)));
           CHECK(r.report[0].file == kData + "/wide/imus.csv");
           CHECK_THAT(describe(r), Contains("a: 7 rows, 6 on the grid; not used: 0 start-up zero, 0 repeated, "
-                                           "0 out of grid, 1 outside the common span; 1 epochs dropped"));
+                                           "0 out of grid, 1 outside the common span; bad samples: 0 non-finite, 0 time not after the last; 1 epochs dropped"));
         }
       }
     }
@@ -247,12 +250,9 @@ SCENARIO("data errors name the file and line", "[recording]") {
   };
   const Case cases[] = {
       {"bad_number.csv", "bad_number.csv:4: column 'wy': not a number '1.2.3'"},
-      {"nan.csv", "nan.csv:3: column 'wx': not a finite number 'nan'"},
-      {"inf.csv", "inf.csv:3: column 'wy': not a finite number '-inf'"},
       {"empty_value.csv", "empty_value.csv:3: column 'wy': empty value"},
       {"missing_column.csv", "missing_column.csv:1: no column 'wz' (unit u); the header has: t, wx, wy"},
       {"duplicate_column.csv", "duplicate_column.csv:1: column 'wx' (unit u) appears more than once"},
-      {"backwards.csv", "backwards.csv:5: time 0.01 goes backwards (line 4 has 0.02)"},
       {"gap.csv", "gap.csv:5: the time column spans 0.04 s over 4 rows, 0.03 s at 100 Hz"},
       {"short_row.csv", "short_row.csv:3: 3 fields, the header has 4"},
       {"long_row.csv", "long_row.csv:3: more fields than the header's 4 ('4' in field 5)"},
@@ -286,11 +286,53 @@ SCENARIO("data errors name the file and line", "[recording]") {
       CHECK(r.at(1, 0)[2] == 3.0);
     }
   }
+}
+
+SCENARIO("bad samples in a recording are counted and left out, as on the wire; the replay goes on", "[recording]") {
+  const std::string dir = kData + "/bad_samples/";
+  GIVEN("a row with a NaN rate, and one with -inf (row matching)") {
+    for (const char* file : {"nan.csv", "inf.csv"}) {
+      THEN(std::string(file) + " loads, that epoch absent and counted as non-finite") {
+        const Recording r = load_recording(one_unit(), dir + file);
+        REQUIRE(r.epochs == 2);
+        CHECK(r.has(0, 0));
+        CHECK_FALSE(r.has(1, 0));
+        CHECK(r.report[0].non_finite == 1);
+        CHECK(r.report[0].time_not_after == 0);
+        CHECK(r.report[0].dropped == 1);
+        for (double v : r.rate_deg_s) CHECK(std::isfinite(v));
+        CHECK_THAT(describe(r), Contains("bad samples: 1 non-finite, 0 time not after the last; 1 epochs dropped"));
+      }
+    }
+  }
+  GIVEN("a time going backwards (row matching)") {
+    THEN("that row is a bad sample: its epoch absent, the rows after it on the grid") {
+      const Recording r = load_recording(one_unit(), dir + "backwards.csv");
+      REQUIRE(r.epochs == 4);
+      CHECK(r.has(2, 0));
+      CHECK_FALSE(r.has(3, 0));
+      CHECK(r.report[0].time_not_after == 1);
+    }
+  }
   GIVEN("a time going backwards under timestamp matching") {
-    THEN("it is a repeat, not an error") {
-      const Recording r = load_recording(one_unit("timestamp"), kData + "/errors/backwards.csv");
+    THEN("it is counted as a time not after the last, not taken as a repeat of an epoch") {
+      const Recording r = load_recording(one_unit("timestamp"), dir + "backwards.csv");
       CHECK(r.epochs == 3);
-      CHECK(r.report[0].repeated == 1);
+      CHECK(r.report[0].repeated == 0);
+      CHECK(r.report[0].time_not_after == 1);
+      CHECK(r.report[0].dropped == 0);
+    }
+  }
+  GIVEN("an Xsens-like session: a row with NaN and Infinity at a repeated time, then a time going back") {
+    THEN("both rows are bad samples, every epoch of the grid is filled by the good rows") {
+      const Recording r = load_recording(one_unit("timestamp"), dir + "xsens_like.csv");
+      REQUIRE(r.epochs == 5);  // 0 .. 40 ms
+      for (long k = 0; k < 5; ++k) CHECK(r.has(k, 0));
+      CHECK(r.report[0].rows == 7);
+      CHECK(r.report[0].non_finite == 1);
+      CHECK(r.report[0].time_not_after == 1);
+      CHECK(r.report[0].dropped == 0);
+      for (double v : r.rate_deg_s) CHECK(std::isfinite(v));
     }
   }
 }
@@ -504,7 +546,7 @@ SCENARIO("the real quadrotor-mimu data loads", "[recording]") {
           CHECK(r.report[u].out_of_grid == 0);
         }
         CHECK_THAT(describe(r), Contains("dot1: 6796 rows, 6782 on the grid; not used: 1 start-up zero, 0 repeated, "
-                                         "0 out of grid, 13 outside the common span; 0 epochs dropped"));
+                                         "0 out of grid, 13 outside the common span; bad samples: 0 non-finite, 0 time not after the last; 0 epochs dropped"));
       }
     }
     WHEN("it is loaded on a 120 Hz grid instead of the DOT's 8333 us") {

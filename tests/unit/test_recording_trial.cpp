@@ -788,7 +788,7 @@ TEST_CASE("real-data experiments: config errors name file:line and the key", "[r
   }
 }
 
-TEST_CASE("real-data experiments: a recording too short for the onset window is an error naming the fault entry",
+TEST_CASE("real-data experiments: when every recording is too short for the onset window, an error names the fault entry",
           "[recording_trial]") {
   auto e = config::parse_experiment(real_yaml("    type: step\n    target: axis\n    onset_window_s: [7, 14]\n    magnitude_deg_s: 10\n"),
                                     "real.yaml");
@@ -805,6 +805,39 @@ TEST_CASE("real-data experiments: a recording too short for the onset window is 
   }
   e.recording_fault->onset_end_margin_s = 4.0;
   const auto recs = mc::load_experiment_recordings(e, 1);
-  REQUIRE(recs.size() == 1);
-  CHECK(recs[0].epochs == 2461);
+  REQUIRE(recs.recordings.size() == 1);
+  CHECK(recs.skipped.empty());
+  CHECK(recs.recordings[0].epochs == 2461);
+}
+
+TEST_CASE("real-data experiments: a recording too short for the onset window is skipped with its reason, the others run",
+          "[recording_trial]") {
+  auto e = config::parse_experiment(real_yaml("    type: step\n    target: axis\n    onset_window_s: [7, 0]\n    magnitude_deg_s: 10\n"),
+                                    "real.yaml");
+  const auto all = mc::load_experiment_recordings(e, 2);
+  REQUIRE(all.skipped.empty());
+  REQUIRE(all.recordings.size() >= 3);
+  double shortest = 1e9, longest = 0.0;
+  for (const auto& r : all.recordings) {
+    shortest = std::min(shortest, r.duration_s());
+    longest = std::max(longest, r.duration_s());
+  }
+  REQUIRE(longest > shortest + 0.5);
+  // onsets from 7 s to (a length between the shortest and the longest) - 7 s before the end
+  const double cut_s = 0.5 * (shortest + longest);
+  REQUIRE(cut_s > 7.0);
+  e.recording_fault->onset_end_margin_s = cut_s - 7.0;
+  const auto some = mc::load_experiment_recordings(e, 2);
+  CHECK(!some.skipped.empty());
+  CHECK(!some.recordings.empty());
+  CHECK(some.recordings.size() + some.skipped.size() == all.recordings.size());
+  for (const auto& r : some.recordings) CHECK(r.duration_s() >= cut_s);
+  for (const auto& k : some.skipped) {
+    CHECK(k.reason.find("too short for onsets") != std::string::npos);
+    CHECK(!k.path.empty());
+    const auto it = std::find_if(all.recordings.begin(), all.recordings.end(), [&](const Recording& r) { return r.name == k.name; });
+    REQUIRE(it != all.recordings.end());
+    CHECK(it->duration_s() < cut_s);
+  }
+  CHECK(mc::skipped_lines(some.skipped, "  ").find("  skipped recording '" + some.skipped.front().name + "' (") == 0);
 }

@@ -113,13 +113,14 @@ std::string describe(const Recording& r) {
     }
     const UnitLoadReport rep = u < r.report.size() ? r.report[u] : UnitLoadReport{};
     // what no other count covers: rows before the last unit started or after the first ended
-    const long outside = rep.rows - on_grid - rep.zero_rows - rep.repeated - rep.out_of_grid;
+    const long outside = rep.rows - on_grid - rep.zero_rows - rep.repeated - rep.out_of_grid - rep.non_finite - rep.time_not_after;
     const std::string name = u < r.unit_names.size() ? r.unit_names[u] : "unit " + std::to_string(u);
-    char line[320];
+    char line[400];
     std::snprintf(line, sizeof line,
                   "  %s: %ld rows, %ld on the grid; not used: %ld start-up zero, %ld repeated, %ld out of grid, "
-                  "%ld outside the common span; %ld epochs dropped",
-                  name.c_str(), rep.rows, on_grid, rep.zero_rows, rep.repeated, rep.out_of_grid, outside, rep.dropped);
+                  "%ld outside the common span; bad samples: %ld non-finite, %ld time not after the last; %ld epochs dropped",
+                  name.c_str(), rep.rows, on_grid, rep.zero_rows, rep.repeated, rep.out_of_grid, outside, rep.non_finite,
+                  rep.time_not_after, rep.dropped);
     s += line;
     // row matching keeps a unit's extra start-up rows on the grid, absent
     const long absent = r.epochs - on_grid;

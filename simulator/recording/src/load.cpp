@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -27,11 +28,41 @@ struct UnitData {
   std::string file;
   detail::UnitRows rows;
   long lead_zero = 0;  // leading rows whose three rates are exactly 0
+  /// 1: a row whose time is not after the last good row's (repeated or backwards, after
+  /// unwrapping). A bad sample, as on the wire: skipped, counted (UnitLoadReport::time_not_after).
+  std::vector<std::uint8_t> time_not_after;
   bool zero(std::size_t i) const {
     return rows.rate[3 * i] == 0.0 && rows.rate[3 * i + 1] == 0.0 && rows.rate[3 * i + 2] == 0.0;
   }
+  bool non_finite(std::size_t i) const { return rows.non_finite[i] != 0; }
+  bool bad(std::size_t i) const { return non_finite(i) || (!time_not_after.empty() && time_not_after[i] != 0); }
   long count() const { return static_cast<long>(rows.line.size()); }
 };
+
+// Flags the rows whose time is not after the last good row's (a NaN time is non_finite).
+void flag_time_not_after(UnitData& d) {
+  const auto& t = d.rows.time;
+  d.time_not_after.assign(t.size(), 0);
+  bool have = false;
+  double last = 0.0;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (d.non_finite(i)) continue;
+    if (have && !(t[i] > last)) {
+      d.time_not_after[i] = 1;
+      continue;
+    }
+    have = true;
+    last = t[i];
+  }
+}
+
+// Counts the bad rows in [from, to) into rep.
+void count_bad(const UnitData& d, std::size_t from, std::size_t to, UnitLoadReport& rep) {
+  for (std::size_t i = from; i < std::min(to, d.rows.line.size()); ++i) {
+    if (d.non_finite(i)) ++rep.non_finite;
+    else if (!d.time_not_after.empty() && d.time_not_after[i] != 0) ++rep.time_not_after;
+  }
+}
 
 // A time column whose values fit a uint32 counter is unwrapped: a value that falls by more than
 // half the counter's span from the row before has wrapped (2^32 is added from there on). No real
@@ -39,15 +70,18 @@ struct UnitData {
 void unwrap(std::vector<double>& t) {
   double offset = 0.0;
   double prev_raw = 0.0;
+  bool have_prev = false;
   for (std::size_t i = 0; i < t.size(); ++i) {
     const double raw = t[i];
-    if (i > 0 && counter_value(raw) && counter_value(prev_raw)) {
+    if (!std::isfinite(raw)) continue;  // a bad sample's time: it neither wraps nor unwraps
+    if (have_prev && counter_value(raw) && counter_value(prev_raw)) {
       if (raw < prev_raw - kHalfSpan)
         offset += kCounterSpan;
       else if (raw > prev_raw + kHalfSpan && offset >= kCounterSpan)
         offset -= kCounterSpan;  // a late row from before the wrap
     }
     prev_raw = raw;
+    have_prev = true;
     t[i] = raw + offset;
   }
 }
@@ -147,17 +181,16 @@ Recording match_rows(const RecordingFormat& format, const std::string& path, std
     throw RecordingError(data[shortest].file + ": only start-up zero rows (" +
                          std::to_string(data[shortest].count()) + "), no samples");
 
-  // The time column, if any, must fit "row i is epoch i": never backwards, and spanning the
-  // rows at the format's rate (a file with gaps or at another rate wants match: timestamp).
+  // The time column, if any, must fit "row i is epoch i": spanning the rows at the format's rate
+  // (a file with gaps or at another rate wants match: timestamp). A row whose time repeats or
+  // goes back, or that has a NaN or infinite value, is a bad sample: its epoch stays absent.
   for (auto& d : data) {
     if (d.rows.time.empty()) continue;
     const auto& t = d.rows.time;
-    for (std::size_t i = 1; i < t.size(); ++i)
-      if (t[i] < t[i - 1])
-        throw RecordingError(where(d, i) + ": time " + fmt(t[i]) + " goes backwards (line " +
-                             std::to_string(d.rows.line[i - 1]) + " has " + fmt(t[i - 1]) + ")");
-    const std::size_t first = static_cast<std::size_t>(common);
-    const std::size_t last = t.size() - 1;
+    std::size_t first = static_cast<std::size_t>(common);
+    std::size_t last = t.size() - 1;
+    while (first < last && d.bad(first)) ++first;
+    while (last > first && d.bad(last)) --last;
     if (last > first) {
       const double span_s = (t[last] - t[first]) * format.time_to_s;
       const double expected_s = static_cast<double>(last - first) / format.sample_rate_hz;
@@ -178,8 +211,11 @@ Recording match_rows(const RecordingFormat& format, const std::string& path, std
     for (long k = 0; k < epochs; ++k) {
       const long row = common + k;
       if (format.skip_zero_rows && row < d.lead_zero) continue;  // this unit still starting up
+      if (d.bad(static_cast<std::size_t>(row))) continue;         // counted below; the epoch absent
       place(r, format, d, k, static_cast<int>(u), static_cast<std::size_t>(row));
     }
+    count_bad(d, static_cast<std::size_t>(common), static_cast<std::size_t>(common + epochs), rep);
+    rep.dropped = rep.non_finite + rep.time_not_after;  // their epochs, absent
   }
   return r;
 }
@@ -192,6 +228,7 @@ Recording match_timestamps(const RecordingFormat& format, const std::string& pat
   for (std::size_t u = 0; u < data.size(); ++u) {
     UnitData& d = data[u];
     first[u] = format.skip_zero_rows ? static_cast<std::size_t>(d.lead_zero) : 0;
+    while (first[u] < d.rows.line.size() && d.bad(first[u])) ++first[u];  // counted with the others
     if (first[u] >= d.rows.line.size())
       throw RecordingError(d.file + ": only start-up zero rows (" + std::to_string(d.count()) + "), no samples");
   }
@@ -215,8 +252,10 @@ Recording match_timestamps(const RecordingFormat& format, const std::string& pat
   long end = -1;
   std::size_t ends_first = 0;
   for (std::size_t u = 0; u < data.size(); ++u) {
-    const auto& t = data[u].rows.time;
-    const double last = *std::max_element(t.begin() + static_cast<std::ptrdiff_t>(first[u]), t.end());
+    const UnitData& d = data[u];
+    double last = d.rows.time[first[u]];
+    for (std::size_t i = first[u]; i < d.rows.time.size(); ++i)
+      if (!d.bad(i)) last = std::max(last, d.rows.time[i]);
     const long e = std::lround((last - t0) * per_raw);
     if (u == 0 || e < end) {
       end = e;
@@ -235,7 +274,9 @@ Recording match_timestamps(const RecordingFormat& format, const std::string& pat
     rep.rows = d.count();
     rep.zero_rows = static_cast<long>(first[u]);
     long placed = 0;
+    count_bad(d, first[u], d.rows.line.size(), rep);
     for (std::size_t i = first[u]; i < d.rows.time.size(); ++i) {
+      if (d.bad(i)) continue;  // counted above
       const double x = (d.rows.time[i] - t0) * per_raw;
       if (x < -0.5 || x > static_cast<double>(end) + 0.5) continue;  // outside the common span
       const long k = std::lround(x);
@@ -278,6 +319,7 @@ Recording load_recording(const RecordingFormat& format, const std::string& path)
   }
   for (UnitData& d : data) {
     unwrap(d.rows.time);
+    if (!d.rows.time.empty()) flag_time_not_after(d);
     while (d.lead_zero < d.count() && d.zero(static_cast<std::size_t>(d.lead_zero))) ++d.lead_zero;
   }
   return format.match == Match::row ? match_rows(format, path, data) : match_timestamps(format, path, data);

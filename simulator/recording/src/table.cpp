@@ -40,7 +40,8 @@ void split(std::string_view line, char delimiter, std::vector<std::string_view>&
   throw RecordingError(file + ":" + std::to_string(line) + ": " + what);
 }
 
-// from_chars: locale-independent and exact; a leading '+' is allowed as strtod would.
+// from_chars: locale-independent and exact; a leading '+' is allowed as strtod would. NaN and
+// infinities ("nan", "inf", "Infinity", any case) are values: the caller flags them.
 double number_at(const std::string& file, long line, const std::string& column, std::string_view field) {
   const std::string_view s = trim(field);
   std::string_view digits = s;
@@ -51,7 +52,6 @@ double number_at(const std::string& file, long line, const std::string& column, 
   if (ec == std::errc::result_out_of_range) fail_at(file, line, "column '" + column + "': number out of range '" + std::string(s) + "'");
   if (ec != std::errc() || end != digits.data() + digits.size())
     fail_at(file, line, "column '" + column + "': not a number '" + std::string(s) + "'");
-  if (!std::isfinite(v)) fail_at(file, line, "column '" + column + "': not a finite number '" + std::string(s) + "'");
   return v;
 }
 
@@ -155,6 +155,7 @@ Table read_table(const std::string& file, char delimiter, const std::vector<Colu
   for (std::size_t u = 0; u < requests.size(); ++u) {
     t.units[u].rate.reserve(3 * guess);
     t.units[u].line.reserve(guess);
+    t.units[u].non_finite.reserve(guess);
     if (wanted[u].has_time) t.units[u].time.reserve(guess);
   }
 
@@ -170,10 +171,17 @@ Table read_table(const std::string& file, char delimiter, const std::vector<Colu
                                    std::string(trim(fields[i])) + "' in field " + std::to_string(i + 1) + ")");
     for (std::size_t u = 0; u < requests.size(); ++u) {
       UnitRows& rows = t.units[u];
-      for (std::size_t a = 0; a < 3; ++a)
+      bool finite = true;
+      for (std::size_t a = 0; a < 3; ++a) {
         rows.rate.push_back(number_at(file, line_no, requests[u].rate[a], fields[wanted[u].rate[a]]));
-      if (wanted[u].has_time) rows.time.push_back(number_at(file, line_no, requests[u].time, fields[wanted[u].time]));
+        finite = finite && std::isfinite(rows.rate.back());
+      }
+      if (wanted[u].has_time) {
+        rows.time.push_back(number_at(file, line_no, requests[u].time, fields[wanted[u].time]));
+        finite = finite && std::isfinite(rows.time.back());
+      }
       rows.line.push_back(line_no);
+      rows.non_finite.push_back(finite ? 0 : 1);
     }
   }
   if (t.units.empty() || t.units.front().line.empty()) fail_at(file, t.header_line, "no data rows after the header");

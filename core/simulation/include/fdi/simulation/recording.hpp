@@ -15,6 +15,9 @@ struct UnitLoadReport {
   long dropped = 0;          // epochs of the grid with no row from this unit (present = 0)
   long repeated = 0;         // rows repeating an epoch already taken (the first one kept)
   long out_of_grid = 0;      // rows whose time falls between epochs (rejected)
+  // Bad samples, as on the wire (the replay goes on without them: their epochs are absent):
+  long non_finite = 0;       // rows with a NaN or infinite rate or time
+  long time_not_after = 0;   // rows whose time is not after the row before's (repeated or backwards)
 };
 
 struct Recording {
