@@ -9,7 +9,7 @@ find_package(OpenSSL REQUIRED)
 add_library(fdi_dds_wire src/wire.cpp src/domain.cpp src/group_filter.cpp src/security_check.cpp src/stall_clock.cpp)
 add_library(fdi::dds_wire ALIAS fdi_dds_wire)
 target_include_directories(fdi_dds_wire PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(fdi_dds_wire PUBLIC fdi::idl fdi::cli fdi::config Threads::Threads PRIVATE OpenSSL::Crypto)
+target_link_libraries(fdi_dds_wire PUBLIC fdi::idl fdi::ros2_idl fdi::cli fdi::config Threads::Threads PRIVATE OpenSSL::Crypto)
 fdi_set_warnings(fdi_dds_wire)
 
 add_library(fdi_dds src/convert.cpp)

@@ -19,6 +19,7 @@ packages=(
   prometheus          # a test scrapes /metrics with the real server and evaluates an alert rule
   clang libclang-rt-14-dev iproute2  # libFuzzer and ThreadSanitizer builds; network namespaces (multi-host tests)
   ccache              # the test command's four builds compile from the cache when it is warm
+  rosidl-tools python3-rosidl python3-catkin-pkg python3-empy  # ROS 2's .msg -> IDL converter: a test checks ros2/idl against it
 )
 missing=()
 for p in "${packages[@]}"; do

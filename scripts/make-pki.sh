@@ -194,11 +194,11 @@ sign() { openssl smime -sign -text -in "$1" -out "$2" -signer "$out/ca.pem" -ink
 sign "$out/governance.xml" "$out/governance.p7s"
 
 permissions() {  # permissions ROLE: the allow rule's <publish>/<subscribe> on stdout
-  local sub_health=(fdi/health fdi/recovered fdi/calibration fdi/command_reply)
+  local sub_health=(fdi/health fdi/recovered fdi/calibration fdi/command_reply rt/diagnostics)
   case "$1" in
     sensor) echo "        <publish>"; topics fdi/sample fdi/unit_sample; echo "        </publish>" ;;
     service)
-      echo "        <publish>"; topics fdi/health fdi/recovered fdi/calibration fdi/command_reply; echo "        </publish>"
+      echo "        <publish>"; topics fdi/health fdi/recovered fdi/calibration fdi/command_reply rt/diagnostics; echo "        </publish>"
       echo "        <subscribe>"; topics fdi/sample fdi/unit_sample fdi/command fdi/health; echo "        </subscribe>" ;;
     monitor) echo "        <subscribe>"; topics "${sub_health[@]}"; echo "        </subscribe>" ;;
     operator)

@@ -1,6 +1,7 @@
 #include "fdi/dds/convert.hpp"
 
 #include <algorithm>
+#include <cstdio>
 
 #include "fdi/dds/wire.hpp"
 
@@ -126,6 +127,57 @@ void fill_calibration(fdi::msg::Calibration& m, const std::string& group_id, con
     items[i].value(e.value);
     items[i].sigma(e.sigma);
   }
+}
+
+}  // namespace fdi::dds
+
+namespace fdi::dds {
+
+std::uint8_t diagnostic_level(GroupState s) {
+  switch (s) {
+    case GroupState::nominal: return 0;  // OK
+    case GroupState::fault_detected:
+    case GroupState::degraded: return 1;  // WARN
+    case GroupState::isolated: return 2;  // ERROR
+    case GroupState::stale: return 3;     // STALE
+  }
+  return 3;
+}
+
+namespace {
+std::string number_text(double v) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
+}
+}  // namespace
+
+void fill_diagnostic_status(diagnostic_msgs::msg::dds_::DiagnosticStatus_& s, const std::string& group_id, const GroupModel& g,
+                            const GroupHealth& h, const std::string& owner) {
+  std::string isolated;
+  for (int c : h.isolated_channels) isolated += (isolated.empty() ? "" : ", ") + channel_label(g, c);
+  s.level(diagnostic_level(h.state));
+  s.name("fdi/" + group_id);
+  s.hardware_id(group_id);
+  // "ISOLATED: imu2 y"; in another state an isolation still held is named after it
+  // ("STALE, isolated: imu2 y": the samples stopped, the verdict stands)
+  const std::string state = to_string(h.state);
+  s.message(isolated.empty() ? state : h.state == GroupState::isolated ? state + ": " + isolated : state + ", isolated: " + isolated);
+  auto kv = [](const std::string& k, const std::string& v) {
+    diagnostic_msgs::msg::dds_::KeyValue_ x;
+    x.key(k);
+    x.value(v);
+    return x;
+  };
+  s.values({kv("state", to_string(h.state)), kv("statistic", number_text(h.statistic)), kv("threshold", number_text(h.threshold)),
+            kv("strategy", h.strategy), kv("isolated_channels", isolated.empty() ? "none" : isolated), kv("owner", owner)});
+}
+
+void stamp_diagnostics(diagnostic_msgs::msg::dds_::DiagnosticArray_& a) {
+  const std::int64_t now = wall_ns();
+  a.header().stamp().sec(static_cast<std::int32_t>(now / 1'000'000'000));
+  a.header().stamp().nanosec(static_cast<std::uint32_t>(now % 1'000'000'000));
+  a.header().frame_id("");
 }
 
 }  // namespace fdi::dds

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "fdiPubSubTypes.h"
+#include "ros2_msgsPubSubTypes.h"
 #include "fdi/dds/guarded_type.hpp"  // deserialize() never throws (tests/fuzz)
 #include "fdi/dds/group_filter.hpp"
 
@@ -165,6 +166,17 @@ DataReader* Domain::make_calibration_reader(DataReaderListener* listener, const 
 }
 DataWriter* Domain::make_calibration_writer(const OutputQos& q) {
   return required(publisher_->create_datawriter(calibration_topic_, calibration_writer_qos(q)), "calibration writer");
+}
+
+DataWriter* Domain::make_diagnostics_writer() {
+  if (!diagnostics_topic_) {
+    diagnostics_type_ = TypeSupport(new Guarded<diagnostic_msgs::msg::dds_::DiagnosticArray_PubSubType>());
+    if (diagnostics_type_.register_type(participant_) != ReturnCode_t::RETCODE_OK)
+      throw std::runtime_error("cannot register the DDS type diagnostic_msgs::msg::dds_::DiagnosticArray_");
+    diagnostics_topic_ = required(participant_->create_topic(kDiagnosticsTopic, diagnostics_type_.get_type_name(), TOPIC_QOS_DEFAULT),
+                                  "topic rt/diagnostics");
+  }
+  return required(publisher_->create_datawriter(diagnostics_topic_, ros2_default_writer_qos()), "diagnostics writer");
 }
 
 DataReader* Domain::make_command_reader(DataReaderListener* listener, const StatusMask& mask) {

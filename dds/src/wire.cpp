@@ -98,6 +98,12 @@ DataWriterQos owned_output(DataWriterQos w, const OutputQos& q) {
 }
 }  // namespace
 
+DataWriterQos ros2_default_writer_qos() {
+  DataWriterQos w = reliable_keep_last(DATAWRITER_QOS_DEFAULT, VOLATILE_DURABILITY_QOS, 10);
+  w.ownership().kind = SHARED_OWNERSHIP_QOS;
+  return w;
+}
+
 DataWriterQos health_writer_qos(const OutputQos& q) {
   DataWriterQos w = owned_output(reliable_keep_last(DATAWRITER_QOS_DEFAULT, TRANSIENT_LOCAL_DURABILITY_QOS, 1), q);
   w.deadline().period = ms(2 * q.heartbeat_ms + q.participant_lease_ms);

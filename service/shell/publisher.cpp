@@ -19,9 +19,39 @@ HealthPublisher::HealthPublisher(dds::Domain& domain, const config::ServiceConfi
       qos_(output_qos(cfg)),
       health_writer_(domain.make_health_writer(qos_)),
       recovered_writer_(domain.make_recovered_writer(qos_)),
-      calibration_writer_(domain.make_calibration_writer(qos_)) {}
+      calibration_writer_(domain.make_calibration_writer(qos_)) {
+  if (cfg.ros2_diagnostics) {
+    diagnostics_writer_ = domain.make_diagnostics_writer();
+    last_health_.resize(cfg.groups.size());
+    has_health_.assign(cfg.groups.size(), false);
+    diagnostics_sent_ns_.assign(cfg.groups.size(), 0);
+  }
+}
 
-void HealthPublisher::publish(const EngineOutput& out) {
+void HealthPublisher::write_diagnostics(const EngineOutput& out, std::int64_t now_ns, const std::function<bool(std::size_t)>& owns) {
+  constexpr std::int64_t kPeriodNs = 1'000'000'000;  // at least 1 Hz, as ROS's diagnostic_updater
+  std::vector<bool> due(cfg_.groups.size(), false);
+  for (const HealthOut& h : out.health) {
+    last_health_[h.group] = h.health;
+    has_health_[h.group] = true;
+    due[h.group] = true;
+  }
+  for (std::size_t gi = 0; gi < due.size(); ++gi)
+    if (has_health_[gi] && now_ns - diagnostics_sent_ns_[gi] >= kPeriodNs) due[gi] = true;
+  diagnostics_.status().clear();
+  for (std::size_t gi = 0; gi < due.size(); ++gi) {
+    if (!due[gi] || !owns(gi)) continue;
+    diagnostic_msgs::msg::dds_::DiagnosticStatus_ st;
+    dds::fill_diagnostic_status(st, cfg_.groups[gi].id, cfg_.groups[gi].group, last_health_[gi], cfg_.name);
+    diagnostics_.status().push_back(std::move(st));
+    diagnostics_sent_ns_[gi] = now_ns;
+  }
+  if (diagnostics_.status().empty()) return;
+  dds::stamp_diagnostics(diagnostics_);
+  diagnostics_writer_->write(&diagnostics_);
+}
+
+void HealthPublisher::write_native(const EngineOutput& out) {
   for (const RecoveredOut& r : out.recovered) {
     const auto& g = cfg_.groups[r.group];
     dds::fill_recovered(rec_, g.id, g.quantity, r.estimate);

@@ -6,6 +6,11 @@
 #include "fdi/dds/domain.hpp"
 #include "fdi/service/engine.hpp"
 #include "fdi.h"
+#include "ros2_msgs.h"
+
+#include <cstdint>
+#include <functional>
+#include <vector>
 
 namespace fdi::service {
 
@@ -13,12 +18,22 @@ class HealthPublisher {
  public:
   /// Makes the health, recovered and calibration writers on `domain`; groups come from the engine's config.
   HealthPublisher(dds::Domain& domain, const config::ServiceConfig& cfg);
-  /// Writes every recovered estimate, health and calibration report of one engine step.
-  void publish(const EngineOutput& out);
+  /// Writes every recovered estimate, health and calibration report of one engine step; with
+  /// `ros2.diagnostics`, the status on rt/diagnostics of each group whose health went out and
+  /// that `owns(gi)` (hot standby: only the owner writes it), and of each owned group whose
+  /// last one is 1 s old.
+  template <class Owns>
+  void publish(const EngineOutput& out, std::int64_t now_ns, Owns owns) {
+    write_native(out);
+    if (diagnostics_writer_) write_diagnostics(out, now_ns, [&](std::size_t gi) { return static_cast<bool>(owns(gi)); });
+  }
   /// The fdi/health writer (hot standby tells this instance's samples from the others' by it).
   const eprosima::fastdds::dds::DataWriter* health_writer() const { return health_writer_; }
 
  private:
+  void write_native(const EngineOutput& out);
+  void write_diagnostics(const EngineOutput& out, std::int64_t now_ns, const std::function<bool(std::size_t)>& owns);
+
   const config::ServiceConfig& cfg_;
   dds::OutputQos qos_;  // the three output writers' (ownership strength, deadline)
   eprosima::fastdds::dds::DataWriter* health_writer_ = nullptr;
@@ -27,6 +42,12 @@ class HealthPublisher {
   fdi::msg::Recovered rec_;  // reused: no allocation per epoch
   fdi::msg::Health health_;
   fdi::msg::Calibration calibration_;
+  // rt/diagnostics (ros2.diagnostics): the last health of each group, when each last went out
+  eprosima::fastdds::dds::DataWriter* diagnostics_writer_ = nullptr;
+  std::vector<GroupHealth> last_health_;
+  std::vector<bool> has_health_;
+  std::vector<std::int64_t> diagnostics_sent_ns_;
+  diagnostic_msgs::msg::dds_::DiagnosticArray_ diagnostics_;
 };
 
 }  // namespace fdi::service

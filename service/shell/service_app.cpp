@@ -161,7 +161,7 @@ void ServiceApp::run() {
     engine_.step(now, totals, out);
     isolations_.persist(out, dds::wall_ns());  // on disk before health says so: a SIGKILL after it cannot lose the isolation
     if (sh.standby.holding(dds::steady_ns(), out.logs)) out.drop_outputs();  // hot standby: warming up, another instance serves
-    sh.publisher.publish(out);
+    sh.publisher.publish(out, now, [&](std::size_t gi) { return sh.standby.owner(gi); });  // owner(): false while held
     if (metrics_) {
       metrics_->update(batch, out, totals, engine_);
       for (std::size_t gi = 0; gi < engine_.groups(); ++gi) metrics_->set_owner(gi, sh.standby.owner(gi));

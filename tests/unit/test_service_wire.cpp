@@ -4,10 +4,13 @@
 
 #include <atomic>
 #include <cstring>
+#include <map>
 #include <string>
 
 #include "fdi/dds/convert.hpp"
 #include "fdiPubSubTypes.h"
+#include "ros2_msgsPubSubTypes.h"
+#include "fdi/config/group_config.hpp"
 #include "fdi/dds/guarded_type.hpp"
 #include "fdi/dds/wire.hpp"
 
@@ -60,4 +63,67 @@ TEST_CASE("Guarded counts a payload that does not decode once, whether Fast DDS 
   CHECK(taken.channel_id() == 3);
   CHECK(undecodable.load() == 3);
   type.deleteData(key_object);
+}
+
+TEST_CASE("rt/diagnostics: a group's status as ROS tools read it", "[service][wire][ros2]") {
+  const GroupModel units = config::load_group(std::string(FDI_SOURCE_DIR) + "/configs/groups/quadrotor_mimu.yaml");
+  const GroupModel sensors = config::load_group(std::string(FDI_SOURCE_DIR) + "/configs/groups/aux_sensor.yaml");
+  SECTION("levels: OK, WARN, ERROR, STALE as diagnostic_msgs defines them") {
+    CHECK(fdi::dds::diagnostic_level(GroupState::nominal) == 0);
+    CHECK(fdi::dds::diagnostic_level(GroupState::fault_detected) == 1);
+    CHECK(fdi::dds::diagnostic_level(GroupState::degraded) == 1);
+    CHECK(fdi::dds::diagnostic_level(GroupState::isolated) == 2);
+    CHECK(fdi::dds::diagnostic_level(GroupState::stale) == 3);
+  }
+  SECTION("an isolated unit axis is named by unit and axis, every key-value is there") {
+    GroupHealth h;
+    h.state = GroupState::isolated;
+    h.statistic = 12.5;
+    h.threshold = 4.0;
+    h.strategy = "imu_array";
+    // imu2's y axis: channel 3 * 1 + 1 of four 3-axis units
+    h.isolated_channels = {4};
+    h.isolated_channel = 4;
+    diagnostic_msgs::msg::dds_::DiagnosticStatus_ s;
+    fdi::dds::fill_diagnostic_status(s, "quadrotor_mimu", units, h, "fdi-a");
+    CHECK(s.level() == 2);
+    CHECK(s.name() == "fdi/quadrotor_mimu");
+    CHECK(s.hardware_id() == "quadrotor_mimu");
+    CHECK(s.message() == "ISOLATED: " + units.units[1].name + " y");
+    std::map<std::string, std::string> kv;
+    for (const auto& v : s.values()) kv[v.key()] = v.value();
+    CHECK(kv["state"] == "ISOLATED");
+    CHECK(kv["statistic"] == "12.5");
+    CHECK(kv["threshold"] == "4");
+    CHECK(kv["strategy"] == "imu_array");
+    CHECK(kv["isolated_channels"] == units.units[1].name + " y");
+    CHECK(kv["owner"] == "fdi-a");
+  }
+  SECTION("single-axis sensors by number; nothing isolated: the state alone") {
+    GroupHealth h;
+    h.state = GroupState::isolated;
+    h.isolated_channels = {2, 4};
+    diagnostic_msgs::msg::dds_::DiagnosticStatus_ s;
+    fdi::dds::fill_diagnostic_status(s, "gyro", sensors, h, "x");
+    CHECK(s.message() == "ISOLATED: sensor 3, sensor 5");
+    h.state = GroupState::stale;  // the samples stopped: the isolation stands
+    fdi::dds::fill_diagnostic_status(s, "gyro", sensors, h, "x");
+    CHECK(s.level() == 3);
+    CHECK(s.message() == "STALE, isolated: sensor 3, sensor 5");
+    h.state = GroupState::nominal;
+    h.isolated_channels.clear();
+    fdi::dds::fill_diagnostic_status(s, "gyro", sensors, h, "x");
+    CHECK(s.level() == 0);
+    CHECK(s.message() == "NOMINAL");
+    std::map<std::string, std::string> kv;
+    for (const auto& v : s.values()) kv[v.key()] = v.value();
+    CHECK(kv["isolated_channels"] == "none");
+  }
+  SECTION("the type is registered under ROS 2's DDS name, keyless") {
+    diagnostic_msgs::msg::dds_::DiagnosticArray_PubSubType t;
+    CHECK(std::string(t.getName()) == "diagnostic_msgs::msg::dds_::DiagnosticArray_");
+    CHECK_FALSE(t.m_isGetKeyDefined);
+    sensor_msgs::msg::dds_::Imu_PubSubType imu;
+    CHECK(std::string(imu.getName()) == "sensor_msgs::msg::dds_::Imu_");
+  }
 }

@@ -43,11 +43,17 @@ void GroupModel::add_unit(UnitSpec unit) {
   units.push_back(std::move(unit));
 }
 
+std::string channel_label(const GroupModel& g, int c) {
+  const auto u = static_cast<std::size_t>(c);
+  if (c >= 0 && u < g.channel_unit.size() && g.channel_unit[u] >= 0)
+    return g.units[static_cast<std::size_t>(g.channel_unit[u])].name + " " + "xyz"[g.channel_axis[u]];
+  return "sensor " + std::to_string(c + 1);
+}
+
 std::string channel_name(const GroupModel& g, int c) {
   const auto u = static_cast<std::size_t>(c);
-  if (u < g.channel_unit.size() && g.channel_unit[u] >= 0)
-    return "unit " + g.units[static_cast<std::size_t>(g.channel_unit[u])].name + " " + "xyz"[g.channel_axis[u]];
-  return "sensor " + std::to_string(c + 1);
+  const bool in_unit = c >= 0 && u < g.channel_unit.size() && g.channel_unit[u] >= 0;
+  return in_unit ? "unit " + channel_label(g, c) : channel_label(g, c);
 }
 
 std::vector<GeometryProblem> isolability_problems(const MatrixX3& h, const std::vector<std::string>& names) {

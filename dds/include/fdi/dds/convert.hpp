@@ -5,8 +5,10 @@
 #include <string>
 
 #include "fdi.h"
+#include "ros2_msgs.h"
 #include "fdi/config/wire_group.hpp"
 #include "fdi/model/calibration.hpp"
+#include "fdi/model/group_model.hpp"
 #include "fdi/runtime/group_monitor.hpp"
 
 namespace fdi::dds {
@@ -30,5 +32,17 @@ void fill_health(fdi::msg::Health& m, const std::string& group_id, config::Quant
 void fill_calibration(fdi::msg::Calibration& m, const std::string& group_id, const CalibrationReport& r);
 /// Fills a Recovered message from the core's estimate (timestamp and latency: the wall clock now).
 void fill_recovered(fdi::msg::Recovered& m, const std::string& group_id, config::Quantity q, const RecoveredEstimate& e);
+
+/// ROS 2 diagnostic levels (diagnostic_msgs/DiagnosticStatus): OK for NOMINAL, WARN for
+/// FAULT_DETECTED and DEGRADED, ERROR for ISOLATED, STALE for STALE.
+std::uint8_t diagnostic_level(GroupState s);
+/// One group's status on rt/diagnostics: name `fdi/<group id>`, hardware_id the group id,
+/// message the state and the isolated channels by unit and axis ("ISOLATED: imu2 y") or sensor
+/// number ("STALE, isolated: sensor 3" in another state), key-values state, statistic, threshold, strategy, isolated_channels, owner (the
+/// instance that writes it: only the owner of a group does).
+void fill_diagnostic_status(diagnostic_msgs::msg::dds_::DiagnosticStatus_& s, const std::string& group_id, const GroupModel& g,
+                            const GroupHealth& h, const std::string& owner);
+/// The array's header: stamp the wall clock now, frame_id "".
+void stamp_diagnostics(diagnostic_msgs::msg::dds_::DiagnosticArray_& a);
 
 }  // namespace fdi::dds

@@ -135,6 +135,9 @@ class Domain {
       eprosima::fastdds::dds::DataReaderListener* listener = nullptr,
       const eprosima::fastdds::dds::StatusMask& mask = eprosima::fastdds::dds::StatusMask::all());
   eprosima::fastdds::dds::DataWriter* make_command_reply_writer();
+  /// rt/diagnostics (ROS 2's /diagnostics, ROS 2's default QoS); its type and topic are made on
+  /// the first call only (a participant that writes no ROS 2 message registers no ROS 2 type).
+  eprosima::fastdds::dds::DataWriter* make_diagnostics_writer();
 
  private:
   /// `topic` itself, or a content-filtered topic of it passing only these groups.
@@ -154,6 +157,8 @@ class Domain {
   eprosima::fastdds::dds::Topic* calibration_topic_ = nullptr;
   eprosima::fastdds::dds::Topic* command_topic_ = nullptr;
   eprosima::fastdds::dds::Topic* command_reply_topic_ = nullptr;
+  eprosima::fastdds::dds::TypeSupport diagnostics_type_;
+  eprosima::fastdds::dds::Topic* diagnostics_topic_ = nullptr;  // made by make_diagnostics_writer()
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
 };

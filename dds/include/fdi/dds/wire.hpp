@@ -25,6 +25,9 @@ inline constexpr const char* kRecoveredTopic = "fdi/recovered";
 inline constexpr const char* kCalibrationTopic = "fdi/calibration";
 inline constexpr const char* kCommandTopic = "fdi/command";
 inline constexpr const char* kCommandReplyTopic = "fdi/command_reply";
+/// ROS 2's /diagnostics on DDS (ROS 2 prefixes its topics with rt/), type
+/// diagnostic_msgs::msg::dds_::DiagnosticArray_ (ros2/idl/ros2_msgs.idl).
+inline constexpr const char* kDiagnosticsTopic = "rt/diagnostics";
 
 /// Wall clock [ns since the Unix epoch]: the timestamps on the wire (comparable across processes).
 inline std::int64_t wall_ns() {
@@ -84,6 +87,11 @@ eprosima::fastdds::dds::DataReaderQos calibration_reader_qos();
 /// (its rate is the group's).
 eprosima::fastdds::dds::DataWriterQos recovered_writer_qos(const OutputQos& q = {});
 eprosima::fastdds::dds::DataReaderQos recovered_reader_qos();
+
+/// ROS 2's default QoS profile (rclcpp's rmw_qos_profile_default), as ROS's diagnostic_updater
+/// publishes /diagnostics with: RELIABLE, VOLATILE, KEEP_LAST 10, SHARED ownership (ROS 2 has
+/// no other), no key.
+eprosima::fastdds::dds::DataWriterQos ros2_default_writer_qos();
 
 /// Commands and their replies: RELIABLE, VOLATILE (a service started later does not act on
 /// old commands), KEEP_LAST 4 per request id.

@@ -91,5 +91,7 @@ void validate_group(const GroupModel& group);
 std::vector<GeometryProblem> isolability_problems(const MatrixX3& h, const std::vector<std::string>& names);
 /// "unit dot1 x", "sensor 3": how messages name channel i.
 std::string channel_name(const GroupModel& group, int channel);
+/// "dot1 x", "sensor 3": the same without the word "unit" (ROS 2's /diagnostics messages).
+std::string channel_label(const GroupModel& group, int channel);
 
 }  // namespace fdi

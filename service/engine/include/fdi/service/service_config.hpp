@@ -54,6 +54,10 @@ struct ServiceConfig {
   /// Adopt the owning instance's isolations on a domain without DDS Security (where any
   /// participant can write fdi/health, and so isolate a healthy sensor here): off by default.
   bool adopt_unsecured_isolations = false;
+  /// `ros2: {diagnostics: true}`: each group's status on ROS 2's /diagnostics (rt/diagnostics,
+  /// diagnostic_msgs/DiagnosticArray) on every health change and at least at 1 Hz, written
+  /// only by the instance that owns the group (docs/ros2.md).
+  bool ros2_diagnostics = false;
 };
 
 /// Why `address` is not a metrics listen address "IPV4:PORT" (port 0..65535), "" when it is.

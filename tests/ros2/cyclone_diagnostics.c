@@ -1,0 +1,81 @@
+/* A ROS 2 node's /diagnostics subscriber as ROS 2's middleware makes it, on another DDS
+ * implementation (Eclipse Cyclone DDS 0.10, C): topic rt/diagnostics, type
+ * diagnostic_msgs::msg::dds_::DiagnosticArray_ (idlc on ros2/idl/ros2_msgs.idl), ROS 2's default
+ * QoS (RELIABLE, VOLATILE, KEEP_LAST 10; SHARED ownership, the only one ROS 2 has). Prints one
+ * line per status received, for SECONDS seconds:
+ *   diag t_ns=T level=L name=N hardware_id=H message=M | k1=v1;k2=v2;...
+ * (T: the reader's wall clock at reception). Exit 0, 1 if nothing arrived, 2 on usage errors.
+ * usage: cyclone_diagnostics DOMAIN SECONDS */
+#define _POSIX_C_SOURCE 200809L
+#include <dds/dds.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "ros2_msgs.h"
+
+static int64_t wall_ns(void) {
+  struct timespec t;
+  clock_gettime(CLOCK_REALTIME, &t);
+  return (int64_t)t.tv_sec * 1000000000 + t.tv_nsec;
+}
+static int64_t mono_ns(void) {
+  struct timespec t;
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return (int64_t)t.tv_sec * 1000000000 + t.tv_nsec;
+}
+
+int main(int argc, char** argv) {
+  if (argc != 3) {
+    fprintf(stderr, "usage: %s DOMAIN SECONDS\n", argv[0]);
+    return 2;
+  }
+  const dds_domainid_t domain = (dds_domainid_t)atoi(argv[1]);
+  const double seconds = atof(argv[2]);
+  dds_entity_t pp = dds_create_participant(domain, NULL, NULL);
+  if (pp < 0) {
+    fprintf(stderr, "cyclone-diagnostics: dds_create_participant: %s\n", dds_strretcode(-pp));
+    return 1;
+  }
+  dds_entity_t topic = dds_create_topic(pp, &diagnostic_msgs_msg_dds__DiagnosticArray__desc, "rt/diagnostics", NULL, NULL);
+  dds_qos_t* qos = dds_create_qos();
+  dds_qset_reliability(qos, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
+  dds_qset_durability(qos, DDS_DURABILITY_VOLATILE);
+  dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, 10);
+  dds_entity_t reader = topic < 0 ? topic : dds_create_reader(pp, topic, qos, NULL);
+  if (reader < 0) {
+    fprintf(stderr, "cyclone-diagnostics: cannot create the rt/diagnostics reader: %s\n", dds_strretcode(-reader));
+    return 1;
+  }
+  long received = 0;
+  const int64_t t0 = mono_ns();
+  while (mono_ns() - t0 < (int64_t)(seconds * 1e9)) {
+    void* samples[8] = {0};
+    dds_sample_info_t infos[8];
+    dds_return_t n = dds_take(reader, samples, infos, 8, 8);
+    if (n <= 0) {
+      dds_sleepfor(DDS_MSECS(5));
+      continue;
+    }
+    const int64_t rx = wall_ns();
+    for (dds_return_t i = 0; i < n; i++) {
+      if (!infos[i].valid_data) continue;
+      const diagnostic_msgs_msg_dds__DiagnosticArray_* a = samples[i];
+      for (uint32_t s = 0; s < a->status._length; s++) {
+        const diagnostic_msgs_msg_dds__DiagnosticStatus_* st = &a->status._buffer[s];
+        printf("diag t_ns=%lld stamp=%d.%09u level=%u name=%s hardware_id=%s message=%s |", (long long)rx, a->header.stamp.sec,
+               a->header.stamp.nanosec, (unsigned)st->level, st->name, st->hardware_id, st->message);
+        for (uint32_t k = 0; k < st->values._length; k++)
+          printf("%s%s=%s", k ? ";" : " ", st->values._buffer[k].key, st->values._buffer[k].value);
+        printf("\n");
+        received++;
+      }
+    }
+    fflush(stdout);
+    dds_return_loan(reader, samples, n);
+  }
+  dds_delete(pp);
+  fprintf(stderr, "cyclone-diagnostics: %ld status(es) received\n", received);
+  return received > 0 ? 0 : 1;
+}
