@@ -107,8 +107,14 @@ void MonitorApp::leave() {
   // then (on_data_available tells the readers apart by them)
   fd::Domain::retire({health_reader_.load(), rec_reader_.load(), calibration_reader_.load()});
   for (auto* r : {&health_reader_, &rec_reader_, &calibration_reader_}) r->store(nullptr);
-  std::lock_guard<std::mutex> lock(mu_);
-  domain_.reset();
+  // taken out under mu_, destroyed outside it: a participant's teardown takes Fast DDS's locks,
+  // which its data callbacks hold when they take mu_ (TSan: lock-order inversion)
+  std::unique_ptr<fd::Domain> old;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    old = std::move(domain_);
+  }
+  old.reset();
 }
 
 void MonitorApp::rejoin(std::int64_t stalled_ns) {

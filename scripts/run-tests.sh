@@ -90,7 +90,7 @@ fi
 # FDI_TSAN_TESTS='^dds\.' runs every DDS test (scripts/run-tsan.sh; ~3x slower than release).
 if [[ "$skip" != *" tsan "* ]]; then
   junits+=("$root/build/tsan/ctest-junit.xml")
-  FDI_TSAN_TESTS=${FDI_TSAN_TESTS:-'^dds\.(step_isolated_by_aux_sensor|bad_samples_counted_never_corrupt|killed_simulator_goes_stale_and_recovers|commands_restart_clear_switch|conflicting_sources_flagged|standby_takes_over_primary_killed|standby_takes_over_primary_stopped|fleet_two_shards_no_unknown_group|metrics_scraped_by_prometheus_alert_fires|writer_leaving_cleanly_logged_at_once|multihost_link_cut_stale_and_back)$'} \
+  FDI_TSAN_TESTS=${FDI_TSAN_TESTS:-'^dds\.(step_isolated_by_aux_sensor|bad_samples_counted_never_corrupt|killed_simulator_goes_stale_and_recovers|commands_restart_clear_switch|conflicting_sources_flagged|standby_takes_over_primary_killed|standby_takes_over_primary_stopped|fleet_two_shards_no_unknown_group|metrics_scraped_by_prometheus_alert_fires|writer_leaving_cleanly_logged_at_once|multihost_link_cut_stale_and_back|sim_and_monitor_rejoin_after_stall)$'} \
     FDI_TSAN_JUNIT="$root/build/tsan/ctest-junit.xml" bash "$root/scripts/run-tsan.sh"
   stage_time "ThreadSanitizer"
 fi

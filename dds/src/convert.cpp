@@ -173,6 +173,33 @@ void fill_diagnostic_status(diagnostic_msgs::msg::dds_::DiagnosticStatus_& s, co
             kv("strategy", h.strategy), kv("isolated_channels", isolated.empty() ? "none" : isolated), kv("owner", owner)});
 }
 
+void fill_ros2_imu(sensor_msgs::msg::dds_::Imu_& m, const RecoveredEstimate& e, const std::string& frame_id) {
+  constexpr double kRadPerDeg = 3.14159265358979323846 / 180.0;
+  const std::int64_t t = e.source_timestamp_ns > 0 ? e.source_timestamp_ns : wall_ns();
+  m.header().stamp().sec(static_cast<std::int32_t>(t / 1'000'000'000));
+  m.header().stamp().nanosec(static_cast<std::uint32_t>(t % 1'000'000'000));
+  m.header().frame_id(frame_id);
+  m.orientation().x(0.0);
+  m.orientation().y(0.0);
+  m.orientation().z(0.0);
+  m.orientation().w(1.0);
+  m.orientation_covariance().fill(0.0);
+  m.orientation_covariance()[0] = -1.0;  // no orientation
+  m.angular_velocity().x(e.estimate.x() * kRadPerDeg);
+  m.angular_velocity().y(e.estimate.y() * kRadPerDeg);
+  m.angular_velocity().z(e.estimate.z() * kRadPerDeg);
+  const bool known = e.covariance_deg2_s2.allFinite() && e.covariance_deg2_s2.trace() > 0.0;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c)
+      m.angular_velocity_covariance()[static_cast<std::size_t>(3 * r + c)] = known ? e.covariance_deg2_s2(r, c) * kRadPerDeg * kRadPerDeg : 0.0;
+  if (!known) m.angular_velocity_covariance()[0] = -1.0;
+  m.linear_acceleration().x(0.0);
+  m.linear_acceleration().y(0.0);
+  m.linear_acceleration().z(0.0);
+  m.linear_acceleration_covariance().fill(0.0);
+  m.linear_acceleration_covariance()[0] = -1.0;  // no accelerometer group paired
+}
+
 void stamp_diagnostics(diagnostic_msgs::msg::dds_::DiagnosticArray_& a) {
   const std::int64_t now = wall_ns();
   a.header().stamp().sec(static_cast<std::int32_t>(now / 1'000'000'000));

@@ -179,6 +179,17 @@ DataWriter* Domain::make_diagnostics_writer() {
   return required(publisher_->create_datawriter(diagnostics_topic_, ros2_default_writer_qos()), "diagnostics writer");
 }
 
+DataWriter* Domain::make_ros2_imu_writer(const std::string& group_id) {
+  if (!ros2_imu_type_) {
+    ros2_imu_type_ = TypeSupport(new Guarded<sensor_msgs::msg::dds_::Imu_PubSubType>());
+    if (ros2_imu_type_.register_type(participant_) != ReturnCode_t::RETCODE_OK)
+      throw std::runtime_error("cannot register the DDS type sensor_msgs::msg::dds_::Imu_");
+  }
+  const std::string name = ros2_imu_topic(group_id);
+  Topic* topic = required(participant_->create_topic(name, ros2_imu_type_.get_type_name(), TOPIC_QOS_DEFAULT), ("topic " + name).c_str());
+  return required(publisher_->create_datawriter(topic, ros2_sensor_data_writer_qos()), ("writer of " + name).c_str());
+}
+
 DataReader* Domain::make_command_reader(DataReaderListener* listener, const StatusMask& mask) {
   return required(subscriber_->create_datareader(command_topic_, command_reader_qos(), listener, mask), "command reader");
 }

@@ -98,6 +98,16 @@ DataWriterQos owned_output(DataWriterQos w, const OutputQos& q) {
 }
 }  // namespace
 
+DataWriterQos ros2_sensor_data_writer_qos() {
+  DataWriterQos w = DATAWRITER_QOS_DEFAULT;
+  w.reliability().kind = BEST_EFFORT_RELIABILITY_QOS;
+  w.durability().kind = VOLATILE_DURABILITY_QOS;
+  w.history().kind = KEEP_LAST_HISTORY_QOS;
+  w.history().depth = 5;
+  w.ownership().kind = SHARED_OWNERSHIP_QOS;
+  return w;
+}
+
 DataWriterQos ros2_default_writer_qos() {
   DataWriterQos w = reliable_keep_last(DATAWRITER_QOS_DEFAULT, VOLATILE_DURABILITY_QOS, 10);
   w.ownership().kind = SHARED_OWNERSHIP_QOS;

@@ -26,6 +26,20 @@ HealthPublisher::HealthPublisher(dds::Domain& domain, const config::ServiceConfi
     has_health_.assign(cfg.groups.size(), false);
     diagnostics_sent_ns_.assign(cfg.groups.size(), 0);
   }
+  if (cfg.ros2_imu) {
+    imu_writers_.assign(cfg.groups.size(), nullptr);
+    for (std::size_t gi = 0; gi < cfg.groups.size(); ++gi)
+      if (cfg.groups[gi].quantity == config::Quantity::angular_rate) imu_writers_[gi] = domain.make_ros2_imu_writer(cfg.groups[gi].id);
+  }
+}
+
+void HealthPublisher::write_imu(const EngineOutput& out, const std::function<bool(std::size_t)>& owns) {
+  for (const RecoveredOut& r : out.recovered) {
+    eprosima::fastdds::dds::DataWriter* w = imu_writers_[r.group];
+    if (!w || !owns(r.group)) continue;
+    dds::fill_ros2_imu(imu_, r.estimate, cfg_.ros2_frame_id);
+    w->write(&imu_);
+  }
 }
 
 void HealthPublisher::write_diagnostics(const EngineOutput& out, std::int64_t now_ns, const std::function<bool(std::size_t)>& owns) {

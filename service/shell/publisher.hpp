@@ -22,10 +22,13 @@ class HealthPublisher {
   /// `ros2.diagnostics`, the status on rt/diagnostics of each group whose health went out and
   /// that `owns(gi)` (hot standby: only the owner writes it), and of each owned group whose
   /// last one is 1 s old.
+  /// With `ros2.imu`, each recovered estimate of a gyro group `owns(gi)` on rt/fdi/<id>/imu.
   template <class Owns>
   void publish(const EngineOutput& out, std::int64_t now_ns, Owns owns) {
     write_native(out);
-    if (diagnostics_writer_) write_diagnostics(out, now_ns, [&](std::size_t gi) { return static_cast<bool>(owns(gi)); });
+    const std::function<bool(std::size_t)> o = [&](std::size_t gi) { return static_cast<bool>(owns(gi)); };
+    if (diagnostics_writer_) write_diagnostics(out, now_ns, o);
+    if (!imu_writers_.empty()) write_imu(out, o);
   }
   /// The fdi/health writer (hot standby tells this instance's samples from the others' by it).
   const eprosima::fastdds::dds::DataWriter* health_writer() const { return health_writer_; }
@@ -33,6 +36,7 @@ class HealthPublisher {
  private:
   void write_native(const EngineOutput& out);
   void write_diagnostics(const EngineOutput& out, std::int64_t now_ns, const std::function<bool(std::size_t)>& owns);
+  void write_imu(const EngineOutput& out, const std::function<bool(std::size_t)>& owns);
 
   const config::ServiceConfig& cfg_;
   dds::OutputQos qos_;  // the three output writers' (ownership strength, deadline)
@@ -48,6 +52,8 @@ class HealthPublisher {
   std::vector<bool> has_health_;
   std::vector<std::int64_t> diagnostics_sent_ns_;
   diagnostic_msgs::msg::dds_::DiagnosticArray_ diagnostics_;
+  std::vector<eprosima::fastdds::dds::DataWriter*> imu_writers_;  // per group (ros2.imu; null: not a gyro group)
+  sensor_msgs::msg::dds_::Imu_ imu_;
 };
 
 }  // namespace fdi::service

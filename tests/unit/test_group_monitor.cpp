@@ -375,3 +375,31 @@ TEST_CASE("health carries the strategy's fault estimate, onset time included", "
   CHECK(std::abs(h.fault_onset_timestamp_ns - (t0 + 800 * 10 * ms)) <= 10 * ms);
   CHECK(h.fault.magnitude == Approx(0.0075).epsilon(0.05));
 }
+
+TEST_CASE("the recovered estimate's covariance is the noise seen through the geometry", "[group_monitor][covariance]") {
+  // The residual of the channels in use holds their noise and the part of their biases the
+  // estimate cannot absorb: sigma^2 (H^T H)^-1 is then the size of the estimate's error about
+  // the truth (noise and biases), not only of its spread about its own mean.
+  Running r(31);
+  r.out.clear();
+  for (int i = 0; i < 3000; ++i, ++r.k, r.t += 10 * ms) feed(r.m, r.src, r.k, r.t, r.out);
+  REQUIRE(r.out.size() > 2500);
+  Eigen::Matrix3d predicted = Eigen::Matrix3d::Zero(), error = Eigen::Matrix3d::Zero();
+  for (const auto& e : r.out) {
+    predicted += e.covariance_deg2_s2;
+    error += (e.estimate - kTruth) * (e.estimate - kTruth).transpose();
+  }
+  predicted /= static_cast<double>(r.out.size());
+  error /= static_cast<double>(r.out.size());
+  double p_trace = 0.0, e_trace = 0.0;
+  for (int a = 0; a < 3; ++a) {
+    INFO("axis " << a << ": predicted " << predicted(a, a) << ", mean squared error " << error(a, a));
+    CHECK(predicted(a, a) > 0.0);
+    p_trace += predicted(a, a);
+    e_trace += error(a, a);
+  }
+  INFO("trace: predicted " << p_trace << ", mean squared error " << e_trace);
+  CHECK(p_trace / e_trace > 0.33);
+  CHECK(p_trace / e_trace < 3.0);
+  CHECK((predicted - predicted.transpose()).norm() < 1e-12 * predicted.norm());
+}

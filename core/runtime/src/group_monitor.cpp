@@ -210,6 +210,7 @@ int GroupMonitor::process(std::int64_t now_ns, std::vector<RecoveredEstimate>& o
     e.estimate = o.estimate_deg_s;
     e.used_mask = o.used_mask;
     e.gdop = o.gdop;
+    e.covariance_deg2_s2 = o.estimate_cov_deg2_s2;
     out.push_back(e);
     ++produced;
   }

@@ -1,6 +1,7 @@
 #include "fdi/runtime/pipeline.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include <Eigen/SVD>
 
@@ -135,6 +136,7 @@ void FdiPipeline::rebuild() {
   estimator_ = Eigen::Matrix<double, 3, Eigen::Dynamic>::Zero(3, n_);
   for (int c = 0; c < on; ++c) estimator_.col(cols[static_cast<std::size_t>(c)]) = pinv.col(c);
   out_.gdop = gdop(sub);
+  normal_inv_ = (sub.transpose() * sub).inverse();
   out_.can_detect = on >= 4;
   detector_ = nullptr;
   if (out_.can_detect) {
@@ -256,7 +258,27 @@ const PipelineOutput& FdiPipeline::step(long k, const double* main_raw, const do
       if (iso.has_estimate) out_.estimate_deg_s = iso.estimate;
     }
   }
+  update_covariance();
   return out_;
+}
+
+void FdiPipeline::update_covariance() {
+  // the least-squares residual of the mains in use: n_used - 3 degrees of freedom
+  const Eigen::Vector3d w = estimator_ * Eigen::Map<const Eigen::VectorXd>(main_f_.data(), n_);
+  double sum = 0.0;
+  int used = 0;
+  for (int i = 0; i < n_; ++i) {
+    if (!((out_.used_mask >> i) & 1U)) continue;
+    const double r = main_f_[static_cast<std::size_t>(i)] - group_.h.row(i).dot(w);
+    sum += r * r;
+    ++used;
+  }
+  if (used > 3 && std::isfinite(sum)) {
+    const double s2 = sum / static_cast<double>(used - 3);
+    const double alpha = std::min(1.0, group_.dt_s() / 1.0);  // an average over about 1 s
+    noise_var_deg2_s2_ = noise_var_deg2_s2_ < 0.0 ? s2 : noise_var_deg2_s2_ + alpha * (s2 - noise_var_deg2_s2_);
+  }
+  out_.estimate_cov_deg2_s2 = noise_var_deg2_s2_ > 0.0 ? Eigen::Matrix3d(noise_var_deg2_s2_ * normal_inv_) : Eigen::Matrix3d::Zero();
 }
 
 }  // namespace fdi

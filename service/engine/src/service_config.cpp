@@ -55,8 +55,13 @@ ServiceConfig service_from(const Node& c) {
   if (auto w = c.opt("takeover_warmup_ms")) s.takeover_warmup_ms = w->integer(0, 600000);
   if (auto a = c.opt("adopt_unsecured_isolations")) s.adopt_unsecured_isolations = a->boolean();
   if (auto r = c.opt("ros2")) {  // ROS 2 outputs beside the native topics (docs/ros2.md)
-    r->allow_only({"diagnostics"});
+    r->allow_only({"diagnostics", "imu", "frame_id"});
     if (auto d = r->opt("diagnostics")) s.ros2_diagnostics = d->boolean();
+    if (auto i = r->opt("imu")) s.ros2_imu = i->boolean();
+    if (auto f = r->opt("frame_id")) {
+      s.ros2_frame_id = f->text();
+      if (s.ros2_frame_id.empty()) f->fail("an empty frame id");
+    }
   }
   return s;
 }

@@ -44,5 +44,10 @@ void fill_diagnostic_status(diagnostic_msgs::msg::dds_::DiagnosticStatus_& s, co
                             const GroupHealth& h, const std::string& owner);
 /// The array's header: stamp the wall clock now, frame_id "".
 void stamp_diagnostics(diagnostic_msgs::msg::dds_::DiagnosticArray_& a);
+/// A gyro group's recovered rate as sensor_msgs/msg/Imu (REP 145): header.stamp the newest
+/// sample's time (source_timestamp_ns), frame_id `frame_id`; angular_velocity in rad/s with
+/// its covariance (rad/s)^2 from the estimate's (row-major; [0] = -1 when none is known yet);
+/// no orientation and no linear acceleration (their covariances' [0] = -1).
+void fill_ros2_imu(sensor_msgs::msg::dds_::Imu_& m, const RecoveredEstimate& e, const std::string& frame_id);
 
 }  // namespace fdi::dds

@@ -138,6 +138,9 @@ class Domain {
   /// rt/diagnostics (ROS 2's /diagnostics, ROS 2's default QoS); its type and topic are made on
   /// the first call only (a participant that writes no ROS 2 message registers no ROS 2 type).
   eprosima::fastdds::dds::DataWriter* make_diagnostics_writer();
+  /// A group's rt/fdi/<group id>/imu (sensor_msgs/msg/Imu, ROS 2's sensor-data QoS); the type
+  /// is registered on the first call.
+  eprosima::fastdds::dds::DataWriter* make_ros2_imu_writer(const std::string& group_id);
 
  private:
   /// `topic` itself, or a content-filtered topic of it passing only these groups.
@@ -159,6 +162,7 @@ class Domain {
   eprosima::fastdds::dds::Topic* command_reply_topic_ = nullptr;
   eprosima::fastdds::dds::TypeSupport diagnostics_type_;
   eprosima::fastdds::dds::Topic* diagnostics_topic_ = nullptr;  // made by make_diagnostics_writer()
+  eprosima::fastdds::dds::TypeSupport ros2_imu_type_;            // registered by make_ros2_imu_writer()
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
 };

@@ -28,6 +28,8 @@ inline constexpr const char* kCommandReplyTopic = "fdi/command_reply";
 /// ROS 2's /diagnostics on DDS (ROS 2 prefixes its topics with rt/), type
 /// diagnostic_msgs::msg::dds_::DiagnosticArray_ (ros2/idl/ros2_msgs.idl).
 inline constexpr const char* kDiagnosticsTopic = "rt/diagnostics";
+/// A group's recovered rate as ROS 2's sensor_msgs/msg/Imu: topic /fdi/<group id>/imu.
+inline std::string ros2_imu_topic(const std::string& group_id) { return "rt/fdi/" + group_id + "/imu"; }
 
 /// Wall clock [ns since the Unix epoch]: the timestamps on the wire (comparable across processes).
 inline std::int64_t wall_ns() {
@@ -92,6 +94,9 @@ eprosima::fastdds::dds::DataReaderQos recovered_reader_qos();
 /// publishes /diagnostics with: RELIABLE, VOLATILE, KEEP_LAST 10, SHARED ownership (ROS 2 has
 /// no other), no key.
 eprosima::fastdds::dds::DataWriterQos ros2_default_writer_qos();
+/// ROS 2's sensor-data QoS profile (rmw_qos_profile_sensor_data), as IMU drivers publish with:
+/// BEST_EFFORT, VOLATILE, KEEP_LAST 5, SHARED ownership, no key.
+eprosima::fastdds::dds::DataWriterQos ros2_sensor_data_writer_qos();
 
 /// Commands and their replies: RELIABLE, VOLATILE (a service started later does not act on
 /// old commands), KEEP_LAST 4 per request id.

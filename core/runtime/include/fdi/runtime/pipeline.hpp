@@ -28,6 +28,10 @@ struct PipelineOutput {
   bool isolation_paused = false;    // a helper channel was missing: isolation not evaluated
   Eigen::Vector3d estimate_deg_s = Eigen::Vector3d::Zero();  // least squares on the active mains
   double gdop = 0.0;                // of the active mains
+  /// Covariance of estimate_deg_s [(deg/s)^2]: the noise seen times the geometry,
+  /// sigma^2 (H_used^T H_used)^-1, sigma^2 the least-squares residual's variance per channel
+  /// (|r|^2 / (n_used - 3), averaged over about 1 s); zero until a residual was seen (3 mains).
+  Eigen::Matrix3d estimate_cov_deg2_s2 = Eigen::Matrix3d::Zero();
   IsolationOutput isolation;        // the strategy's last answer
   bool strategy_disabled = false;
   std::string strategy_error;       // why it was disabled
@@ -94,6 +98,9 @@ class FdiPipeline {
   bool disabled_by_helper_ = false;    // the strategy is disabled because the helper was isolated
   std::unique_ptr<GroupDetector> detector_;
   Eigen::Matrix<double, 3, Eigen::Dynamic> estimator_;
+  Eigen::Matrix3d normal_inv_ = Eigen::Matrix3d::Zero();  // (H_used^T H_used)^-1, with estimator_
+  double noise_var_deg2_s2_ = -1.0;                       // the residual's variance per channel (< 0: none yet)
+  void update_covariance();
   PipelineOutput out_;
 };
 

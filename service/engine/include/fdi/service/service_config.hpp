@@ -58,6 +58,10 @@ struct ServiceConfig {
   /// diagnostic_msgs/DiagnosticArray) on every health change and at least at 1 Hz, written
   /// only by the instance that owns the group (docs/ros2.md).
   bool ros2_diagnostics = false;
+  /// `ros2: {imu: true}`: each gyro group's recovered rate on rt/fdi/<group id>/imu
+  /// (sensor_msgs/msg/Imu, ROS 2's sensor-data QoS), by the owner only; `frame_id` its frame.
+  bool ros2_imu = false;
+  std::string ros2_frame_id = "base_link";
 };
 
 /// Why `address` is not a metrics listen address "IPV4:PORT" (port 0..65535), "" when it is.
