@@ -118,9 +118,7 @@ void MonitorApp::leave() {
 }
 
 void MonitorApp::rejoin(std::int64_t stalled_ns) {
-  std::cerr << "fdi-monitor: the process did not run for " << stalled_ns / 1'000'000 << " ms, longer than its participant lease ("
-            << domain_->announced_lease_ms() << " ms): its peers have dropped it; leaving the domain and joining again with a new participant"
-            << std::endl;
+  std::cerr << "fdi-monitor: " << fd::rejoin_text(stalled_ns, domain_->announced_lease_ms()) << std::endl;
   leave();
   join();
 }
@@ -176,8 +174,7 @@ int MonitorApp::run() {
   bool timed_out = false;
   while (!stop_.load()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    if (const std::int64_t stalled_ns = stall_clock_.take_stall_ns(); stalled_ns > domain_->announced_lease_ms() * 1'000'000)
-      rejoin(stalled_ns);
+    if (const std::int64_t stalled_ns = stall_clock_.take_stall_past(domain_->announced_lease_ms())) rejoin(stalled_ns);
     const auto now = std::chrono::steady_clock::now();
     const double elapsed = std::chrono::duration<double>(now - t0).count();
     std::deque<std::string> lines, events;

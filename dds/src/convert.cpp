@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "fdi/dds/wire.hpp"
+#include "fdi/model/units.hpp"
 
 namespace fdi::dds {
 
@@ -145,6 +146,12 @@ std::uint8_t diagnostic_level(GroupState s) {
 }
 
 namespace {
+/// ROS 2's time (builtin_interfaces/Time) of a wall-clock instant [ns since the Unix epoch].
+void set_ros_time(builtin_interfaces::msg::dds_::Time_& t, std::int64_t ns) {
+  t.sec(static_cast<std::int32_t>(ns / 1'000'000'000));
+  t.nanosec(static_cast<std::uint32_t>(ns % 1'000'000'000));
+}
+
 std::string number_text(double v) {
   char b[40];
   std::snprintf(b, sizeof b, "%.6g", v);
@@ -174,10 +181,8 @@ void fill_diagnostic_status(diagnostic_msgs::msg::dds_::DiagnosticStatus_& s, co
 }
 
 void fill_ros2_imu(sensor_msgs::msg::dds_::Imu_& m, const RecoveredEstimate& e, const std::string& frame_id) {
-  constexpr double kRadPerDeg = 3.14159265358979323846 / 180.0;
-  const std::int64_t t = e.source_timestamp_ns > 0 ? e.source_timestamp_ns : wall_ns();
-  m.header().stamp().sec(static_cast<std::int32_t>(t / 1'000'000'000));
-  m.header().stamp().nanosec(static_cast<std::uint32_t>(t % 1'000'000'000));
+  constexpr double kRadPerDeg = units::deg_to_rad(1.0);
+  set_ros_time(m.header().stamp(), e.source_timestamp_ns > 0 ? e.source_timestamp_ns : wall_ns());
   m.header().frame_id(frame_id);
   m.orientation().x(0.0);
   m.orientation().y(0.0);
@@ -201,9 +206,7 @@ void fill_ros2_imu(sensor_msgs::msg::dds_::Imu_& m, const RecoveredEstimate& e, 
 }
 
 void stamp_diagnostics(diagnostic_msgs::msg::dds_::DiagnosticArray_& a) {
-  const std::int64_t now = wall_ns();
-  a.header().stamp().sec(static_cast<std::int32_t>(now / 1'000'000'000));
-  a.header().stamp().nanosec(static_cast<std::uint32_t>(now % 1'000'000'000));
+  set_ros_time(a.header().stamp(), wall_ns());
   a.header().frame_id("");
 }
 

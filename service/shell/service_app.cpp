@@ -107,9 +107,7 @@ void ServiceApp::rejoin(std::int64_t stalled_ns) {
   // longer, and it was not running to time them out). Fast DDS 2.9.1 does not always match such
   // a pair again when it resumes (docs/service.md, "Hot standby"). A new participant is a new
   // peer to every one of them: discovery starts afresh on both sides.
-  spdlog::warn("the process did not run for {} ms, longer than its participant lease ({} ms): its peers have dropped it; "
-               "leaving the domain and joining again with a new participant",
-               stalled_ns / 1'000'000, lease_ms);
+  spdlog::warn("{}", dds::rejoin_text(stalled_ns, lease_ms));
   carried_ = counters();
   shell_.reset();  // the old participant leaves (Ingest first: its listener stops)
   try {
@@ -150,8 +148,7 @@ void ServiceApp::run() {
   while (!stop_.load()) {
     shell_->ingest.drain(batch, std::chrono::milliseconds(5));
     for (const Event& e : batch) engine_.consume(e);
-    if (const std::int64_t stalled_ns = stall_clock_.take_stall_ns(); stalled_ns > shell_->lease_ns)
-      rejoin(stalled_ns);
+    if (const std::int64_t stalled_ns = stall_clock_.take_stall_past(shell_->lease_ns / 1'000'000)) rejoin(stalled_ns);
     Shell& sh = *shell_;
     const std::int64_t now = dds::steady_ns();
     out.clear();

@@ -197,9 +197,7 @@ void SimApp::leave() {
 }
 
 void SimApp::rejoin(std::int64_t stalled_ns) {
-  spdlog::warn("the process did not run for {} ms, longer than its participant lease ({} ms): its peers have dropped it; "
-               "leaving the domain and joining again with a new participant",
-               stalled_ns / 1'000'000, domain_->announced_lease_ms());
+  spdlog::warn("{}", fd::rejoin_text(stalled_ns, domain_->announced_lease_ms()));
   leave();
   join();
   spdlog::info("joined domain {} again (participant id {} requested)", opt_.domain, domain_->requested_participant_id());
@@ -261,8 +259,7 @@ int SimApp::run() {
   long k = 0;
   for (; k < epochs && !stop_.load(); ++k) {
     if (real_time) std::this_thread::sleep_until(t0 + std::chrono::nanoseconds(static_cast<std::int64_t>(static_cast<double>(k) * dt * 1e9)));
-    if (const std::int64_t stalled_ns = stall_clock_.take_stall_ns(); stalled_ns > domain_->announced_lease_ms() * 1'000'000)
-      rejoin(stalled_ns);
+    if (const std::int64_t stalled_ns = stall_clock_.take_stall_past(domain_->announced_lease_ms())) rejoin(stalled_ns);
     const double t_s = static_cast<double>(k) * dt;
     for (std::size_t gi = 0; gi < sources.size(); ++gi) {
       const auto& g = sc_.groups[gi];

@@ -19,6 +19,7 @@ start sim "$SIM" --scenario "$WORK/scenario.yaml" --domain "$DOMAIN" --wait-read
 wait_for "$WORK/monitor.out" '"group_id":"gyro","state":"NOMINAL"' 15
 
 # the simulator: stopped longer than its lease, the group goes STALE, then NOMINAL again
+before=$(wc -l <"$WORK/monitor.out")
 kill -STOP "$(pid_of sim)"
 sleep "$STALL_S"
 lines=$(wc -l <"$WORK/monitor.out")
@@ -26,7 +27,8 @@ kill -CONT "$(pid_of sim)"
 t_cont=$(date +%s%N)
 wait_for "$WORK/sim.err" 'did not run for [0-9]+ ms, longer than its participant lease \(1000 ms\).*joining again with a new participant' 5
 wait_for "$WORK/sim.err" 'joined domain [0-9]+ again' 5
-grep -q '"group_id":"gyro","state":"STALE"' <(tail -n +1 "$WORK/monitor.out") || fail "the group never went STALE while the simulator was stopped"
+sed -n "$((before + 1)),${lines}p" "$WORK/monitor.out" | grep -q '"group_id":"gyro","state":"STALE"' ||
+  fail "the group never went STALE while the simulator was stopped"
 back=$(wait_for_after "$WORK/monitor.out" "$lines" '"group_id":"gyro","state":"NOMINAL"' 5)
 sim_ms=$(( ($(field "$back" received_ns) - t_cont) / 1000000 ))
 log "simulator stopped ${STALL_S} s: joined again; the group NOMINAL ${sim_ms} ms after SIGCONT"

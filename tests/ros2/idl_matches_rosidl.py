@@ -56,6 +56,14 @@ def parse(text):
             j += 2
         return resolve(name), j
 
+    def read_dims(j):
+        # array bounds after a name: [N][M]...
+        dims = ""
+        while tokens[j] == "[":
+            dims += "[" + tokens[j + 1] + "]"
+            j += 3
+        return dims, j
+
     while i < len(tokens):
         t = tokens[i]
         if t == "#include":
@@ -74,11 +82,7 @@ def parse(text):
         elif t == "typedef":
             ty, i = read_type(i + 1)
             name = tokens[i]
-            i += 1
-            dims = ""
-            while tokens[i] == "[":
-                dims += "[" + tokens[i + 1] + "]"
-                i += 3
+            dims, i = read_dims(i + 1)
             typedefs[qual(name)] = ty + dims
             i += 1  # ;
         elif t == "const":
@@ -92,11 +96,7 @@ def parse(text):
             while tokens[i] != "}":
                 ty, i = read_type(i)
                 fname = tokens[i]
-                i += 1
-                dims = ""
-                while tokens[i] == "[":
-                    dims += "[" + tokens[i + 1] + "]"
-                    i += 3
+                dims, i = read_dims(i + 1)
                 fields.append((ty + dims, fname))
                 i += 1  # ;
             structs[qual(name)] = fields

@@ -185,7 +185,8 @@ const PipelineOutput& FdiPipeline::step(long k, const double* main_raw, const do
   out_.ready = ready;
   if (!ready) return out_;
   out_.filtered_k = k - delay_;
-  out_.estimate_deg_s = estimator_ * Eigen::Map<const Eigen::VectorXd>(main_f_.data(), n_);
+  Eigen::Vector3d least_squares = estimator_ * Eigen::Map<const Eigen::VectorXd>(main_f_.data(), n_);
+  out_.estimate_deg_s = least_squares;
   const bool owned = strategy_ && !out_.strategy_disabled && strategy_->owns_detection();
   if (!owned) {  // the thesis's test (an owning strategy reports its own below)
     out_.threshold = group_.tau_deg_s;
@@ -251,20 +252,21 @@ const PipelineOutput& FdiPipeline::step(long k, const double* main_raw, const do
         out_.detected = false;
         if (!owned) strategy_->reset();  // an owning strategy sees the channel set in main_active
         rebuild();
-        out_.estimate_deg_s = estimator_ * Eigen::Map<const Eigen::VectorXd>(main_f_.data(), n_);
+        least_squares = estimator_ * Eigen::Map<const Eigen::VectorXd>(main_f_.data(), n_);
+        out_.estimate_deg_s = least_squares;
       }
       // a strategy that calibrates its channels (imu_array: time offsets, biases) fuses them
       // better than least squares on the raw values
       if (iso.has_estimate) out_.estimate_deg_s = iso.estimate;
     }
   }
-  update_covariance();
+  update_covariance(least_squares);
   return out_;
 }
 
-void FdiPipeline::update_covariance() {
-  // the least-squares residual of the mains in use: n_used - 3 degrees of freedom
-  const Eigen::Vector3d w = estimator_ * Eigen::Map<const Eigen::VectorXd>(main_f_.data(), n_);
+void FdiPipeline::update_covariance(const Eigen::Vector3d& w) {
+  // the least-squares residual of the mains in use (w: their least-squares estimate): n_used - 3
+  // degrees of freedom
   double sum = 0.0;
   int used = 0;
   for (int i = 0; i < n_; ++i) {

@@ -8,6 +8,7 @@
 #include <condition_variable>
 #include <cstdint>
 #include <mutex>
+#include <string>
 #include <thread>
 
 namespace fdi::dds {
@@ -37,6 +38,12 @@ class StallClock {
   /// The longest time between two ticks since the last call, beyond the tick itself (ns; 0 if
   /// none was late), and starts counting again.
   std::int64_t take_stall_ns();
+  /// take_stall_ns() when it is longer than `lease_ms` (the peers have dropped this participant:
+  /// it must join again, docs/wire-contract.md "Leases"), else 0.
+  std::int64_t take_stall_past(long lease_ms) {
+    const std::int64_t s = take_stall_ns();
+    return s > static_cast<std::int64_t>(lease_ms) * 1'000'000 ? s : 0;
+  }
 
  private:
   void run();
@@ -48,5 +55,11 @@ class StallClock {
   bool stop_ = false;  // under mu_
   std::thread thread_;  // last: it starts once the members above exist
 };
+
+/// The one log line of a rejoin after such a stall (the service, fdi-sim and fdi-monitor).
+inline std::string rejoin_text(std::int64_t stalled_ns, long lease_ms) {
+  return "the process did not run for " + std::to_string(stalled_ns / 1'000'000) + " ms, longer than its participant lease (" +
+         std::to_string(lease_ms) + " ms): its peers have dropped it; leaving the domain and joining again with a new participant";
+}
 
 }  // namespace fdi::dds

@@ -100,7 +100,7 @@ class FdiPipeline {
   Eigen::Matrix<double, 3, Eigen::Dynamic> estimator_;
   Eigen::Matrix3d normal_inv_ = Eigen::Matrix3d::Zero();  // (H_used^T H_used)^-1, with estimator_
   double noise_var_deg2_s2_ = -1.0;                       // the residual's variance per channel (< 0: none yet)
-  void update_covariance();
+  void update_covariance(const Eigen::Vector3d& least_squares);
   PipelineOutput out_;
 };
 
