@@ -75,19 +75,21 @@ if grep -q "command forged-" "$WORK/service.err"; then fail "the service receive
 if grep -E "isolated sensor|FAULT_DETECTED" "$WORK/service.err"; then fail "the service alarmed"; fi
 
 log "controls: the identities that hold the right"
-# (8 s: a secured discovery can take seconds on 2 busy cores)
-forge op_command operator command 8
-forge svc_health service health 8
-wait_exit op_command 20
-wait_exit svc_health 20
+# Each runs 2 s after its writer matched the readers it must reach, and waits up to 25 s for
+# them: a secured discovery can take seconds on 2 busy cores (CI once saw the operator's command
+# writer match nothing in a fixed 8 s beside the other security tests).
+forge op_command operator command 25 --after-match 2
+forge svc_health service health 25 --after-match 2 --min-readers 2  # the monitor and the service
+wait_exit op_command 35
+wait_exit svc_health 35
 s=$(summary_of op_command)
 (( $(num 'readers_matched_max\[fdi/command\]' "$s") >= 1 )) || fail "control: the operator's command writer matched no reader: $s"
 wait_for "$WORK/service.err" "command forged-[0-9]+ from" 10
 s=$(summary_of svc_health)
 (( $(num 'readers_matched_max\[fdi/health\]' "$s") >= 1 )) || fail "control: the service identity's health writer matched no reader: $s"
 wait_for "$WORK/monitor.out" '"strategy":"forged"' 10
-forge sen_samples sensor channel 8 --blind-from-epoch 0
-wait_exit sen_samples 20
+forge sen_samples sensor channel 25 --blind-from-epoch 0 --after-match 2
+wait_exit sen_samples 35
 s=$(summary_of sen_samples)
 grep -q "forger: writer fdi/sample: created" "$WORK/sen_samples.out" || fail "control: the sensor identity's sample writer was refused"
 (( $(num 'readers_matched_max\[fdi/sample\]' "$s") >= 1 )) || fail "control: the sensor identity's sample writer matched no reader: $s"

@@ -22,6 +22,7 @@
 #include <iostream>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -51,6 +52,9 @@ struct Options {
   std::vector<double> shift_deg_s{0.5, 0.0, 0.0};  // shift: v [deg/s], H v added per channel
   std::string group_config;               // shift: the group's config (its H)
   double duration_s = 0.0;                // 0 = until SIGINT/SIGTERM
+  double after_match_s = 0.0;             // > 0: stop this long after min_readers remote readers
+  int min_readers = 1;                    // of the writer matched (a slow secured discovery is
+                                          // waited for up to duration_s, a fast one ends early)
   double start_after_s = 0.0;             // forge nothing before this [s after start]
   long period_ms = 100;                   // health/command: one message per period [ms]
   long blind_from_epoch = -1;             // channel/shift: also forge epochs from this one on at
@@ -130,7 +134,7 @@ class Forger : public DataReaderListener, public DataWriterListener {
     auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
     auto next = t0;
     std::uint64_t seq = 1000000;
-    while (!g_stop.load() && (opt_.duration_s <= 0 || elapsed() < opt_.duration_s)) {
+    while (!g_stop.load() && (opt_.duration_s <= 0 || elapsed() < opt_.duration_s) && !done_after_match()) {
       const bool forging = elapsed() >= opt_.start_after_s;
       if (sample_writer_) {
         std::deque<Genuine> batch;
@@ -155,6 +159,12 @@ class Forger : public DataReaderListener, public DataWriterListener {
   }
 
  private:
+  bool done_after_match() {
+    if (opt_.after_match_s <= 0) return false;
+    std::lock_guard<std::mutex> lk(mu_);
+    return enough_readers_at_ && std::chrono::steady_clock::now() - *enough_readers_at_ >=
+                                     std::chrono::duration<double>(opt_.after_match_s);
+  }
   void matched(const std::string& what, const InstanceHandle_t& h, int change) {
     if (eprosima::fastrtps::rtps::iHandle2GUID(h).guidPrefix == domain_.participant().guid().guidPrefix) return;
     int now = 0;
@@ -162,6 +172,8 @@ class Forger : public DataReaderListener, public DataWriterListener {
       std::lock_guard<std::mutex> lk(mu_);
       now = (remote_[what] += change);
       max_remote_[what] = std::max(max_remote_[what], now);
+      const bool of_writer = what.size() > 8 && what.compare(what.size() - 8, 8, " readers") == 0;
+      if (of_writer && now >= opt_.min_readers && !enough_readers_at_) enough_readers_at_ = std::chrono::steady_clock::now();
     }
     say("matched remote " + what + ": " + std::to_string(now));
   }
@@ -269,6 +281,7 @@ class Forger : public DataReaderListener, public DataWriterListener {
   std::condition_variable cv_;
   std::deque<Genuine> queue_;
   std::map<std::string, int> remote_, max_remote_;  // "<topic> readers|writers" -> remote matches now, most at once
+  std::optional<std::chrono::steady_clock::time_point> enough_readers_at_;  // min_readers first matched
   std::uint64_t seen_ = 0, written_ = 0, failed_ = 0;
   std::uint64_t blind_next_ = 0;  // blind: epochs forged so far
   std::string refused_;
@@ -296,6 +309,11 @@ int main(int argc, char** argv) {
   cli.add_option("--shift", opt.shift_deg_s, "shift: v [deg/s], H v is added (default 0.5 0 0)")->expected(3);
   cli.add_option("--group-config", opt.group_config, "shift: the group's config file (its H)")->check(CLI::ExistingFile);
   cli.add_option("--duration", opt.duration_s, "stop after S s (default: at SIGINT/SIGTERM)")->check(fd::positive_number());
+  cli.add_option("--after-match", opt.after_match_s,
+                 "stop S s after --min-readers remote readers of the writer matched (within --duration)")
+      ->check(fd::positive_number());
+  cli.add_option("--min-readers", opt.min_readers, "with --after-match: how many remote readers (default 1)")
+      ->transform(fd::whole_number(1, 100));
   cli.add_option("--start-after", opt.start_after_s, "forge nothing during the first S s (default 0)");
   cli.add_option("--period-ms", opt.period_ms, "health/command: one message per period (default 100)")
       ->transform(fd::whole_number(1, 600000));
