@@ -21,7 +21,7 @@ add_library(fdi_runtime
   runtime/src/pipeline.cpp runtime/src/epoch_aligner.cpp runtime/src/group_monitor.cpp
   runtime/src/unit_array.cpp runtime/src/unit_array_alignment.cpp runtime/src/unit_array_calibration.cpp
   runtime/src/unit_array_residuals.cpp runtime/src/unit_array_isolation.cpp
-  runtime/src/source_ledger.cpp)
+  runtime/src/source_ledger.cpp runtime/src/unit_retimer.cpp)
 add_library(fdi::runtime ALIAS fdi_runtime)
 target_include_directories(fdi_runtime PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/runtime/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
@@ -31,7 +31,7 @@ fdi_set_warnings(fdi_runtime)
 add_library(fdi_simulation
   simulation/src/sensor_model.cpp simulation/src/trajectory.cpp simulation/src/faults.cpp
   simulation/src/statistics.cpp simulation/src/montecarlo.cpp simulation/src/recording_trial.cpp
-  simulation/src/attitude.cpp)
+  simulation/src/attitude.cpp simulation/src/retimed_recording.cpp)
 add_library(fdi::simulation ALIAS fdi_simulation)
 target_include_directories(fdi_simulation PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/simulation/include>)
 target_link_libraries(fdi_simulation PUBLIC fdi_runtime PRIVATE Boost::headers)  # Beta quantile (eq. 3.9)

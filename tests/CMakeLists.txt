@@ -9,7 +9,8 @@ add_executable(fdi-unit-tests
   unit/test_detection.cpp unit/test_statistics.cpp unit/test_config.cpp unit/test_montecarlo.cpp
   unit/test_tables.cpp unit/test_plugins.cpp unit/test_epoch_aligner.cpp unit/test_group_monitor.cpp unit/test_parity.cpp unit/test_parity_glr.cpp unit/test_scenario_units.cpp
   unit/test_recording.cpp unit/test_recording_trial.cpp unit/test_unit_array.cpp unit/test_attitude.cpp
-  unit/test_isolation_restore.cpp)
+  unit/test_isolation_restore.cpp unit/test_unit_retimer.cpp
+  unit/test_retimed_recording.cpp)
 target_link_libraries(fdi-unit-tests PRIVATE fdi_test_main fdi::simulation fdi::config fdi_config_validate fdi::plugin_host fdi_montecarlo fdi::plugin_sdk fdi::recording Catch2::Catch2)
 target_compile_definitions(fdi-unit-tests PRIVATE
   FDI_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FDI_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"

@@ -32,7 +32,9 @@ void real_data_from(const Node& c, ExperimentConfig& e) {
     if (c.has(k))
       c.at(k).fail("not used by a real-data experiment (recordings:): the recordings give the data and their "
                    "length; the group gives the detection settings");
-  c.allow_only({"name", "group", "protocol", "seed", "recordings", "recording_format", "runs_per_recording", "fault"});
+  c.allow_only({"name", "group", "protocol", "seed", "recordings", "recording_format", "runs_per_recording", "fault",
+                "retime"});
+  if (auto r = c.opt("retime")) e.retime = retime_from(*r);
   const Node gref = c.at("group");
   if (e.group.units.empty() || e.group.single_axis_count() > 0 || e.group.helper_count > 0)
     gref.fail("a real-data experiment replays recordings of 3-axis units: its group must list only 'units' (no "
@@ -62,6 +64,57 @@ void real_data_from(const Node& c, ExperimentConfig& e) {
 }
 
 }  // namespace
+
+RetimeSpec retime_from(const Node& r) {
+  r.require_map();
+  r.allow_only({"rate_hz", "rates_hz", "drift_ppm", "jitter_ms", "burst_samples", "delivery_ms", "drop_probability",
+                "late_probability", "late_ms", "bad_sample_probability", "max_gap_ms", "future_tolerance_ms"});
+  RetimeSpec s;
+  if (r.has("rate_hz") && r.has("rates_hz"))
+    r.at("rates_hz").fail("give either rate_hz: [min, max] (a range) or rates_hz: [...] (a set), not both");
+  if (auto v = r.opt("rate_hz")) {
+    const std::vector<double> mm = v->is_seq() ? v->numbers() : std::vector<double>{};
+    if (mm.size() != 2 || !(mm[0] > 0.0) || !(mm[1] >= mm[0]))
+      v->fail("expected [min_hz, max_hz] with 0 < min <= max: each unit's rate is drawn log-uniformly in it");
+    s.rate_min_hz = mm[0];
+    s.rate_max_hz = mm[1];
+  }
+  if (auto v = r.opt("rates_hz")) {
+    s.rates_hz = v->numbers();
+    for (double x : s.rates_hz)
+      if (!(x > 0.0)) v->fail("every rate must be > 0 Hz");
+  }
+  if (auto v = r.opt("drift_ppm")) s.drift_ppm = v->non_negative();
+  if (auto v = r.opt("jitter_ms")) s.jitter_ms = v->non_negative();
+  if (auto v = r.opt("burst_samples")) {
+    if (v->is_seq()) {
+      const std::vector<Node> mm = v->items();
+      if (mm.size() != 2) v->fail("expected N or [min, max]: each unit's FIFO burst size is drawn uniformly in it");
+      s.burst_min = static_cast<int>(mm[0].integer(1, 100000));
+      s.burst_max = static_cast<int>(mm[1].integer(s.burst_min, 100000));
+    } else {
+      s.burst_min = s.burst_max = static_cast<int>(v->integer(1, 100000));
+    }
+  }
+  if (auto v = r.opt("delivery_ms")) s.delivery_ms = v->non_negative();
+  auto probability = [](const Node& v) {
+    const double p = v.number();
+    if (!(p >= 0.0 && p <= 1.0)) v.fail("a probability is in [0, 1]");
+    return p;
+  };
+  if (auto v = r.opt("drop_probability")) s.drop_probability = probability(*v);
+  if (auto v = r.opt("late_probability")) s.late_probability = probability(*v);
+  if (auto v = r.opt("late_ms")) s.late_ms = v->non_negative();
+  if (auto v = r.opt("bad_sample_probability")) s.bad_sample_probability = probability(*v);
+  if (auto v = r.opt("max_gap_ms")) s.max_gap_ms = v->positive();
+  if (auto v = r.opt("future_tolerance_ms")) s.future_tolerance_ms = v->non_negative();
+  try {
+    validate_retime_spec(s);
+  } catch (const ModelError& err) {
+    r.fail(err.what());
+  }
+  return s;
+}
 
 RecordingFaultPlan recording_fault_from(const Node& f, const GroupModel& g, std::string* sweep_key,
                                         std::vector<double>* sweep_values) {

@@ -12,6 +12,7 @@
 #include "fdi/recording/recording_io.hpp"
 #include "fdi/simulation/faults.hpp"
 #include "fdi/simulation/recording_trial.hpp"
+#include "fdi/simulation/retimed_recording.hpp"
 #include "fdi/simulation/trajectory.hpp"
 
 namespace fdi::config {
@@ -40,6 +41,9 @@ struct ExperimentConfig {
   long runs_per_recording = 40;                      // isolation protocol
   std::optional<RecordingFaultPlan> recording_fault; // isolation protocol (the sweep as above)
   std::string fault_source;                          // file:line of the fault entry
+  /// `retime:` (optional): every unit of every run on its own clock, resampled onto the group's
+  /// grid before the pipeline (core/simulation/retimed_recording.hpp; docs/real-data.md).
+  std::optional<RetimeSpec> retime;
   bool real_data() const { return !recordings.empty(); }
 };
 
@@ -50,6 +54,12 @@ struct ExperimentConfig {
 /// calibration_s, when it has one.
 RecordingFaultPlan recording_fault_from(const Node& f, const GroupModel& group, std::string* sweep_key,
                                         std::vector<double>* sweep_values);
+
+/// The `retime:` block of a real-data experiment: {rate_hz: [min, max] (log-uniform) | rates_hz:
+/// [a set], drift_ppm, jitter_ms, burst_samples: N | [min, max], delivery_ms, drop_probability,
+/// late_probability, late_ms, bad_sample_probability, max_gap_ms, future_tolerance_ms}, every key
+/// optional (RetimeSpec's defaults).
+RetimeSpec retime_from(const Node& r);
 
 /// The value of an `experiment:` key.
 ExperimentConfig experiment_from(const Node& c);

@@ -109,6 +109,14 @@ RealResult run_real_experiment(const config::ExperimentConfig& e, const std::vec
   res.replays.resize(static_cast<std::size_t>(n_replay));
   std::vector<RecordingOutcome> outcomes(static_cast<std::size_t>(n_val * n_rec * runs));
   std::vector<double> replayed_s(static_cast<std::size_t>(total), 0.0);
+  // Re-timing: each job replays its recording with every unit on its own clock, drawn from the
+  // run's seed (retime_recording), so run r of recording j is re-timed alike for every value.
+  const bool retimed = e.retime.has_value();
+  std::vector<RetimeReport> retime_reports(static_cast<std::size_t>(retimed ? total : 0));
+  auto replayed = [&](long job, const Recording& r, std::uint64_t run_seed) -> Recording {
+    return retime_recording(r, e.group.sample_rate_hz, *e.retime, retime_seed(run_seed),
+                            &retime_reports[static_cast<std::size_t>(job)]);
+  };
 
   const double start = monotonic_seconds();
   const double cpu_start = process_cpu_seconds();
@@ -122,8 +130,9 @@ RealResult run_real_experiment(const config::ExperimentConfig& e, const std::vec
       rp.name = r.name;
       rp.source = r.source;
       rp.duration_s = r.duration_s();
-      rp.outcome = run_recording_trial(e.group, r, make(), std::nullopt,
-                                       recording_run_seed(s.seed, static_cast<std::uint64_t>(job), 0), opt);
+      const std::uint64_t seed = recording_run_seed(s.seed, static_cast<std::uint64_t>(job), 0);
+      rp.outcome = retimed ? run_recording_trial(e.group, replayed(job, r, seed), make(), std::nullopt, seed, opt)
+                           : run_recording_trial(e.group, r, make(), std::nullopt, seed, opt);
       replayed_s[static_cast<std::size_t>(job)] = static_cast<double>(rp.outcome.epochs) / r.sample_rate_hz;
       return;
     }
@@ -136,13 +145,65 @@ RealResult run_real_experiment(const config::ExperimentConfig& e, const std::vec
     RecordingFault f = draw_recording_fault(*e.recording_fault, rec.units, rec.duration_s(), seed);
     if (!e.sweep_parameter.empty()) config::set_fault_parameter(f.spec, e.sweep_parameter, values[static_cast<std::size_t>(v)]);
     RecordingOutcome& o = outcomes[static_cast<std::size_t>(i)];
-    o = run_recording_trial(e.group, rec, make(), f, seed);
+    o = retimed ? run_recording_trial(e.group, replayed(job, rec, seed), make(), f, seed)
+                : run_recording_trial(e.group, rec, make(), f, seed);
     replayed_s[static_cast<std::size_t>(job)] = static_cast<double>(o.epochs) / rec.sample_rate_hz;
   });
   res.wall_s = monotonic_seconds() - start;
   res.cpu_s = process_cpu_seconds() - cpu_start;
   res.trials = total;
   for (double d : replayed_s) res.data_s += d;
+
+  // The recordings' own bad samples, per unit.
+  res.recording_bad.resize(e.group.units.size());
+  for (std::size_t u = 0; u < res.recording_bad.size(); ++u) res.recording_bad[u].unit = e.group.units[u].name;
+  for (const auto& r : recs)
+    for (std::size_t u = 0; u < r.report.size() && u < res.recording_bad.size(); ++u) {
+      RecordingBadTotals& b = res.recording_bad[u];
+      b.rows += r.report[u].rows;
+      b.non_finite += r.report[u].non_finite;
+      b.time_not_after += r.report[u].time_not_after;
+      b.dropped += r.report[u].dropped;
+    }
+  if (retimed) {
+    // Each distinct re-timing once: the replays of a false-alarm run, else the first value's runs
+    // (a fault-free replay of recording j is re-timed as its run 0).
+    res.retime.on = true;
+    res.retime.units.resize(e.group.units.size());
+    for (std::size_t u = 0; u < res.retime.units.size(); ++u) res.retime.units[u].unit = e.group.units[u].name;
+    const long from = isolation ? n_replay : 0;
+    const long to = isolation ? n_replay + n_rec * runs : n_replay;
+    for (long job = from; job < to; ++job) {
+      const RetimeReport& rr = retime_reports[static_cast<std::size_t>(job)];
+      const long j = isolation ? ((job - n_replay) / runs) % n_rec : job;
+      const long grid = recs[static_cast<std::size_t>(j)].epochs;
+      for (std::size_t u = 0; u < rr.units.size() && u < res.retime.units.size(); ++u) {
+        const UnitRetimeReport& x = rr.units[u];
+        RetimeUnitTotals& t = res.retime.units[u];
+        if (t.replays == 0 || x.clock.rate_hz < t.rate_min_hz) t.rate_min_hz = x.clock.rate_hz;
+        if (t.replays == 0 || x.clock.rate_hz > t.rate_max_hz) t.rate_max_hz = x.clock.rate_hz;
+        t.burst_max = std::max<long>(t.burst_max, x.clock.burst);
+        ++t.replays;
+        t.samples += x.samples;
+        t.dropped += x.dropped;
+        t.not_recorded += x.not_recorded;
+        t.late += x.late;
+        t.bad_injected += x.bad_injected;
+        t.retimer.accepted += x.retimer.accepted;
+        t.retimer.nan += x.retimer.nan;
+        t.retimer.inf += x.retimer.inf;
+        t.retimer.repeated += x.retimer.repeated;
+        t.retimer.backward += x.retimer.backward;
+        t.retimer.future += x.retimer.future;
+        t.retimer.epochs += x.retimer.epochs;
+        t.retimer.gap_epochs += x.retimer.gap_epochs;
+        t.absent_epochs += x.absent_epochs;
+        t.grid_epochs += grid;
+        t.change_sq_sum += x.change_sq_sum;
+        t.change_n += x.change_n;
+      }
+    }
+  }
 
   const double dt = e.group.dt_s();
   for (long v = 0; v < (isolation ? n_val : 0); ++v) {
@@ -199,6 +260,7 @@ int cmd_run_real(const Options& o, const config::ExperimentConfig& e) {
   bar.finish();
   const bool isolation = e.protocol == config::Protocol::isolation;
   std::string md = isolation ? real_isolation_markdown(e, res, s) : real_false_alarm_markdown(e, res, s);
+  if (e.retime) md += "\n" + real_retime_markdown(e, res);
   md += "\n" + real_timing(res) + "\n";
   std::fwrite(md.data(), 1, md.size(), stdout);
   std::fflush(stdout);

@@ -72,6 +72,31 @@ struct RealIsolationRow {
   std::vector<double> delays_s;  // of the correct isolations, ascending (detection_delay_s)
 };
 
+/// What the re-timing (an experiment's `retime:`) did to one unit, summed over the distinct
+/// re-timed replays (each run of each recording once: every value of a sweep sees the same).
+struct RetimeUnitTotals {
+  std::string unit;
+  long replays = 0;
+  double rate_min_hz = 0.0, rate_max_hz = 0.0;  // of the drawn rates
+  long burst_max = 0;
+  long samples = 0, dropped = 0, not_recorded = 0, late = 0, bad_injected = 0;
+  RetimerCounters retimer;
+  long absent_epochs = 0;  // grid epochs without a value from this unit
+  long grid_epochs = 0;    // grid epochs replayed (the recordings' lengths)
+  double change_sq_sum = 0.0;  // (re-timed - recorded)^2 summed [(deg/s)^2]
+  long change_n = 0;
+};
+struct RetimeTotals {
+  bool on = false;
+  std::vector<RetimeUnitTotals> units;
+};
+
+/// A recording's own bad samples (its load report), summed per unit over the recordings.
+struct RecordingBadTotals {
+  std::string unit;
+  long rows = 0, non_finite = 0, time_not_after = 0, dropped = 0;
+};
+
 struct RealResult {
   std::vector<RecordingReplay> replays;  // false_alarm protocol, or asked for (calibration)
   std::vector<RealIsolationRow> rows;    // isolation protocol
@@ -83,6 +108,8 @@ struct RealResult {
   long recordings = 0;
   double recorded_s = 0.0;  // total length of the recordings
   std::vector<SkippedRecording> skipped;  // recordings of the list left out (not in `recordings`)
+  RetimeTotals retime;                    // experiments with `retime:`
+  std::vector<RecordingBadTotals> recording_bad;  // per unit
 };
 
 struct RealRunSettings {

@@ -259,6 +259,73 @@ CsvTable real_calibration_csv(const config::ExperimentConfig& e, const RealResul
   return t;
 }
 
+std::string real_retime_markdown(const config::ExperimentConfig& e, const RealResult& r) {
+  const RetimeSpec& s = *e.retime;
+  std::string md = "### Units on their own clocks (`retime:`)\n\n";
+  std::string rates;
+  if (!s.rates_hz.empty()) {
+    for (double x : s.rates_hz) rates += (rates.empty() ? "" : ", ") + fmt("%g", x);
+    rates = "uniform over {" + rates + "} Hz";
+  } else {
+    rates = "log-uniform in [" + fmt("%g", s.rate_min_hz) + ", " + fmt("%g", s.rate_max_hz) + "] Hz";
+  }
+  md += "Per run and unit: rate " + rates + ", phase uniform in one period, clock drift uniform in +-" +
+        fmt("%g", s.drift_ppm) + " ppm, FIFO bursts of " +
+        (s.burst_min == s.burst_max ? std::to_string(s.burst_min) : std::to_string(s.burst_min) + "-" + std::to_string(s.burst_max)) +
+        " samples delivered " + fmt("%g", s.delivery_ms) + " ms after the last of them; per sample: stamp jitter uniform in +-" +
+        fmt("%g", s.jitter_ms) + " ms, dropped with p = " + fmt("%g", s.drop_probability) + ", " + fmt("%g", s.late_ms) +
+        " ms late with p = " + fmt("%g", s.late_probability) + ", followed by a bad sample (repeated, backward or far-future "
+        "stamp, NaN or Inf) with p = " + fmt("%g", s.bad_sample_probability) +
+        ". Each unit's samples are the recording interpolated at its own instants, resampled onto the group's " +
+        fmt("%g", e.group.sample_rate_hz) + " Hz grid by its UnitRetimer (max gap " + fmt("%g", s.max_gap_ms) +
+        " ms, future tolerance " + fmt("%g", s.future_tolerance_ms) + " ms).";
+  const long replays = r.retime.units.empty() ? 0 : r.retime.units.front().replays;
+  md += " Totals over the " + std::to_string(replays) + " distinct re-timed replays (every value of a sweep sees the same).\n\n";
+  md += "| unit | rates drawn (Hz) | samples | dropped | no row in the recording | late | bad injected | rejected: repeated / "
+        "backward / future / NaN / Inf | rejected beyond the injected | grid epochs produced | absent epochs (% of grid) | in gaps > max gap | rms change vs the recording (deg/s) |\n";
+  md += "|---|---|---:|---:|---:|---:|---:|---|---:|---:|---|---:|---:|\n";
+  RetimeUnitTotals all;
+  all.unit = "**all**";
+  for (const auto& t : r.retime.units) {
+    const RetimerCounters& c = t.retimer;
+    md += "| " + t.unit + " | " + fmt("%.0f", t.rate_min_hz) + "-" + fmt("%.0f", t.rate_max_hz) + " | " + std::to_string(t.samples) +
+          " | " + std::to_string(t.dropped) + " | " + std::to_string(t.not_recorded) + " | " + std::to_string(t.late) + " | " +
+          std::to_string(t.bad_injected) + " | " + std::to_string(c.repeated) + " / " + std::to_string(c.backward) + " / " +
+          std::to_string(c.future) + " / " + std::to_string(c.nan) + " / " + std::to_string(c.inf) + " | " +
+          std::to_string(c.rejected() - t.bad_injected) + " | " + std::to_string(c.epochs) + " | " +
+          std::to_string(t.absent_epochs) + " (" + fmt("%.3f", pct(t.absent_epochs, t.grid_epochs)) + ") | " +
+          std::to_string(c.gap_epochs) + " | " +
+          fmt("%.3f", t.change_n > 0 ? std::sqrt(t.change_sq_sum / static_cast<double>(t.change_n)) : std::nan("")) + " |\n";
+    all.samples += t.samples;
+    all.bad_injected += t.bad_injected;
+    all.retimer.accepted += c.accepted;
+    all.retimer.repeated += c.repeated;
+    all.retimer.backward += c.backward;
+    all.retimer.future += c.future;
+    all.retimer.nan += c.nan;
+    all.retimer.inf += c.inf;
+    all.absent_epochs += t.absent_epochs;
+    all.grid_epochs += t.grid_epochs;
+  }
+  md += "\nBad samples rejected by the retimers: " + std::to_string(all.retimer.rejected()) + " (" +
+        std::to_string(all.bad_injected) + " injected; the rest are real samples whose stamp was not after the last one "
+        "taken: late deliveries, and stamps crossed by the jitter on fast units); accepted " +
+        std::to_string(all.retimer.accepted) + " of " + std::to_string(all.samples + all.bad_injected) +
+        " delivered. Grid epochs a unit was absent: " + std::to_string(all.absent_epochs) + " of " +
+        std::to_string(all.grid_epochs) + " (" + fmt("%.3f", pct(all.absent_epochs, all.grid_epochs)) + " %).\n";
+  if (!r.recording_bad.empty()) {
+    md += "\nThe recordings' own bad samples (left out by the loader before the re-timing, their instants then "
+          "interpolated across like a dropped sample):";
+    for (std::size_t u = 0; u < r.recording_bad.size(); ++u) {
+      const RecordingBadTotals& b = r.recording_bad[u];
+      md += std::string(u ? ";" : "") + " " + b.unit + " " + std::to_string(b.non_finite) + " non-finite, " +
+            std::to_string(b.time_not_after) + " time not after the last";
+    }
+    md += ".\n";
+  }
+  return md;
+}
+
 std::string real_timing(const RealResult& r) {
   const double factor = r.wall_s > 0.0 ? r.data_s / r.wall_s : std::nan("");
   const double per_cpu = r.cpu_s > 0.0 ? r.data_s / r.cpu_s : std::nan("");

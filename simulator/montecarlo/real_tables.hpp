@@ -32,6 +32,11 @@ std::string real_false_alarm_markdown(const config::ExperimentConfig& e, const R
 /// The strategy's calibration report of each fault-free replay, one row per entry.
 CsvTable real_calibration_csv(const config::ExperimentConfig& e, const RealResult& r);
 
+/// Experiments with `retime:`: what was drawn, the bad samples each unit's retimer rejected
+/// and the grid epochs it was absent (summed over the distinct re-timed replays), and the
+/// recordings' own bad samples.
+std::string real_retime_markdown(const config::ExperimentConfig& e, const RealResult& r);
+
 /// "Elapsed ... real-time factor ..." (not part of the tables: it depends on the machine).
 std::string real_timing(const RealResult& r);
 
