@@ -37,9 +37,15 @@ int main(int argc, char** argv) {
   cli.add_option("--recovered-every", opt.recovered_every, "with --json, print every Nth recovered message of a group (default 1)")
       ->type_name("N")
       ->transform(fd::whole_number(1, 1000000000, "a whole number >= 1"));
+  std::string ownership = "shared";
+  cli.add_option("--ownership", ownership,
+                 "the services' output_ownership: shared (default) or exclusive (readers must ask for\n"
+                 "EXCLUSIVE ownership to match an exclusive deployment's outputs)")
+      ->check(CLI::IsMember({"shared", "exclusive"}));
   fd::add_security_option(cli, opt.security_file);
   if (int rc = fdi::cli::parse(cli, argc, argv); rc >= 0) return rc;
   if (!opt.expect.empty() && duration->count() == 0) opt.duration_s = 10.0;
+  opt.exclusive = ownership == "exclusive";
   fdi::StopSignal signals;
   return fdi::run_main<fdi::config::ConfigError, fd::SecurityError>("fdi-monitor", [&] {
     fdi::setup([&] {

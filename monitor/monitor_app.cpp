@@ -97,9 +97,10 @@ void MonitorApp::join() {
     std::lock_guard<std::mutex> lock(mu_);
     domain_ = std::move(d);
   }
-  health_reader_ = domain_->make_health_reader(this, StatusMask::data_available());
-  rec_reader_ = domain_->make_recovered_reader(this, StatusMask::data_available());
-  calibration_reader_ = domain_->make_calibration_reader(this, StatusMask::data_available());
+  const fd::Ownership own = opt_.exclusive ? fd::Ownership::exclusive : fd::Ownership::shared;
+  health_reader_ = domain_->make_health_reader(this, StatusMask::data_available(), own);
+  rec_reader_ = domain_->make_recovered_reader(this, StatusMask::data_available(), own);
+  calibration_reader_ = domain_->make_calibration_reader(this, StatusMask::data_available(), own);
 }
 
 void MonitorApp::leave() {

@@ -23,6 +23,7 @@ struct Options {
   long recovered_every = 1; // --json: print every Nth recovered message per group
   std::string expect;       // --expect STATE: a GroupState name, "" = none
   std::string security_file;           // --security FILE
+  bool exclusive = false;              // --ownership exclusive: the services' output_ownership
   fdi::config::SecurityConfig security; // loaded from it (off when none)
 };
 

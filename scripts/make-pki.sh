@@ -16,9 +16,10 @@ Makes in OUTDIR (created, mode 700) the DDS Security files of the FDI processes:
                              "C=BR, O=FDI, CN=fdi-<role>":
                                sensor    publishes fdi/sample, fdi/unit_sample         (fdi-sim)
                                service   subscribes fdi/sample, fdi/unit_sample, fdi/command,
-                                         fdi/health (hot standby: who owns each group);
-                                         publishes fdi/health, fdi/recovered, fdi/calibration,
-                                         fdi/command_reply                             (fdi-service)
+                                         fdi/standby and fdi/health (hot standby: who owns
+                                         each group); publishes fdi/health, fdi/recovered,
+                                         fdi/calibration, fdi/command_reply, fdi/standby,
+                                         rt/diagnostics, rt/fdi/* (ROS 2)              (fdi-service)
                                monitor   subscribes fdi/health, fdi/recovered, fdi/calibration,
                                          fdi/command_reply; publishes nothing          (fdi-monitor)
                                operator  what monitor does, plus publishes fdi/command (fdi-ctl)
@@ -198,8 +199,8 @@ permissions() {  # permissions ROLE: the allow rule's <publish>/<subscribe> on s
   case "$1" in
     sensor) echo "        <publish>"; topics fdi/sample fdi/unit_sample; echo "        </publish>" ;;
     service)
-      echo "        <publish>"; topics fdi/health fdi/recovered fdi/calibration fdi/command_reply rt/diagnostics; echo "        </publish>"
-      echo "        <subscribe>"; topics fdi/sample fdi/unit_sample fdi/command fdi/health; echo "        </subscribe>" ;;
+      echo "        <publish>"; topics fdi/health fdi/recovered fdi/calibration fdi/command_reply fdi/standby rt/diagnostics 'rt/fdi/*'; echo "        </publish>"
+      echo "        <subscribe>"; topics fdi/sample fdi/unit_sample fdi/command fdi/health fdi/standby; echo "        </subscribe>" ;;
     monitor) echo "        <subscribe>"; topics "${sub_health[@]}"; echo "        </subscribe>" ;;
     operator)
       echo "        <publish>"; topics fdi/command; echo "        </publish>"

@@ -148,24 +148,37 @@ DataReader* Domain::make_unit_sample_reader(const SampleQos& q, DataReaderListen
 DataWriter* Domain::make_unit_sample_writer(const SampleQos& q, DataWriterListener* listener, const StatusMask& mask) {
   return required(publisher_->create_datawriter(unit_sample_topic_, sample_writer_qos(q), listener, mask), "unit sample writer");
 }
-DataReader* Domain::make_health_reader(DataReaderListener* listener, const StatusMask& mask) {
-  return required(subscriber_->create_datareader(health_topic_, health_reader_qos(), listener, mask), "health reader");
+DataReader* Domain::make_health_reader(DataReaderListener* listener, const StatusMask& mask, Ownership ownership) {
+  return required(subscriber_->create_datareader(health_topic_, health_reader_qos(ownership), listener, mask), "health reader");
 }
 DataWriter* Domain::make_health_writer(const OutputQos& q) {
   return required(publisher_->create_datawriter(health_topic_, health_writer_qos(q)), "health writer");
 }
-DataReader* Domain::make_recovered_reader(DataReaderListener* listener, const StatusMask& mask) {
-  return required(subscriber_->create_datareader(recovered_topic_, recovered_reader_qos(), listener, mask), "recovered reader");
+DataReader* Domain::make_recovered_reader(DataReaderListener* listener, const StatusMask& mask, Ownership ownership) {
+  return required(subscriber_->create_datareader(recovered_topic_, recovered_reader_qos(ownership), listener, mask), "recovered reader");
 }
 DataWriter* Domain::make_recovered_writer(const OutputQos& q) {
   return required(publisher_->create_datawriter(recovered_topic_, recovered_writer_qos(q)), "recovered writer");
 }
 
-DataReader* Domain::make_calibration_reader(DataReaderListener* listener, const StatusMask& mask) {
-  return required(subscriber_->create_datareader(calibration_topic_, calibration_reader_qos(), listener, mask), "calibration reader");
+DataReader* Domain::make_calibration_reader(DataReaderListener* listener, const StatusMask& mask, Ownership ownership) {
+  return required(subscriber_->create_datareader(calibration_topic_, calibration_reader_qos(ownership), listener, mask), "calibration reader");
 }
 DataWriter* Domain::make_calibration_writer(const OutputQos& q) {
   return required(publisher_->create_datawriter(calibration_topic_, calibration_writer_qos(q)), "calibration writer");
+}
+
+Topic* Domain::standby_topic() {
+  if (!standby_topic_)
+    standby_topic_ = required(participant_->create_topic(kStandbyTopic, health_type_.get_type_name(), TOPIC_QOS_DEFAULT),
+                              "topic fdi/standby");
+  return standby_topic_;
+}
+DataWriter* Domain::make_standby_writer(const OutputQos& q) {
+  return required(publisher_->create_datawriter(standby_topic(), standby_writer_qos(q)), "standby writer");
+}
+DataReader* Domain::make_standby_reader() {
+  return required(subscriber_->create_datareader(standby_topic(), standby_reader_qos()), "standby reader");
 }
 
 DataWriter* Domain::make_diagnostics_writer() {

@@ -81,19 +81,21 @@ DataReaderQos sample_reader_qos(const SampleQos& q) {
   return with_deadline_and_lease(reliable_keep_last(DATAREADER_QOS_DEFAULT, VOLATILE_DURABILITY_QOS, q.depth), q);
 }
 
+const char* to_string(Ownership o) { return o == Ownership::exclusive ? "exclusive" : "shared"; }
+
 namespace {
-/// The service's outputs: one owner per group among the instances that write it (Fast DDS 2.9
-/// gives the instance to the strongest live writer; a reader drops the owner with its
-/// participant, kServiceParticipantLeaseMs after a SIGKILL or a SIGSTOP, and takes the next
-/// writer's samples).
+/// The service's outputs, exclusive: one owner per group among the instances that write it
+/// (Fast DDS 2.9 gives the instance to the strongest live writer; a reader drops the owner with
+/// its participant, kServiceParticipantLeaseMs after a SIGKILL or a SIGSTOP, and takes the next
+/// writer's samples). Shared: the instances arbitrate on fdi/standby, only the owner writes.
 template <class Qos>
-Qos exclusive(Qos q) {
-  q.ownership().kind = EXCLUSIVE_OWNERSHIP_QOS;
+Qos with_ownership(Qos q, Ownership o) {
+  q.ownership().kind = o == Ownership::exclusive ? EXCLUSIVE_OWNERSHIP_QOS : SHARED_OWNERSHIP_QOS;
   return q;
 }
 DataWriterQos owned_output(DataWriterQos w, const OutputQos& q) {
-  w = exclusive(w);
-  w.ownership_strength().value = q.ownership_strength;
+  w = with_ownership(w, q.ownership);
+  if (q.ownership == Ownership::exclusive) w.ownership_strength().value = q.ownership_strength;
   return w;
 }
 }  // namespace
@@ -120,21 +122,27 @@ DataWriterQos health_writer_qos(const OutputQos& q) {
   heartbeat_for_late_joiners(w);
   return w;
 }
-DataReaderQos health_reader_qos() {
-  return exclusive(reliable_keep_last(DATAREADER_QOS_DEFAULT, TRANSIENT_LOCAL_DURABILITY_QOS, 1));
+DataReaderQos health_reader_qos(Ownership o) {
+  return with_ownership(reliable_keep_last(DATAREADER_QOS_DEFAULT, TRANSIENT_LOCAL_DURABILITY_QOS, 1), o);
 }
 DataWriterQos calibration_writer_qos(const OutputQos& q) {
   DataWriterQos w = owned_output(reliable_keep_last(DATAWRITER_QOS_DEFAULT, TRANSIENT_LOCAL_DURABILITY_QOS, 1), q);
   heartbeat_for_late_joiners(w);
   return w;
 }
-DataReaderQos calibration_reader_qos() { return health_reader_qos(); }
+DataReaderQos calibration_reader_qos(Ownership o) { return health_reader_qos(o); }
 DataWriterQos recovered_writer_qos(const OutputQos& q) {
   return owned_output(reliable_keep_last(DATAWRITER_QOS_DEFAULT, VOLATILE_DURABILITY_QOS, 64), q);
 }
-DataReaderQos recovered_reader_qos() {
-  return exclusive(reliable_keep_last(DATAREADER_QOS_DEFAULT, VOLATILE_DURABILITY_QOS, 64));
+DataReaderQos recovered_reader_qos(Ownership o) {
+  return with_ownership(reliable_keep_last(DATAREADER_QOS_DEFAULT, VOLATILE_DURABILITY_QOS, 64), o);
 }
+DataWriterQos standby_writer_qos(const OutputQos& q) {
+  OutputQos e = q;
+  e.ownership = Ownership::exclusive;
+  return health_writer_qos(e);
+}
+DataReaderQos standby_reader_qos() { return health_reader_qos(Ownership::exclusive); }
 
 DataWriterQos command_writer_qos() { return reliable_keep_last(DATAWRITER_QOS_DEFAULT, VOLATILE_DURABILITY_QOS, 4); }
 DataReaderQos command_reader_qos() { return reliable_keep_last(DATAREADER_QOS_DEFAULT, VOLATILE_DURABILITY_QOS, 4); }

@@ -2,11 +2,14 @@
 
 #include "fdi/dds/convert.hpp"
 
+#include <fastdds/dds/core/status/PublicationMatchedStatus.hpp>
+
 namespace fdi::service {
 
 namespace {
 dds::OutputQos output_qos(const config::ServiceConfig& cfg) {
   dds::OutputQos q;
+  q.ownership = cfg.exclusive_outputs ? dds::Ownership::exclusive : dds::Ownership::shared;
   q.ownership_strength = cfg.ownership_strength;
   q.heartbeat_ms = cfg.heartbeat_ms;
   q.participant_lease_ms = dds::service_participant_lease_ms(cfg.security.enabled());
@@ -19,7 +22,8 @@ HealthPublisher::HealthPublisher(dds::Domain& domain, const config::ServiceConfi
       qos_(output_qos(cfg)),
       health_writer_(domain.make_health_writer(qos_)),
       recovered_writer_(domain.make_recovered_writer(qos_)),
-      calibration_writer_(domain.make_calibration_writer(qos_)) {
+      calibration_writer_(domain.make_calibration_writer(qos_)),
+      standby_writer_(cfg.exclusive_outputs ? nullptr : domain.make_standby_writer(qos_)) {
   if (cfg.ros2_diagnostics) {
     diagnostics_writer_ = domain.make_diagnostics_writer();
     last_health_.resize(cfg.groups.size());
@@ -65,8 +69,21 @@ void HealthPublisher::write_diagnostics(const EngineOutput& out, std::int64_t no
   diagnostics_writer_->write(&diagnostics_);
 }
 
-void HealthPublisher::write_native(const EngineOutput& out) {
+bool HealthPublisher::health_reader_joined() {
+  eprosima::fastdds::dds::PublicationMatchedStatus st;
+  // total_count, not current_count_change: a reader leaving and another joining between two
+  // calls leave the current count where it was
+  if (health_writer_->get_publication_matched_status(st) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) return false;
+  const bool joined = st.total_count > health_readers_total_;
+  health_readers_total_ = st.total_count;
+  return joined;
+}
+
+void HealthPublisher::write_native(const EngineOutput& out, const std::function<bool(std::size_t)>& owns) {
+  // exclusive: every instance writes, DDS gives readers the owner's samples
+  auto writes = [&](std::size_t gi) { return qos_.ownership == dds::Ownership::exclusive || owns(gi); };
   for (const RecoveredOut& r : out.recovered) {
+    if (!writes(r.group)) continue;
     const auto& g = cfg_.groups[r.group];
     dds::fill_recovered(rec_, g.id, g.quantity, r.estimate);
     recovered_writer_->write(&rec_);
@@ -74,9 +91,11 @@ void HealthPublisher::write_native(const EngineOutput& out) {
   for (const HealthOut& h : out.health) {
     const auto& g = cfg_.groups[h.group];
     dds::fill_health(health_, g.id, g.quantity, h.health, {h.unknown_group, h.queue_overrun, h.undecodable}, h.seq);
-    health_writer_->write(&health_);
+    if (standby_writer_) standby_writer_->write(&health_);
+    if (writes(h.group)) health_writer_->write(&health_);
   }
   for (const CalibrationOut& c : out.calibration) {
+    if (!writes(c.group)) continue;
     dds::fill_calibration(calibration_, cfg_.groups[c.group].id, c.report);
     calibration_writer_->write(&calibration_);
   }

@@ -18,31 +18,41 @@ class HealthPublisher {
  public:
   /// Makes the health, recovered and calibration writers on `domain`; groups come from the engine's config.
   HealthPublisher(dds::Domain& domain, const config::ServiceConfig& cfg);
-  /// Writes every recovered estimate, health and calibration report of one engine step; with
-  /// `ros2.diagnostics`, the status on rt/diagnostics of each group whose health went out and
-  /// that `owns(gi)` (hot standby: only the owner writes it), and of each owned group whose
-  /// last one is 1 s old.
-  /// With `ros2.imu`, each recovered estimate of a gyro group `owns(gi)` on rt/fdi/<id>/imu.
+  /// Writes every recovered estimate, health and calibration report of one engine step of the
+  /// groups this instance `owns(gi)` (hot standby, output_ownership shared: only the owner
+  /// writes; exclusive: every instance writes fdi/* and DDS arbitrates), and, shared, every
+  /// health on fdi/standby (the arbitration); with `ros2.diagnostics`, the status on
+  /// rt/diagnostics of each owned group whose health went out, and of each owned group whose
+  /// last one is 1 s old; with `ros2.imu`, each recovered estimate of an owned gyro group on
+  /// rt/fdi/<id>/imu.
   template <class Owns>
   void publish(const EngineOutput& out, std::int64_t now_ns, Owns owns) {
-    write_native(out);
     const std::function<bool(std::size_t)> o = [&](std::size_t gi) { return static_cast<bool>(owns(gi)); };
+    write_native(out, o);
     if (diagnostics_writer_) write_diagnostics(out, now_ns, o);
     if (!imu_writers_.empty()) write_imu(out, o);
   }
-  /// The fdi/health writer (hot standby tells this instance's samples from the others' by it).
-  const eprosima::fastdds::dds::DataWriter* health_writer() const { return health_writer_; }
+  /// The writer of this instance's arbitration samples, fdi/standby (shared) or fdi/health
+  /// (exclusive): hot standby tells this instance's samples from the others' by it.
+  const eprosima::fastdds::dds::DataWriter* arbitration_writer() const {
+    return standby_writer_ ? standby_writer_ : health_writer_;
+  }
+  /// Whether a reader of fdi/health matched since the last call (a VOLATILE late joiner, as
+  /// with default QoS, gets no stored health: the health is republished for it).
+  bool health_reader_joined();
 
  private:
-  void write_native(const EngineOutput& out);
+  void write_native(const EngineOutput& out, const std::function<bool(std::size_t)>& owns);
   void write_diagnostics(const EngineOutput& out, std::int64_t now_ns, const std::function<bool(std::size_t)>& owns);
   void write_imu(const EngineOutput& out, const std::function<bool(std::size_t)>& owns);
 
   const config::ServiceConfig& cfg_;
-  dds::OutputQos qos_;  // the three output writers' (ownership strength, deadline)
+  dds::OutputQos qos_;  // the output writers' (ownership, strength, deadline)
   eprosima::fastdds::dds::DataWriter* health_writer_ = nullptr;
   eprosima::fastdds::dds::DataWriter* recovered_writer_ = nullptr;
   eprosima::fastdds::dds::DataWriter* calibration_writer_ = nullptr;
+  eprosima::fastdds::dds::DataWriter* standby_writer_ = nullptr;  // fdi/standby (shared outputs only)
+  std::int32_t health_readers_total_ = 0;  // readers of fdi/health ever matched, as last seen
   fdi::msg::Recovered rec_;  // reused: no allocation per epoch
   fdi::msg::Health health_;
   fdi::msg::Calibration calibration_;

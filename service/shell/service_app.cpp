@@ -95,7 +95,7 @@ ServiceApp::Shell::Shell(const config::ServiceConfig& cfg, int domain_id, std::i
     : domain(domain_id, cfg.name, cfg.security, dds::service_participant_lease_ms(cfg.security.enabled())),
       lease_ns(static_cast<std::int64_t>(domain.announced_lease_ms()) * 1'000'000),
       publisher(domain, cfg),
-      standby(domain, cfg, publisher.health_writer(), start_ns),
+      standby(domain, cfg, publisher.arbitration_writer(), start_ns),
       commands(domain, cfg.name),
       ingest(domain, ids_of(cfg), sample_qos(cfg), units_of(cfg), cfg.group_filter) {}
 
@@ -153,7 +153,7 @@ void ServiceApp::run() {
     const std::int64_t now = dds::steady_ns();
     out.clear();
     run_commands(out);
-    sh.standby.poll(now, engine_, out);
+    sh.standby.poll(now, engine_, out, sh.publisher.health_reader_joined());
     const IngestCounters totals = counters();
     engine_.step(now, totals, out);
     isolations_.persist(out, dds::wall_ns());  // on disk before health says so: a SIGKILL after it cannot lose the isolation

@@ -11,10 +11,7 @@ cp "$IDL" "$WORK/app/"
 (cd "$WORK/app" && fastddsgen -example CMake -replace -d . fdi.idl >"$WORK/fastddsgen.log" 2>&1) || fail "fastddsgen failed"
 # what a user edits: the topic name, the domain, and a print of the fields read
 sed -i "s|\"fdiTopic\"|\"fdi/health\"|; s|create_participant(0,|create_participant($DOMAIN,|" "$WORK/app/fdiSubscriber.cxx"
-# and the reader's ownership: the service writes its outputs with EXCLUSIVE ownership (hot
-# standby, docs/wire-contract.md), which a SHARED (default) reader does not match
-sed -i 's|DataReaderQos rqos = DATAREADER_QOS_DEFAULT;|&\n    rqos.ownership().kind = EXCLUSIVE_OWNERSHIP_QOS;|' "$WORK/app/fdiSubscriber.cxx"
-grep -q 'EXCLUSIVE_OWNERSHIP_QOS' "$WORK/app/fdiSubscriber.cxx" || fail "the generated example's reader QoS line was not found"
+# (its reader's QoS is left as generated: the outputs are SHARED, any reader matches them)
 sed -i 's|std::cout << "Sample received, count=" << samples << std::endl;|std::cout << "Sample received, count=" << samples << " group=" << st.group_id().to_string() << " state=" << static_cast<int>(st.state()) << " isolated=" << st.isolated_channel() << " strategy=" << st.strategy().to_string() << std::endl;|' "$WORK/app/fdiSubscriber.cxx"
 grep -q 'fdi::msg::Health st;' "$WORK/app/fdiSubscriber.cxx" || fail "the generated example does not read Health"
 cmake -S "$WORK/app" -B "$WORK/app/build" -DCMAKE_BUILD_TYPE=Release >"$WORK/cmake.log" 2>&1 || fail "cmake of the generated app failed: $(tail -5 "$WORK/cmake.log")"

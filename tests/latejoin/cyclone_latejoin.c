@@ -1,7 +1,10 @@
 /* A late joiner of another DDS implementation (Eclipse Cyclone DDS 0.10, C), its types from
  * idlc on idl/fdi.idl alone: joins the domain JOINS times in a row, each time a new participant
- * and an fdi/health reader (RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1; EXCLUSIVE ownership with
- * `exclusive`, SHARED with `shared`), and times the first valid health sample of group gyro.
+ * and an fdi/health reader, and times the first valid health sample of group gyro. The reader's QoS:
+ *   shared, exclusive: RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1 (the contract's), that ownership;
+ *   default: Cyclone's default reader QoS, nothing set (BEST_EFFORT, VOLATILE, KEEP_LAST 1, SHARED);
+ *   ros2: ROS 2's default profile as rmw_cyclonedds makes it (RELIABLE, VOLATILE, KEEP_LAST 10,
+ *         SHARED): a VOLATILE reader gets no stored sample, only what is written after it matched.
  * Per join:
  *   cyclone-latejoin: join I matched_ms=M after_match_ms=A after_create_ms=C state=S
  * (M: creation of the participant and reader to the subscription-matched callback; A: that
@@ -9,7 +12,7 @@
  *   cyclone-latejoin: summary joins=N missing=K over_limit=L max_after_match_ms=.. median_after_match_ms=..
  *                     max_after_create_ms=.. median_after_create_ms=..
  * Exit 0, 1 if a join got nothing within 5 s, 2 on usage errors.
- * usage: cyclone_latejoin DOMAIN JOINS LIMIT_MS shared|exclusive */
+ * usage: cyclone_latejoin DOMAIN JOINS LIMIT_MS shared|exclusive|default|ros2 */
 #define _POSIX_C_SOURCE 200809L
 #include <dds/dds.h>
 #include <stdatomic.h>
@@ -73,8 +76,9 @@ static double max_of(const double* v, int n) {
 }
 
 int main(int argc, char** argv) {
-  if (argc != 5 || (strcmp(argv[4], "shared") != 0 && strcmp(argv[4], "exclusive") != 0)) {
-    fprintf(stderr, "usage: %s DOMAIN JOINS LIMIT_MS shared|exclusive\n", argv[0]);
+  if (argc != 5 || (strcmp(argv[4], "shared") != 0 && strcmp(argv[4], "exclusive") != 0 && strcmp(argv[4], "default") != 0 &&
+                    strcmp(argv[4], "ros2") != 0)) {
+    fprintf(stderr, "usage: %s DOMAIN JOINS LIMIT_MS shared|exclusive|default|ros2\n", argv[0]);
     return 2;
   }
   const dds_domainid_t domain = (dds_domainid_t)atoi(argv[1]);
@@ -88,10 +92,16 @@ int main(int argc, char** argv) {
   static double after_match[MAX_JOINS], after_create[MAX_JOINS];
   int got = 0, missing = 0, over = 0;
   dds_qos_t* qos = dds_create_qos();
-  dds_qset_reliability(qos, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
-  dds_qset_durability(qos, DDS_DURABILITY_TRANSIENT_LOCAL);
-  dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, 1);
-  dds_qset_ownership(qos, exclusive ? DDS_OWNERSHIP_EXCLUSIVE : DDS_OWNERSHIP_SHARED);
+  if (strcmp(argv[4], "ros2") == 0) {
+    dds_qset_reliability(qos, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
+    dds_qset_durability(qos, DDS_DURABILITY_VOLATILE);
+    dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, 10);
+  } else if (strcmp(argv[4], "default") != 0) {
+    dds_qset_reliability(qos, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
+    dds_qset_durability(qos, DDS_DURABILITY_TRANSIENT_LOCAL);
+    dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, 1);
+    dds_qset_ownership(qos, exclusive ? DDS_OWNERSHIP_EXCLUSIVE : DDS_OWNERSHIP_SHARED);
+  }
   dds_listener_t* listener = dds_create_listener(NULL);
   dds_lset_subscription_matched(listener, on_matched);
   dds_lset_data_available(listener, on_data);

@@ -19,11 +19,14 @@ source "$(dirname "$0")/../integration/lib.sh" "$1" "$2" "$3"
 READER=$4
 JOINS=$5
 REPO=$(cd "$6" && pwd)
-# contract: the ownership kind of the contract's health reader (fdi-latejoin-probe --print-ownership)
-OWNERSHIP=${7:-contract}
-[ "$OWNERSHIP" = contract ] && { OWNERSHIP=$("$BUILD/bin/fdi-latejoin-probe" --print-ownership) || fail "fdi-latejoin-probe --print-ownership failed"; }
+# cyclone: the readers' QoS, a comma-separated list, JOINS joins with each:
+#   contract  the contract's health reader (RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1; its ownership
+#             kind asked of fdi-latejoin-probe --print-ownership); shared, exclusive: that kind
+#   default   Cyclone's default reader QoS (BEST_EFFORT, VOLATILE: no stored sample; the service
+#             republishes the health when it sees a reader match)
+#   ros2      ROS 2's default profile (RELIABLE, VOLATILE, KEEP_LAST 10)
+QOS_LIST=${7:-contract}
 LIMIT_MS=200
-[ "$READER" = fastdds ] && QOS_NAME="the contract's QoS" || QOS_NAME="$OWNERSHIP ownership"
 GROUP="$CONFIGS/groups/aux_sensor.yaml"
 service_config "$WORK/service.yaml" "$GROUP" 600000
 steady_scenario "$WORK/scenario.yaml" late-join 120 11 "$GROUP"
@@ -42,7 +45,7 @@ get() { grep -oE "(^| )$1=[^ ]*" <<<"$2" | cut -d= -f2; }
 series() {
   case "$READER" in
     fastdds) start probe "$BUILD/bin/fdi-latejoin-probe" --domain "$DOMAIN" --joins "$JOINS" --limit-ms "$LIMIT_MS" ;;
-    cyclone) CYCLONEDDS_URI="file://$WORK/cyclone.xml" start probe "$WORK/cyclone/cyclone_latejoin" "$DOMAIN" "$JOINS" "$LIMIT_MS" "$OWNERSHIP" ;;
+    cyclone) CYCLONEDDS_URI="file://$WORK/cyclone.xml" start probe "$WORK/cyclone/cyclone_latejoin" "$DOMAIN" "$JOINS" "$LIMIT_MS" "$QOS" ;;
     *) fail "unknown reader $READER" ;;
   esac
   wait_exit probe $((JOINS * 6 + 10))
@@ -55,19 +58,31 @@ series() {
   if grep -E 'join [0-9]+' "$WORK/probe.out" | grep -vq 'state=NOMINAL'; then fail "a late joiner got a state other than NOMINAL"; fi
   stop probe
 }
-series 1
-# A join over the limit in one series of 20 was seen about once in seven runs on a loaded
-# 2-core machine (a starved process, not the 3 s wait this test catches: before the fix 4 of
-# 20 Fast DDS and 17 of 20 Cyclone joins were over, in every series). One more series then, and
-# the test fails if that one has a join over the limit too; both series are in the log.
-if [ "$(get over_limit "$summary")" != 0 ]; then
-  log "series 1: $(get over_limit "$summary") of $JOINS joins over $LIMIT_MS ms; a second series of $JOINS"
-  cp "$WORK/probe.out" "$WORK/probe.series1.out"
-  series 2
-fi
-[ "$(get over_limit "$summary")" = 0 ] ||
-  fail "$(get over_limit "$summary") of $JOINS late joins ($READER) got the health more than $LIMIT_MS ms after matching, in two series in a row: $summary"
+passed=()
+for QOS in ${QOS_LIST//,/ }; do
+  [ "$QOS" = contract ] && { QOS=$("$BUILD/bin/fdi-latejoin-probe" --print-ownership) || fail "fdi-latejoin-probe --print-ownership failed"; }
+  case "$READER:$QOS" in
+    fastdds:*) QOS_NAME="the contract's QoS" ;;
+    *:default) QOS_NAME="Cyclone's default QoS" ;;
+    *:ros2) QOS_NAME="ROS 2's default QoS" ;;
+    *) QOS_NAME="the contract's QoS, $QOS ownership" ;;
+  esac
+  series 1
+  # A join over the limit in one series of 20 was seen about once in seven runs on a loaded
+  # 2-core machine (a starved process, not the 3 s wait this test catches: before the fix 4 of
+  # 20 Fast DDS and 17 of 20 Cyclone joins were over, in every series). One more series then, and
+  # the test fails if that one has a join over the limit too; both series are in the log.
+  if [ "$(get over_limit "$summary")" != 0 ]; then
+    log "series 1: $(get over_limit "$summary") of $JOINS joins over $LIMIT_MS ms; a second series of $JOINS"
+    cp "$WORK/probe.out" "$WORK/probe.series1.out"
+    series 2
+  fi
+  [ "$(get over_limit "$summary")" = 0 ] ||
+    fail "$(get over_limit "$summary") of $JOINS late joins ($READER) got the health more than $LIMIT_MS ms after matching, in two series in a row: $summary"
+  passed+=("$QOS_NAME: $summary")
+  [ "$READER" = fastdds ] && break
+done
 stop sim
 stop service
 [ "$STOP_STATUS" = 0 ] || fail "fdi-service exited with $STOP_STATUS"
-log "PASS: $JOINS late $READER joins ($QOS_NAME) each got the state within $LIMIT_MS ms of matching: $summary"
+log "PASS: $JOINS late $READER joins of each QoS each got the state within $LIMIT_MS ms of matching: $(printf '%s; ' "${passed[@]}")"

@@ -8,9 +8,13 @@
 # (restarted with its state directory, or SIGCONT: it joins again with a new participant), THEN it takes over again once, without a
 # flap: every health the monitor gets says ISOLATED with channel 2 isolated, and the writer
 # switches from standby to primary exactly once.
-# usage: standby.sh BUILD_DIR CONFIG_DIR DOMAIN MODE
+# OWNERSHIP: the instances' output_ownership, shared (only the owner writes; the monitor reads
+# with default, SHARED ownership) or exclusive (both write; DDS arbitrates for an EXCLUSIVE
+# monitor). Either way the monitor must see one stream that switches writer once each way.
+# usage: standby.sh BUILD_DIR CONFIG_DIR DOMAIN MODE [shared|exclusive]
 source "$(dirname "$0")/../integration/lib.sh" "$1" "$2" "$3"
 MODE=$4
+OWNERSHIP=${5:-shared}
 GROUP="$CONFIGS/groups/aux_sensor.yaml"
 HEARTBEAT_MS=500
 instance_config() {  # instance_config FILE NAME STRENGTH
@@ -21,6 +25,7 @@ instance_config() {  # instance_config FILE NAME STRENGTH
   ownership_strength: $3
   takeover_warmup_ms: 2000
   state_dir: state-$2
+  output_ownership: $OWNERSHIP
 YAML
 }
 instance_config "$WORK/primary.yaml" primary 20
@@ -55,7 +60,7 @@ health_rows() {
 
 start primary "$SERVICE" --config "$WORK/primary.yaml" --domain "$DOMAIN"
 start standby "$SERVICE" --config "$WORK/standby.yaml" --domain "$DOMAIN"
-start monitor "$MONITOR" --domain "$DOMAIN" --json --recovered-every 1
+start monitor "$MONITOR" --domain "$DOMAIN" --json --recovered-every 1 --ownership "$OWNERSHIP"
 wait_for "$WORK/monitor.out" '"type":"health","group_id":"gyro"' 20
 start sim "$SIM" --scenario "$WORK/scenario.yaml" --domain "$DOMAIN" --wait-readers 2 --quiet
 wait_for "$WORK/monitor.out" '"group_id":"gyro","state":"ISOLATED".*"from":"primary"' 20
@@ -111,4 +116,4 @@ stop monitor
 stop standby
 [ "$MODE" = kill ] && stop primary2 || stop primary
 clean_domain_shm
-log "PASS: hot standby ($MODE): health gap $gap_ms ms, recovered gap $rec_gap_ms ms, isolation kept, one switch back"
+log "PASS: hot standby ($MODE, $OWNERSHIP outputs): health gap $gap_ms ms, recovered gap $rec_gap_ms ms, isolation kept, one switch back"

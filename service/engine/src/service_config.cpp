@@ -8,7 +8,7 @@ namespace fdi::config {
 ServiceConfig service_from(const Node& c) {
   c.allow_only({"name", "domain_id", "log_level", "heartbeat_ms", "deadline_ms", "liveliness_lease_ms",
                 "alignment", "groups", "security", "state_dir", "allow_unsecured_commands", "group_filter", "ownership_strength",
-                "takeover_warmup_ms", "adopt_unsecured_isolations", "metrics", "ros2"});
+                "takeover_warmup_ms", "adopt_unsecured_isolations", "metrics", "ros2", "output_ownership"});
   ServiceConfig s;
   s.config_dir = c.source().dir;
   if (auto n = c.opt("name")) s.name = n->text();
@@ -52,6 +52,11 @@ ServiceConfig service_from(const Node& c) {
     if (const std::string why = listen_address_problem(s.metrics_listen); !why.empty()) l.fail(why);
   }
   if (auto o = c.opt("ownership_strength")) s.ownership_strength = static_cast<std::uint32_t>(o->integer(0, 2147483647));
+  if (auto o = c.opt("output_ownership")) {
+    const std::string kind = o->text();
+    if (kind != "shared" && kind != "exclusive") o->fail("unknown ownership '" + kind + "' (expected shared or exclusive)");
+    s.exclusive_outputs = kind == "exclusive";
+  }
   if (auto w = c.opt("takeover_warmup_ms")) s.takeover_warmup_ms = w->integer(0, 600000);
   if (auto a = c.opt("adopt_unsecured_isolations")) s.adopt_unsecured_isolations = a->boolean();
   if (auto r = c.opt("ros2")) {  // ROS 2 outputs beside the native topics (docs/ros2.md)

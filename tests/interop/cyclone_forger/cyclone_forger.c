@@ -82,9 +82,7 @@ int main(int argc, char** argv) {
   dds_qset_reliability(hq, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
   dds_qset_durability(hq, DDS_DURABILITY_TRANSIENT_LOCAL);
   dds_qset_history(hq, DDS_HISTORY_KEEP_LAST, 1);
-  /* the service's outputs are EXCLUSIVE (hot standby): a forger claims the highest strength */
-  dds_qset_ownership(hq, DDS_OWNERSHIP_EXCLUSIVE);
-  dds_qset_ownership_strength(hq, 2147483647);
+  /* SHARED (the default), as the service's outputs: every reader takes the forged health */
   dds_entity_t health_writer = dds_create_writer(pp, health_topic, hq, NULL);
   dds_delete_qos(sq);
   dds_delete_qos(rq);

@@ -90,9 +90,8 @@ class Forger : public DataReaderListener, public DataWriterListener {
       sample_reader_ = make("reader", fd::kSampleTopic, [&] { return domain_.make_sample_reader(q, this, mask); });
     } else if (opt.mode == "health") {
       health_writer_ = make("writer", fd::kHealthTopic, [&] {
-        fd::OutputQos strongest;  // the outputs are EXCLUSIVE: a forger claims the highest strength
-        strongest.ownership_strength = 2147483647;
-        return domain_.make_health_writer(strongest);
+        fd::OutputQos forged;  // SHARED, as the services' outputs by default: every reader takes it
+        return domain_.make_health_writer(forged);
       });
       if (health_writer_) health_writer_->set_listener(this, StatusMask::publication_matched());
     } else {

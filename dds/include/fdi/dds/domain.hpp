@@ -116,16 +116,23 @@ class Domain {
       const eprosima::fastdds::dds::StatusMask& mask = eprosima::fastdds::dds::StatusMask::all());
   eprosima::fastdds::dds::DataReader* make_health_reader(
       eprosima::fastdds::dds::DataReaderListener* listener = nullptr,
-      const eprosima::fastdds::dds::StatusMask& mask = eprosima::fastdds::dds::StatusMask::all());
+      const eprosima::fastdds::dds::StatusMask& mask = eprosima::fastdds::dds::StatusMask::all(),
+      Ownership ownership = Ownership::shared);
   eprosima::fastdds::dds::DataWriter* make_health_writer(const OutputQos& q = {});
   eprosima::fastdds::dds::DataReader* make_recovered_reader(
       eprosima::fastdds::dds::DataReaderListener* listener = nullptr,
-      const eprosima::fastdds::dds::StatusMask& mask = eprosima::fastdds::dds::StatusMask::all());
+      const eprosima::fastdds::dds::StatusMask& mask = eprosima::fastdds::dds::StatusMask::all(),
+      Ownership ownership = Ownership::shared);
   eprosima::fastdds::dds::DataWriter* make_recovered_writer(const OutputQos& q = {});
   eprosima::fastdds::dds::DataReader* make_calibration_reader(
       eprosima::fastdds::dds::DataReaderListener* listener = nullptr,
-      const eprosima::fastdds::dds::StatusMask& mask = eprosima::fastdds::dds::StatusMask::all());
+      const eprosima::fastdds::dds::StatusMask& mask = eprosima::fastdds::dds::StatusMask::all(),
+      Ownership ownership = Ownership::shared);
   eprosima::fastdds::dds::DataWriter* make_calibration_writer(const OutputQos& q = {});
+  /// fdi/standby (hot standby's arbitration, wire.hpp); its topic is made on the first call (a
+  /// tool's identity need not be allowed it).
+  eprosima::fastdds::dds::DataWriter* make_standby_writer(const OutputQos& q);
+  eprosima::fastdds::dds::DataReader* make_standby_reader();
   /// fdi/command and fdi/command_reply (command_*_qos).
   eprosima::fastdds::dds::DataReader* make_command_reader(
       eprosima::fastdds::dds::DataReaderListener* listener = nullptr,
@@ -160,6 +167,8 @@ class Domain {
   eprosima::fastdds::dds::Topic* calibration_topic_ = nullptr;
   eprosima::fastdds::dds::Topic* command_topic_ = nullptr;
   eprosima::fastdds::dds::Topic* command_reply_topic_ = nullptr;
+  eprosima::fastdds::dds::Topic* standby_topic_ = nullptr;  // made by standby_topic()
+  eprosima::fastdds::dds::Topic* standby_topic();
   eprosima::fastdds::dds::TypeSupport diagnostics_type_;
   eprosima::fastdds::dds::Topic* diagnostics_topic_ = nullptr;  // made by make_diagnostics_writer()
   eprosima::fastdds::dds::TypeSupport ros2_imu_type_;            // registered by make_ros2_imu_writer()

@@ -23,6 +23,11 @@ inline constexpr const char* kUnitSampleTopic = "fdi/unit_sample";
 inline constexpr const char* kHealthTopic = "fdi/health";
 inline constexpr const char* kRecoveredTopic = "fdi/recovered";
 inline constexpr const char* kCalibrationTopic = "fdi/calibration";
+/// Hot standby's arbitration among service instances (output_ownership: shared): every instance
+/// writes its groups' health here with EXCLUSIVE ownership and its strength, and reads it back;
+/// the instance whose samples it gets owns the group and is the only one writing fdi/health,
+/// fdi/recovered and fdi/calibration (SHARED) for it. Not for applications.
+inline constexpr const char* kStandbyTopic = "fdi/standby";
 inline constexpr const char* kCommandTopic = "fdi/command";
 inline constexpr const char* kCommandReplyTopic = "fdi/command_reply";
 /// ROS 2's /diagnostics on DDS (ROS 2 prefixes its topics with rt/), type
@@ -69,7 +74,15 @@ inline constexpr long kSecuredServiceParticipantLeaseMs = 5000;
 inline long service_participant_lease_ms(bool secured) {
   return secured ? kSecuredServiceParticipantLeaseMs : kServiceParticipantLeaseMs;
 }
+/// Who arbitrates among the service instances that write a group's outputs
+/// (docs/wire-contract.md, "Hot standby"): the instances themselves (shared, the default: any
+/// reader receives the outputs, ROS 2 and default-QoS readers included; the instances agree on
+/// an owner through fdi/standby and only the owner writes), or DDS (exclusive: every instance
+/// writes, readers must ask for EXCLUSIVE ownership and get the strongest live writer's samples).
+enum class Ownership { shared, exclusive };
+const char* to_string(Ownership o);
 struct OutputQos {
+  Ownership ownership = Ownership::shared;
   std::uint32_t ownership_strength = 0;  // the highest-strength live writer of a group is its owner
   long participant_lease_ms = kServiceParticipantLeaseMs;  // service_participant_lease_ms()
   long heartbeat_ms = 1000;              // health of every group at least this often; the offered
@@ -77,18 +90,24 @@ struct OutputQos {
                                          // the longest wait for health, a failover included (the
                                          // owner's last heartbeat, its lease, the next one's)
 };
-/// Health: RELIABLE + TRANSIENT_LOCAL + KEEP_LAST 1 per group: a late joiner gets the state at
-/// once. EXCLUSIVE ownership (readers must ask for it too: an EXCLUSIVE writer and a SHARED
-/// reader do not match), the offered deadline above.
+/// Health: RELIABLE + TRANSIENT_LOCAL + KEEP_LAST 1 per group: a late joiner of the same QoS gets
+/// the state at once (a VOLATILE one, as with default QoS, gets it when the service sees it
+/// match: it republishes then). Ownership as OutputQos says (an EXCLUSIVE writer and a SHARED
+/// reader do not match, nor the reverse: readers of an exclusive deployment ask for EXCLUSIVE);
+/// the offered deadline above.
 eprosima::fastdds::dds::DataWriterQos health_writer_qos(const OutputQos& q = {});
-eprosima::fastdds::dds::DataReaderQos health_reader_qos();
+eprosima::fastdds::dds::DataReaderQos health_reader_qos(Ownership o = Ownership::shared);
 /// Calibration: as health (the current estimates, at once for a late joiner), with no deadline.
 eprosima::fastdds::dds::DataWriterQos calibration_writer_qos(const OutputQos& q = {});
-eprosima::fastdds::dds::DataReaderQos calibration_reader_qos();
-/// Recovered: RELIABLE, VOLATILE, KEEP_LAST 64 per group, EXCLUSIVE as health, no deadline
+eprosima::fastdds::dds::DataReaderQos calibration_reader_qos(Ownership o = Ownership::shared);
+/// Recovered: RELIABLE, VOLATILE, KEEP_LAST 64 per group, ownership as health, no deadline
 /// (its rate is the group's).
 eprosima::fastdds::dds::DataWriterQos recovered_writer_qos(const OutputQos& q = {});
-eprosima::fastdds::dds::DataReaderQos recovered_reader_qos();
+eprosima::fastdds::dds::DataReaderQos recovered_reader_qos(Ownership o = Ownership::shared);
+/// fdi/standby: health's QoS with EXCLUSIVE ownership and the instance's strength, whatever
+/// q.ownership says (the arbitration itself).
+eprosima::fastdds::dds::DataWriterQos standby_writer_qos(const OutputQos& q);
+eprosima::fastdds::dds::DataReaderQos standby_reader_qos();
 
 /// ROS 2's default QoS profile (rclcpp's rmw_qos_profile_default), as ROS's diagnostic_updater
 /// publishes /diagnostics with: RELIABLE, VOLATILE, KEEP_LAST 10, SHARED ownership (ROS 2 has

@@ -44,9 +44,14 @@ struct ServiceConfig {
   /// The Prometheus endpoint's "IPV4:PORT" (`metrics: {listen: ...}`, or --metrics-listen;
   /// port 0: any free one, logged); "" = no endpoint.
   std::string metrics_listen;
-  // Hot standby (docs/service.md, "Hot standby"): instances serving the same groups write
-  // fdi/health, fdi/recovered and fdi/calibration with EXCLUSIVE ownership.
+  // Hot standby (docs/service.md, "Hot standby"): of the instances serving the same groups, the
+  // strongest live one owns a group's fdi/health, fdi/recovered and fdi/calibration.
   std::uint32_t ownership_strength = 0;  // the strongest live instance owns a group's outputs
+  /// `output_ownership`: shared (default: the outputs are SHARED, any reader gets them, ROS 2
+  /// and default-QoS readers included; the instances agree on the owner over fdi/standby and
+  /// only it writes) or exclusive (the outputs are EXCLUSIVE, every instance writes, DDS gives
+  /// readers the strongest live writer's samples; readers must ask for EXCLUSIVE).
+  bool exclusive_outputs = false;
   /// An instance with ownership_strength > 0 writes nothing for this long after its start and
   /// after a stall of its worker (it was stopped or starved), while it adopts the isolations the
   /// serving instance reports and its own pipeline warms up: it takes over without a flap.
