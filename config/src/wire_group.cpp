@@ -14,6 +14,11 @@ Quantity quantity_from(const Node& q) {
   q.fail("unknown quantity '" + v + "' (expected angular_rate or specific_force)");
 }
 
+Quantity quantity_of(const GroupModel& g) {
+  const SensorSpec* s = !g.sensors.empty() ? &g.sensors.front() : g.helper_count > 0 ? &g.helper_spec : nullptr;
+  return s && s->unit == "m_s2" ? Quantity::specific_force : Quantity::angular_rate;
+}
+
 void check_units(const GroupModel& g, Quantity q, const Node& where) {
   const std::string want = q == Quantity::angular_rate ? "deg_s" : "m_s2";
   auto bad = [&](const SensorSpec& s) { return s.unit != want; };

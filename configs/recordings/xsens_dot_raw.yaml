@@ -14,18 +14,23 @@ recording_format:
   time_column: SampleTimeFine    # the unit's sample clock
   time_unit: us                  # s | ms | us | ns
   rate_unit: deg_s               # deg_s | rad_s; the loader converts to deg/s
+  specific_force_unit: m_s2      # unit of the specific force columns (m_s2 | g), read by accelerometer groups
   skip_zero_rows: true           # each unit's leading all-zero rows (start-up) are not samples
   delimiter: ","                 # the rows end with ", " (an empty trailing field): tolerated
   units:                         # name = the unit's name in the group; file = glob in the session's directory
     - name: dot1
       file: "Xsens_DOT1_*.csv*"
-      columns: [Gyr_X, Gyr_Y, Gyr_Z]   # the x, y, z rate columns, by header name
+      columns: [Gyr_X, Gyr_Y, Gyr_Z]   # the x, y, z rate columns, by header name (gyro groups)
+      specific_force_columns: [Acc_X, Acc_Y, Acc_Z]   # x, y, z specific force (accelerometer groups)
     - name: dot2
       file: "Xsens_DOT2_*.csv*"
       columns: [Gyr_X, Gyr_Y, Gyr_Z]
+      specific_force_columns: [Acc_X, Acc_Y, Acc_Z]
     - name: dot4
       file: "Xsens_DOT4_*.csv*"
       columns: [Gyr_X, Gyr_Y, Gyr_Z]
+      specific_force_columns: [Acc_X, Acc_Y, Acc_Z]
     - name: dot7
       file: "Xsens_DOT7_*.csv*"
       columns: [Gyr_X, Gyr_Y, Gyr_Z]
+      specific_force_columns: [Acc_X, Acc_Y, Acc_Z]

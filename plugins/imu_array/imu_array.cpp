@@ -19,8 +19,17 @@ class ImuArray {
  public:
   fdi_sdk::Error initialize(const fdi_group_info& g) {
     const fdi_sdk::Params p(g);
+    // the integrated disagreement's tolerance in the group's unit x s: an angle for gyros, a
+    // velocity for accelerometers
+    const bool accel = g.unit && std::string(g.unit) == "m_s2";
+    const char* tolerance = accel ? "velocity_tolerance_m_s" : "angle_tolerance_deg";
+    const char* other = accel ? "angle_tolerance_deg" : "velocity_tolerance_m_s";
+    if (p.find(other))
+      return fdi_sdk::setting_error(other, std::string("the group measures ") +
+                                               (accel ? "specific force (m/s^2)" : "angular rate (deg/s)") + ": give " +
+                                               tolerance);
     const std::set<std::string> allowed = {"calibration_s", "max_time_offset_s", "tracking_s", "retime_s",
-                                           "angle_tolerance_deg", "false_alarms_per_hour", "confirm_s", "margin",
+                                           tolerance, "false_alarms_per_hour", "confirm_s", "margin",
                                            "stuck_epochs", "release_s", "noise_window_s", "noise_ratio", "windows_s"};
     for (std::size_t i = 0; i < g.n_params; ++i) {  // list items arrive as windows_s[0], windows_s[1], ...
       const std::string key = g.params[i].key;
@@ -30,11 +39,12 @@ class ImuArray {
       return fdi_sdk::setting_error(key, "unknown setting (this strategy takes " + list + ")");
     }
     fdi::ArraySettings s;
+    s.unit = accel ? "m_s2" : "deg_s";
     if (auto e = p.number("calibration_s", s.calibration_s, 0.5, 3600, false); e.failed()) return e;
     if (auto e = p.number("max_time_offset_s", s.max_time_offset_s, 0, 5, false); e.failed()) return e;
     if (auto e = p.number("tracking_s", s.tracking_s, 1, 1e6, false); e.failed()) return e;
     if (auto e = p.number("retime_s", s.retime_s, 1, 1e6, false); e.failed()) return e;
-    if (auto e = p.number("angle_tolerance_deg", s.angle_tolerance_deg, 1e-6, 1e6, false); e.failed()) return e;
+    if (auto e = p.number(tolerance, s.integral_tolerance, 1e-6, 1e6, false); e.failed()) return e;
     if (auto e = p.number("false_alarms_per_hour", s.false_alarms_per_hour, 1e-12, 1e6, false); e.failed()) return e;
     if (auto e = p.number("confirm_s", s.confirm_s, 0, 60, false); e.failed()) return e;
     if (auto e = p.number("margin", s.margin, 1, 1e6, false); e.failed()) return e;

@@ -50,6 +50,11 @@ void real_data_from(const Node& c, ExperimentConfig& e) {
               "recording '" + r.path + "' has " + std::to_string(r.format.units.size()) + " unit(s) (format '" +
                   r.format.name + "'), group '" + e.group.name + "' " + std::to_string(e.group.units.size()) +
                   ": the recording's unit u feeds the group's unit u");
+    else if (quantity_of(e.group) == Quantity::specific_force && !r.format.has_specific_force())
+      fail_at(r.source, c.at("recordings").key(),
+              "recording '" + r.path + "': group '" + e.group.name + "' measures specific force (m/s^2), but format '" +
+                  r.format.name + "' (" + r.format.source +
+                  ") gives no specific_force_columns for every unit (its accelerometer columns)");
   const auto fault = c.opt("fault");
   if (e.protocol == Protocol::false_alarm) {
     if (fault) fault->fail("a false_alarm experiment has no fault");
@@ -132,8 +137,16 @@ RecordingFaultPlan recording_fault_from(const Node& f, const GroupModel& g, std:
   }
   std::set<std::string> allowed{"type", "target", "unit", "axis", "onset_window_s", "duration_s"};
   std::vector<std::string> params{"duration_s"};
+  // the parameters in the group's unit: magnitude_m_s2 for accelerometers, magnitude_deg_s for gyros
+  const bool accel = quantity_of(g) == Quantity::specific_force;
   if (!plan.dropout)
-    for (const auto& k : fault_parameter_keys(plan.spec.type)) {
+    for (const auto& gyro : fault_parameter_keys(plan.spec.type)) {
+      const std::string other = accel_key(gyro);
+      const std::string k = accel && !other.empty() ? other : gyro;
+      if (!other.empty() && f.has(k == gyro ? other : gyro))
+        f.at(k == gyro ? other : gyro)
+            .fail(std::string("group '") + g.name + "' measures " + (accel ? "specific force (m/s^2)" : "angular rate (deg/s)") +
+                  ": give " + k);
       allowed.insert(k);
       params.push_back(k);
     }

@@ -50,7 +50,7 @@ FittingRecordings load_fitting_recordings(const std::vector<recording::Recording
   std::vector<std::string> too_short(refs.size());  // the reason, or "" when it fits
   run_jobs(static_cast<long>(all.size()), threads, {}, [&](long j) {
     const recording::RecordingRef& ref = refs[static_cast<std::size_t>(j)];
-    Recording r = recording::load_recording(ref.format, ref.path);
+    Recording r = recording::load_recording(ref.format, ref.path, config::quantity_of(group));
     try {
       check_recording_fits(group, r);
     } catch (const ModelError& err) {

@@ -282,7 +282,8 @@ std::string real_retime_markdown(const config::ExperimentConfig& e, const RealRe
   const long replays = r.retime.units.empty() ? 0 : r.retime.units.front().replays;
   md += " Totals over the " + std::to_string(replays) + " distinct re-timed replays (every value of a sweep sees the same).\n\n";
   md += "| unit | rates drawn (Hz) | samples | dropped | no row in the recording | late | bad injected | rejected: repeated / "
-        "backward / future / NaN / Inf | rejected beyond the injected | grid epochs produced | absent epochs (% of grid) | in gaps > max gap | rms change vs the recording (deg/s) |\n";
+        "backward / future / NaN / Inf | rejected beyond the injected | grid epochs produced | absent epochs (% of grid) | in gaps > max gap | rms change vs the recording (" +
+        std::string(config::unit_of(config::quantity_of(e.group))) + ") |\n";
   md += "|---|---|---:|---:|---:|---:|---:|---|---:|---:|---|---:|---:|\n";
   RetimeUnitTotals all;
   all.unit = "**all**";

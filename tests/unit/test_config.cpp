@@ -325,3 +325,23 @@ TEST_CASE("the generic reader: typed getters, unknown keys, references, paths, p
       std::string(FDI_SOURCE_DIR) + "/configs/experiments");
   CHECK(e.group.h.rows() == 4);
 }
+
+TEST_CASE("real-data experiments on accelerometers: faults in m/s^2, recordings with accelerometer columns", "[config][accel]") {
+  const std::string dir = std::string(FDI_SOURCE_DIR) + "/configs";
+  const ExperimentConfig e = load_experiment(dir + "/experiments/real_quadrotor_accel_step_isolation.yaml");
+  CHECK(quantity_of(e.group) == Quantity::specific_force);
+  CHECK(e.sweep_parameter == "magnitude_m_s2");
+  REQUIRE(e.recording_fault.has_value());
+  CHECK(e.recording_fault->spec.magnitude_deg_s == Approx(e.sweep_values.front()));  // the field holds the group's unit
+  for (const auto& r : e.recordings) CHECK(r.format.has_specific_force());
+  FaultSpec f;
+  CHECK(set_fault_parameter(f, "magnitude_m_s2", 0.7));
+  CHECK(f.magnitude_deg_s == 0.7);
+  CHECK(set_fault_parameter(f, "slope_m_s3", 0.2));
+  CHECK(f.slope_deg_s2 == 0.2);
+  CHECK_FALSE(set_fault_parameter(f, "magnitude_m_s", 1.0));
+  CHECK(accel_key("magnitude_deg_s") == "magnitude_m_s2");
+  CHECK(accel_key("frequency_hz").empty());
+  CHECK(quantity_of(load_group(dir + "/groups/quadrotor_mimu.yaml")) == Quantity::angular_rate);
+  CHECK(validate_file(dir + "/experiments/real_quadrotor_accel_false_alarm.yaml") == FileKind::experiment);
+}

@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -559,6 +560,93 @@ SCENARIO("the real quadrotor-mimu data loads", "[recording]") {
           CHECK(r.report[u].dropped == r.report[u].out_of_grid);
         }
       }
+    }
+  }
+}
+
+SCENARIO("a format gives each unit's accelerometer columns too: an accelerometer group reads those", "[recording][accel]") {
+  GIVEN("the quadrotor paths format, whose units name Acc_X, Acc_Y, Acc_Z as their specific force") {
+    const RecordingFormat f = paths_format();
+    REQUIRE(f.has_specific_force());
+    CHECK(f.units[2].specific_force == std::array<std::string, 3>{"Acc_X", "Acc_Y", "Acc_Z"});
+    CHECK(f.units[2].rate == std::array<std::string, 3>{"Gyr_X", "Gyr_Y", "Gyr_Z"});
+    WHEN("a path is loaded as specific force") {
+      const Recording r = load_recording(f, kData + "/mimu_path", config::Quantity::specific_force);
+      THEN("the values are the Acc columns in m/s^2, on the same grid as the rates") {
+        CHECK(r.unit == "m_s2");
+        CHECK(r.epochs == 6);
+        for (int u = 0; u < 4; ++u)
+          for (long k = 0; k < 6; ++k) {
+            REQUIRE(r.has(k, u));
+            CHECK(r.at(k, u)[0] == 0.1);
+            CHECK(r.at(k, u)[1] == 0.2);
+            CHECK(r.at(k, u)[2] == 9.8);
+          }
+      }
+      AND_THEN("loaded as angular rate (the default) the same path gives the Gyr columns in deg/s") {
+        const Recording g = load_recording(f, kData + "/mimu_path");
+        CHECK(g.unit == "deg_s");
+        CHECK(g.at(0, 0)[0] == 10.0);
+      }
+    }
+  }
+  GIVEN("the raw DOT session's format") {
+    THEN("it has accelerometer columns for every unit as well") { CHECK(dot_format().has_specific_force()); }
+  }
+  GIVEN("a format whose specific force is in g") {
+    const RecordingFormat f = format_yaml(
+        "  name: g\n  sample_rate_hz: 120\n  match: row\n  rate_unit: deg_s\n  specific_force_unit: g\n  units:\n"
+        "    - {name: imu1, file: IMU_1.csv*, columns: [Gyr_X, Gyr_Y, Gyr_Z], specific_force_columns: [Acc_X, Acc_Y, Acc_Z]}\n");
+    THEN("the loader converts it with 1 g = 9.80665 m/s^2") {
+      CHECK(f.specific_force_to_m_s2 == 9.80665);
+      const Recording r = load_recording(f, kData + "/mimu_path", config::Quantity::specific_force);
+      CHECK(r.at(0, 0)[2] == Approx(9.8 * 9.80665));
+    }
+  }
+  GIVEN("a format without accelerometer columns") {
+    const RecordingFormat f = load_recording_format(kFormats + "/example_wide_csv.yaml");
+    REQUIRE_FALSE(f.has_specific_force());
+    THEN("loading specific force from it fails, naming the unit and the missing key") {
+      CHECK_THAT(recording_error([&] { load_recording(f, kData + "/wide/imus.csv", config::Quantity::specific_force); }),
+                 Contains("unit 'a' of format 'example_wide_csv' has no specific_force_columns"));
+    }
+  }
+  struct Case {
+    std::string unit_line;
+    const char* key;
+    const char* message;
+  };
+  const Case cases[] = {
+      {"    - {name: a, file: x.csv, columns: [ax, ay, az], specific_force_columns: [fx, fy]}\n", "specific_force_columns",
+       "three column names, got 2"},
+      {"    - {name: a, file: x.csv, columns: [ax, ay, az], specific_force_columns: [fx, ay, fz]}\n",
+       "specific_force_columns[1]", "column 'ay' is one of the unit's rate columns"},
+      {"    - {name: a, file: x.csv, columns: [ax, ay, az], specific_force_columns: [fx, t, fz]}\n",
+       "specific_force_columns[1]", "column 't' is the time column"},
+  };
+  for (const Case& c : cases) {
+    GIVEN("a unit " + c.unit_line) {
+      THEN(std::string("the format fails at key ") + c.key + ": " + c.message) {
+        const config::ConfigError e = config_error([&] {
+          format_yaml("  name: g\n  sample_rate_hz: 100\n  match: row\n  time_column: t\n  time_unit: s\n"
+                      "  rate_unit: deg_s\n  specific_force_unit: m_s2\n  units:\n" + c.unit_line);
+        });
+        CHECK_THAT(e.key(), Contains(c.key));
+        CHECK_THAT(e.what(), Contains(c.message));
+      }
+    }
+  }
+  GIVEN("accelerometer columns without their unit, or an unknown unit") {
+    THEN("the format fails at specific_force_unit") {
+      const std::string unit = "    - {name: a, file: x.csv, columns: [ax, ay, az], specific_force_columns: [fx, fy, fz]}\n";
+      const config::ConfigError missing =
+          config_error([&] { format_yaml("  name: g\n  sample_rate_hz: 100\n  match: row\n  rate_unit: deg_s\n  units:\n" + unit); });
+      CHECK_THAT(missing.key(), Contains("specific_force_unit"));
+      CHECK_THAT(missing.what(), Contains("missing required key"));
+      const config::ConfigError bad = config_error([&] {
+        format_yaml("  name: g\n  sample_rate_hz: 100\n  match: row\n  rate_unit: deg_s\n  specific_force_unit: ft_s2\n  units:\n" + unit);
+      });
+      CHECK_THAT(bad.what(), Contains("expected m_s2 or g"));
     }
   }
 }

@@ -2,12 +2,14 @@
 // config, the pipeline committing a whole unit, and the plugin on a real recorded flight.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <string>
 #include <vector>
 
 #include "fdi/config/group_config.hpp"
+#include "fdi/config/wire_group.hpp"
 #include "fdi/model/error.hpp"
 #include "fdi/plugin_host.hpp"
 #include "fdi/runtime/pipeline.hpp"
@@ -371,4 +373,66 @@ TEST_CASE("imu_array needs its time alignment on flights whose units are offset"
   CHECK(run_recording_trial(g, rec, make_strategy_factory(g)(), std::nullopt, 1).alarms == 0);
   g.isolation.set("max_time_offset_s", "0");  // no offset searched: the units compared as recorded
   CHECK(run_recording_trial(g, rec, make_strategy_factory(g)(), std::nullopt, 1).alarms > 0);
+}
+
+TEST_CASE("imu_array on a real flight's accelerometers: silent when healthy, a 2 m/s^2 step isolated within 1 s",
+          "[unit_array][real][accel]") {
+  // path_17: the flight whose healthy accelerometers disagree most (integrated 0.615 m/s, against
+  // the group's 1.2 m/s), read from the Acc columns through the plugin as the service loads it
+  const GroupModel g = config::load_group(FDI_SOURCE_DIR "/configs/groups/quadrotor_mimu_accel.yaml");
+  REQUIRE(config::quantity_of(g) == config::Quantity::specific_force);
+  const auto format = recording::load_recording_format(FDI_SOURCE_DIR "/configs/recordings/quadrotor_mimu_paths.yaml");
+  const Recording rec = recording::load_recording(format, FDI_SOURCE_DIR "/data/quadrotor-mimu/horizontal/path_17",
+                                                  config::Quantity::specific_force);
+  REQUIRE(rec.unit == "m_s2");
+  RecordingTrialOptions opt;
+  opt.capture_calibration = true;
+  SECTION("as recorded: no alarm, no isolation; the calibration report is in m/s^2 and m/s") {
+    const RecordingOutcome o = run_recording_trial(g, rec, make_strategy_factory(g)(), std::nullopt, 1, opt);
+    CHECK(o.alarms == 0);
+    CHECK(o.isolations == 0);
+    REQUIRE(o.has_calibration);
+    int biases = 0, thresholds = 0;
+    for (const auto& e : o.calibration.entries) {
+      biases += e.name == "bias_m_s2";
+      if (e.name == "threshold_m_s_1000ms") {
+        ++thresholds;
+        CHECK(e.value == Approx(1.2));  // the floor binds: the vibration's part is below it
+      }
+      CHECK(e.name.find("deg") == std::string::npos);
+    }
+    CHECK(biases == 12);
+    CHECK(thresholds == 1);
+  }
+  SECTION("half the tolerance false-alarms on it: the threshold is what keeps it silent") {
+    GroupModel tight = g;
+    tight.isolation.set("velocity_tolerance_m_s", "0.5");
+    CHECK(run_recording_trial(tight, rec, make_strategy_factory(tight)(), std::nullopt, 1).alarms > 0);
+  }
+  SECTION("a 2 m/s^2 step on imu3 z at 20 s: that channel, within 1 s") {
+    RecordingFault f;
+    f.spec.type = FaultType::step;
+    f.spec.magnitude_deg_s = 2.0;  // in the group's unit: m/s^2
+    f.spec.onset_s = 20.0;
+    f.unit = 2;
+    f.axis = 2;
+    const RecordingOutcome o = run_recording_trial(g, rec, make_strategy_factory(g)(), f, 1, opt);
+    CHECK(o.correct);
+    CHECK(o.first_isolated == std::vector<int>{8});
+    CHECK(static_cast<double>(o.isolate_k - o.onset_k + 1) / rec.sample_rate_hz < 1.0);
+  }
+  SECTION("a group and a recording of different quantities do not replay") {
+    const GroupModel gyro = config::load_group(FDI_SOURCE_DIR "/configs/groups/quadrotor_mimu.yaml");
+    CHECK_THROWS_WITH(check_recording_fits(gyro, rec), Catch::Matchers::Contains("holds specific force (m/s^2)"));
+    const Recording rates = recording::load_recording(format, FDI_SOURCE_DIR "/data/quadrotor-mimu/horizontal/path_12");
+    CHECK_THROWS_WITH(check_recording_fits(g, rates), Catch::Matchers::Contains("holds angular rate (deg/s)"));
+  }
+  SECTION("the gyro spelling of the tolerance is refused for accelerometers") {
+    GroupModel wrong = g;
+    wrong.isolation.params.erase(std::remove_if(wrong.isolation.params.begin(), wrong.isolation.params.end(),
+                                                [](const auto& kv) { return kv.first == "velocity_tolerance_m_s"; }),
+                                 wrong.isolation.params.end());
+    wrong.isolation.set("angle_tolerance_deg", "6");
+    CHECK_THROWS_WITH(make_strategy_factory(wrong)(), Catch::Matchers::Contains("give velocity_tolerance_m_s"));
+  }
 }

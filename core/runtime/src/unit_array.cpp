@@ -70,6 +70,7 @@ UnitArrayMonitor::UnitArrayMonitor(const MatrixX3& h, std::vector<int> channel_u
   if (groups_ < 3) throw std::invalid_argument("isolation needs at least 3 units (or sensors) that each can be left out");
   if (!(s_.calibration_s * rate_hz_ >= 10)) throw std::invalid_argument("calibration_s gives fewer than 10 samples");
   if (s_.windows_s.empty()) throw std::invalid_argument("no test window");
+  if (s_.unit != "deg_s" && s_.unit != "m_s2") throw std::invalid_argument("unit '" + s_.unit + "' is not deg_s or m_s2");
   calib_n_ = std::lround(s_.calibration_s * rate_hz_);
   retime_n_ = std::max(calib_n_, std::lround(s_.retime_s * rate_hz_));
   confirm_n_ = std::max(1L, std::lround(s_.confirm_s * rate_hz_));
@@ -113,7 +114,7 @@ void UnitArrayMonitor::reset() {
   diff_var_.assign(static_cast<std::size_t>(n_), 0.0);
   noise_n_ = 0;
   window_var_.assign(window_n_.size(), 0.0);
-  thresholds_deg_.assign(window_n_.size(), s_.angle_tolerance_deg);
+  thresholds_deg_.assign(window_n_.size(), s_.integral_tolerance);
   const std::size_t units = static_cast<std::size_t>(std::count_if(group_unit_.begin(), group_unit_.end(), [](int u) { return u >= 0; }));
   scale_.assign(3 * units, 0.0);
   scale_sigma_.assign(3 * units, 0.0);
@@ -247,6 +248,11 @@ void UnitArrayMonitor::store_samples(const double* raw, const std::uint8_t* acti
 }
 
 void UnitArrayMonitor::report(std::vector<CalibrationEntry>& out) const {
+  // names carry the unit: bias_deg_s / window_sigma_deg_500ms for gyros, bias_m_s2 /
+  // window_sigma_m_s_500ms for accelerometers (the windows hold integrals: deg, m/s)
+  const bool accel = s_.unit == "m_s2";
+  const std::string value_unit = accel ? "m_s2" : "deg_s";
+  const std::string integral_unit = accel ? "m_s" : "deg";
   for (int g = 0; g < groups_; ++g) {
     const int unit = group_unit_[static_cast<std::size_t>(g)];
     const int ch = members_[static_cast<std::size_t>(g)].front();
@@ -257,9 +263,9 @@ void UnitArrayMonitor::report(std::vector<CalibrationEntry>& out) const {
   for (int c = 0; c < n_; ++c) {
     const auto u = static_cast<std::size_t>(c);
     const int unit = group_unit_[static_cast<std::size_t>(group_[u])];
-    out.push_back({"bias_deg_s", unit, c, bias_[u], std::sqrt(bias_var_[u])});
+    out.push_back({"bias_" + value_unit, unit, c, bias_[u], std::sqrt(bias_var_[u])});
     const double sig = std::sqrt(noise_var_[u]);
-    out.push_back({"noise_sigma_deg_s", unit, c, sig, noise_n_ > 1 ? sig / std::sqrt(2.0 * static_cast<double>(noise_n_)) : 0.0});
+    out.push_back({"noise_sigma_" + value_unit, unit, c, sig, noise_n_ > 1 ? sig / std::sqrt(2.0 * static_cast<double>(noise_n_)) : 0.0});
   }
   std::size_t slot = 0;
   for (int g = 0; g < groups_; ++g) {
@@ -273,8 +279,8 @@ void UnitArrayMonitor::report(std::vector<CalibrationEntry>& out) const {
   }
   for (std::size_t i = 0; i < window_n_.size(); ++i) {
     const std::string w = std::to_string(static_cast<int>(std::lround(1000.0 * window_n_[i] * dt_s_)));
-    out.push_back({"window_sigma_deg_" + w + "ms", -1, -1, std::sqrt(window_var_[i]), 0.0});
-    out.push_back({"threshold_deg_" + w + "ms", -1, -1, thresholds_deg_[i], 0.0});
+    out.push_back({"window_sigma_" + integral_unit + "_" + w + "ms", -1, -1, std::sqrt(window_var_[i]), 0.0});
+    out.push_back({"threshold_" + integral_unit + "_" + w + "ms", -1, -1, thresholds_deg_[i], 0.0});
   }
 }
 

@@ -120,7 +120,7 @@ void UnitArrayMonitor::calibrate_windows(const History& r_hist) {
     }
     // (a window longer than the calibration data starts at the tolerance and is tracked later)
     window_var_[i] = terms > 0 ? s2 / static_cast<double>(terms) : 0.0;
-    thresholds_deg_[i] = std::max(s_.angle_tolerance_deg, z_ * std::sqrt(window_var_[i]));
+    thresholds_deg_[i] = std::max(s_.integral_tolerance, z_ * std::sqrt(window_var_[i]));
   }
 }
 
@@ -194,7 +194,7 @@ void UnitArrayMonitor::track_windows(const double* pooled, std::size_t nw, std::
   for (std::size_t i = 0; i < nw; ++i) {
     if (cum_count_ < window_n_[i]) continue;
     window_var_[i] += gain * (pooled[i] / static_cast<double>(std::max(1, __builtin_popcountll(mask))) - window_var_[i]);
-    thresholds_deg_[i] = std::max(s_.angle_tolerance_deg, z_ * std::sqrt(window_var_[i]));
+    thresholds_deg_[i] = std::max(s_.integral_tolerance, z_ * std::sqrt(window_var_[i]));
   }
 }
 

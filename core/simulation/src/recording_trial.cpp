@@ -28,6 +28,10 @@ void check_recording_fits(const GroupModel& g, const Recording& r) {
   };
   if (g.helper_count > 0) bad("the group has a helper channel, which a recording of units does not feed");
   if (g.single_axis_count() > 0) bad("the group has single-axis sensors, which a recording of units does not feed");
+  for (const SensorSpec& s : g.sensors)
+    if (s.unit != r.unit)
+      bad("the recording holds " + std::string(r.unit == "m_s2" ? "specific force (m/s^2)" : "angular rate (deg/s)") +
+          ", the group's sensors measure " + (s.unit == "m_s2" ? "specific force (m/s^2)" : "angular rate (deg/s)"));
   if (static_cast<int>(g.units.size()) != r.units)
     bad("the recording has " + std::to_string(r.units) + " unit(s), the group " + std::to_string(g.units.size()));
   // Clock tolerance only: an Xsens DOT ticks every 8333 us (120.0048 Hz) in a 120 Hz group.

@@ -28,8 +28,9 @@ const std::set<std::string>& fault_keys_for(FaultType t) {
   return none;
 }
 
-/// The accelerometer spelling of a gyro-unit key ("" when it has none).
-std::string accel_alias(const std::string& k) {
+}  // namespace
+
+std::string accel_key(const std::string& k) {
   auto ends = [&](const char* suf) {
     const std::size_t n = std::strlen(suf);
     return k.size() > n && k.compare(k.size() - n, n, suf) == 0;
@@ -39,11 +40,25 @@ std::string accel_alias(const std::string& k) {
   return std::string();
 }
 
+namespace {
+
+// The gyro spelling of an accelerometer-unit key (the inverse of accel_key), or k itself.
+std::string gyro_key(const std::string& k) {
+  auto ends = [&](const char* suf) {
+    const std::size_t n = std::strlen(suf);
+    return k.size() > n && k.compare(k.size() - n, n, suf) == 0;
+  };
+  if (ends("_m_s3")) return k.substr(0, k.size() - 5) + "_deg_s2";
+  if (ends("_m_s2")) return k.substr(0, k.size() - 5) + "_deg_s";
+  return k;
+}
+
 }  // namespace
 
 const std::set<std::string>& fault_parameter_keys(FaultType t) { return fault_keys_for(t); }
 
-bool set_fault_parameter(FaultSpec& f, const std::string& key, double v) {
+bool set_fault_parameter(FaultSpec& f, const std::string& any_key, double v) {
+  const std::string key = gyro_key(any_key);
   if (key == "magnitude_deg_s") f.magnitude_deg_s = v;
   else if (key == "slope_deg_s2") f.slope_deg_s2 = v;
   else if (key == "amplitude_deg_s") f.amplitude_deg_s = v;
@@ -71,7 +86,7 @@ FaultSpec fault_entry_from(const Node& f, int channels, double run_duration_s, c
   std::set<std::string> allowed{"type", "channel", "onset_s", "duration_s"};
   for (const auto& k : fault_keys_for(*type)) {
     allowed.insert(k);
-    if (const std::string a = accel_alias(k); !a.empty()) allowed.insert(a);
+    if (const std::string a = accel_key(k); !a.empty()) allowed.insert(a);
   }
   f.allow_only(allowed);
   FaultSpec spec;
@@ -83,7 +98,7 @@ FaultSpec fault_entry_from(const Node& f, int channels, double run_duration_s, c
   if (auto d = f.opt("duration_s")) spec.duration_s = d->non_negative();
   for (const auto& key : fault_keys_for(*type)) {
     auto v = f.opt(key);
-    if (const std::string a = accel_alias(key); !a.empty() && f.has(a)) {
+    if (const std::string a = accel_key(key); !a.empty() && f.has(a)) {
       if (v) f.at(a).fail("give either " + key + " or " + a + ", not both");
       v = f.opt(a);
     }

@@ -1,4 +1,6 @@
 // The `recording_format:` schema (configs/recordings/*.yaml), through the generic reader.
+#include <array>
+#include <optional>
 #include <set>
 #include <string>
 
@@ -25,12 +27,28 @@ std::string column_name(const config::Node& n) {
 
 std::string where(const config::Node& n) { return n.source().file + ":" + std::to_string(n.line()); }
 
+// [x, y, z]: three distinct column names, none the time column nor one of `taken` (the unit's
+// other quantity).
+void three_columns(const config::Node& columns, const std::string& time_column, const std::array<std::string, 3>& taken,
+                   std::array<std::string, 3>& out) {
+  const std::vector<config::Node> cols = columns.items();
+  if (cols.size() != 3) columns.fail("expected [x, y, z]: three column names, got " + std::to_string(cols.size()));
+  for (std::size_t a = 0; a < 3; ++a) {
+    out[a] = column_name(cols[a]);
+    for (std::size_t b = 0; b < a; ++b)
+      if (out[b] == out[a]) cols[a].fail("column '" + out[a] + "' is used for two axes");
+    if (out[a] == time_column) cols[a].fail("column '" + out[a] + "' is the time column");
+    for (const std::string& t : taken)
+      if (out[a] == t) cols[a].fail("column '" + out[a] + "' is one of the unit's rate columns");
+  }
+}
+
 }  // namespace
 
 RecordingFormat recording_format_from(const config::Node& c) {
   c.require_map();
-  c.allow_only({"name", "sample_rate_hz", "match", "time_column", "time_unit", "rate_unit", "skip_zero_rows",
-                "delimiter", "units"});
+  c.allow_only({"name", "sample_rate_hz", "match", "time_column", "time_unit", "rate_unit", "specific_force_unit",
+                "skip_zero_rows", "delimiter", "units"});
   RecordingFormat f;
   f.source = where(c);
   {
@@ -79,6 +97,16 @@ RecordingFormat recording_format_from(const config::Node& c) {
     else
       n.fail("expected deg_s or rad_s, got '" + u + "'");
   }
+  std::optional<config::Node> force_unit = c.opt("specific_force_unit");
+  if (force_unit) {
+    const std::string u = force_unit->text();
+    if (u == "m_s2")
+      f.specific_force_to_m_s2 = 1.0;
+    else if (u == "g")
+      f.specific_force_to_m_s2 = units::kStandardGravity_m_s2;
+    else
+      force_unit->fail("expected m_s2 or g, got '" + u + "'");
+  }
   if (auto n = c.opt("skip_zero_rows")) f.skip_zero_rows = n->boolean();
   if (auto n = c.opt("delimiter")) {
     const std::string d = n->text();
@@ -94,7 +122,7 @@ RecordingFormat recording_format_from(const config::Node& c) {
   std::set<std::string> names;
   for (const config::Node& item : items) {
     item.require_map();
-    item.allow_only({"name", "file", "columns"});
+    item.allow_only({"name", "file", "columns", "specific_force_columns"});
     UnitColumns u;
     u.source = where(item);
     const config::Node name = item.at("name");
@@ -106,20 +134,23 @@ RecordingFormat recording_format_from(const config::Node& c) {
     if (u.file.empty()) file.fail("a unit needs a file name or pattern");
     if (u.file.find('/') != std::string::npos)
       file.fail("a file name or pattern inside the recording's directory, without '/': '" + u.file + "'");
-    const config::Node columns = item.at("columns");
-    const std::vector<config::Node> cols = columns.items();
-    if (cols.size() != 3)
-      columns.fail("expected [x, y, z]: three column names, got " + std::to_string(cols.size()));
-    for (std::size_t a = 0; a < 3; ++a) {
-      u.rate[a] = column_name(cols[a]);
-      for (std::size_t b = 0; b < a; ++b)
-        if (u.rate[b] == u.rate[a]) cols[a].fail("column '" + u.rate[a] + "' is used for two axes");
-      if (u.rate[a] == time_column) cols[a].fail("column '" + u.rate[a] + "' is the time column");
+    three_columns(item.at("columns"), time_column, {}, u.rate);
+    if (auto sf = item.opt("specific_force_columns")) {
+      if (!force_unit)
+        c.fail_key("specific_force_unit", "missing required key: unit '" + u.name +
+                                              "' has specific_force_columns (their unit: m_s2 or g)");
+      three_columns(*sf, time_column, u.rate, u.specific_force);
     }
     u.time = time_column;
     f.units.push_back(std::move(u));
   }
   return f;
+}
+
+bool RecordingFormat::has_specific_force() const {
+  for (const UnitColumns& u : units)
+    if (u.specific_force[0].empty()) return false;
+  return !units.empty();
 }
 
 RecordingFormat load_recording_format(const std::string& path) {

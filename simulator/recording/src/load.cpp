@@ -27,12 +27,12 @@ bool counter_value(double raw) { return raw >= 0.0 && raw < kCounterSpan; }
 struct UnitData {
   std::string file;
   detail::UnitRows rows;
-  long lead_zero = 0;  // leading rows whose three rates are exactly 0
+  long lead_zero = 0;  // leading rows whose three values (of the quantity read) are exactly 0
   /// 1: a row whose time is not after the last good row's (repeated or backwards, after
   /// unwrapping). A bad sample, as on the wire: skipped, counted (UnitLoadReport::time_not_after).
   std::vector<std::uint8_t> time_not_after;
   bool zero(std::size_t i) const {
-    return rows.rate[3 * i] == 0.0 && rows.rate[3 * i + 1] == 0.0 && rows.rate[3 * i + 2] == 0.0;
+    return rows.rate[3 * i] == 0.0 && rows.rate[3 * i + 1] == 0.0 && rows.rate[3 * i + 2] == 0.0;  // the columns read
   }
   bool non_finite(std::size_t i) const { return rows.non_finite[i] != 0; }
   bool bad(std::size_t i) const { return non_finite(i) || (!time_not_after.empty() && time_not_after[i] != 0); }
@@ -142,8 +142,15 @@ std::string recording_name(const std::string& path) {
   return n.empty() ? path : n;
 }
 
-Recording make_recording(const RecordingFormat& format, const std::string& path, long epochs) {
+// The quantity read: its unit in the Recording and the factor from the columns' unit to it.
+struct Picked {
+  const char* unit;  // Recording::unit
+  double to_unit;
+};
+
+Recording make_recording(const RecordingFormat& format, const std::string& path, long epochs, const Picked& q) {
   Recording r;
+  r.unit = q.unit;
   r.name = recording_name(path);
   r.source = path;
   r.sample_rate_hz = format.sample_rate_hz;
@@ -157,9 +164,9 @@ Recording make_recording(const RecordingFormat& format, const std::string& path,
   return r;
 }
 
-void place(Recording& r, const RecordingFormat& format, const UnitData& d, long k, int u, std::size_t row) {
+void place(Recording& r, const Picked& q, const UnitData& d, long k, int u, std::size_t row) {
   double* w = r.at(k, u);
-  for (std::size_t a = 0; a < 3; ++a) w[a] = d.rows.rate[3 * row + a] * format.rate_to_deg_s;
+  for (std::size_t a = 0; a < 3; ++a) w[a] = d.rows.rate[3 * row + a] * q.to_unit;
   r.present[static_cast<std::size_t>(k) * static_cast<std::size_t>(r.units) + static_cast<std::size_t>(u)] = 1;
 }
 
@@ -167,7 +174,8 @@ void place(Recording& r, const RecordingFormat& format, const UnitData& d, long 
 // epoch i in all of them: only the start-up zero rows that every unit has are cut (the least
 // number over the units). A unit's further leading zero rows stay on the grid as absent
 // (present = 0) and are counted as its zero_rows. The grid ends with the shortest unit.
-Recording match_rows(const RecordingFormat& format, const std::string& path, std::vector<UnitData>& data) {
+Recording match_rows(const RecordingFormat& format, const std::string& path, std::vector<UnitData>& data,
+                     const Picked& q) {
   long common = 0;
   if (format.skip_zero_rows) {
     common = data.front().lead_zero;
@@ -201,7 +209,7 @@ Recording match_rows(const RecordingFormat& format, const std::string& path, std
     }
   }
 
-  Recording r = make_recording(format, path, epochs);
+  Recording r = make_recording(format, path, epochs, q);
   for (std::size_t u = 0; u < data.size(); ++u) {
     const UnitData& d = data[u];
     UnitLoadReport& rep = r.report[u];
@@ -212,7 +220,7 @@ Recording match_rows(const RecordingFormat& format, const std::string& path, std
       const long row = common + k;
       if (format.skip_zero_rows && row < d.lead_zero) continue;  // this unit still starting up
       if (d.bad(static_cast<std::size_t>(row))) continue;         // counted below; the epoch absent
-      place(r, format, d, k, static_cast<int>(u), static_cast<std::size_t>(row));
+      place(r, q, d, k, static_cast<int>(u), static_cast<std::size_t>(row));
     }
     count_bad(d, static_cast<std::size_t>(common), static_cast<std::size_t>(common + epochs), rep);
     rep.dropped = rep.non_finite + rep.time_not_after;  // their epochs, absent
@@ -223,7 +231,8 @@ Recording match_rows(const RecordingFormat& format, const std::string& path, std
 // Timestamp matching: t0 is the latest first sample (after start-up zero rows) over the units,
 // epoch k is at t0 + k / rate, a row within a quarter period of an epoch takes it; the grid ends
 // at the earliest last sample. Rows outside [t0, end] are not counted as anything but rows.
-Recording match_timestamps(const RecordingFormat& format, const std::string& path, std::vector<UnitData>& data) {
+Recording match_timestamps(const RecordingFormat& format, const std::string& path, std::vector<UnitData>& data,
+                           const Picked& q) {
   std::vector<std::size_t> first(data.size());
   for (std::size_t u = 0; u < data.size(); ++u) {
     UnitData& d = data[u];
@@ -266,7 +275,7 @@ Recording match_timestamps(const RecordingFormat& format, const std::string& pat
     throw RecordingError(data[ends_first].file + ": its samples end before another unit's begin (" + fmt(t0) +
                          "): the units do not overlap in time");
 
-  Recording r = make_recording(format, path, end + 1);
+  Recording r = make_recording(format, path, end + 1, q);
   for (std::size_t u = 0; u < data.size(); ++u) {
     const UnitData& d = data[u];
     UnitLoadReport& rep = r.report[u];
@@ -285,7 +294,7 @@ Recording match_timestamps(const RecordingFormat& format, const std::string& pat
       } else if (r.has(k, static_cast<int>(u))) {
         ++rep.repeated;
       } else {
-        place(r, format, d, k, static_cast<int>(u), i);
+        place(r, q, d, k, static_cast<int>(u), i);
         ++placed;
       }
     }
@@ -296,8 +305,15 @@ Recording match_timestamps(const RecordingFormat& format, const std::string& pat
 
 }  // namespace
 
-Recording load_recording(const RecordingFormat& format, const std::string& path) {
+Recording load_recording(const RecordingFormat& format, const std::string& path, config::Quantity quantity) {
   if (format.units.empty()) throw RecordingError(format.source + ": format '" + format.name + "' has no units");
+  const bool force = quantity == config::Quantity::specific_force;
+  if (force)
+    for (const auto& u : format.units)
+      if (u.specific_force[0].empty())
+        throw RecordingError(u.source + ": unit '" + u.name + "' of format '" + format.name +
+                             "' has no specific_force_columns: an accelerometer group cannot replay it");
+  const Picked q = force ? Picked{"m_s2", format.specific_force_to_m_s2} : Picked{"deg_s", format.rate_to_deg_s};
   if (!(format.sample_rate_hz > 0.0)) throw RecordingError(format.source + ": format '" + format.name + "' has no sample rate");
   if (format.match == Match::timestamp)
     for (const auto& u : format.units)
@@ -310,7 +326,10 @@ Recording load_recording(const RecordingFormat& format, const std::string& path)
   for (std::size_t u = 0; u < files.size(); ++u) by_file[files[u]].push_back(u);
   for (const auto& [file, us] : by_file) {
     std::vector<detail::ColumnRequest> req;
-    for (std::size_t u : us) req.push_back({format.units[u].name, format.units[u].rate, format.units[u].time});
+    for (std::size_t u : us) {
+      const UnitColumns& c = format.units[u];
+      req.push_back({c.name, force ? c.specific_force : c.rate, c.time});
+    }
     detail::Table t = detail::read_table(file, format.delimiter, req);
     for (std::size_t i = 0; i < us.size(); ++i) {
       data[us[i]].file = file;
@@ -322,7 +341,7 @@ Recording load_recording(const RecordingFormat& format, const std::string& path)
     if (!d.rows.time.empty()) flag_time_not_after(d);
     while (d.lead_zero < d.count() && d.zero(static_cast<std::size_t>(d.lead_zero))) ++d.lead_zero;
   }
-  return format.match == Match::row ? match_rows(format, path, data) : match_timestamps(format, path, data);
+  return format.match == Match::row ? match_rows(format, path, data, q) : match_timestamps(format, path, data, q);
 }
 
 }  // namespace fdi::recording

@@ -20,6 +20,9 @@ Quantity quantity_from(const Node& q);
 std::string group_id_from(const Node& c);
 /// Whether `id` is a group id as group_id_from accepts it (for ids that come from no config node).
 bool is_group_id(const std::string& id);
+/// What the group's sensor models measure: specific_force when they are written in m/s^2
+/// (SensorSpec::unit "m_s2"), else angular_rate. For configs that name no quantity (experiments).
+Quantity quantity_of(const GroupModel& g);
 /// Fails at `where` unless the group's sensor models are written in the unit of `q`.
 void check_units(const GroupModel& g, Quantity q, const Node& where);
 

@@ -18,10 +18,11 @@
 //   then, while healthy, the biases and noise follow slowly (tracking_s) and the time offsets are
 //   re-estimated every retime_s; everything is frozen while a fault is detected.
 //   detection: each channel's leave-one-unit-out residual r_c = y_c - h_c . w^(-unit of c), integrated
-//     over windows of 0.25 ... 4 s: the angle (deg) by which the channel disagrees with the other
+//     over windows of 0.25 ... 4 s: the angle (deg; for accelerometers the velocity, m/s) by which
+//     the channel disagrees with the other
 //     units over the window. Healthy disagreement comes in short transients (fast manoeuvres), so
 //     its integral, not its mean, is what stays bounded: in the data it stays under ~3.7 deg for
-//     every window from 0.5 to 2 s. A window fires when |integral| > max(angle_tolerance_deg,
+//     every window from 0.5 to 2 s. A window fires when |integral| > max(integral_tolerance,
 //     z * sigma_window), z from the false-alarm budget (Gaussian, Bonferroni over channels and
 //     windows): the estimated covariance raises the threshold when the vibration seen is larger.
 //   noise: a channel whose residual changes (sample to sample) carry more than noise_ratio times
@@ -50,7 +51,12 @@ struct ArraySettings {
   double tracking_s = 30.0;             // bias and noise tracking time constant while healthy
   double retime_s = 10.0;               // time offsets re-estimated over this much healthy data
   std::vector<double> windows_s = {0.25, 0.5, 1.0, 2.0, 4.0};
-  double angle_tolerance_deg = 6.0;     // integrated disagreement below which nothing fires
+  /// The values' unit, as SensorSpec::unit: "deg_s" (gyros) or "m_s2" (accelerometers). Only
+  /// names change with it (the report's entries); the method is the same in either unit.
+  std::string unit = "deg_s";
+  /// Integrated disagreement below which nothing fires, in the unit x s: deg for gyros (the
+  /// strategy's angle_tolerance_deg), m/s for accelerometers (velocity_tolerance_m_s).
+  double integral_tolerance = 6.0;
   double false_alarms_per_hour = 0.01;  // budget for the noise-scaled part of the threshold
   double confirm_s = 0.05;              // the same clear culprit for this long
   double margin = 1.5;                  // its score / the best score outside its unit

@@ -11,7 +11,7 @@ namespace fdi {
 struct UnitLoadReport {
   std::string file;          // where this unit's rows came from
   long rows = 0;             // data rows read
-  long zero_rows = 0;        // start-up rows of all-zero rates, skipped
+  long zero_rows = 0;        // start-up rows of all-zero values, skipped
   long dropped = 0;          // epochs of the grid with no row from this unit (present = 0)
   long repeated = 0;         // rows repeating an epoch already taken (the first one kept)
   long out_of_grid = 0;      // rows whose time falls between epochs (rejected)
@@ -27,7 +27,11 @@ struct Recording {
   int units = 0;
   long epochs = 0;
   std::vector<std::string> unit_names;  // one per unit (the format's names)
-  /// [k][u][a]: epoch k, unit u, axis a (x, y, z), in deg/s (the loader converts).
+  /// The unit of the values, as SensorSpec::unit: "deg_s" (the units' gyros, angular rate) or
+  /// "m_s2" (their accelerometers, specific force). A group replays only a recording in its unit.
+  std::string unit = "deg_s";
+  /// [k][u][a]: epoch k, unit u, axis a (x, y, z), in deg/s, or in m/s^2 when unit is "m_s2"
+  /// (the loader converts; the name follows the plugin SDK's rule: *_deg_s is the group's unit).
   std::vector<double> rate_deg_s;
   /// [k][u]: 1 if unit u has a sample at epoch k (0: dropped; its rates are then 0).
   std::vector<std::uint8_t> present;

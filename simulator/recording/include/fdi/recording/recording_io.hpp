@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "fdi/config/reader.hpp"
+#include "fdi/config/wire_group.hpp"
 #include "fdi/simulation/recording.hpp"
 
 namespace fdi::recording {
@@ -36,11 +37,14 @@ enum class Match {
               // samples, a time already taken is a repeat, a time between epochs is rejected
 };
 
-/// Where one unit's three rate columns are.
+/// Where one unit's three rate columns (and, optionally, its three accelerometer columns) are.
 struct UnitColumns {
   std::string name;                 // unit name (matches the group's unit names when replayed)
   std::string file;                 // file name or glob inside the recording directory ("IMU_1.csv*")
-  std::array<std::string, 3> rate;  // column names of x, y, z
+  std::array<std::string, 3> rate;  // column names of x, y, z (angular rate; `columns:`)
+  /// Column names of the specific force x, y, z (`specific_force_columns:`), or all "" when the
+  /// format has none: a group of accelerometers then cannot replay it.
+  std::array<std::string, 3> specific_force;
   std::string time;                 // time column name, or "" (row matching only)
   std::string source;               // file:line of the unit's entry in the format (for messages)
 };
@@ -53,9 +57,12 @@ struct RecordingFormat {
   Match match = Match::row;
   double time_to_s = 1.0;        // factor from the time column's unit to seconds (1e-6 for us)
   double rate_to_deg_s = 1.0;    // factor from the rate columns' unit to deg/s
-  bool skip_zero_rows = true;    // leading rows whose three rates are exactly 0 (start-up)
+  double specific_force_to_m_s2 = 1.0;  // factor from the specific force columns' unit to m/s^2
+  bool skip_zero_rows = true;    // leading rows whose three values read are exactly 0 (start-up)
   char delimiter = ',';
   std::vector<UnitColumns> units;
+  /// Every unit has specific force columns (the format can feed an accelerometer group).
+  bool has_specific_force() const;
 };
 
 /// Data errors (a missing file or column, a bad number): what and where (file:line).
@@ -69,8 +76,12 @@ RecordingFormat load_recording_format(const std::string& path);    // a format f
 RecordingFormat recording_format_ref(const config::Node& c);
 
 /// Loads one recording: `path` is a directory (the format's files inside it) or, for a format
-/// with one unit-file pattern shared by every unit (wide CSV), that file. Throws RecordingError.
-Recording load_recording(const RecordingFormat& format, const std::string& path);
+/// with one unit-file pattern shared by every unit (wide CSV), that file. `quantity` picks the
+/// columns: the rates (`columns:`, in deg/s) or the specific force (`specific_force_columns:`,
+/// in m/s^2); Recording::unit says which. Throws RecordingError (also for specific force from a
+/// format that has no such columns).
+Recording load_recording(const RecordingFormat& format, const std::string& path,
+                         config::Quantity quantity = config::Quantity::angular_rate);
 
 /// One entry of a `recordings:` list: its path (globs expanded, sorted) and format.
 struct RecordingRef {
