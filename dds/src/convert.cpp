@@ -180,9 +180,11 @@ void fill_diagnostic_status(diagnostic_msgs::msg::dds_::DiagnosticStatus_& s, co
             kv("strategy", h.strategy), kv("isolated_channels", isolated.empty() ? "none" : isolated), kv("owner", owner)});
 }
 
-void fill_ros2_imu(sensor_msgs::msg::dds_::Imu_& m, const RecoveredEstimate& e, const std::string& frame_id) {
+void fill_ros2_imu(sensor_msgs::msg::dds_::Imu_& m, const RecoveredEstimate& e, const std::string& frame_id, double rate_hz) {
   constexpr double kRadPerDeg = units::deg_to_rad(1.0);
-  set_ros_time(m.header().stamp(), e.source_timestamp_ns > 0 ? e.source_timestamp_ns : wall_ns());
+  // the instant the estimate is for: its epoch's, the filters' delay before the newest input's
+  const auto delay_ns = static_cast<std::int64_t>(std::llround(static_cast<double>(e.input_epoch - e.epoch) * 1e9 / rate_hz));
+  set_ros_time(m.header().stamp(), e.source_timestamp_ns > 0 ? e.source_timestamp_ns - delay_ns : wall_ns());
   m.header().frame_id(frame_id);
   m.orientation().x(0.0);
   m.orientation().y(0.0);
@@ -203,6 +205,19 @@ void fill_ros2_imu(sensor_msgs::msg::dds_::Imu_& m, const RecoveredEstimate& e, 
   m.linear_acceleration().z(0.0);
   m.linear_acceleration_covariance().fill(0.0);
   m.linear_acceleration_covariance()[0] = -1.0;  // no accelerometer group paired
+}
+
+std::int64_t ros_time_ns(const builtin_interfaces::msg::dds_::Time_& t) {
+  return static_cast<std::int64_t>(t.sec()) * 1'000'000'000 + static_cast<std::int64_t>(t.nanosec());
+}
+
+std::array<double, 3> unit_values_of(const sensor_msgs::msg::dds_::Imu_& m, bool angular_rate) {
+  if (angular_rate) {
+    const auto& w = m.angular_velocity();
+    return {units::rad_to_deg(w.x()), units::rad_to_deg(w.y()), units::rad_to_deg(w.z())};
+  }
+  const auto& a = m.linear_acceleration();
+  return {a.x(), a.y(), a.z()};
 }
 
 void stamp_diagnostics(diagnostic_msgs::msg::dds_::DiagnosticArray_& a) {

@@ -116,6 +116,16 @@ DataWriterQos ros2_default_writer_qos() {
   return w;
 }
 
+DataReaderQos ros2_imu_reader_qos(bool reliable) {
+  DataReaderQos r = DATAREADER_QOS_DEFAULT;
+  r.reliability().kind = reliable ? RELIABLE_RELIABILITY_QOS : BEST_EFFORT_RELIABILITY_QOS;
+  r.durability().kind = VOLATILE_DURABILITY_QOS;
+  r.history().kind = KEEP_LAST_HISTORY_QOS;
+  r.history().depth = reliable ? 10 : 5;
+  r.ownership().kind = SHARED_OWNERSHIP_QOS;
+  return r;
+}
+
 DataWriterQos health_writer_qos(const OutputQos& q) {
   DataWriterQos w = owned_output(reliable_keep_last(DATAWRITER_QOS_DEFAULT, TRANSIENT_LOCAL_DURABILITY_QOS, 1), q);
   w.deadline().period = ms(2 * q.heartbeat_ms + q.participant_lease_ms);

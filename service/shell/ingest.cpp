@@ -5,7 +5,9 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <spdlog/spdlog.h>
 
+#include "fdi/dds/convert.hpp"
 #include "fdiPubSubTypes.h"
+#include "ros2_msgsPubSubTypes.h"
 
 namespace fdi::service {
 
@@ -23,18 +25,37 @@ std::uint64_t source_id(const InstanceHandle_t& writer) {
 }  // namespace
 
 Ingest::Ingest(dds::Domain& domain, std::vector<std::string> group_ids, const dds::SampleQos& q, std::vector<UnitLayout> units,
-               bool filter_groups)
+               bool filter_groups, std::vector<GroupInput> inputs)
     : domain_(domain),
       ids_(std::move(group_ids)),
       units_(std::move(units)),
+      inputs_(std::move(inputs)),
       qos_(q),
       known_(ids_.size() * kMaxChannels),
       last_arrival_ns_(new std::atomic<std::int64_t>[ids_.size() * kMaxChannels]) {
   units_.resize(ids_.size());
+  inputs_.resize(ids_.size());
   for (std::size_t i = 0; i < ids_.size() * kMaxChannels; ++i) last_arrival_ns_[i].store(0);
   const std::vector<std::string> only = filter_groups ? ids_ : std::vector<std::string>{};
   reader_.store(domain.make_sample_reader(q, this, StatusMask::all(), only));
   unit_reader_.store(domain.make_unit_sample_reader(q, this, StatusMask::all(), only));
+  // ROS 2 IMU drivers' topics: made without a listener, then listened to once all exist (the
+  // callbacks look readers up in ros2_, which no longer changes then)
+  for (std::size_t g = 0; g < inputs_.size(); ++g)
+    for (std::size_t u = 0; u < inputs_[g].ros2_imu_topics.size(); ++u) {
+      const std::string& t = inputs_[g].ros2_imu_topics[u];
+      if (t.empty()) continue;
+      Ros2Source src;
+      src.reader = domain.make_ros2_imu_reader(t, inputs_[g].ros2_reliable, nullptr, StatusMask::none());
+      src.group = static_cast<int>(g);
+      src.unit = static_cast<int>(u);
+      src.topic = dds::ros2_dds_topic(t);
+      ros2_.push_back(src);
+      spdlog::info("group {}: unit {} read from sensor_msgs/msg/Imu on {} ({} QoS, header.stamp as its time)", ids_[g], u + 1,
+                   src.topic, inputs_[g].ros2_reliable ? "ROS 2's default" : "ROS 2's sensor-data");
+    }
+  ros2_ready_.store(true);
+  for (const Ros2Source& src : ros2_) src.reader->set_listener(this, StatusMask::all());
   if (filter_groups)
     spdlog::info("receiving only the {} group(s) of the config (content filter on group_id)", ids_.size());
   else
@@ -43,7 +64,21 @@ Ingest::Ingest(dds::Domain& domain, std::vector<std::string> group_ids, const dd
 
 Ingest::~Ingest() {
   // the listener pushes into queue_: retired before it goes (Domain::retire)
+  for (Ros2Source& src : ros2_) dds::Domain::retire({src.reader});
   dds::Domain::retire({unit_reader_.exchange(nullptr), reader_.exchange(nullptr)});
+}
+
+const Ingest::Ros2Source* Ingest::ros2_source(DataReader* reader) const {
+  if (!ros2_ready_.load()) return nullptr;
+  for (const Ros2Source& src : ros2_)
+    if (src.reader == reader) return &src;
+  return nullptr;
+}
+
+Ingest::Topic Ingest::topic_of(DataReader* reader) const {
+  if (reader == unit_reader_.load()) return kUnit;
+  if (ros2_source(reader)) return kRos2Imu;
+  return kChannel;
 }
 
 IngestCounters Ingest::counters() const {
@@ -63,6 +98,7 @@ int Ingest::group_index(const std::string& id) const {
 }
 
 const char* Ingest::topic_name(DataReader* reader) const {
+  if (const Ros2Source* src = ros2_source(reader)) return src->topic.c_str();
   return reader == unit_reader_.load() ? dds::kUnitSampleTopic : dds::kSampleTopic;
 }
 
@@ -75,6 +111,7 @@ void Ingest::count_unknown_group(const std::string& id) {
 void Ingest::on_data_available(DataReader* reader) {
   std::vector<Event> got;
   if (reader == unit_reader_.load()) take_unit_samples(reader, got);
+  else if (const Ros2Source* src = ros2_source(reader)) take_ros2_imu(reader, *src, got);
   else take_samples(reader, got);
   queue_.push(got);
 }
@@ -121,10 +158,48 @@ void Ingest::take_unit_samples(DataReader* reader, std::vector<Event>& got) {
     const std::int64_t now = dds::steady_ns();
     const UnitLayout& layout = units_[static_cast<std::size_t>(gi)];
     const std::size_t first = got.size();
-    append_unit_events(gi, layout, s.unit_id(), s.epoch(), s.value(), s.timestamp_ns(), now, got);
+    if (inputs_[static_cast<std::size_t>(gi)].stamped) {  // placed by its timestamp, not its epoch
+      Event e;
+      e.kind = Event::Kind::unit_sample;
+      e.group = gi;
+      e.channel = s.unit_id();
+      e.unit_values = s.value();
+      e.timestamp_ns = s.timestamp_ns();
+      e.stamp_clock_ns = dds::wall_ns();
+      e.arrival_ns = now;
+      got.push_back(e);
+    } else {
+      append_unit_events(gi, layout, s.unit_id(), s.epoch(), s.value(), s.timestamp_ns(), now, got);
+    }
     const std::uint64_t source = source_id(info.publication_handle);
     for (std::size_t i = first; i < got.size(); ++i) got[i].source = source;
     if (s.unit_id() < layout.size()) remember(kUnit, info.instance_handle, info.publication_handle, {gi, layout[s.unit_id()], 3}, now);
+  }
+}
+
+void Ingest::take_ros2_imu(DataReader* reader, const Ros2Source& src, std::vector<Event>& got) {
+  sensor_msgs::msg::dds_::Imu_ m;
+  SampleInfo info;
+  const GroupInput& in = inputs_[static_cast<std::size_t>(src.group)];
+  const UnitLayout& layout = units_[static_cast<std::size_t>(src.group)];
+  while (reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
+    if (!info.valid_data) {  // keyless: its writer unregistered the one instance (it left)
+      if (info.instance_state != ALIVE_INSTANCE_STATE) writer_left(reader, info.publication_handle, &info.instance_handle);
+      continue;
+    }
+    Event e;
+    e.kind = Event::Kind::unit_sample;
+    e.group = src.group;
+    e.channel = src.unit;
+    e.unit_values = dds::unit_values_of(m, in.angular_rate);
+    e.timestamp_ns = dds::ros_time_ns(m.header().stamp());
+    e.stamp_clock_ns = dds::wall_ns();
+    e.arrival_ns = dds::steady_ns();
+    e.source = source_id(info.publication_handle);
+    if (static_cast<std::size_t>(src.unit) < layout.size())
+      remember(kRos2Imu, info.instance_handle, info.publication_handle, {src.group, layout[static_cast<std::size_t>(src.unit)], 3},
+               e.arrival_ns);
+    got.push_back(e);
   }
 }
 
@@ -132,7 +207,7 @@ void Ingest::on_requested_deadline_missed(DataReader* reader, const RequestedDea
   Span span;
   {
     std::lock_guard<std::mutex> lock(handle_mu_);
-    const auto& instances = instances_[reader == unit_reader_.load() ? kUnit : kChannel];
+    const auto& instances = instances_[topic_of(reader)];
     auto it = instances.find(status.last_instance_handle);
     if (it == instances.end()) return;
     span = it->second;
@@ -184,7 +259,7 @@ void Ingest::writer_left(DataReader* reader, const InstanceHandle_t& writer, con
     auto w = writers_.find(writer);  // the channels it is the latest writer of
     if (w == writers_.end()) return;
     if (instance) {
-      const auto& instances = instances_[reader == unit_reader_.load() ? kUnit : kChannel];
+      const auto& instances = instances_[topic_of(reader)];
       auto it = instances.find(*instance);
       if (it == instances.end()) return;
       for (int c = it->second.first; c < it->second.first + it->second.count; ++c)

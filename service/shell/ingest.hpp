@@ -22,6 +22,14 @@
 
 namespace fdi::service {
 
+/// How a group's samples come in, beyond fdi/sample and fdi/unit_sample with epochs.
+struct GroupInput {
+  bool stamped = false;       // timing stamp: unit samples placed by their timestamps
+  bool angular_rate = true;   // gyro group (else accelerometers: ROS 2's linear_acceleration)
+  std::vector<std::string> ros2_imu_topics;  // per unit: a ROS 2 IMU topic ("" none)
+  bool ros2_reliable = false;                // ROS 2's default QoS profile (else sensor-data)
+};
+
 class Ingest : public eprosima::fastdds::dds::DataReaderListener {
  public:
   static constexpr int kMaxChannels = 64;               // per group, for the handle maps
@@ -32,8 +40,11 @@ class Ingest : public eprosima::fastdds::dds::DataReaderListener {
   /// end of `units`, counts every unit sample as unknown_channel). With filter_groups the readers
   /// receive only these groups' samples (a content filter, group_filter.hpp); without, every
   /// group's, and the others count as unknown_group.
+  /// inputs[g] (missing: epochs only): a stamped group's unit samples become Event::unit_sample
+  /// (placed by the engine's retimers), and its units with a ROS 2 topic are read from
+  /// sensor_msgs/msg/Imu there (header.stamp their time).
   Ingest(dds::Domain& domain, std::vector<std::string> group_ids, const dds::SampleQos& q,
-         std::vector<UnitLayout> units = {}, bool filter_groups = true);
+         std::vector<UnitLayout> units = {}, bool filter_groups = true, std::vector<GroupInput> inputs = {});
   ~Ingest() override;
   Ingest(const Ingest&) = delete;
   Ingest& operator=(const Ingest&) = delete;
@@ -72,7 +83,17 @@ class Ingest : public eprosima::fastdds::dds::DataReaderListener {
   };
   /// The two sample topics. Their instance handles are separate name spaces: the key
   /// ("gyro", 1) hashes alike as channel 1 of fdi/sample and unit 1 of fdi/unit_sample.
-  enum Topic { kChannel = 0, kUnit = 1 };
+  enum Topic { kChannel = 0, kUnit = 1, kRos2Imu = 2 };
+  /// A reader of a ROS 2 IMU topic: the group and unit it feeds.
+  struct Ros2Source {
+    eprosima::fastdds::dds::DataReader* reader = nullptr;
+    int group = -1;
+    int unit = -1;
+    std::string topic;  // the DDS topic (rt/...)
+  };
+  const Ros2Source* ros2_source(eprosima::fastdds::dds::DataReader* reader) const;
+  void take_ros2_imu(eprosima::fastdds::dds::DataReader* reader, const Ros2Source& src, std::vector<Event>& got);
+  Topic topic_of(eprosima::fastdds::dds::DataReader* reader) const;
   int group_index(const std::string& id) const;
   void take_samples(eprosima::fastdds::dds::DataReader* reader, std::vector<Event>& got);
   void take_unit_samples(eprosima::fastdds::dds::DataReader* reader, std::vector<Event>& got);
@@ -92,13 +113,14 @@ class Ingest : public eprosima::fastdds::dds::DataReaderListener {
   const dds::Domain& domain_;  // counts the payloads that did not decode
   std::vector<std::string> ids_;
   std::vector<UnitLayout> units_;
+  std::vector<GroupInput> inputs_;
   dds::SampleQos qos_;
   EventQueue queue_{kMaxQueue};
   std::vector<Known> known_;  // per (group, channel), listener's data thread only
   // per (group, channel): the steady clock of its last sample (0: never), read by the status thread
   std::unique_ptr<std::atomic<std::int64_t>[]> last_arrival_ns_;
   std::mutex handle_mu_;
-  std::map<eprosima::fastdds::dds::InstanceHandle_t, Span, HandleLess> instances_[2];  // per Topic
+  std::map<eprosima::fastdds::dds::InstanceHandle_t, Span, HandleLess> instances_[3];  // per Topic
   // writer GUID (unique) -> the (group, channel)s it is the latest writer of
   std::map<eprosima::fastdds::dds::InstanceHandle_t, std::set<std::pair<int, int>>, HandleLess> writers_;
   std::atomic<std::uint64_t> unknown_group_{0};
@@ -109,6 +131,9 @@ class Ingest : public eprosima::fastdds::dds::DataReaderListener {
   // the second is made)
   std::atomic<eprosima::fastdds::dds::DataReader*> reader_{nullptr};
   std::atomic<eprosima::fastdds::dds::DataReader*> unit_reader_{nullptr};
+  // made after the two above, listened to once all exist (read-only after the constructor)
+  std::vector<Ros2Source> ros2_;
+  std::atomic<bool> ros2_ready_{false};
 };
 
 }  // namespace fdi::service

@@ -41,7 +41,7 @@ void HealthPublisher::write_imu(const EngineOutput& out, const std::function<boo
   for (const RecoveredOut& r : out.recovered) {
     eprosima::fastdds::dds::DataWriter* w = imu_writers_[r.group];
     if (!w || !owns(r.group)) continue;
-    dds::fill_ros2_imu(imu_, r.estimate, cfg_.ros2_frame_id);
+    dds::fill_ros2_imu(imu_, r.estimate, cfg_.ros2_frame_id, cfg_.groups[r.group].group.sample_rate_hz);
     w->write(&imu_);
   }
 }

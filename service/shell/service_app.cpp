@@ -33,6 +33,14 @@ std::vector<UnitLayout> units_of(const config::ServiceConfig& cfg) {
   return layouts;
 }
 
+/// Per group, how its samples come in (timing, ROS 2 IMU topics).
+std::vector<GroupInput> inputs_of(const config::ServiceConfig& cfg) {
+  std::vector<GroupInput> inputs;
+  for (const auto& g : cfg.groups)
+    inputs.push_back({g.stamped, g.quantity == config::Quantity::angular_rate, g.ros2_imu_topics, g.ros2_imu_reliable});
+  return inputs;
+}
+
 /// The state directory: the config's state_dir (or --state-dir, which main puts there), else
 /// systemd's $STATE_DIRECTORY (StateDirectory=; the first of a colon-separated list), else "".
 std::string state_dir_of(const config::ServiceConfig& cfg) {
@@ -97,7 +105,7 @@ ServiceApp::Shell::Shell(const config::ServiceConfig& cfg, int domain_id, std::i
       publisher(domain, cfg),
       standby(domain, cfg, publisher.arbitration_writer(), start_ns),
       commands(domain, cfg.name),
-      ingest(domain, ids_of(cfg), sample_qos(cfg), units_of(cfg), cfg.group_filter) {}
+      ingest(domain, ids_of(cfg), sample_qos(cfg), units_of(cfg), cfg.group_filter, inputs_of(cfg)) {}
 
 ServiceApp::~ServiceApp() = default;
 

@@ -44,6 +44,21 @@ int main(int argc, char** argv) {
       ->type_name("N")
       ->transform(fd::whole_number(1, 100000, "a whole number of samples >= 1"));
   cli.add_flag("--quiet", opt.quiet, "no progress lines");
+  cli.add_option("--ros2-imu", opt.ros2_imu_pattern,
+                 "publish each unit of the recordings' groups as a ROS 2 IMU driver does, on this ROS 2 topic\n"
+                 "({unit}: the 1-based unit number, {name}: its name; e.g. /imu{unit}/data), instead of fdi/*:\n"
+                 "sensor_msgs/msg/Imu on rt/<topic>, no key, header.stamp the sample's time")
+      ->type_name("PATTERN");
+  std::string ros2_qos = "sensor_data";
+  cli.add_option("--ros2-qos", ros2_qos, "with --ros2-imu: sensor_data (default: BEST_EFFORT, KEEP_LAST 5) or default (RELIABLE)")
+      ->check(CLI::IsMember({"sensor_data", "default"}));
+  cli.add_flag("--unit-clocks", opt.unit_clocks,
+               "with --ros2-imu: each unit on its own clock, drawn from the scenario's seed: rate 100 Hz..2 kHz, phase,\n"
+               "+-200 ppm drift, +-1 ms stamp jitter, FIFO bursts of 1-16, drops, late and bad samples (docs/ros2.md)");
+  std::vector<double> unit_rates;
+  cli.add_option("--unit-rates", unit_rates, "with --unit-clocks: the units' rates, log-uniform in [MIN, MAX] Hz")
+      ->expected(2)
+      ->type_name("MIN MAX");
   fd::add_security_option(cli, opt.security_file);
   if (int rc = fdi::cli::parse(cli, argc, argv); rc >= 0) return rc;
   spdlog::set_default_logger(spdlog::stderr_color_mt("fdi-sim"));  // logs on stderr, like any daemon
@@ -61,6 +76,21 @@ int main(int argc, char** argv) {
           if (g.recording && std::abs(opt.rate_hz - g.group.sample_rate_hz) > 1e-3 * g.group.sample_rate_hz)
             throw fdi::SetupError("--rate: group " + g.id + " replays a recording on its own grid (" +
                                   fmt::format("{} Hz", g.group.sample_rate_hz) + "); use --fast to play it faster");
+      opt.ros2_reliable = ros2_qos == "default";
+      if (!unit_rates.empty()) {
+        if (!(unit_rates[0] > 0 && unit_rates[1] >= unit_rates[0] && unit_rates[1] <= 100000))
+          throw fdi::SetupError("--unit-rates: 0 < MIN <= MAX <= 100000 Hz");
+        opt.unit_rate_min_hz = unit_rates[0];
+        opt.unit_rate_max_hz = unit_rates[1];
+      }
+      if ((opt.unit_clocks || !unit_rates.empty()) && opt.ros2_imu_pattern.empty())
+        throw fdi::SetupError("--unit-clocks and --unit-rates go with --ros2-imu");
+      if (!opt.ros2_imu_pattern.empty()) {
+        for (const auto& g : sc.groups)
+          if (!g.recording)
+            throw fdi::SetupError("--ros2-imu publishes recordings of 3-axis units: group " + g.id + " of " + opt.scenario +
+                                  " replays none");
+      }
       recordings = fdi::sim::load_recordings(sc);
       if (!opt.security_file.empty()) opt.security = fdi::config::load_security(opt.security_file);
       fd::load_profiles();

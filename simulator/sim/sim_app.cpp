@@ -11,6 +11,9 @@
 
 #include "fdi/dds/convert.hpp"
 #include "fdi/recording/recording_io.hpp"
+#include "fdi/simulation/retimed_recording.hpp"
+#include "fdi/model/units.hpp"
+#include "ros2_msgs.h"
 #include "fdi/simulation/faults.hpp"
 #include "fdi/simulation/montecarlo.hpp"
 #include "fdi/simulation/rng.hpp"
@@ -170,11 +173,22 @@ SimApp::SimApp(fdi::config::ScenarioConfig sc, Options opt, std::vector<std::opt
     uses_channel_ = uses_channel_ || !unit || g.group.single_axis_count() > 0 || g.group.helper_count > 0;
     for (const BadSampleSpec& b : g.bad_samples) uses_channel_ = uses_channel_ || b.kind != BadSampleSpec::Kind::unknown_unit;
   }
+  if (!opt_.ros2_imu_pattern.empty()) uses_channel_ = uses_unit_ = false;  // the units go out as ROS 2 IMUs only
   join();
   spdlog::info("fdi-sim on domain {} (participant id {} requested)", opt_.domain, domain_->requested_participant_id());
 }
 
 SimApp::~SimApp() { leave(); }
+
+namespace {
+/// PATTERN with {unit} the 1-based unit number and {name} the unit's name.
+std::string ros2_topic_for(const std::string& pattern, std::size_t unit, const std::string& name) {
+  std::string t = pattern;
+  for (auto [key, value] : {std::pair<std::string, std::string>{"{unit}", std::to_string(unit + 1)}, {"{name}", name}})
+    for (std::size_t at = t.find(key); at != std::string::npos; at = t.find(key, at + value.size())) t.replace(at, key.size(), value);
+  return t;
+}
+}  // namespace
 
 void SimApp::join() {
   // The services' lease (1 s; 5 s secured), not Fast DDS's 20 s: a participant cut off from the
@@ -188,11 +202,22 @@ void SimApp::join() {
   unit_matched_.store(0);
   if (uses_channel_) writer_ = domain_->make_sample_writer(qos_, this, StatusMask::publication_matched());
   if (uses_unit_) unit_writer_ = domain_->make_unit_sample_writer(qos_, this, StatusMask::publication_matched());
+  if (!opt_.ros2_imu_pattern.empty()) {
+    ros2_writers_.clear();
+    ros2_topics_.clear();
+    for (const auto& g : sc_.groups)
+      for (std::size_t u = 0; u < g.group.units.size(); ++u) {
+        const std::string t = ros2_topic_for(opt_.ros2_imu_pattern, u, g.group.units[u].name);
+        ros2_writers_.push_back(domain_->make_ros2_imu_writer_on(t, opt_.ros2_reliable));
+        ros2_topics_.push_back(fd::ros2_dds_topic(t));
+      }
+  }
 }
 
 void SimApp::leave() {
   fdi::dds::Domain::retire({}, {writer_, unit_writer_});  // their matched callbacks count into this
   writer_ = unit_writer_ = nullptr;
+  ros2_writers_.clear();  // (no listener: deleted with the participant)
   domain_.reset();
 }
 
@@ -211,6 +236,7 @@ void SimApp::on_publication_matched(DataWriter* w, const PublicationMatchedStatu
 }
 
 int SimApp::run() {
+  if (!opt_.ros2_imu_pattern.empty()) return run_ros2();
   const double rate = opt_.rate_hz > 0 ? opt_.rate_hz : sc_.effective_rate_hz();
   const double dt = 1.0 / rate;
   const bool real_time = sc_.real_time && !opt_.fast;
@@ -319,6 +345,142 @@ int SimApp::run() {
   // let reliable traffic drain before the participant goes
   for (DataWriter* w : {writer_, unit_writer_})
     if (w) w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2.0));
+  return 0;
+}
+
+/// --ros2-imu: the recordings' units as ROS 2 IMU drivers publish them. Each group's recording,
+/// with the scenario's faults applied on its grid (GroupSource), is what the units measure; each
+/// unit then samples it on its own clock (--unit-clocks: rate, phase, drift, stamp jitter, FIFO
+/// bursts, drops, late and bad samples drawn from the scenario's seed, fdi::unit_samples; else
+/// the grid's rate and instants), and every sample is written when it arrives, stamped with its
+/// own time.
+int SimApp::run_ros2() {
+  struct Msg {
+    std::int64_t arrival_ns;
+    std::size_t writer;
+    std::int64_t stamp_ns;
+    double v[3];
+    bool angular_rate;
+    const std::string* frame;
+  };
+  // what each unit measures: the recording with the scenario's faults, on the grid
+  std::vector<Msg> msgs;
+  std::vector<std::string> frames;
+  for (const auto& g : sc_.groups)
+    for (const auto& u : g.group.units) frames.push_back(u.name);
+  const std::int64_t t0_wall_ns = fd::wall_ns() + 1'000'000'000;  // after the readers' wait, below (at most 10 s more)
+  std::size_t first_writer = 0;
+  long epochs_total = 0;
+  for (std::size_t gi = 0; gi < sc_.groups.size(); ++gi) {
+    const auto& g = sc_.groups[gi];
+    const fdi::Recording* rec = recordings_[gi] ? &*recordings_[gi] : nullptr;
+    if (!rec) throw std::invalid_argument("--ros2-imu publishes recordings of 3-axis units: group " + g.id + " replays none");
+    const double dt = 1.0 / rec->sample_rate_hz;
+    GroupSource src(g, dt, fdi::derive_seed(sc_.seed, gi, 0x51), rec);
+    fdi::Recording measured = *rec;
+    long epochs = rec->epochs;
+    if (opt_.duration_s > 0) epochs = std::min(epochs, static_cast<long>(std::llround(opt_.duration_s * rec->sample_rate_hz)));
+    measured.epochs = epochs;
+    for (long k = 0; k < epochs; ++k) {
+      const std::vector<double>& v = src.at(k, static_cast<double>(k) * dt);
+      for (std::size_t u = 0; u < g.group.units.size(); ++u) {
+        double* dst = measured.at(k, static_cast<int>(u));
+        for (int a = 0; a < 3; ++a) dst[a] = v[static_cast<std::size_t>(g.group.units[u].first_channel + a)];
+      }
+    }
+    epochs_total = std::max(epochs_total, epochs);
+    fdi::RetimeSpec spec;
+    if (opt_.unit_rate_min_hz > 0) {
+      spec.rate_min_hz = opt_.unit_rate_min_hz;
+      spec.rate_max_hz = opt_.unit_rate_max_hz;
+    }
+    const std::uint64_t seed = fdi::derive_seed(sc_.seed, gi, 0xC1);
+    std::vector<fdi::UnitClock> clocks = fdi::draw_unit_clocks(spec, static_cast<int>(g.group.units.size()), seed);
+    if (!opt_.unit_clocks) {  // the grid's instants, nothing drawn
+      spec = fdi::RetimeSpec{};
+      spec.jitter_ms = spec.delivery_ms = 0.0;
+      spec.drop_probability = spec.late_probability = spec.bad_sample_probability = 0.0;
+      for (auto& c : clocks) c = fdi::UnitClock{rec->sample_rate_hz, 0.0, 0.0, 1};
+    }
+    const bool rate = g.quantity == fdi::config::Quantity::angular_rate;
+    for (std::size_t u = 0; u < g.group.units.size(); ++u) {
+      const fdi::UnitClock& c = clocks[u];
+      spdlog::info("group {}: unit {} on {}: {:.1f} Hz, phase {:.2f} ms, drift {:+.0f} ppm, bursts of {}", g.id, g.group.units[u].name,
+                   ros2_topics_[first_writer + u], c.rate_hz, c.phase_s * 1e3, c.drift_ppm, c.burst);
+      for (const fdi::StampedUnitSample& s : fdi::unit_samples(measured, static_cast<int>(u), rec->sample_rate_hz, c, spec, seed, t0_wall_ns))
+        msgs.push_back({s.arrival_ns, first_writer + u, s.stamp_ns, {s.v[0], s.v[1], s.v[2]}, rate, &frames[first_writer + u]});
+    }
+    first_writer += g.group.units.size();
+  }
+  std::stable_sort(msgs.begin(), msgs.end(), [](const Msg& a, const Msg& b) { return a.arrival_ns < b.arrival_ns; });
+
+  // discovery: each unit's topic read by --wait-readers readers (or the scenario's start delay)
+  const auto t_wait = std::chrono::steady_clock::now();
+  auto fewest = [&] {
+    int n = 1 << 30;
+    for (DataWriter* w : ros2_writers_) {
+      PublicationMatchedStatus st;
+      w->get_publication_matched_status(st);
+      n = std::min(n, st.current_count);
+    }
+    return n;
+  };
+  while (!stop_.load()) {
+    const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_wait).count();
+    if (opt_.wait_readers > 0 ? (fewest() >= opt_.wait_readers && waited >= 0.2) || waited > 10.0 : waited >= sc_.start_delay_s) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  if (opt_.wait_readers > 0 && fewest() < opt_.wait_readers && !stop_.load()) {
+    std::cerr << fmt::format("fdi-sim: a ROS 2 IMU topic had {} of {} readers after 10 s on domain {}; nothing published", fewest(),
+                             opt_.wait_readers, opt_.domain)
+              << std::endl;
+    return 1;
+  }
+  // the stamps start at t0_wall_ns; later than planned after the wait: all shifted alike
+  const std::int64_t shift_ns = std::max<std::int64_t>(0, fd::wall_ns() + 50'000'000 - t0_wall_ns);
+  if (!opt_.quiet)
+    spdlog::info("scenario '{}': {} unit(s) as ROS 2 IMU drivers ({} QoS{}), {} samples, {:.1f} s", sc_.name, ros2_writers_.size(),
+                 opt_.ros2_reliable ? "ROS 2's default" : "sensor-data", opt_.unit_clocks ? ", each on its own clock" : "", msgs.size(),
+                 static_cast<double>(epochs_total) / (sc_.groups.empty() ? 1.0 : recordings_[0] ? recordings_[0]->sample_rate_hz : 1.0));
+  // (also with --quiet: what a test needs to place the recording's instants on the wall clock)
+  spdlog::info("the recordings' epoch 0 is stamped {} ns (ROS 2 time); epoch k at {} ns + k / rate", t0_wall_ns + shift_ns,
+                 t0_wall_ns + shift_ns);
+  sensor_msgs::msg::dds_::Imu_ m;
+  m.orientation().w(1.0);
+  m.orientation_covariance()[0] = -1.0;  // no orientation
+  const auto steady0 = std::chrono::steady_clock::now();
+  const std::int64_t wall0 = fd::wall_ns();
+  std::int64_t last_report_s = -1;
+  std::size_t i = 0;
+  for (; i < msgs.size() && !stop_.load(); ++i) {
+    const Msg& x = msgs[i];
+    const std::int64_t due_wall = x.arrival_ns + shift_ns;
+    std::this_thread::sleep_until(steady0 + std::chrono::nanoseconds(due_wall - wall0));
+    const std::int64_t stamp = x.stamp_ns + shift_ns;
+    m.header().stamp().sec(static_cast<std::int32_t>(stamp / 1'000'000'000));
+    m.header().stamp().nanosec(static_cast<std::uint32_t>(stamp % 1'000'000'000));
+    m.header().frame_id(*x.frame);
+    if (x.angular_rate) {
+      m.angular_velocity().x(fdi::units::deg_to_rad(x.v[0]));
+      m.angular_velocity().y(fdi::units::deg_to_rad(x.v[1]));
+      m.angular_velocity().z(fdi::units::deg_to_rad(x.v[2]));
+      m.linear_acceleration_covariance()[0] = -1.0;  // not given
+    } else {
+      m.linear_acceleration().x(x.v[0]);
+      m.linear_acceleration().y(x.v[1]);
+      m.linear_acceleration().z(x.v[2]);
+      m.angular_velocity_covariance()[0] = -1.0;
+    }
+    if (!ros2_writers_[x.writer]->write(&m)) ++write_failures_;
+    const std::int64_t second = (due_wall - t0_wall_ns - shift_ns) / 1'000'000'000;
+    if (!opt_.quiet && second != last_report_s) {
+      last_report_s = second;
+      spdlog::info("t = {:>5} s  sample {:>8} / {}", second, i, msgs.size());
+    }
+  }
+  if (!opt_.quiet) spdlog::info("published {} ROS 2 IMU samples{}", i, stop_.load() ? " (interrupted)" : "");
+  if (write_failures_ > 0) spdlog::warn("{} sample(s) could not be written", write_failures_);
+  for (DataWriter* w : ros2_writers_) w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(1.0));
   return 0;
 }
 

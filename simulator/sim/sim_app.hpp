@@ -29,6 +29,13 @@ struct Options {
   bool quiet = false;
   std::string security_file;           // --security FILE
   fdi::config::SecurityConfig security; // loaded from it (off when none)
+  /// --ros2-imu PATTERN: every unit of the recordings' groups published as a ROS 2 IMU driver
+  /// does (sensor_msgs/msg/Imu on rt/<topic>, header.stamp its sample's time), the topic from
+  /// PATTERN with {unit} the 1-based unit number and {name} its name; instead of fdi/*.
+  std::string ros2_imu_pattern;
+  bool ros2_reliable = false;  // --ros2-qos default (else the sensor-data profile)
+  bool unit_clocks = false;    // --unit-clocks: each unit on its own clock (RetimeSpec's draws)
+  double unit_rate_min_hz = 0.0, unit_rate_max_hz = 0.0;  // --unit-rates MIN MAX (0: RetimeSpec's)
 };
 
 class GroupSource;
@@ -47,6 +54,8 @@ class SimApp : public eprosima::fastdds::dds::DataWriterListener {
   /// 0 once the scenario was published (or stop() came); 1 when --wait-readers' readers did not
   /// all match within 10 s (one line on stderr, nothing published).
   int run();
+  /// run() with --ros2-imu.
+  int run_ros2();
   /// From any thread or a signal handler.
   void stop() { stop_.store(true); }
 
@@ -71,6 +80,8 @@ class SimApp : public eprosima::fastdds::dds::DataWriterListener {
   bool uses_channel_ = false, uses_unit_ = false;
   eprosima::fastdds::dds::DataWriter* writer_ = nullptr;       // fdi/sample
   eprosima::fastdds::dds::DataWriter* unit_writer_ = nullptr;  // fdi/unit_sample
+  std::vector<eprosima::fastdds::dds::DataWriter*> ros2_writers_;  // --ros2-imu: per group, per unit
+  std::vector<std::string> ros2_topics_;                           // their DDS topics
   std::atomic<int> matched_{0}, unit_matched_{0};
   std::atomic<bool> stop_{false};
   std::uint64_t write_failures_ = 0;

@@ -167,6 +167,46 @@ SampleVerdict GroupMonitor::on_sample(int channel, std::uint64_t epoch, double v
   return v;
 }
 
+const UnitRetimer* GroupMonitor::retimer(int unit) const {
+  if (unit < 0 || static_cast<std::size_t>(unit) >= retimers_.size()) return nullptr;
+  return retimers_[static_cast<std::size_t>(unit)].get();
+}
+
+SampleVerdict GroupMonitor::on_unit_stamped(int unit, const double* values3, std::int64_t stamp_ns,
+                                            std::int64_t stamp_clock_now_ns, std::int64_t now_ns, std::uint64_t source) {
+  if (unit < 0 || static_cast<std::size_t>(unit) >= group_.units.size()) {
+    count(-1, SampleVerdict::unknown_channel, now_ns);
+    return SampleVerdict::unknown_channel;
+  }
+  const auto u = static_cast<std::size_t>(unit);
+  const int first = group_.units[u].first_channel;
+  if (retimers_.size() < group_.units.size()) retimers_.resize(group_.units.size());
+  if (!retimers_[u]) {
+    RetimerConfig rc = retimer_cfg_;
+    rc.period_ns = grid_period_ns(group_.sample_rate_hz);
+    retimers_[u] = std::make_unique<UnitRetimer>(3, rc);
+  }
+  UnitRetimer& r = *retimers_[u];
+  const SampleVerdict v = r.push(stamp_ns, values3, stamp_clock_now_ns);
+  if (v == SampleVerdict::nan || v == SampleVerdict::inf) {
+    for (int a = 0; a < 3; ++a)
+      if (!std::isfinite(values3[a])) count(first + a, std::isnan(values3[a]) ? SampleVerdict::nan : SampleVerdict::inf, now_ns);
+    return v;
+  }
+  if (v != SampleVerdict::accepted) {
+    for (int a = 0; a < 3; ++a) count(first + a, v, now_ns);
+    return v;
+  }
+  for (int i = 0; i < r.produced(); ++i) {
+    const std::int64_t k = r.epoch(i);
+    if (k < 0) continue;  // before the Unix epoch: not a time base this service takes
+    const double* val = r.values(i);
+    for (int a = 0; a < 3; ++a)
+      on_sample(first + a, static_cast<std::uint64_t>(k), val[a], r.epoch_time_ns(k), now_ns, source);
+  }
+  return v;
+}
+
 void GroupMonitor::on_channel_lost(int channel, std::uint32_t why, std::int64_t now_ns) {
   if (channel < 0 || channel >= aligner_.channels()) return;
   aligner_.mark_stale(channel, now_ns);

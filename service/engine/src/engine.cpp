@@ -17,6 +17,10 @@ Engine::Engine(const config::ServiceConfig& cfg) : cfg_(cfg) {
     }
     grp.cfg = g;
     grp.mon = std::make_unique<GroupMonitor>(g.id, g.group, std::move(strategy), cfg_.alignment);
+    RetimerConfig rc;
+    rc.max_gap_ns = g.max_gap_ms * 1'000'000;
+    rc.future_tolerance_ns = g.future_tolerance_ms * 1'000'000;
+    grp.mon->set_retimer_config(rc);
     groups_.push_back(std::move(grp));
   }
 }
@@ -34,7 +38,9 @@ void Engine::consume(const Event& e) {
     g.mon->on_channel_lost(e.channel, e.reason, e.arrival_ns);
     return;
   }
-  const auto v = g.mon->on_sample(e.channel, e.epoch, e.value, e.timestamp_ns, e.arrival_ns, e.source);
+  const auto v = e.kind == Event::Kind::unit_sample
+                     ? g.mon->on_unit_stamped(e.channel, e.unit_values.data(), e.timestamp_ns, e.stamp_clock_ns, e.arrival_ns, e.source)
+                     : g.mon->on_sample(e.channel, e.epoch, e.value, e.timestamp_ns, e.arrival_ns, e.source);
   if (v != SampleVerdict::accepted) ++g.rejected;
 }
 

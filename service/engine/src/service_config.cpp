@@ -1,9 +1,68 @@
 #include "fdi/service/service_config.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <set>
 
 namespace fdi::config {
+
+namespace {
+/// A ROS 2 topic name as ROS 2 writes it ("/imu1/data", "imu1/data"): the DDS topic is "rt/"
+/// and the name without its leading slash. Letters, digits, '_' and '/' between names.
+std::string ros2_topic_from(const Node& n) {
+  std::string t = n.text();
+  if (!t.empty() && t.front() == '/') t.erase(0, 1);
+  bool ok = !t.empty() && t.back() != '/' && t.find("//") == std::string::npos;
+  for (char ch : t)
+    if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '/')) ok = false;
+  if (!ok || std::isdigit(static_cast<unsigned char>(t.front())))
+    n.fail("not a ROS 2 topic name '" + n.text() + "' (e.g. /imu1/data: names of letters, digits and '_', separated by '/')");
+  return t;
+}
+}  // namespace
+
+void group_inputs_from(const Node& item, const Node& cfg, std::set<std::string>& ros2_topics, ServiceGroup& g) {
+  if (auto t = item.opt("timing")) {
+    const std::string mode = t->text();
+    if (mode != "epoch" && mode != "stamp") t->fail("unknown timing '" + mode + "' (expected epoch or stamp)");
+    g.stamped = mode == "stamp";
+  }
+  if (auto r = item.opt("ros2_imu")) {
+    r->allow_only({"qos", "topics"});
+    if (auto t = item.opt("timing"); t && t->text() == "epoch")
+      t->fail("units read from sensor_msgs/msg/Imu are placed by header.stamp: timing must be stamp");
+    g.stamped = true;
+    if (auto q = r->opt("qos")) {
+      const std::string kind = q->text();
+      if (kind != "sensor_data" && kind != "default") q->fail("unknown QoS profile '" + kind + "' (expected sensor_data or default)");
+      g.ros2_imu_reliable = kind == "default";
+    }
+    const Node topics = r->at("topics");
+    topics.require_map();
+    g.ros2_imu_topics.assign(g.group.units.size(), std::string());
+    for (const auto& k : topics.keys()) {
+      const Node n = topics.at(k.name);
+      std::size_t u = 0;
+      while (u < g.group.units.size() && g.group.units[u].name != k.name) ++u;
+      if (u == g.group.units.size()) {
+        std::string names;
+        for (const auto& unit : g.group.units) names += (names.empty() ? "" : ", ") + unit.name;
+        n.fail("the group (" + cfg.text() + ") has no unit '" + k.name + "'" +
+               (names.empty() ? std::string(": it has no 3-axis units") : " (its units: " + names + ")"));
+      }
+      g.ros2_imu_topics[u] = ros2_topic_from(n);
+      if (!ros2_topics.insert(g.ros2_imu_topics[u]).second) n.fail("topic '" + n.text() + "' is read for another unit already");
+    }
+  }
+  if (g.stamped && g.group.units.empty())
+    item.fail("timing stamp needs a group of 3-axis units (" + cfg.text() + " has none): samples of single-axis sensors carry epochs");
+  if (auto r = item.opt("retiming")) {
+    r->allow_only({"max_gap_ms", "future_tolerance_ms"});
+    if (!g.stamped) r->fail("retiming applies to timing: stamp only");
+    if (auto m = r->opt("max_gap_ms")) g.max_gap_ms = m->integer(1, 60000);
+    if (auto f = r->opt("future_tolerance_ms")) g.future_tolerance_ms = f->integer(0, 3600000);
+  }
+}
 
 ServiceConfig service_from(const Node& c) {
   c.allow_only({"name", "domain_id", "log_level", "heartbeat_ms", "deadline_ms", "liveliness_lease_ms",
@@ -30,11 +89,13 @@ ServiceConfig service_from(const Node& c) {
   s.alignment.stale_ns = s.deadline_ms * 1'000'000;
   const Node groups = c.at("groups");
   std::set<std::string> ids;
+  std::set<std::string> ros2_topics;
   for (const auto& item : groups.items()) {
-    item.allow_only({"id", "quantity", "config"});
+    item.allow_only({"id", "quantity", "config", "timing", "retiming", "ros2_imu"});
     ServiceGroup g;
-    wire_group_from(item, ids, g);
+    const Node cfg = wire_group_from(item, ids, g);
     g.source = item.source().file + ":" + std::to_string(item.line());
+    group_inputs_from(item, cfg, ros2_topics, g);
     s.groups.push_back(std::move(g));
   }
   if (s.groups.empty()) groups.fail("the service needs at least one group");

@@ -2,6 +2,7 @@
 // Conversions between the core's types and the IDL's: what the service (and the simulator)
 // put on the wire. The one part of service/dds that sees the FDI libraries.
 #include <cstdint>
+#include <array>
 #include <string>
 
 #include "fdi.h"
@@ -44,10 +45,16 @@ void fill_diagnostic_status(diagnostic_msgs::msg::dds_::DiagnosticStatus_& s, co
                             const GroupHealth& h, const std::string& owner);
 /// The array's header: stamp the wall clock now, frame_id "".
 void stamp_diagnostics(diagnostic_msgs::msg::dds_::DiagnosticArray_& a);
-/// A gyro group's recovered rate as sensor_msgs/msg/Imu (REP 145): header.stamp the newest
-/// sample's time (source_timestamp_ns), frame_id `frame_id`; angular_velocity in rad/s with
+/// A gyro group's recovered rate as sensor_msgs/msg/Imu (REP 145): header.stamp the instant
+/// the estimate is for (its epoch: the newest sample's time, source_timestamp_ns, less the
+/// filters' delay of input_epoch - epoch samples at rate_hz), frame_id `frame_id`; angular_velocity in rad/s with
 /// its covariance (rad/s)^2 from the estimate's (row-major; [0] = -1 when none is known yet);
 /// no orientation and no linear acceleration (their covariances' [0] = -1).
-void fill_ros2_imu(sensor_msgs::msg::dds_::Imu_& m, const RecoveredEstimate& e, const std::string& frame_id);
+void fill_ros2_imu(sensor_msgs::msg::dds_::Imu_& m, const RecoveredEstimate& e, const std::string& frame_id, double rate_hz);
+/// ROS 2's time as ns since the Unix epoch (builtin_interfaces/Time: sec, nanosec).
+std::int64_t ros_time_ns(const builtin_interfaces::msg::dds_::Time_& t);
+/// What a ROS 2 IMU driver's message gives a unit of a group: the angular velocity in deg/s
+/// (angular_rate) or the linear acceleration in m/s^2 (specific_force), in the unit's frame.
+std::array<double, 3> unit_values_of(const sensor_msgs::msg::dds_::Imu_& m, bool angular_rate);
 
 }  // namespace fdi::dds

@@ -148,6 +148,16 @@ class Domain {
   /// A group's rt/fdi/<group id>/imu (sensor_msgs/msg/Imu, ROS 2's sensor-data QoS); the type
   /// is registered on the first call.
   eprosima::fastdds::dds::DataWriter* make_ros2_imu_writer(const std::string& group_id);
+  /// A writer of sensor_msgs/msg/Imu on `ros2_topic` ("/imu1/data": DDS topic rt/imu1/data), as
+  /// a ROS 2 IMU driver writes it: the sensor-data profile, or ROS 2's default one (`reliable`).
+  eprosima::fastdds::dds::DataWriter* make_ros2_imu_writer_on(
+      const std::string& ros2_topic, bool reliable, eprosima::fastdds::dds::DataWriterListener* listener = nullptr,
+      const eprosima::fastdds::dds::StatusMask& mask = eprosima::fastdds::dds::StatusMask::all());
+  /// A reader of a ROS 2 IMU driver's sensor_msgs/msg/Imu on `ros2_topic` ("/imu1/data": DDS
+  /// topic rt/imu1/data), ros2_imu_reader_qos(reliable); the type is registered on the first call.
+  eprosima::fastdds::dds::DataReader* make_ros2_imu_reader(
+      const std::string& ros2_topic, bool reliable, eprosima::fastdds::dds::DataReaderListener* listener = nullptr,
+      const eprosima::fastdds::dds::StatusMask& mask = eprosima::fastdds::dds::StatusMask::all());
 
  private:
   /// `topic` itself, or a content-filtered topic of it passing only these groups.
@@ -171,7 +181,8 @@ class Domain {
   eprosima::fastdds::dds::Topic* standby_topic();
   eprosima::fastdds::dds::TypeSupport diagnostics_type_;
   eprosima::fastdds::dds::Topic* diagnostics_topic_ = nullptr;  // made by make_diagnostics_writer()
-  eprosima::fastdds::dds::TypeSupport ros2_imu_type_;            // registered by make_ros2_imu_writer()
+  eprosima::fastdds::dds::TypeSupport ros2_imu_type_;            // registered by ros2_imu_type()
+  void register_ros2_imu_type();
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
 };

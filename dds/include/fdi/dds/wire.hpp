@@ -35,6 +35,10 @@ inline constexpr const char* kCommandReplyTopic = "fdi/command_reply";
 inline constexpr const char* kDiagnosticsTopic = "rt/diagnostics";
 /// A group's recovered rate as ROS 2's sensor_msgs/msg/Imu: topic /fdi/<group id>/imu.
 inline std::string ros2_imu_topic(const std::string& group_id) { return "rt/fdi/" + group_id + "/imu"; }
+/// The DDS topic of a ROS 2 topic name ("/imu1/data" or "imu1/data" -> "rt/imu1/data").
+inline std::string ros2_dds_topic(const std::string& ros2_name) {
+  return "rt/" + (!ros2_name.empty() && ros2_name.front() == '/' ? ros2_name.substr(1) : ros2_name);
+}
 
 /// Wall clock [ns since the Unix epoch]: the timestamps on the wire (comparable across processes).
 inline std::int64_t wall_ns() {
@@ -116,6 +120,11 @@ eprosima::fastdds::dds::DataWriterQos ros2_default_writer_qos();
 /// ROS 2's sensor-data QoS profile (rmw_qos_profile_sensor_data), as IMU drivers publish with:
 /// BEST_EFFORT, VOLATILE, KEEP_LAST 5, SHARED ownership, no key.
 eprosima::fastdds::dds::DataWriterQos ros2_sensor_data_writer_qos();
+
+/// A reader of a ROS 2 IMU driver's topic: ROS 2's sensor-data profile (BEST_EFFORT, VOLATILE,
+/// KEEP_LAST 5; it matches BEST_EFFORT and RELIABLE writers) or, `reliable`, the default one
+/// (RELIABLE, VOLATILE, KEEP_LAST 10; it matches RELIABLE writers only). SHARED, no deadline.
+eprosima::fastdds::dds::DataReaderQos ros2_imu_reader_qos(bool reliable);
 
 /// Commands and their replies: RELIABLE, VOLATILE (a service started later does not act on
 /// old commands), KEEP_LAST 4 per request id.

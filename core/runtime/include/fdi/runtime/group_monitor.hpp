@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "fdi/runtime/epoch_aligner.hpp"
+#include "fdi/runtime/unit_retimer.hpp"
 #include "fdi/runtime/pipeline.hpp"
 #include "fdi/runtime/source_ledger.hpp"
 
@@ -137,6 +138,23 @@ class GroupMonitor {
   /// at once, with that reason, until its next accepted sample. Taken as true: the transport
   /// filters its own false reports.
   void on_channel_lost(int channel, std::uint32_t why, std::int64_t now_ns);
+  /// Units on their own clocks (a group whose units share no epoch counter): takes one sample
+  /// of 3-axis unit `unit` (0-based, the group model's order) stamped stamp_ns on the common time
+  /// base (ns since the Unix epoch), with `stamp_clock_now_ns` the receiver's clock on that base
+  /// (its future check) and now_ns the monotonic arrival (the aligner's). The unit's UnitRetimer
+  /// (made on its first sample; grid period from the group's sample rate, `retimer`'s gap and
+  /// tolerance) resamples it onto the group's epoch grid (epoch k at k x period), and each epoch
+  /// it completes goes to on_sample as the unit's three channels, stamped k x period. A bad stamp
+  /// (repeated, backward, too far ahead) is counted on the unit's three channels, a non-finite
+  /// value on its own channel; the sample is dropped. A unit the group lacks counts one
+  /// unknown_channel. Returns the retimer's verdict.
+  SampleVerdict on_unit_stamped(int unit, const double* values3, std::int64_t stamp_ns, std::int64_t stamp_clock_now_ns,
+                                std::int64_t now_ns, std::uint64_t source = 0);
+  /// Sets the retimers' gap and future tolerance (period_ns is the group's; before the first
+  /// stamped sample).
+  void set_retimer_config(const RetimerConfig& c) { retimer_cfg_ = c; }
+  /// The retimer of `unit`, or nullptr before its first stamped sample.
+  const UnitRetimer* retimer(int unit) const;
   /// Processes every epoch ready at now_ns; returns how many estimates were appended to out.
   int process(std::int64_t now_ns, std::vector<RecoveredEstimate>& out);
   /// The current health (recomputed at now_ns, so staleness shows without new samples).
@@ -190,6 +208,8 @@ class GroupMonitor {
   std::vector<double> main_raw_, helper_raw_;
   PublishedState published_;  // what was last published, to detect changes
   PublishedState previous_;   // and before that
+  RetimerConfig retimer_cfg_;                         // period_ns from the group's rate
+  std::vector<std::unique_ptr<UnitRetimer>> retimers_;  // per unit, made on its first stamped sample
 };
 
 }  // namespace fdi

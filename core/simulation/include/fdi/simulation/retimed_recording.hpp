@@ -82,6 +82,21 @@ struct RetimeReport {
 /// Draws the units' clocks of one run (what retime_recording uses with the same seed).
 std::vector<UnitClock> draw_unit_clocks(const RetimeSpec& spec, int units, std::uint64_t seed);
 
+/// One sample of a unit on its own clock as a driver delivers it: its stamp and arrival on the
+/// common time base [ns], its three axes.
+struct StampedUnitSample {
+  std::int64_t stamp_ns;
+  std::int64_t arrival_ns;
+  double v[3];
+};
+/// Unit u of `rec` on clock `clk`, as its driver delivers it: every sample (bad ones included),
+/// in arrival order, stamped on a base where the recording's epoch 0 is t0_ns (drops, jitter,
+/// bursts, late and bad samples drawn from `seed` as retime_recording does; what was drawn goes
+/// into *report when given: samples, dropped, not_recorded, late, bad_injected). What
+/// retime_recording feeds the unit's retimer, and what fdi-sim publishes as a ROS 2 IMU driver.
+std::vector<StampedUnitSample> unit_samples(const Recording& rec, int u, double grid_rate_hz, const UnitClock& clk,
+                                            const RetimeSpec& spec, std::uint64_t seed, std::int64_t t0_ns,
+                                            UnitRetimeReport* report = nullptr);
 /// `rec` with each unit re-timed as above, on the grid of `grid_rate_hz` (the group's rate):
 /// epoch k of the result is the instant of epoch k of `rec`. Its `report` holds the recording's
 /// load report unchanged. Throws ModelError on a bad spec or rate.

@@ -5,6 +5,7 @@
 // change and at the heartbeat, a calibrating strategy's estimates once per second and on each
 // change of its state) and what the service logs (one line per change, the estimates when a
 // calibration completes, rejected samples and dropped events at most once per second).
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -19,8 +20,11 @@ namespace fdi::service {
 
 /// One item from the ingest: a sample off the wire, or the transport's news that a channel is
 /// lost (reason::lost_timeout, reason::writer_gone). arrival_ns is the receiver's steady clock.
+/// A unit_sample event is one stamped sample of a 3-axis unit of a `timing: stamp` group:
+/// channel is the unit's index, unit_values its three axes, timestamp_ns its stamp (ns since the
+/// Unix epoch) and stamp_clock_ns the receiver's wall clock when it was taken off the wire.
 struct Event {
-  enum class Kind { sample, lost } kind = Kind::sample;
+  enum class Kind { sample, lost, unit_sample } kind = Kind::sample;
   int group = -1;  // index into the config's groups
   int channel = -1;
   std::uint64_t epoch = 0;
@@ -29,6 +33,8 @@ struct Event {
   std::int64_t arrival_ns = 0;
   std::uint32_t reason = 0;
   std::uint64_t source = 0;  // stable id of the sample's writing participant (ingest's source_id); 0: unknown
+  std::array<double, 3> unit_values{};  // unit_sample
+  std::int64_t stamp_clock_ns = 0;      // unit_sample
 };
 
 /// What the ingest counted so far (totals since start), reported with each step.

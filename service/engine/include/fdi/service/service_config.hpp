@@ -1,6 +1,7 @@
 #pragma once
 // The service's config schema (configs/service.yaml), through the generic reader.
 #include <cstdint>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,24 @@ struct ServiceGroup {
   Quantity quantity = Quantity::angular_rate;
   GroupModel group;
   std::string source;  // "file:line" of the entry
+  /// `timing: stamp`: the group's units share no epoch counter; each unit sample is placed by
+  /// its timestamp and resampled onto the group's epoch grid (GroupMonitor::on_unit_stamped;
+  /// docs/ros2.md, "Units on their own clocks"). `epoch` (default): samples carry the epoch.
+  bool stamped = false;
+  /// `retiming: {max_gap_ms, future_tolerance_ms}` (stamp timing): no interpolation across a
+  /// longer gap; a stamp further ahead of the service's clock is a bad sample.
+  long max_gap_ms = 50;
+  long future_tolerance_ms = 1000;
+  /// `ros2_imu: {qos, topics: {<unit name>: <ROS 2 topic>}}`: units read from
+  /// sensor_msgs/msg/Imu (DDS topic rt/<topic>, header.stamp as the sample's time; implies
+  /// stamp timing); per unit of the group model, "" = none (it comes on fdi/unit_sample).
+  std::vector<std::string> ros2_imu_topics;
+  bool ros2_imu_reliable = false;  // qos: default (RELIABLE, ROS 2's default profile); else sensor_data
+  bool reads_ros2_imu() const {
+    for (const auto& t : ros2_imu_topics)
+      if (!t.empty()) return true;
+    return false;
+  }
 };
 
 /// configs/service.yaml
@@ -74,6 +93,9 @@ std::string listen_address_problem(const std::string& address);
 
 /// The value of a `service:` key.
 ServiceConfig service_from(const Node& c);
+/// A group entry's inputs (`timing`, `retiming`, `ros2_imu`) into g, whose group model is read;
+/// `cfg` is its `config` node (named in errors), `ros2_topics` the topics read so far (each once).
+void group_inputs_from(const Node& item, const Node& cfg, std::set<std::string>& ros2_topics, ServiceGroup& g);
 ServiceConfig load_service(const std::string& path);
 ServiceConfig parse_service(const std::string& yaml, const std::string& file, const std::string& base_dir = ".");
 
