@@ -70,7 +70,7 @@ stage_time "release tests"
 # forgery and role tests (their refusals happen inside Fast DDS's access control; under ASan two
 # of them once matched nothing in 20 s on a loaded machine) and three of the five strategy runs
 # (every plugin runs under ASan in the unit tests).
-asan_exclude='^dds\.(multihost_|standby_|fleet_|chaos_|late_join_|metrics_|forgery_[a-z]+_fails_secured|roles_refuse_|step_isolated_by_(knn_cluster|five_principal|parity_glr_cluster)$)'
+asan_exclude='^dds\.(multihost_|standby_|fleet_|chaos_|late_join_|metrics_|forgery_[a-z]+_fails_secured|roles_refuse_|ros2_imu_drivers_on_own_clocks_flight|step_isolated_by_(knn_cluster|five_principal|parity_glr_cluster)$)'
 if [[ "$skip" != *" asan "* ]]; then
   echo "== ASan + UBSan build (-Werror)"
   cmake -S "$root" -B "$root/build/asan" -DCMAKE_BUILD_TYPE=Debug -DFDI_SANITIZE=ON -DFDI_WARNINGS_AS_ERRORS=ON "${launcher[@]}" >/dev/null

@@ -208,7 +208,10 @@ DataReader* Domain::make_ros2_imu_reader(const std::string& ros2_topic, bool rel
 }
 
 DataWriter* Domain::make_ros2_imu_writer(const std::string& group_id) {
-  return make_ros2_imu_writer_on(ros2_imu_topic(group_id).substr(3), false);  // rt/fdi/<id>/imu
+  register_ros2_imu_type();
+  const std::string name = ros2_imu_topic(group_id);
+  Topic* topic = required(participant_->create_topic(name, ros2_imu_type_.get_type_name(), TOPIC_QOS_DEFAULT), ("topic " + name).c_str());
+  return required(publisher_->create_datawriter(topic, ros2_imu_output_writer_qos()), ("writer of " + name).c_str());
 }
 
 DataWriter* Domain::make_ros2_imu_writer_on(const std::string& ros2_topic, bool reliable, DataWriterListener* listener,

@@ -102,11 +102,18 @@ DataWriterQos owned_output(DataWriterQos w, const OutputQos& q) {
 
 DataWriterQos ros2_sensor_data_writer_qos() {
   DataWriterQos w = DATAWRITER_QOS_DEFAULT;
-  w.reliability().kind = BEST_EFFORT_RELIABILITY_QOS;
+  w.reliability().kind = BEST_EFFORT_RELIABILITY_QOS;  // (a driver's; RELIABLE offered: ros2_imu_output_writer_qos)
   w.durability().kind = VOLATILE_DURABILITY_QOS;
   w.history().kind = KEEP_LAST_HISTORY_QOS;
   w.history().depth = 5;
   w.ownership().kind = SHARED_OWNERSHIP_QOS;
+  return w;
+}
+
+DataWriterQos ros2_imu_output_writer_qos() {
+  DataWriterQos w = ros2_sensor_data_writer_qos();
+  w.reliability().kind = RELIABLE_RELIABILITY_QOS;  // matches BEST_EFFORT and RELIABLE readers
+  w.reliability().max_blocking_time = Duration_t(0, 0);  // KEEP_LAST: never blocks anyway
   return w;
 }
 

@@ -32,7 +32,7 @@ int main(int argc, char** argv) {
   cli.add_option("--duration", opt.duration_s, "stop after S seconds of scenario time (default: the scenario's)")
       ->type_name("S")
       ->check(fd::positive_number());
-  cli.add_option("--wait-readers", opt.wait_readers, "start once N sample readers matched (at most 10 s, else exit 1) instead of start_delay_s")
+  cli.add_option("--wait-readers", opt.wait_readers, "start once N sample readers matched (at most 10 s, 30 s with --security; else exit 1) instead of start_delay_s")
       ->type_name("N")
       ->transform(fd::whole_number(1, 1000, "a whole number of readers >= 1"));
   cli.add_option("--deadline-ms", opt.deadline_ms, "offered DDS deadline (default 100; must be <= the service's deadline_ms)")

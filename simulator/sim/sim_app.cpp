@@ -264,13 +264,14 @@ int SimApp::run() {
   };
   while (!stop_.load()) {
     const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_wait).count();
-    if (opt_.wait_readers > 0 ? (readers_matched() && waited >= 0.2) || waited > 10.0 : waited >= sc_.start_delay_s) break;
+    if (opt_.wait_readers > 0 ? (readers_matched() && waited >= 0.2) || waited > wait_limit_s() : waited >= sc_.start_delay_s) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   if (opt_.wait_readers > 0 && !readers_matched() && !stop_.load()) {
-    std::cerr << fmt::format("fdi-sim: only {} of {} sample readers{} matched within 10 s on domain {}; nothing published",
+    std::cerr << fmt::format("fdi-sim: only {} of {} sample readers{} matched within {:.0f} s on domain {}; nothing published",
                              writer_ ? matched_.load() : unit_matched_.load(), opt_.wait_readers,
-                             writer_ && unit_writer_ ? fmt::format(" ({} unit sample readers)", unit_matched_.load()) : "", opt_.domain)
+                             writer_ && unit_writer_ ? fmt::format(" ({} unit sample readers)", unit_matched_.load()) : "",
+                             wait_limit_s(), opt_.domain)
               << std::endl;
     return 1;
   }
@@ -368,7 +369,7 @@ int SimApp::run_ros2() {
   std::vector<std::string> frames;
   for (const auto& g : sc_.groups)
     for (const auto& u : g.group.units) frames.push_back(u.name);
-  const std::int64_t t0_wall_ns = fd::wall_ns() + 1'000'000'000;  // after the readers' wait, below (at most 10 s more)
+  const std::int64_t t0_wall_ns = fd::wall_ns() + 1'000'000'000;  // after the readers' wait, below (shifted if it is longer)
   std::size_t first_writer = 0;
   long epochs_total = 0;
   for (std::size_t gi = 0; gi < sc_.groups.size(); ++gi) {
@@ -379,7 +380,8 @@ int SimApp::run_ros2() {
     GroupSource src(g, dt, fdi::derive_seed(sc_.seed, gi, 0x51), rec);
     fdi::Recording measured = *rec;
     long epochs = rec->epochs;
-    if (opt_.duration_s > 0) epochs = std::min(epochs, static_cast<long>(std::llround(opt_.duration_s * rec->sample_rate_hz)));
+    const double duration_s = opt_.duration_s > 0 ? opt_.duration_s : sc_.duration_s;
+    if (duration_s > 0) epochs = std::min(epochs, static_cast<long>(std::llround(duration_s * rec->sample_rate_hz)));
     measured.epochs = epochs;
     for (long k = 0; k < epochs; ++k) {
       const std::vector<double>& v = src.at(k, static_cast<double>(k) * dt);
@@ -427,12 +429,12 @@ int SimApp::run_ros2() {
   };
   while (!stop_.load()) {
     const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_wait).count();
-    if (opt_.wait_readers > 0 ? (fewest() >= opt_.wait_readers && waited >= 0.2) || waited > 10.0 : waited >= sc_.start_delay_s) break;
+    if (opt_.wait_readers > 0 ? (fewest() >= opt_.wait_readers && waited >= 0.2) || waited > wait_limit_s() : waited >= sc_.start_delay_s) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   if (opt_.wait_readers > 0 && fewest() < opt_.wait_readers && !stop_.load()) {
-    std::cerr << fmt::format("fdi-sim: a ROS 2 IMU topic had {} of {} readers after 10 s on domain {}; nothing published", fewest(),
-                             opt_.wait_readers, opt_.domain)
+    std::cerr << fmt::format("fdi-sim: a ROS 2 IMU topic had {} of {} readers after {:.0f} s on domain {}; nothing published",
+                             fewest(), opt_.wait_readers, wait_limit_s(), opt_.domain)
               << std::endl;
     return 1;
   }

@@ -22,7 +22,7 @@ struct Options {
   bool fast = false;        // as fast as possible (overrides the scenario's real_time)
   double rate_hz = 0.0;     // overrides the scenario's rate
   double duration_s = 0.0;  // overrides the scenario's duration
-  int wait_readers = 0;     // wait until this many sample readers matched (max 10 s), else exit 1
+  int wait_readers = 0;     // wait until this many sample readers matched (max 10 s, 30 s secured), else exit 1
   long deadline_ms = 100;   // offered deadline (<= the service's requested one)
   long lease_ms = 1000;     // offered liveliness lease (<= the service's)
   int history_depth = 256;  // samples kept per instance for retransmission
@@ -58,6 +58,9 @@ class SimApp : public eprosima::fastdds::dds::DataWriterListener {
   int run_ros2();
   /// From any thread or a signal handler.
   void stop() { stop_.store(true); }
+  /// How long --wait-readers waits: 10 s, 30 s with DDS Security (the handshakes of several
+  /// secured participants on a loaded 2-core machine were seen to take more than 10 s).
+  double wait_limit_s() const { return opt_.security.enabled() ? 30.0 : 10.0; }
 
  private:
   static int total_channels(const std::vector<GroupSource>& s);

@@ -12,7 +12,7 @@ cyclone_build_idl() {
   mkdir -p "$WORK/cyclone"
   cp "$idl" "$WORK/cyclone/"
   (cd "$WORK/cyclone" && idlc "$stem.idl") >"$WORK/idlc.log" 2>&1 || fail "idlc failed: $(tail -5 "$WORK/idlc.log")"
-  cc -std=c11 -O2 -Wall -Wextra -Werror -I"$WORK/cyclone" -o "$WORK/cyclone/$name" "$source" "$WORK/cyclone/$stem.c" -lddsc \
+  cc -std=c11 -O2 -Wall -Wextra -Werror -I"$WORK/cyclone" -o "$WORK/cyclone/$name" "$source" "$WORK/cyclone/$stem.c" -lddsc -lm \
     >"$WORK/cc.log" 2>&1 || fail "cc of $name failed: $(tail -5 "$WORK/cc.log")"
   cat >"$WORK/cyclone.xml" <<'XML'
 <CycloneDDS><Domain id="any">

@@ -5,11 +5,12 @@
  *    default QoS (RELIABLE, VOLATILE, KEEP_LAST 10). One line per status:
  *      diag t_ns=T stamp=S level=L name=N hardware_id=H message=M | k1=v1;k2=v2;...
  *  - /fdi/GROUP/imu: topic rt/fdi/GROUP/imu, sensor_msgs::msg::dds_::Imu_, ROS 2's sensor-data
- *    QoS (BEST_EFFORT, VOLATILE, KEEP_LAST 5). One line per message:
+ *    QoS (BEST_EFFORT, VOLATILE, KEEP_LAST 5), or with IMU_QOS `default` ROS 2's default profile
+ *    (RELIABLE, VOLATILE, KEEP_LAST 10). One line per message:
  *      imu t_ns=T stamp_ns=S frame=F w=X,Y,Z cov=C0,...,C8 ocov0=O acov0=A
  * (T: the reader's wall clock at reception), for SECONDS seconds.
  * Exit 0, 1 if no status arrived, 2 on usage errors.
- * usage: cyclone_ros2_reader DOMAIN SECONDS GROUP */
+ * usage: cyclone_ros2_reader DOMAIN SECONDS GROUP [sensor_data|default] */
 #define _POSIX_C_SOURCE 200809L
 #include <dds/dds.h>
 #include <stdio.h>
@@ -31,10 +32,11 @@ static int64_t mono_ns(void) {
 }
 
 int main(int argc, char** argv) {
-  if (argc != 4) {
-    fprintf(stderr, "usage: %s DOMAIN SECONDS GROUP\n", argv[0]);
+  if (argc != 4 && !(argc == 5 && (strcmp(argv[4], "sensor_data") == 0 || strcmp(argv[4], "default") == 0))) {
+    fprintf(stderr, "usage: %s DOMAIN SECONDS GROUP [sensor_data|default]\n", argv[0]);
     return 2;
   }
+  const int imu_reliable = argc == 5 && strcmp(argv[4], "default") == 0;
   const dds_domainid_t domain = (dds_domainid_t)atoi(argv[1]);
   const double seconds = atof(argv[2]);
   dds_entity_t pp = dds_create_participant(domain, NULL, NULL);
@@ -56,9 +58,10 @@ int main(int argc, char** argv) {
   snprintf(imu_name, sizeof imu_name, "rt/fdi/%s/imu", argv[3]);
   dds_entity_t imu_topic = dds_create_topic(pp, &sensor_msgs_msg_dds__Imu__desc, imu_name, NULL, NULL);
   dds_qos_t* sensor_qos = dds_create_qos();
-  dds_qset_reliability(sensor_qos, DDS_RELIABILITY_BEST_EFFORT, 0);
+  if (imu_reliable) dds_qset_reliability(sensor_qos, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
+  else dds_qset_reliability(sensor_qos, DDS_RELIABILITY_BEST_EFFORT, 0);
   dds_qset_durability(sensor_qos, DDS_DURABILITY_VOLATILE);
-  dds_qset_history(sensor_qos, DDS_HISTORY_KEEP_LAST, 5);
+  dds_qset_history(sensor_qos, DDS_HISTORY_KEEP_LAST, imu_reliable ? 10 : 5);
   dds_entity_t imu_reader = imu_topic < 0 ? imu_topic : dds_create_reader(pp, imu_topic, sensor_qos, NULL);
   if (imu_reader < 0) {
     fprintf(stderr, "cyclone-diagnostics: cannot create the %s reader: %s\n", imu_name, dds_strretcode(-imu_reader));

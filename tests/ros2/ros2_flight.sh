@@ -27,7 +27,7 @@ scenario() {  # scenario FILE GROUP [FAULTS]
 scenario:
   name: ros2-flight-$2
   seed: $([ "$2" = clean ] && echo 7 || echo 1)
-  duration_s: 60
+  duration_s: 16   # of the flight's 18.5 s: 3.3 s after the isolation are enough
   real_time: true
   start_delay_s: 0
   groups:
@@ -88,14 +88,14 @@ early=$(awk -v on="$onset_ns" '/^diag / && / name=fdi\/(quadrotor_mimu|clean) / 
   if (a[2] < on && (l[2] == 1 || l[2] == 2)) print }' "$WORK/diag.out" | head -3)
 [ -z "$early" ] || fail "WARN or ERROR before the onset: $early"
 # (to the flight's end: then its drivers leave, and the group is DEGRADED, then STALE)
-clean_end_ns=$((t0_clean + 18400000000))
+clean_end_ns=$((t0_clean + 15900000000))
 clean_bad=$(awk -v end="$clean_end_ns" '/^diag / && / name=fdi\/clean / { split($2, a, "="); split($4, l, "=");
   if (a[2] < end && (l[2] == 1 || l[2] == 2)) print }' "$WORK/diag_clean.out" | head -3)
 [ -z "$clean_bad" ] || fail "WARN or ERROR on the fault-free flight: $clean_bad"
 grep -q 'level=0 name=fdi/clean' "$WORK/diag_clean.out" || fail "the fault-free flight was never OK"
 iso_s=$(( (t_err - t0) / 1000000 ))  # ms after the recording's start
 cmp=$(python3 "$(dirname "$0")/recovered_vs_clean.py" 120 "$WORK/diag.out" "$t0" "$WORK/diag_clean.out" "$t0_clean" \
-  "$(awk -v m="$iso_s" 'BEGIN { print m / 1000 + 0.25 }')" 18.5) || fail "recovered_vs_clean.py failed: $cmp"
+  "$(awk -v m="$iso_s" 'BEGIN { print m / 1000 + 0.25 }')" 16) || fail "recovered_vs_clean.py failed: $cmp"
 base=$(python3 "$(dirname "$0")/recovered_vs_clean.py" 120 "$WORK/diag.out" "$t0" "$WORK/diag_clean.out" "$t0_clean" 7 "$ONSET_S")
 windows=$(sed 's/.*windows=\([0-9]*\).*/\1/' <<<"$cmp")
 (( windows >= 10 )) || fail "only $windows 0.25 s windows of both recovered rates after the isolation: $cmp"

@@ -23,7 +23,7 @@ attack_setup() {
   start service "$SERVICE" --config "$WORK/service.yaml" --domain "$DOMAIN"
   start monitor "$MONITOR" --domain "$DOMAIN" --json --group gyro "${MON_SEC[@]}"
   start sim "$SIM" --scenario "$WORK/scenario.yaml" --domain "$DOMAIN" --wait-readers 1 --quiet "${sim_sec[@]}"
-  wait_for "$WORK/monitor.out" '"type":"health","group_id":"gyro","state":"NOMINAL"' 20
+  wait_for "$WORK/monitor.out" '"type":"health","group_id":"gyro","state":"NOMINAL"' 40  # (secured: the sim waits up to 30 s)
   wait_for "$WORK/monitor.out" '"type":"recovered","group_id":"gyro"' 10
   sleep 2   # a settled NOMINAL before the forgery
 }

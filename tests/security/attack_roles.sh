@@ -24,7 +24,7 @@ steady_scenario "$WORK/scenario.yaml" roles 45 8 "$GROUP"
 start service "$SERVICE" --config "$WORK/service.yaml" --domain "$DOMAIN"
 start monitor "$MONITOR" --domain "$DOMAIN" --json --group gyro --security "$PKI/monitor.yaml"
 start sim "$SIM" --scenario "$WORK/scenario.yaml" --domain "$DOMAIN" --wait-readers 1 --quiet --security "$PKI/sensor.yaml"
-wait_for "$WORK/monitor.out" '"type":"health","group_id":"gyro","state":"NOMINAL"' 20
+wait_for "$WORK/monitor.out" '"type":"health","group_id":"gyro","state":"NOMINAL"' 40  # (secured: the sim waits up to 30 s)
 sleep 1
 before=$(last_health gyro)
 

@@ -4,6 +4,8 @@
 // threshold, and commits after kappa epochs of the same accused set.
 #include <catch2/catch.hpp>
 
+#include "recording_fixture.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -60,16 +62,7 @@ GroupModel units_group(int units = 4) {
 /// Every unit sees the same motion (a slow sinusoid per body axis) in its own frame, plus its
 /// own offset and noise.
 Recording synthetic(int units = 4, double duration_s = 20.0, std::uint64_t seed = 7) {
-  Recording r;
-  r.name = "synthetic";
-  r.source = "memory";
-  r.sample_rate_hz = kRateHz;
-  r.units = units;
-  r.epochs = std::lround(duration_s * kRateHz);
-  for (int u = 0; u < units; ++u) r.unit_names.push_back("imu" + std::to_string(u + 1));
-  r.rate_deg_s.assign(static_cast<std::size_t>(r.epochs * units * 3), 0.0);
-  r.present.assign(static_cast<std::size_t>(r.epochs * units), 1);
-  r.report.resize(static_cast<std::size_t>(units));
+  Recording r = test::blank_recording("synthetic", units, duration_s, kRateHz);
   Rng rng(seed);
   for (long k = 0; k < r.epochs; ++k) {
     const double t = static_cast<double>(k) / kRateHz;

@@ -2,6 +2,8 @@
 // own clock, resampled onto the group's grid; and its `retime:` block in a real-data experiment.
 #include <catch2/catch.hpp>
 
+#include "recording_fixture.hpp"
+
 #include <cmath>
 #include <string>
 #include <vector>
@@ -21,16 +23,7 @@ constexpr double kRateHz = 120.0;
 double ramp(int u, int a, double t_s) { return 2.0 * u - 1.5 * a + (3.0 + u + a) * t_s; }
 
 Recording linear_recording(int units = 4, double duration_s = 10.0) {
-  Recording r;
-  r.name = "linear";
-  r.source = "memory";
-  r.sample_rate_hz = kRateHz;
-  r.units = units;
-  r.epochs = std::lround(duration_s * kRateHz);
-  for (int u = 0; u < units; ++u) r.unit_names.push_back("imu" + std::to_string(u + 1));
-  r.rate_deg_s.assign(static_cast<std::size_t>(r.epochs * units * 3), 0.0);
-  r.present.assign(static_cast<std::size_t>(r.epochs * units), 1);
-  r.report.resize(static_cast<std::size_t>(units));
+  Recording r = test::blank_recording("linear", units, duration_s, kRateHz);
   const double period_s = 8'333'333e-9;  // the grid's (grid_period_ns(120))
   for (long k = 0; k < r.epochs; ++k)
     for (int u = 0; u < units; ++u)

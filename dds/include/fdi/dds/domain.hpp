@@ -145,8 +145,8 @@ class Domain {
   /// rt/diagnostics (ROS 2's /diagnostics, ROS 2's default QoS); its type and topic are made on
   /// the first call only (a participant that writes no ROS 2 message registers no ROS 2 type).
   eprosima::fastdds::dds::DataWriter* make_diagnostics_writer();
-  /// A group's rt/fdi/<group id>/imu (sensor_msgs/msg/Imu, ROS 2's sensor-data QoS); the type
-  /// is registered on the first call.
+  /// A group's rt/fdi/<group id>/imu (sensor_msgs/msg/Imu, ros2_imu_output_writer_qos: any ROS 2
+  /// subscriber's profile matches); the type is registered on the first call.
   eprosima::fastdds::dds::DataWriter* make_ros2_imu_writer(const std::string& group_id);
   /// A writer of sensor_msgs/msg/Imu on `ros2_topic` ("/imu1/data": DDS topic rt/imu1/data), as
   /// a ROS 2 IMU driver writes it: the sensor-data profile, or ROS 2's default one (`reliable`).

@@ -120,6 +120,10 @@ eprosima::fastdds::dds::DataWriterQos ros2_default_writer_qos();
 /// ROS 2's sensor-data QoS profile (rmw_qos_profile_sensor_data), as IMU drivers publish with:
 /// BEST_EFFORT, VOLATILE, KEEP_LAST 5, SHARED ownership, no key.
 eprosima::fastdds::dds::DataWriterQos ros2_sensor_data_writer_qos();
+/// The service's rt/fdi/<group>/imu: the sensor-data profile's depth (VOLATILE, KEEP_LAST 5),
+/// but RELIABLE offered, so that a subscriber with ROS 2's default profile (RELIABLE) matches as
+/// well as a sensor-data one (BEST_EFFORT): a BEST_EFFORT writer matches BEST_EFFORT readers only.
+eprosima::fastdds::dds::DataWriterQos ros2_imu_output_writer_qos();
 
 /// A reader of a ROS 2 IMU driver's topic: ROS 2's sensor-data profile (BEST_EFFORT, VOLATILE,
 /// KEEP_LAST 5; it matches BEST_EFFORT and RELIABLE writers) or, `reliable`, the default one
