@@ -35,6 +35,9 @@ int main(int argc, char** argv) {
   cli.add_option("--wait-readers", opt.wait_readers, "start once N sample readers matched (at most 10 s, 30 s with --security; else exit 1) instead of start_delay_s")
       ->type_name("N")
       ->transform(fd::whole_number(1, 1000, "a whole number of readers >= 1"));
+  cli.add_option("--wait-timeout", opt.wait_timeout_s, "with --wait-readers: wait at most S s (default 10, 30 with --security)")
+      ->type_name("S")
+      ->check(fd::positive_number("seconds > 0"));
   cli.add_option("--deadline-ms", opt.deadline_ms, "offered DDS deadline (default 100; must be <= the service's deadline_ms)")
       ->type_name("MS")
       ->transform(fd::whole_number(1, 3600000, "a whole number of ms >= 1"));

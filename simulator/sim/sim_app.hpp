@@ -23,6 +23,7 @@ struct Options {
   double rate_hz = 0.0;     // overrides the scenario's rate
   double duration_s = 0.0;  // overrides the scenario's duration
   int wait_readers = 0;     // wait until this many sample readers matched (max 10 s, 30 s secured), else exit 1
+  double wait_timeout_s = 0.0;  // --wait-timeout: that max instead (0: the default)
   long deadline_ms = 100;   // offered deadline (<= the service's requested one)
   long lease_ms = 1000;     // offered liveliness lease (<= the service's)
   int history_depth = 256;  // samples kept per instance for retransmission
@@ -58,9 +59,10 @@ class SimApp : public eprosima::fastdds::dds::DataWriterListener {
   int run_ros2();
   /// From any thread or a signal handler.
   void stop() { stop_.store(true); }
-  /// How long --wait-readers waits: 10 s, 30 s with DDS Security (the handshakes of several
-  /// secured participants on a loaded 2-core machine were seen to take more than 10 s).
-  double wait_limit_s() const { return opt_.security.enabled() ? 30.0 : 10.0; }
+  /// How long --wait-readers waits: --wait-timeout, else 10 s, 30 s with DDS Security (the
+  /// handshakes of several secured participants on a loaded 2-core machine were seen to take
+  /// more than 10 s).
+  double wait_limit_s() const { return opt_.wait_timeout_s > 0 ? opt_.wait_timeout_s : opt_.security.enabled() ? 30.0 : 10.0; }
 
  private:
   static int total_channels(const std::vector<GroupSource>& s);

@@ -56,12 +56,12 @@ FDI_DOMAIN_ID=$EMPTY timeout 20 "$MONITOR" --expect NOMINAL --duration 2 >/dev/n
 [ "$rc" = 1 ] && grep -q "no health message" "$WORK/empty.err" || fail "--expect NOMINAL on an empty domain: rc $rc, $(cat "$WORK/empty.err")"
 log "empty domain: --duration and --expect exit 1"
 
-# fdi-sim --wait-readers with no reader: exit 1 after its 10 s, one line
+# fdi-sim --wait-readers with no reader: exit 1 after its --wait-timeout (10 s by default), one line
 steady_scenario "$WORK/scenario.yaml" steady 30 7 "$CONFIGS/groups/aux_sensor.yaml"
 rc=0
-FDI_DOMAIN_ID=$EMPTY timeout 40 "$SIM" --scenario "$WORK/scenario.yaml" --wait-readers 1 --quiet >/dev/null 2>"$WORK/sim_alone.err" || rc=$?
+FDI_DOMAIN_ID=$EMPTY timeout 40 "$SIM" --scenario "$WORK/scenario.yaml" --wait-readers 1 --wait-timeout 2 --quiet >/dev/null 2>"$WORK/sim_alone.err" || rc=$?
 [ "$rc" = 1 ] || fail "fdi-sim --wait-readers 1 with no reader exited $rc, not 1"
-grep -q "^fdi-sim: only 0 of 1 sample readers matched within 10 s on domain $EMPTY; nothing published$" "$WORK/sim_alone.err" ||
+grep -q "^fdi-sim: only 0 of 1 sample readers matched within 2 s on domain $EMPTY; nothing published$" "$WORK/sim_alone.err" ||
   fail "fdi-sim --wait-readers: no clear line: $(cat "$WORK/sim_alone.err")"
 log "fdi-sim --wait-readers 1 alone: exit 1"
 

@@ -35,8 +35,21 @@ constexpr std::uint32_t kMaxPayload = 1 << 16;
 
 const fdi::config::ServiceConfig& service_config() {
   // The engines made per input load the plugins and, when they go, unload them: held here, the
-  // plugins stay loaded (libFuzzer keeps pointers to an instrumented module's counters).
-  static const std::shared_ptr<fdi::LoadedPlugin> held[] = {fdi::load_plugin("aux_sensor"), fdi::load_plugin("imu_array")};
+  // plugins stay loaded (libFuzzer keeps pointers to an instrumented module's counters). Every
+  // plugin the build has, not only the config's: a SWITCH_STRATEGY command naming another group
+  // file (groups/parity_glr.yaml) loads its plugin too, and its unloading made libFuzzer read
+  // unmapped counters (a SEGV in TracePC::CollectFeatures, CI, seed 1917038612).
+  static const std::vector<std::shared_ptr<fdi::LoadedPlugin>> held = [] {
+    std::vector<std::shared_ptr<fdi::LoadedPlugin>> all;
+    for (const char* name : {"aux_sensor", "imu_array", "parity_glr", "knn_cluster", "five_principal"}) {
+      try {
+        all.push_back(fdi::load_plugin(name));
+      } catch (const std::exception&) {
+        // not built in this configuration: no command can load it either
+      }
+    }
+    return all;
+  }();
   (void)held;
   static const fdi::config::ServiceConfig cfg = [] {
     const std::string yaml =
