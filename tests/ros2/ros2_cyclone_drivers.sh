@@ -15,6 +15,7 @@
 source "$(dirname "$0")/../integration/lib.sh" "$1" "$2" "$3"
 REPO=$4
 source "$(dirname "$0")/../interop/cyclone_lib.sh"
+source "$(dirname "$0")/ros2_lib.sh"
 IDL="$REPO/ros2/idl/ros2_msgs.idl"
 cyclone_build_idl ros2_reader "$(dirname "$0")/cyclone_ros2_reader.c" "$IDL"
 cyclone_build_idl imu_driver "$(dirname "$0")/cyclone_imu_driver.c" "$IDL"
@@ -35,14 +36,7 @@ stop diag TERM
 stop monitor
 stop service
 [ "$STOP_STATUS" = 0 ] || fail "fdi-service exited with $STOP_STATUS"
-err=$(grep -m1 'level=2 name=fdi/quadrotor_mimu hardware_id=quadrotor_mimu message=ISOLATED: imu2 y' "$WORK/diag.out") ||
-  fail "no ERROR status naming imu2 y: $(grep -o 'level=[12] .*message=[^|]*' "$WORK/diag.out" | head -3)"
-t_err=$(sed 's/.*t_ns=\([0-9]*\).*/\1/' <<<"$err")
-delay_ms=$(( (t_err - onset_ns) / 1000000 ))
-(( delay_ms >= 0 && delay_ms <= 1500 )) || fail "the ERROR status came $delay_ms ms after the step (at most 1500)"
-early=$(awk -v on="$onset_ns" '/^diag / && / name=fdi\/quadrotor_mimu / { split($2, a, "="); split($4, l, "=");
-  if (a[2] < on && (l[2] == 1 || l[2] == 2)) print }' "$WORK/diag.out" | head -3)
-[ -z "$early" ] || fail "WARN or ERROR before the step: $early"
+error_after "$onset_ns"
 # the recovered rate against the true one, w(t) at the message's stamp (the drivers' formula)
 grep '^imu ' "$WORK/diag.out" >"$WORK/imu.lines" || fail "no message on rt/fdi/quadrotor_mimu/imu (read RELIABLE)"
 track() {  # track FROM_S TO_S: windows and the median window's |error| per axis

@@ -19,6 +19,7 @@
 source "$(dirname "$0")/../integration/lib.sh" "$1" "$2" "$3"
 REPO=$4
 source "$(dirname "$0")/../interop/cyclone_lib.sh"
+source "$(dirname "$0")/ros2_lib.sh"
 cyclone_build_idl ros2_reader "$(dirname "$0")/cyclone_ros2_reader.c" "$REPO/ros2/idl/ros2_msgs.idl"
 FLIGHT=$(cd "$CONFIGS/../data/quadrotor-mimu/horizontal/path_12" && pwd) || fail "no flight data beside $CONFIGS"
 ONSET_S=12
@@ -79,14 +80,7 @@ stop diag_clean TERM
 stop monitor
 stop service
 [ "$STOP_STATUS" = 0 ] || fail "fdi-service exited with $STOP_STATUS"
-err=$(grep -m1 'level=2 name=fdi/quadrotor_mimu hardware_id=quadrotor_mimu message=ISOLATED: imu2 y' "$WORK/diag.out") ||
-  fail "no ERROR status naming imu2 y: $(grep -o 'level=[12] .*message=[^|]*' "$WORK/diag.out" | head -3)"
-t_err=$(sed 's/.*t_ns=\([0-9]*\).*/\1/' <<<"$err")
-delay_ms=$(( (t_err - onset_ns) / 1000000 ))
-(( delay_ms >= 0 && delay_ms <= 1500 )) || fail "the ERROR status came $delay_ms ms after the onset (at most 1500)"
-early=$(awk -v on="$onset_ns" '/^diag / && / name=fdi\/(quadrotor_mimu|clean) / { split($2, a, "="); split($4, l, "=");
-  if (a[2] < on && (l[2] == 1 || l[2] == 2)) print }' "$WORK/diag.out" | head -3)
-[ -z "$early" ] || fail "WARN or ERROR before the onset: $early"
+error_after "$onset_ns"
 # (to the flight's end: then its drivers leave, and the group is DEGRADED, then STALE)
 clean_end_ns=$((t0_clean + 15900000000))
 clean_bad=$(awk -v end="$clean_end_ns" '/^diag / && / name=fdi\/clean / { split($2, a, "="); split($4, l, "=");
