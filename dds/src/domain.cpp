@@ -192,34 +192,32 @@ DataWriter* Domain::make_diagnostics_writer() {
   return required(publisher_->create_datawriter(diagnostics_topic_, ros2_default_writer_qos()), "diagnostics writer");
 }
 
-void Domain::register_ros2_imu_type() {
-  if (ros2_imu_type_) return;
-  ros2_imu_type_ = TypeSupport(new Guarded<sensor_msgs::msg::dds_::Imu_PubSubType>(&undecodable_samples_));
-  if (ros2_imu_type_.register_type(participant_) != ReturnCode_t::RETCODE_OK)
-    throw std::runtime_error("cannot register the DDS type sensor_msgs::msg::dds_::Imu_");
+Topic* Domain::ros2_imu_topic_named(const std::string& dds_name) {
+  if (!ros2_imu_type_) {
+    ros2_imu_type_ = TypeSupport(new Guarded<sensor_msgs::msg::dds_::Imu_PubSubType>(&undecodable_samples_));
+    if (ros2_imu_type_.register_type(participant_) != ReturnCode_t::RETCODE_OK)
+      throw std::runtime_error("cannot register the DDS type sensor_msgs::msg::dds_::Imu_");
+  }
+  return required(participant_->create_topic(dds_name, ros2_imu_type_.get_type_name(), TOPIC_QOS_DEFAULT), ("topic " + dds_name).c_str());
 }
 
 DataReader* Domain::make_ros2_imu_reader(const std::string& ros2_topic, bool reliable, DataReaderListener* listener,
                                          const StatusMask& mask) {
-  register_ros2_imu_type();
   const std::string name = ros2_dds_topic(ros2_topic);
-  Topic* topic = required(participant_->create_topic(name, ros2_imu_type_.get_type_name(), TOPIC_QOS_DEFAULT), ("topic " + name).c_str());
-  return required(subscriber_->create_datareader(topic, ros2_imu_reader_qos(reliable), listener, mask), ("reader of " + name).c_str());
+  return required(subscriber_->create_datareader(ros2_imu_topic_named(name), ros2_imu_reader_qos(reliable), listener, mask),
+                  ("reader of " + name).c_str());
 }
 
 DataWriter* Domain::make_ros2_imu_writer(const std::string& group_id) {
-  register_ros2_imu_type();
   const std::string name = ros2_imu_topic(group_id);
-  Topic* topic = required(participant_->create_topic(name, ros2_imu_type_.get_type_name(), TOPIC_QOS_DEFAULT), ("topic " + name).c_str());
-  return required(publisher_->create_datawriter(topic, ros2_imu_output_writer_qos()), ("writer of " + name).c_str());
+  return required(publisher_->create_datawriter(ros2_imu_topic_named(name), ros2_imu_output_writer_qos()), ("writer of " + name).c_str());
 }
 
 DataWriter* Domain::make_ros2_imu_writer_on(const std::string& ros2_topic, bool reliable, DataWriterListener* listener,
                                             const StatusMask& mask) {
-  register_ros2_imu_type();
   const std::string name = ros2_dds_topic(ros2_topic);
-  Topic* topic = required(participant_->create_topic(name, ros2_imu_type_.get_type_name(), TOPIC_QOS_DEFAULT), ("topic " + name).c_str());
-  return required(publisher_->create_datawriter(topic, reliable ? ros2_default_writer_qos() : ros2_sensor_data_writer_qos(), listener, mask),
+  return required(publisher_->create_datawriter(ros2_imu_topic_named(name), reliable ? ros2_default_writer_qos() : ros2_sensor_data_writer_qos(),
+                                                listener, mask),
                   ("writer of " + name).c_str());
 }
 

@@ -181,8 +181,9 @@ class Domain {
   eprosima::fastdds::dds::Topic* standby_topic();
   eprosima::fastdds::dds::TypeSupport diagnostics_type_;
   eprosima::fastdds::dds::Topic* diagnostics_topic_ = nullptr;  // made by make_diagnostics_writer()
-  eprosima::fastdds::dds::TypeSupport ros2_imu_type_;            // registered by ros2_imu_type()
-  void register_ros2_imu_type();
+  eprosima::fastdds::dds::TypeSupport ros2_imu_type_;            // registered by ros2_imu_topic_named()
+  /// A sensor_msgs/msg/Imu topic of this DDS name (the type registered on the first call).
+  eprosima::fastdds::dds::Topic* ros2_imu_topic_named(const std::string& dds_name);
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
 };
