@@ -180,11 +180,28 @@ void fill_diagnostic_status(diagnostic_msgs::msg::dds_::DiagnosticStatus_& s, co
             kv("strategy", h.strategy), kv("isolated_channels", isolated.empty() ? "none" : isolated), kv("owner", owner)});
 }
 
+std::int64_t estimate_instant_ns(const RecoveredEstimate& e, double rate_hz) {
+  if (e.source_timestamp_ns <= 0) return 0;
+  return e.source_timestamp_ns - static_cast<std::int64_t>(std::llround(static_cast<double>(e.input_epoch - e.epoch) * 1e9 / rate_hz));
+}
+
+namespace {
+/// A 3x3 covariance into a ROS 2 message's row-major float64[9]; [0] = -1 when it is not known
+/// (not finite, or zero: no noise seen yet).
+template <class Array>
+void set_covariance(Array& out, const Eigen::Matrix3d& cov, double scale) {
+  const bool known = cov.allFinite() && cov.trace() > 0.0;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) out[static_cast<std::size_t>(3 * r + c)] = known ? cov(r, c) * scale : 0.0;
+  if (!known) out[0] = -1.0;
+}
+}  // namespace
+
 void fill_ros2_imu(sensor_msgs::msg::dds_::Imu_& m, const RecoveredEstimate& e, const std::string& frame_id, double rate_hz) {
   constexpr double kRadPerDeg = units::deg_to_rad(1.0);
   // the instant the estimate is for: its epoch's, the filters' delay before the newest input's
-  const auto delay_ns = static_cast<std::int64_t>(std::llround(static_cast<double>(e.input_epoch - e.epoch) * 1e9 / rate_hz));
-  set_ros_time(m.header().stamp(), e.source_timestamp_ns > 0 ? e.source_timestamp_ns - delay_ns : wall_ns());
+  const std::int64_t instant = estimate_instant_ns(e, rate_hz);
+  set_ros_time(m.header().stamp(), instant > 0 ? instant : wall_ns());
   m.header().frame_id(frame_id);
   m.orientation().x(0.0);
   m.orientation().y(0.0);
@@ -195,16 +212,23 @@ void fill_ros2_imu(sensor_msgs::msg::dds_::Imu_& m, const RecoveredEstimate& e, 
   m.angular_velocity().x(e.estimate.x() * kRadPerDeg);
   m.angular_velocity().y(e.estimate.y() * kRadPerDeg);
   m.angular_velocity().z(e.estimate.z() * kRadPerDeg);
-  const bool known = e.covariance_deg2_s2.allFinite() && e.covariance_deg2_s2.trace() > 0.0;
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c)
-      m.angular_velocity_covariance()[static_cast<std::size_t>(3 * r + c)] = known ? e.covariance_deg2_s2(r, c) * kRadPerDeg * kRadPerDeg : 0.0;
-  if (!known) m.angular_velocity_covariance()[0] = -1.0;
+  set_covariance(m.angular_velocity_covariance(), e.covariance_deg2_s2, kRadPerDeg * kRadPerDeg);
   m.linear_acceleration().x(0.0);
   m.linear_acceleration().y(0.0);
   m.linear_acceleration().z(0.0);
   m.linear_acceleration_covariance().fill(0.0);
-  m.linear_acceleration_covariance()[0] = -1.0;  // no accelerometer group paired
+  m.linear_acceleration_covariance()[0] = -1.0;  // none (fill_ros2_imu_linear_acceleration gives it)
+}
+
+void fill_ros2_imu_linear_acceleration(sensor_msgs::msg::dds_::Imu_& m, const RecoveredEstimate& a, double rate_hz) {
+  const std::int64_t instant = estimate_instant_ns(a, rate_hz);
+  const std::int64_t stamp = ros_time_ns(m.header().stamp());
+  const auto tolerance_ns = static_cast<std::int64_t>(2e9 / rate_hz);
+  if (instant <= 0 || std::llabs(instant - stamp) > tolerance_ns || !a.estimate.allFinite()) return;
+  m.linear_acceleration().x(a.estimate.x());
+  m.linear_acceleration().y(a.estimate.y());
+  m.linear_acceleration().z(a.estimate.z());
+  set_covariance(m.linear_acceleration_covariance(), a.covariance_deg2_s2, 1.0);  // the group's unit squared: (m/s^2)^2
 }
 
 std::int64_t ros_time_ns(const builtin_interfaces::msg::dds_::Time_& t) {
@@ -223,6 +247,79 @@ std::array<double, 3> unit_values_of(const sensor_msgs::msg::dds_::Imu_& m, bool
 void stamp_diagnostics(diagnostic_msgs::msg::dds_::DiagnosticArray_& a) {
   set_ros_time(a.header().stamp(), wall_ns());
   a.header().frame_id("");
+}
+
+void fill_ros2_health(fdi_msgs::msg::dds_::Health_& m, const fdi::msg::Health& h, const GroupModel& g, const std::string& owner) {
+  set_ros_time(m.header().stamp(), h.timestamp_ns());
+  m.header().frame_id(h.group_id().to_string());
+  m.group_id(h.group_id().to_string());
+  m.message_seq(h.message_seq());
+  // the fdi_msgs constants are the IDL enumerators' numbers (ros2/fdi_msgs/msg/*.msg)
+  m.state(static_cast<std::uint8_t>(h.state()));
+  m.quantity(static_cast<std::uint8_t>(h.quantity()));
+  m.statistic(h.statistic());
+  m.threshold(h.threshold());
+  m.can_detect(h.can_detect());
+  m.isolated_channel(h.isolated_channel());
+  m.isolated_channels(h.isolated_channels());
+  m.isolated_channel_names().clear();
+  for (std::uint16_t c : h.isolated_channels()) m.isolated_channel_names().push_back(channel_label(g, c));
+  m.isolation_delay_s(h.isolation_delay_s());
+  m.detection_epoch(h.detection_epoch());
+  m.last_epoch(h.last_epoch());
+  m.strategy(h.strategy().to_string());
+  m.strategy_disabled(h.strategy_disabled());
+  m.strategy_error(h.strategy_error().to_string());
+  m.owner(owner);
+  m.channels().resize(h.channels().size());
+  for (std::size_t i = 0; i < h.channels().size(); ++i) {
+    const fdi::msg::ChannelStatus& c = h.channels()[i];
+    fdi_msgs::msg::dds_::ChannelStatus_& o = m.channels()[i];
+    o.channel_id(c.channel_id());
+    o.name(channel_label(g, c.channel_id()));
+    o.state(static_cast<std::uint8_t>(c.state()));
+    o.reason_mask(c.reason_mask());
+    o.rejected_samples(c.rejected_samples());
+    o.last_epoch(c.last_epoch());
+  }
+  const fdi::msg::RejectCounts& r = h.rejected();
+  fdi_msgs::msg::dds_::RejectCounts_& o = m.rejected();
+  o.nan(r.nan());
+  o.inf(r.inf());
+  o.out_of_range(r.out_of_range());
+  o.duplicate(r.duplicate());
+  o.out_of_order(r.out_of_order());
+  o.unknown_channel(r.unknown_channel());
+  o.unknown_group(r.unknown_group());
+  o.incomplete_epochs(r.incomplete_epochs());
+  o.queue_overrun(r.queue_overrun());
+  o.conflicting(r.conflicting());
+  o.undecodable(r.undecodable());
+  m.gdop(h.gdop());
+  const fdi::msg::FaultEstimate& f = h.fault();
+  m.fault().channel_id(f.channel_id());
+  m.fault().fault_class(static_cast<std::uint8_t>(f.fault_class()));
+  m.fault().onset_epoch(f.onset_epoch());
+  m.fault().onset_timestamp_ns(f.onset_timestamp_ns());
+  m.fault().magnitude(f.magnitude());
+  m.fault().slope_per_s(f.slope_per_s());
+}
+
+void fill_ros2_calibration(fdi_msgs::msg::dds_::Calibration_& m, const fdi::msg::Calibration& c, const std::string& owner) {
+  set_ros_time(m.header().stamp(), c.timestamp_ns());
+  m.header().frame_id(c.group_id().to_string());
+  m.group_id(c.group_id().to_string());
+  m.epoch(c.epoch());
+  m.state(static_cast<std::uint8_t>(c.state()));
+  m.owner(owner);
+  m.items().resize(c.items().size());
+  for (std::size_t i = 0; i < c.items().size(); ++i) {
+    m.items()[i].name(c.items()[i].name().to_string());
+    m.items()[i].unit_id(c.items()[i].unit_id());
+    m.items()[i].channel_id(c.items()[i].channel_id());
+    m.items()[i].value(c.items()[i].value());
+    m.items()[i].sigma(c.items()[i].sigma());
+  }
 }
 
 }  // namespace fdi::dds

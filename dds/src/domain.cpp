@@ -181,24 +181,28 @@ DataReader* Domain::make_standby_reader() {
   return required(subscriber_->create_datareader(standby_topic(), standby_reader_qos()), "standby reader");
 }
 
-DataWriter* Domain::make_diagnostics_writer() {
-  if (!diagnostics_topic_) {
-    diagnostics_type_ = TypeSupport(new Guarded<diagnostic_msgs::msg::dds_::DiagnosticArray_PubSubType>());
-    if (diagnostics_type_.register_type(participant_) != ReturnCode_t::RETCODE_OK)
-      throw std::runtime_error("cannot register the DDS type diagnostic_msgs::msg::dds_::DiagnosticArray_");
-    diagnostics_topic_ = required(participant_->create_topic(kDiagnosticsTopic, diagnostics_type_.get_type_name(), TOPIC_QOS_DEFAULT),
-                                  "topic rt/diagnostics");
+namespace {
+/// Registers `type` (a Guarded<PubSubType>(args...)) on the first call, then makes a topic of it
+/// named `name`: the ROS 2 types, registered only by a participant that uses them.
+template <class PubSubType, class... Args>
+Topic* ros2_topic_of(DomainParticipant* participant, TypeSupport& type, const std::string& name, Args... args) {
+  if (!type) {
+    type = TypeSupport(new Guarded<PubSubType>(args...));
+    if (type.register_type(participant) != ReturnCode_t::RETCODE_OK)
+      throw std::runtime_error("cannot register the DDS type " + type.get_type_name());
   }
+  return required(participant->create_topic(name, type.get_type_name(), TOPIC_QOS_DEFAULT), ("topic " + name).c_str());
+}
+}  // namespace
+
+DataWriter* Domain::make_diagnostics_writer() {
+  if (!diagnostics_topic_)
+    diagnostics_topic_ = ros2_topic_of<diagnostic_msgs::msg::dds_::DiagnosticArray_PubSubType>(participant_, diagnostics_type_, kDiagnosticsTopic);
   return required(publisher_->create_datawriter(diagnostics_topic_, ros2_default_writer_qos()), "diagnostics writer");
 }
 
 Topic* Domain::ros2_imu_topic_named(const std::string& dds_name) {
-  if (!ros2_imu_type_) {
-    ros2_imu_type_ = TypeSupport(new Guarded<sensor_msgs::msg::dds_::Imu_PubSubType>(&undecodable_samples_));
-    if (ros2_imu_type_.register_type(participant_) != ReturnCode_t::RETCODE_OK)
-      throw std::runtime_error("cannot register the DDS type sensor_msgs::msg::dds_::Imu_");
-  }
-  return required(participant_->create_topic(dds_name, ros2_imu_type_.get_type_name(), TOPIC_QOS_DEFAULT), ("topic " + dds_name).c_str());
+  return ros2_topic_of<sensor_msgs::msg::dds_::Imu_PubSubType>(participant_, ros2_imu_type_, dds_name, &undecodable_samples_);
 }
 
 DataReader* Domain::make_ros2_imu_reader(const std::string& ros2_topic, bool reliable, DataReaderListener* listener,
@@ -211,6 +215,21 @@ DataReader* Domain::make_ros2_imu_reader(const std::string& ros2_topic, bool rel
 DataWriter* Domain::make_ros2_imu_writer(const std::string& group_id) {
   const std::string name = ros2_imu_topic(group_id);
   return required(publisher_->create_datawriter(ros2_imu_topic_named(name), ros2_imu_output_writer_qos()), ("writer of " + name).c_str());
+}
+
+DataWriter* Domain::make_ros2_health_writer(const std::string& group_id) {
+  const std::string name = ros2_health_topic(group_id);
+  return required(publisher_->create_datawriter(ros2_topic_of<fdi_msgs::msg::dds_::Health_PubSubType>(participant_, ros2_health_type_, name),
+                                                ros2_state_writer_qos()),
+                  ("writer of " + name).c_str());
+}
+
+DataWriter* Domain::make_ros2_calibration_writer(const std::string& group_id) {
+  const std::string name = ros2_calibration_topic(group_id);
+  return required(publisher_->create_datawriter(
+                      ros2_topic_of<fdi_msgs::msg::dds_::Calibration_PubSubType>(participant_, ros2_calibration_type_, name),
+                      ros2_state_writer_qos()),
+                  ("writer of " + name).c_str());
 }
 
 DataWriter* Domain::make_ros2_imu_writer_on(const std::string& ros2_topic, bool reliable, DataWriterListener* listener,

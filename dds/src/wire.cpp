@@ -117,6 +117,13 @@ DataWriterQos ros2_imu_output_writer_qos() {
   return w;
 }
 
+DataWriterQos ros2_state_writer_qos() {
+  DataWriterQos w = reliable_keep_last(DATAWRITER_QOS_DEFAULT, TRANSIENT_LOCAL_DURABILITY_QOS, 1);
+  w.ownership().kind = SHARED_OWNERSHIP_QOS;
+  heartbeat_for_late_joiners(w);
+  return w;
+}
+
 DataWriterQos ros2_default_writer_qos() {
   DataWriterQos w = reliable_keep_last(DATAWRITER_QOS_DEFAULT, VOLATILE_DURABILITY_QOS, 10);
   w.ownership().kind = SHARED_OWNERSHIP_QOS;

@@ -2,6 +2,7 @@
 
 #include "fdi/model/fnv1a.hpp"
 
+#include <algorithm>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <spdlog/spdlog.h>
 
@@ -45,14 +46,16 @@ Ingest::Ingest(dds::Domain& domain, std::vector<std::string> group_ids, const dd
     for (std::size_t u = 0; u < inputs_[g].ros2_imu_topics.size(); ++u) {
       const std::string& t = inputs_[g].ros2_imu_topics[u];
       if (t.empty()) continue;
-      Ros2Source src;
-      src.reader = domain.make_ros2_imu_reader(t, inputs_[g].ros2_reliable, nullptr, StatusMask::none());
-      src.group = static_cast<int>(g);
-      src.unit = static_cast<int>(u);
-      src.topic = dds::ros2_dds_topic(t);
-      ros2_.push_back(src);
-      spdlog::info("group {}: unit {} read from sensor_msgs/msg/Imu on {} ({} QoS, header.stamp as its time)", ids_[g], u + 1,
-                   src.topic, inputs_[g].ros2_reliable ? "ROS 2's default" : "ROS 2's sensor-data");
+      const std::string dds_topic = dds::ros2_dds_topic(t);
+      auto src = std::find_if(ros2_.begin(), ros2_.end(), [&](const Ros2Source& s) { return s.topic == dds_topic; });
+      if (src == ros2_.end()) {  // one reader per topic (the config gave the groups reading it one QoS)
+        ros2_.push_back({domain.make_ros2_imu_reader(t, inputs_[g].ros2_reliable, nullptr, StatusMask::none()), {}, dds_topic});
+        src = ros2_.end() - 1;
+      }
+      src->targets.push_back({static_cast<int>(g), static_cast<int>(u)});
+      spdlog::info("group {}: unit {} read from sensor_msgs/msg/Imu on {} ({}; {} QoS, header.stamp as its time)", ids_[g], u + 1, dds_topic,
+                   inputs_[g].angular_rate ? "angular_velocity" : "linear_acceleration",
+                   inputs_[g].ros2_reliable ? "ROS 2's default" : "ROS 2's sensor-data");
     }
   ros2_ready_.store(true);
   for (const Ros2Source& src : ros2_) src.reader->set_listener(this, StatusMask::all());
@@ -180,26 +183,28 @@ void Ingest::take_unit_samples(DataReader* reader, std::vector<Event>& got) {
 void Ingest::take_ros2_imu(DataReader* reader, const Ros2Source& src, std::vector<Event>& got) {
   sensor_msgs::msg::dds_::Imu_ m;
   SampleInfo info;
-  const GroupInput& in = inputs_[static_cast<std::size_t>(src.group)];
-  const UnitLayout& layout = units_[static_cast<std::size_t>(src.group)];
   while (reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
     if (!info.valid_data) {  // keyless: its writer unregistered the one instance (it left)
-      if (info.instance_state != ALIVE_INSTANCE_STATE) writer_left(reader, info.publication_handle, &info.instance_handle);
+      if (info.instance_state != ALIVE_INSTANCE_STATE) writer_left(reader, info.publication_handle, nullptr);
       continue;
     }
     Event e;
     e.kind = Event::Kind::unit_sample;
-    e.group = src.group;
-    e.channel = src.unit;
-    e.unit_values = dds::unit_values_of(m, in.angular_rate);
     e.timestamp_ns = dds::ros_time_ns(m.header().stamp());
     e.stamp_clock_ns = dds::wall_ns();
     e.arrival_ns = dds::steady_ns();
     e.source = source_id(info.publication_handle);
-    if (static_cast<std::size_t>(src.unit) < layout.size())
-      remember(kRos2Imu, info.instance_handle, info.publication_handle, {src.group, layout[static_cast<std::size_t>(src.unit)], 3},
-               e.arrival_ns);
-    got.push_back(e);
+    for (const Ros2Target& t : src.targets) {  // the gyro unit's angular_velocity, the accelerometer unit's linear_acceleration
+      const auto g = static_cast<std::size_t>(t.group);
+      if (!dds::gives(m, inputs_[g].angular_rate)) continue;  // a field the driver marks as not given (REP 145)
+      e.group = t.group;
+      e.channel = t.unit;
+      e.unit_values = dds::unit_values_of(m, inputs_[g].angular_rate);
+      if (static_cast<std::size_t>(t.unit) < units_[g].size())
+        remember(kRos2Imu, info.instance_handle, info.publication_handle, {t.group, units_[g][static_cast<std::size_t>(t.unit)], 3},
+                 e.arrival_ns);
+      got.push_back(e);
+    }
   }
 }
 

@@ -26,7 +26,7 @@ namespace fdi::service {
 struct GroupInput {
   bool stamped = false;       // timing stamp: unit samples placed by their timestamps
   bool angular_rate = true;   // gyro group (else accelerometers: ROS 2's linear_acceleration)
-  std::vector<std::string> ros2_imu_topics;  // per unit: a ROS 2 IMU topic ("" none)
+  std::vector<std::string> ros2_imu_topics;  // per unit: a ROS 2 IMU topic ("" none; a topic may feed a unit of a gyro group and one of an accelerometer group)
   bool ros2_reliable = false;                // ROS 2's default QoS profile (else sensor-data)
 };
 
@@ -84,11 +84,15 @@ class Ingest : public eprosima::fastdds::dds::DataReaderListener {
   /// The two sample topics. Their instance handles are separate name spaces: the key
   /// ("gyro", 1) hashes alike as channel 1 of fdi/sample and unit 1 of fdi/unit_sample.
   enum Topic { kChannel = 0, kUnit = 1, kRos2Imu = 2 };
-  /// A reader of a ROS 2 IMU topic: the group and unit it feeds.
-  struct Ros2Source {
-    eprosima::fastdds::dds::DataReader* reader = nullptr;
+  /// A reader of a ROS 2 IMU topic: the units it feeds, a gyro group's (angular_velocity) and
+  /// an accelerometer group's (linear_acceleration) at most.
+  struct Ros2Target {
     int group = -1;
     int unit = -1;
+  };
+  struct Ros2Source {
+    eprosima::fastdds::dds::DataReader* reader = nullptr;
+    std::vector<Ros2Target> targets;
     std::string topic;  // the DDS topic (rt/...)
   };
   const Ros2Source* ros2_source(eprosima::fastdds::dds::DataReader* reader) const;

@@ -34,14 +34,31 @@ HealthPublisher::HealthPublisher(dds::Domain& domain, const config::ServiceConfi
     imu_writers_.assign(cfg.groups.size(), nullptr);
     for (std::size_t gi = 0; gi < cfg.groups.size(); ++gi)
       if (cfg.groups[gi].quantity == config::Quantity::angular_rate) imu_writers_[gi] = domain.make_ros2_imu_writer(cfg.groups[gi].id);
+    last_accel_.resize(cfg.groups.size());
+    has_accel_.assign(cfg.groups.size(), false);
   }
+  for (std::size_t gi = 0; gi < cfg.groups.size(); ++gi) {
+    if (cfg.ros2_health) ros2_health_writers_.push_back(domain.make_ros2_health_writer(cfg.groups[gi].id));
+    if (cfg.ros2_calibration) ros2_calibration_writers_.push_back(domain.make_ros2_calibration_writer(cfg.groups[gi].id));
+  }
+  health_readers_total_.assign(1 + ros2_health_writers_.size(), 0);
 }
 
 void HealthPublisher::write_imu(const EngineOutput& out, const std::function<bool(std::size_t)>& owns) {
+  for (const RecoveredOut& r : out.recovered)  // the accelerometers' first: a gyro estimate takes the newest
+    if (cfg_.groups[r.group].quantity == config::Quantity::specific_force) {
+      last_accel_[r.group] = r.estimate;
+      has_accel_[r.group] = true;
+    }
   for (const RecoveredOut& r : out.recovered) {
     eprosima::fastdds::dds::DataWriter* w = imu_writers_[r.group];
     if (!w || !owns(r.group)) continue;
-    dds::fill_ros2_imu(imu_, r.estimate, cfg_.ros2_frame_id, cfg_.groups[r.group].group.sample_rate_hz);
+    const config::ServiceGroup& g = cfg_.groups[r.group];
+    dds::fill_ros2_imu(imu_, r.estimate, cfg_.ros2_frame_id, g.group.sample_rate_hz);
+    if (g.paired_accelerometers >= 0 && has_accel_[static_cast<std::size_t>(g.paired_accelerometers)]) {
+      const auto a = static_cast<std::size_t>(g.paired_accelerometers);
+      dds::fill_ros2_imu_linear_acceleration(imu_, last_accel_[a], cfg_.groups[a].group.sample_rate_hz);
+    }
     w->write(&imu_);
   }
 }
@@ -70,12 +87,16 @@ void HealthPublisher::write_diagnostics(const EngineOutput& out, std::int64_t no
 }
 
 bool HealthPublisher::health_reader_joined() {
-  eprosima::fastdds::dds::PublicationMatchedStatus st;
-  // total_count, not current_count_change: a reader leaving and another joining between two
-  // calls leave the current count where it was
-  if (health_writer_->get_publication_matched_status(st) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) return false;
-  const bool joined = st.total_count > health_readers_total_;
-  health_readers_total_ = st.total_count;
+  bool joined = false;
+  for (std::size_t i = 0; i < health_readers_total_.size(); ++i) {
+    eprosima::fastdds::dds::DataWriter* w = i == 0 ? health_writer_ : ros2_health_writers_[i - 1];
+    eprosima::fastdds::dds::PublicationMatchedStatus st;
+    // total_count, not current_count_change: a reader leaving and another joining between two
+    // calls leave the current count where it was
+    if (w->get_publication_matched_status(st) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) continue;
+    joined = joined || st.total_count > health_readers_total_[i];
+    health_readers_total_[i] = st.total_count;
+  }
   return joined;
 }
 
@@ -93,11 +114,20 @@ void HealthPublisher::write_native(const EngineOutput& out, const std::function<
     dds::fill_health(health_, g.id, g.quantity, h.health, {h.unknown_group, h.queue_overrun, h.undecodable}, h.seq);
     if (standby_writer_) standby_writer_->write(&health_);
     if (writes(h.group)) health_writer_->write(&health_);
+    if (!ros2_health_writers_.empty() && owns(h.group)) {  // (the owner only, also when exclusive)
+      dds::fill_ros2_health(ros2_health_, health_, g.group, cfg_.name);
+      ros2_health_writers_[h.group]->write(&ros2_health_);
+    }
   }
   for (const CalibrationOut& c : out.calibration) {
-    if (!writes(c.group)) continue;
+    const bool ros2 = !ros2_calibration_writers_.empty() && owns(c.group);
+    if (!writes(c.group) && !ros2) continue;
     dds::fill_calibration(calibration_, cfg_.groups[c.group].id, c.report);
-    calibration_writer_->write(&calibration_);
+    if (writes(c.group)) calibration_writer_->write(&calibration_);
+    if (ros2) {
+      dds::fill_ros2_calibration(ros2_calibration_, calibration_, cfg_.name);
+      ros2_calibration_writers_[c.group]->write(&ros2_calibration_);
+    }
   }
 }
 

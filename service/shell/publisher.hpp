@@ -24,7 +24,9 @@ class HealthPublisher {
   /// health on fdi/standby (the arbitration); with `ros2.diagnostics`, the status on
   /// rt/diagnostics of each owned group whose health went out, and of each owned group whose
   /// last one is 1 s old; with `ros2.imu`, each recovered estimate of an owned gyro group on
-  /// rt/fdi/<id>/imu.
+  /// rt/fdi/<id>/imu (with a paired accelerometer group's estimate as its linear_acceleration);
+  /// with `ros2.health` / `ros2.calibration`, each owned group's health and calibration on
+  /// rt/fdi/<id>/health and .../calibration (fdi_msgs).
   template <class Owns>
   void publish(const EngineOutput& out, std::int64_t now_ns, Owns owns) {
     const std::function<bool(std::size_t)> o = [&](std::size_t gi) { return static_cast<bool>(owns(gi)); };
@@ -37,8 +39,9 @@ class HealthPublisher {
   const eprosima::fastdds::dds::DataWriter* arbitration_writer() const {
     return standby_writer_ ? standby_writer_ : health_writer_;
   }
-  /// Whether a reader of fdi/health matched since the last call (a VOLATILE late joiner, as
-  /// with default QoS, gets no stored health: the health is republished for it).
+  /// Whether a reader of fdi/health (or of a group's rt/fdi/<id>/health) matched since the last
+  /// call (a VOLATILE late joiner, as with default QoS, gets no stored health: the health is
+  /// republished for it).
   bool health_reader_joined();
 
  private:
@@ -52,7 +55,7 @@ class HealthPublisher {
   eprosima::fastdds::dds::DataWriter* recovered_writer_ = nullptr;
   eprosima::fastdds::dds::DataWriter* calibration_writer_ = nullptr;
   eprosima::fastdds::dds::DataWriter* standby_writer_ = nullptr;  // fdi/standby (shared outputs only)
-  std::int32_t health_readers_total_ = 0;  // readers of fdi/health ever matched, as last seen
+  std::vector<std::int32_t> health_readers_total_;  // per health writer (fdi/health, then rt/fdi/<id>/health): readers ever matched, as last seen
   fdi::msg::Recovered rec_;  // reused: no allocation per epoch
   fdi::msg::Health health_;
   fdi::msg::Calibration calibration_;
@@ -64,6 +67,13 @@ class HealthPublisher {
   diagnostic_msgs::msg::dds_::DiagnosticArray_ diagnostics_;
   std::vector<eprosima::fastdds::dds::DataWriter*> imu_writers_;  // per group (ros2.imu; null: not a gyro group)
   sensor_msgs::msg::dds_::Imu_ imu_;
+  // per accelerometer group paired with a gyro group: its latest estimate (has_accel_: one came)
+  std::vector<RecoveredEstimate> last_accel_;
+  std::vector<bool> has_accel_;
+  // rt/fdi/<id>/health and .../calibration (ros2.health, ros2.calibration): per group
+  std::vector<eprosima::fastdds::dds::DataWriter*> ros2_health_writers_, ros2_calibration_writers_;
+  fdi_msgs::msg::dds_::Health_ ros2_health_;
+  fdi_msgs::msg::dds_::Calibration_ ros2_calibration_;
 };
 
 }  // namespace fdi::service

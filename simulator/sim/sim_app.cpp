@@ -2,7 +2,10 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <map>
 #include <fstream>
 #include <iostream>
 #include <limits>
@@ -205,11 +208,16 @@ void SimApp::join() {
   if (!opt_.ros2_imu_pattern.empty()) {
     ros2_writers_.clear();
     ros2_topics_.clear();
+    ros2_writer_of_.clear();
     for (const auto& g : sc_.groups)
       for (std::size_t u = 0; u < g.group.units.size(); ++u) {
         const std::string t = ros2_topic_for(opt_.ros2_imu_pattern, u, g.group.units[u].name);
+        const std::string dds_topic = fd::ros2_dds_topic(t);
+        const auto at = std::find(ros2_topics_.begin(), ros2_topics_.end(), dds_topic);
+        ros2_writer_of_.push_back(static_cast<std::size_t>(at - ros2_topics_.begin()));
+        if (at != ros2_topics_.end()) continue;  // a driver publishes its gyro and accelerometer in one message
         ros2_writers_.push_back(domain_->make_ros2_imu_writer_on(t, opt_.ros2_reliable));
-        ros2_topics_.push_back(fd::ros2_dds_topic(t));
+        ros2_topics_.push_back(dds_topic);
       }
   }
 }
@@ -360,17 +368,23 @@ int SimApp::run_ros2() {
     std::int64_t arrival_ns;
     std::size_t writer;
     std::int64_t stamp_ns;
-    double v[3];
-    bool angular_rate;
-    const std::string* frame;
+    std::array<double, 3> w, a;  // deg/s, m/s^2
+    bool has_w, has_a;           // what the message gives (the other field's covariance [0] = -1)
   };
   // what each unit measures: the recording with the scenario's faults, on the grid
   std::vector<Msg> msgs;
-  std::vector<std::string> frames;
-  for (const auto& g : sc_.groups)
-    for (const auto& u : g.group.units) frames.push_back(u.name);
+  std::vector<std::string> frames(ros2_writers_.size());
   const std::int64_t t0_wall_ns = fd::wall_ns() + 1'000'000'000;  // after the readers' wait, below (shifted if it is longer)
-  std::size_t first_writer = 0;
+  // per topic: the clock and draws of the first unit on it (a paired unit on the same topic
+  // samples at the same instants: its samples join the same messages), and where its samples are
+  struct TopicClock {
+    bool drawn = false;
+    fdi::UnitClock clock;
+    std::uint64_t seed = 0;
+  };
+  std::vector<TopicClock> topic_clock(ros2_writers_.size());
+  std::map<std::pair<std::size_t, std::int64_t>, std::size_t> msg_at;  // (writer, stamp) -> index in msgs
+  std::size_t flat = 0;
   long epochs_total = 0;
   for (std::size_t gi = 0; gi < sc_.groups.size(); ++gi) {
     const auto& g = sc_.groups[gi];
@@ -405,14 +419,22 @@ int SimApp::run_ros2() {
       for (auto& c : clocks) c = fdi::UnitClock{rec->sample_rate_hz, 0.0, 0.0, 1};
     }
     const bool rate = g.quantity == fdi::config::Quantity::angular_rate;
-    for (std::size_t u = 0; u < g.group.units.size(); ++u) {
-      const fdi::UnitClock& c = clocks[u];
+    for (std::size_t u = 0; u < g.group.units.size(); ++u, ++flat) {
+      const std::size_t wi = ros2_writer_of_[flat];
+      TopicClock& tc = topic_clock[wi];
+      if (!tc.drawn) tc = {true, clocks[u], seed};
+      if (frames[wi].empty()) frames[wi] = g.group.units[u].name;
+      const fdi::UnitClock& c = tc.clock;
       spdlog::info("group {}: unit {} on {}: {:.1f} Hz, phase {:.2f} ms, drift {:+.0f} ppm, bursts of {}", g.id, g.group.units[u].name,
-                   ros2_topics_[first_writer + u], c.rate_hz, c.phase_s * 1e3, c.drift_ppm, c.burst);
-      for (const fdi::StampedUnitSample& s : fdi::unit_samples(measured, static_cast<int>(u), rec->sample_rate_hz, c, spec, seed, t0_wall_ns))
-        msgs.push_back({s.arrival_ns, first_writer + u, s.stamp_ns, {s.v[0], s.v[1], s.v[2]}, rate, &frames[first_writer + u]});
+                   ros2_topics_[wi], c.rate_hz, c.phase_s * 1e3, c.drift_ppm, c.burst);
+      for (const fdi::StampedUnitSample& s : fdi::unit_samples(measured, static_cast<int>(u), rec->sample_rate_hz, c, spec, tc.seed, t0_wall_ns)) {
+        auto [it, fresh] = msg_at.emplace(std::make_pair(wi, s.stamp_ns), msgs.size());
+        if (fresh) msgs.push_back({s.arrival_ns, wi, s.stamp_ns, {}, {}, false, false});
+        Msg& m = msgs[it->second];
+        (rate ? m.w : m.a) = {s.v[0], s.v[1], s.v[2]};
+        (rate ? m.has_w : m.has_a) = true;
+      }
     }
-    first_writer += g.group.units.size();
   }
   std::stable_sort(msgs.begin(), msgs.end(), [](const Msg& a, const Msg& b) { return a.arrival_ns < b.arrival_ns; });
 
@@ -461,18 +483,16 @@ int SimApp::run_ros2() {
     const std::int64_t stamp = x.stamp_ns + shift_ns;
     m.header().stamp().sec(static_cast<std::int32_t>(stamp / 1'000'000'000));
     m.header().stamp().nanosec(static_cast<std::uint32_t>(stamp % 1'000'000'000));
-    m.header().frame_id(*x.frame);
-    if (x.angular_rate) {
-      m.angular_velocity().x(fdi::units::deg_to_rad(x.v[0]));
-      m.angular_velocity().y(fdi::units::deg_to_rad(x.v[1]));
-      m.angular_velocity().z(fdi::units::deg_to_rad(x.v[2]));
-      m.linear_acceleration_covariance()[0] = -1.0;  // not given
-    } else {
-      m.linear_acceleration().x(x.v[0]);
-      m.linear_acceleration().y(x.v[1]);
-      m.linear_acceleration().z(x.v[2]);
-      m.angular_velocity_covariance()[0] = -1.0;
-    }
+    m.header().frame_id(frames[x.writer]);
+    // what it does not give: zero, its covariance's [0] = -1 (REP 145)
+    m.angular_velocity().x(fdi::units::deg_to_rad(x.w[0]));
+    m.angular_velocity().y(fdi::units::deg_to_rad(x.w[1]));
+    m.angular_velocity().z(fdi::units::deg_to_rad(x.w[2]));
+    m.angular_velocity_covariance()[0] = x.has_w ? 0.0 : -1.0;
+    m.linear_acceleration().x(x.a[0]);
+    m.linear_acceleration().y(x.a[1]);
+    m.linear_acceleration().z(x.a[2]);
+    m.linear_acceleration_covariance()[0] = x.has_a ? 0.0 : -1.0;
     if (!ros2_writers_[x.writer]->write(&m)) ++write_failures_;
     const std::int64_t second = (due_wall - t0_wall_ns - shift_ns) / 1'000'000'000;
     if (!opt_.quiet && second != last_report_s) {

@@ -85,8 +85,11 @@ class SimApp : public eprosima::fastdds::dds::DataWriterListener {
   bool uses_channel_ = false, uses_unit_ = false;
   eprosima::fastdds::dds::DataWriter* writer_ = nullptr;       // fdi/sample
   eprosima::fastdds::dds::DataWriter* unit_writer_ = nullptr;  // fdi/unit_sample
-  std::vector<eprosima::fastdds::dds::DataWriter*> ros2_writers_;  // --ros2-imu: per group, per unit
+  std::vector<eprosima::fastdds::dds::DataWriter*> ros2_writers_;  // --ros2-imu: one per topic
   std::vector<std::string> ros2_topics_;                           // their DDS topics
+  // per group, per unit (flattened in scenario order): the index of its topic's writer; a gyro
+  // group's unit and an accelerometer group's unit on one topic share one (one message each sample)
+  std::vector<std::size_t> ros2_writer_of_;
   std::atomic<int> matched_{0}, unit_matched_{0};
   std::atomic<bool> stop_{false};
   std::uint64_t write_failures_ = 0;

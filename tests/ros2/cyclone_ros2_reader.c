@@ -7,10 +7,17 @@
  *  - /fdi/GROUP/imu: topic rt/fdi/GROUP/imu, sensor_msgs::msg::dds_::Imu_, ROS 2's sensor-data
  *    QoS (BEST_EFFORT, VOLATILE, KEEP_LAST 5), or with IMU_QOS `default` ROS 2's default profile
  *    (RELIABLE, VOLATILE, KEEP_LAST 10). One line per message:
- *      imu t_ns=T stamp_ns=S frame=F w=X,Y,Z cov=C0,...,C8 ocov0=O acov0=A
+ *      imu t_ns=T stamp_ns=S frame=F w=X,Y,Z cov=C0,...,C8 ocov0=O a=X,Y,Z acov=C0,...,C8
+ *  - /fdi/GROUP/health and /fdi/GROUP/calibration: fdi_msgs::msg::dds_::Health_ and
+ *    Calibration_, RELIABLE, KEEP_LAST 1, TRANSIENT_LOCAL (a late joiner's profile for state
+ *    topics), or with STATE_DURABILITY `volatile` ROS 2's default profile (RELIABLE, VOLATILE,
+ *    KEEP_LAST 10). Lines:
+ *      health_matched t_ns=T            (when the health reader first matched a writer)
+ *      health t_ns=T stamp_ns=S group=G seq=N state=S quantity=Q owner=O strategy=P channels=C isolated=NAME,NAME
+ *      calib t_ns=T group=G state=S owner=O items=N first=NAME:VALUE:SIGMA
  * (T: the reader's wall clock at reception), for SECONDS seconds.
- * Exit 0, 1 if no status arrived, 2 on usage errors.
- * usage: cyclone_ros2_reader DOMAIN SECONDS GROUP [sensor_data|default] */
+ * Exit 0, 1 if no status nor health arrived, 2 on usage errors.
+ * usage: cyclone_ros2_reader DOMAIN SECONDS GROUP [sensor_data|default [transient_local|volatile]] */
 #define _POSIX_C_SOURCE 200809L
 #include <dds/dds.h>
 #include <stdio.h>
@@ -32,11 +39,14 @@ static int64_t mono_ns(void) {
 }
 
 int main(int argc, char** argv) {
-  if (argc != 4 && !(argc == 5 && (strcmp(argv[4], "sensor_data") == 0 || strcmp(argv[4], "default") == 0))) {
-    fprintf(stderr, "usage: %s DOMAIN SECONDS GROUP [sensor_data|default]\n", argv[0]);
+  const int qos_ok = argc < 5 || strcmp(argv[4], "sensor_data") == 0 || strcmp(argv[4], "default") == 0;
+  const int durability_ok = argc < 6 || strcmp(argv[5], "transient_local") == 0 || strcmp(argv[5], "volatile") == 0;
+  if (argc < 4 || argc > 6 || !qos_ok || !durability_ok) {
+    fprintf(stderr, "usage: %s DOMAIN SECONDS GROUP [sensor_data|default [transient_local|volatile]]\n", argv[0]);
     return 2;
   }
-  const int imu_reliable = argc == 5 && strcmp(argv[4], "default") == 0;
+  const int imu_reliable = argc >= 5 && strcmp(argv[4], "default") == 0;
+  const int state_volatile = argc == 6 && strcmp(argv[5], "volatile") == 0;
   const dds_domainid_t domain = (dds_domainid_t)atoi(argv[1]);
   const double seconds = atof(argv[2]);
   dds_entity_t pp = dds_create_participant(domain, NULL, NULL);
@@ -67,9 +77,60 @@ int main(int argc, char** argv) {
     fprintf(stderr, "cyclone-diagnostics: cannot create the %s reader: %s\n", imu_name, dds_strretcode(-imu_reader));
     return 1;
   }
-  long received = 0;
+  char health_name[256], calib_name[256];
+  snprintf(health_name, sizeof health_name, "rt/fdi/%s/health", argv[3]);
+  snprintf(calib_name, sizeof calib_name, "rt/fdi/%s/calibration", argv[3]);
+  dds_qos_t* state_qos = dds_create_qos();
+  dds_qset_reliability(state_qos, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
+  dds_qset_durability(state_qos, state_volatile ? DDS_DURABILITY_VOLATILE : DDS_DURABILITY_TRANSIENT_LOCAL);
+  dds_qset_history(state_qos, DDS_HISTORY_KEEP_LAST, state_volatile ? 10 : 1);
+  dds_entity_t health_topic = dds_create_topic(pp, &fdi_msgs_msg_dds__Health__desc, health_name, NULL, NULL);
+  dds_entity_t health_reader = health_topic < 0 ? health_topic : dds_create_reader(pp, health_topic, state_qos, NULL);
+  dds_entity_t calib_topic = dds_create_topic(pp, &fdi_msgs_msg_dds__Calibration__desc, calib_name, NULL, NULL);
+  dds_entity_t calib_reader = calib_topic < 0 ? calib_topic : dds_create_reader(pp, calib_topic, state_qos, NULL);
+  if (health_reader < 0 || calib_reader < 0) {
+    fprintf(stderr, "cyclone-diagnostics: cannot create the %s and %s readers\n", health_name, calib_name);
+    return 1;
+  }
+  long received = 0, healths = 0;
+  int health_matched = 0;
   const int64_t t0 = mono_ns();
   while (mono_ns() - t0 < (int64_t)(seconds * 1e9)) {
+    if (!health_matched) {
+      dds_subscription_matched_status_t ms;
+      if (dds_get_subscription_matched_status(health_reader, &ms) == 0 && ms.current_count > 0) {
+        health_matched = 1;
+        printf("health_matched t_ns=%lld\n", (long long)wall_ns());
+      }
+    }
+    void* hs[4] = {0};
+    dds_sample_info_t hinfos[4];
+    const dds_return_t nh = dds_take(health_reader, hs, hinfos, 4, 4);
+    for (dds_return_t i = 0; i < nh; i++) {
+      if (!hinfos[i].valid_data) continue;
+      const fdi_msgs_msg_dds__Health_* h = hs[i];
+      printf("health t_ns=%lld stamp_ns=%lld group=%s seq=%llu state=%u quantity=%u owner=%s strategy=%s channels=%u isolated=",
+             (long long)wall_ns(), (long long)h->header.stamp.sec * 1000000000 + h->header.stamp.nanosec, h->group_id,
+             (unsigned long long)h->message_seq, (unsigned)h->state, (unsigned)h->quantity, h->owner, h->strategy,
+             (unsigned)h->channels._length);
+      for (uint32_t k = 0; k < h->isolated_channel_names._length; k++) printf("%s%s", k ? "," : "", h->isolated_channel_names._buffer[k]);
+      printf("\n");
+      healths++;
+    }
+    if (nh > 0) dds_return_loan(health_reader, hs, nh);
+    void* cs[4] = {0};
+    dds_sample_info_t cinfos[4];
+    const dds_return_t nc = dds_take(calib_reader, cs, cinfos, 4, 4);
+    for (dds_return_t i = 0; i < nc; i++) {
+      if (!cinfos[i].valid_data) continue;
+      const fdi_msgs_msg_dds__Calibration_* c = cs[i];
+      printf("calib t_ns=%lld group=%s state=%u owner=%s items=%u", (long long)wall_ns(), c->group_id, (unsigned)c->state, c->owner,
+             (unsigned)c->items._length);
+      if (c->items._length > 0)
+        printf(" first=%s:%.6g:%.6g", c->items._buffer[0].name, c->items._buffer[0].value, c->items._buffer[0].sigma);
+      printf("\n");
+    }
+    if (nc > 0) dds_return_loan(calib_reader, cs, nc);
     void* imus[8] = {0};
     dds_sample_info_t imu_infos[8];
     const dds_return_t m = dds_take(imu_reader, imus, imu_infos, 8, 8);
@@ -80,7 +141,10 @@ int main(int argc, char** argv) {
              (long long)u->header.stamp.sec * 1000000000 + u->header.stamp.nanosec, u->header.frame_id, u->angular_velocity.x,
              u->angular_velocity.y, u->angular_velocity.z);
       for (int c = 0; c < 9; c++) printf("%s%.6g", c ? "," : "", u->angular_velocity_covariance[c]);
-      printf(" ocov0=%g acov0=%g\n", u->orientation_covariance[0], u->linear_acceleration_covariance[0]);
+      printf(" ocov0=%g a=%.9g,%.9g,%.9g acov=", u->orientation_covariance[0], u->linear_acceleration.x, u->linear_acceleration.y,
+             u->linear_acceleration.z);
+      for (int c = 0; c < 9; c++) printf("%s%.6g", c ? "," : "", u->linear_acceleration_covariance[c]);
+      printf("\n");
     }
     if (m > 0) {
       dds_return_loan(imu_reader, imus, m);
@@ -111,6 +175,6 @@ int main(int argc, char** argv) {
     dds_return_loan(reader, samples, n);
   }
   dds_delete(pp);
-  fprintf(stderr, "cyclone-diagnostics: %ld status(es) received\n", received);
-  return received > 0 ? 0 : 1;
+  fprintf(stderr, "cyclone-diagnostics: %ld status(es) and %ld health(s) received\n", received, healths);
+  return received > 0 || healths > 0 ? 0 : 1;
 }

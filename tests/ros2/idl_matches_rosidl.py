@@ -1,10 +1,12 @@
 #!/usr/bin/python3
 """ros2/idl/ros2_msgs.idl against ROS 2's own conversion of the .msg files.
 
-GIVEN the ROS 2 Humble .msg files in ros2/interfaces/ (as ROS 2 ships them), WHEN Debian's
-rosidl (msg2idl.py, what ROS 2's build runs) converts each to IDL, THEN every struct it makes,
-renamed the way ROS 2's middleware names it on DDS (pkg::msg::T -> pkg::msg::dds_::T_), is a
-struct of ros2_msgs.idl with the same fields, types and order, typedefs resolved.
+GIVEN the ROS 2 Humble .msg files in ros2/interfaces/ (as ROS 2 ships them) and the project's
+own interface package ros2/fdi_msgs, WHEN Debian's rosidl (msg2idl.py, what ROS 2's build runs)
+converts each to IDL, THEN every struct of ros2_msgs.idl is one it makes, renamed the way ROS 2's
+middleware names it on DDS (pkg::msg::T -> pkg::msg::dds_::T_), with the same fields, types and
+order, typedefs resolved; every constant of ros2_msgs.idl (module T_Constants) has rosidl's value;
+and every message of fdi_msgs, with every one of its constants, is in ros2_msgs.idl.
 usage: idl_matches_rosidl.py SOURCE_DIR
 """
 import os
@@ -25,10 +27,11 @@ def strip_comments(text):
 
 
 def parse(text):
-    """{qualified struct name: [(type, name)]}, typedefs resolved; module nesting tracked."""
+    """({qualified struct name: [(type, name)]}, {qualified constant: (type, value)}), typedefs
+    resolved; module nesting tracked."""
     text = strip_comments(text)
     tokens = re.findall(r"::|[A-Za-z_][A-Za-z_0-9]*|\d+|[{}\[\];<>,=]|\"[^\"]*\"|\S", text)
-    structs, typedefs, scope = {}, {}, []
+    structs, typedefs, consts, scope = {}, {}, {}, []
     i = 0
 
     def qual(name):
@@ -86,8 +89,15 @@ def parse(text):
             typedefs[qual(name)] = ty + dims
             i += 1  # ;
         elif t == "const":
+            ty, i = read_type(i + 1)
+            name = tokens[i]
+            assert tokens[i + 1] == "=", tokens[i - 2:i + 3]
+            i += 2
+            value = ""
             while tokens[i] != ";":
+                value += tokens[i]
                 i += 1
+            consts[qual(name)] = (ty, value)
             i += 1
         elif t == "struct":
             name = tokens[i + 1]
@@ -103,7 +113,7 @@ def parse(text):
             i += 2  # } ;
         else:
             i += 1
-    return structs
+    return structs, consts
 
 
 def ros2_dds_name(qualified):
@@ -111,6 +121,8 @@ def ros2_dds_name(qualified):
     parts = qualified.split("::")
     if len(parts) == 3 and parts[1] == "msg":
         return "::".join([parts[0], "msg", "dds_", parts[2] + "_"])
+    if len(parts) == 4 and parts[1] == "msg" and parts[2].endswith("_Constants"):  # pkg::msg::T_Constants::C
+        return "::".join([parts[0], "msg", "dds_", parts[2], parts[3]])
     return qualified
 
 
@@ -126,10 +138,12 @@ def main():
     if not os.path.exists(MSG2IDL):
         print(f"FAIL: no {MSG2IDL}: install rosidl-tools python3-rosidl python3-catkin-pkg python3-empy (scripts/bootstrap.sh)")
         return 1
-    ours = parse(open(os.path.join(src, "ros2/idl/ros2_msgs.idl")).read())
-    theirs = {}
+    ours, our_consts = parse(open(os.path.join(src, "ros2/idl/ros2_msgs.idl")).read())
+    theirs, their_consts, own = {}, {}, set()
     with tempfile.TemporaryDirectory() as tmp:
         shutil.copytree(os.path.join(src, "ros2/interfaces"), os.path.join(tmp, "interfaces"))
+        # the project's own package, converted as a ROS 2 workspace would (package.xml beside msg/)
+        shutil.copytree(os.path.join(src, "ros2/fdi_msgs"), os.path.join(tmp, "interfaces", "fdi_msgs"))
         for pkg in sorted(os.listdir(os.path.join(tmp, "interfaces"))):
             pdir = os.path.join(tmp, "interfaces", pkg)
             if not os.path.isdir(os.path.join(pdir, "msg")):
@@ -142,8 +156,15 @@ def main():
                     print(f"FAIL: msg2idl {pkg}/msg/{msg}: {r.stderr.strip()[-400:]}")
                     return 1
                 idl = open(os.path.join(pdir, "msg", msg[:-4] + ".idl")).read()
-                for name, fields in parse(idl).items():
+                structs, consts = parse(idl)
+                for name, fields in structs.items():
                     theirs[ros2_dds_name(name)] = [(rename_types(t), f) for t, f in fields]
+                    if pkg == "fdi_msgs":
+                        own.add(ros2_dds_name(name))
+                for name, value in consts.items():
+                    their_consts[ros2_dds_name(name)] = value
+                    if pkg == "fdi_msgs":
+                        own.add(ros2_dds_name(name))
     fail = 0
     for name, fields in sorted(ours.items()):
         if name not in theirs:
@@ -154,6 +175,15 @@ def main():
             fail = 1
         else:
             print(f"ok   {name}: {len(fields)} fields as rosidl converts the .msg")
+    for name, value in sorted(our_consts.items()):
+        if their_consts.get(name) != value:
+            print(f"FAIL constant {name} = {value}: rosidl has {their_consts.get(name)}")
+            fail = 1
+    missing = sorted(n for n in own if n not in ours and n not in our_consts)
+    if missing:
+        print(f"FAIL fdi_msgs has what ros2_msgs.idl lacks: {', '.join(missing)}")
+        fail = 1
+    print(f"ok   {len(our_consts)} constants as rosidl converts them; fdi_msgs: {len(own)} messages and constants, all in ros2_msgs.idl")
     if len(ours) < 8:
         print(f"FAIL only {len(ours)} structs parsed from ros2_msgs.idl")
         fail = 1

@@ -127,3 +127,93 @@ TEST_CASE("rt/diagnostics: a group's status as ROS tools read it", "[service][wi
     CHECK(std::string(imu.getName()) == "sensor_msgs::msg::dds_::Imu_");
   }
 }
+
+TEST_CASE("fdi_msgs: a group's health and calibration as ROS 2 nodes read them", "[service][wire][ros2]") {
+  const GroupModel units = config::load_group(std::string(FDI_SOURCE_DIR) + "/configs/groups/quadrotor_mimu.yaml");
+  GroupHealth h;
+  h.state = GroupState::isolated;
+  h.statistic = 7.5;
+  h.threshold = 3.0;
+  h.strategy = "imu_array";
+  h.isolated_channels = {4};  // imu2 y
+  h.isolated_channel = 4;
+  h.channels.resize(12);
+  h.channels[4].state = ChannelState::isolated;
+  h.channels[4].rejected = 9;
+  h.rejected.out_of_order = 5;
+  fdi::msg::Health native;
+  fdi::dds::fill_health(native, "quadrotor_mimu", config::Quantity::angular_rate, h, {1, 2, 3}, 42);
+  fdi_msgs::msg::dds_::Health_ m;
+  fdi::dds::fill_ros2_health(m, native, units, "fdi-a");
+  // the constants of ros2/fdi_msgs/msg/*.msg are the native enumerators' numbers
+  CHECK(m.state() == fdi_msgs::msg::dds_::Health_Constants::ISOLATED);
+  CHECK(m.quantity() == fdi_msgs::msg::dds_::Health_Constants::ANGULAR_RATE_DEG_S);
+  CHECK(m.group_id() == "quadrotor_mimu");
+  CHECK(m.header().frame_id() == "quadrotor_mimu");
+  CHECK(fdi::dds::ros_time_ns(m.header().stamp()) == native.timestamp_ns());
+  CHECK(m.message_seq() == 42);
+  CHECK(m.statistic() == 7.5);
+  CHECK(m.threshold() == 3.0);
+  CHECK(m.strategy() == "imu_array");
+  CHECK(m.owner() == "fdi-a");
+  REQUIRE(m.isolated_channels() == std::vector<std::uint16_t>{4});
+  REQUIRE(m.isolated_channel_names().size() == 1);
+  CHECK(m.isolated_channel_names()[0] == units.units[1].name + " y");
+  REQUIRE(m.channels().size() == 12);
+  CHECK(m.channels()[4].name() == units.units[1].name + " y");
+  CHECK(m.channels()[4].state() == fdi_msgs::msg::dds_::ChannelStatus_Constants::CHANNEL_ISOLATED);
+  CHECK(m.channels()[4].rejected_samples() == 9);
+  CHECK(m.channels()[0].name() == units.units[0].name + " x");
+  CHECK(m.rejected().out_of_order() == 5);
+  CHECK(m.rejected().unknown_group() == 1);
+  CHECK(m.rejected().undecodable() == 3);
+  CalibrationReport r;
+  r.k = 600;
+  r.state = CalibrationState::tracking;
+  r.entries.push_back({"bias_deg_s", 1, 4, 0.25, 0.01});
+  fdi::msg::Calibration nc;
+  fdi::dds::fill_calibration(nc, "quadrotor_mimu", r);
+  fdi_msgs::msg::dds_::Calibration_ c;
+  fdi::dds::fill_ros2_calibration(c, nc, "fdi-a");
+  CHECK(c.state() == fdi_msgs::msg::dds_::Calibration_Constants::TRACKING);
+  CHECK(c.epoch() == 600);
+  REQUIRE(c.items().size() == 1);
+  CHECK(c.items()[0].name() == "bias_deg_s");
+  CHECK(c.items()[0].channel_id() == 4);
+  CHECK(c.items()[0].sigma() == 0.01);
+  fdi_msgs::msg::dds_::Health_PubSubType t;
+  CHECK(std::string(t.getName()) == "fdi_msgs::msg::dds_::Health_");
+  CHECK_FALSE(t.m_isGetKeyDefined);
+}
+
+TEST_CASE("rt/fdi/<group>/imu: a paired accelerometer group's estimate of the same instant is its linear_acceleration",
+          "[service][wire][ros2]") {
+  RecoveredEstimate w;
+  w.epoch = 100;
+  w.input_epoch = 102;                     // filters 2 samples behind
+  w.source_timestamp_ns = 2'000'000'000;   // of epoch 102 at 100 Hz: epoch 100 at 1.98 s
+  w.estimate = Eigen::Vector3d(10.0, 0.0, 0.0);
+  w.covariance_deg2_s2 = Eigen::Matrix3d::Identity() * 0.01;
+  sensor_msgs::msg::dds_::Imu_ m;
+  fdi::dds::fill_ros2_imu(m, w, "base_link", 100.0);
+  CHECK(fdi::dds::ros_time_ns(m.header().stamp()) == 1'980'000'000);
+  CHECK(m.linear_acceleration_covariance()[0] == -1.0);
+  RecoveredEstimate a;
+  a.epoch = a.input_epoch = 99;  // 1.99 s: one period after the gyro estimate's instant
+  a.source_timestamp_ns = 1'990'000'000;
+  a.estimate = Eigen::Vector3d(0.1, -0.2, 9.81);
+  a.covariance_deg2_s2 = Eigen::Matrix3d::Identity() * 0.04;
+  fdi::dds::fill_ros2_imu_linear_acceleration(m, a, 100.0);
+  CHECK(m.linear_acceleration().z() == 9.81);
+  CHECK(m.linear_acceleration_covariance()[0] == 0.04);  // (m/s^2)^2, as it is
+  CHECK(m.linear_acceleration_covariance()[1] == 0.0);
+  CHECK(fdi::dds::gives(m, false));
+  // one that is not for this instant (3 periods away) is not given
+  fdi::dds::fill_ros2_imu(m, w, "base_link", 100.0);
+  a.source_timestamp_ns = 2'010'000'000;
+  fdi::dds::fill_ros2_imu_linear_acceleration(m, a, 100.0);
+  CHECK(m.linear_acceleration().z() == 0.0);
+  CHECK(m.linear_acceleration_covariance()[0] == -1.0);
+  CHECK_FALSE(fdi::dds::gives(m, false));
+  CHECK(fdi::dds::gives(m, true));
+}

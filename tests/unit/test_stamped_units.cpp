@@ -113,7 +113,7 @@ TEST_CASE("the service config's timing, retiming and ros2_imu keys", "[stamped_u
   const std::string group = std::string(FDI_SOURCE_DIR) + "/configs/groups/quadrotor_mimu.yaml";
   SECTION("the shipped ROS 2 config reads the four units from rt/imu1..4/data") {
     const config::ServiceConfig s = config::load_service(std::string(FDI_SOURCE_DIR) + "/configs/ros2/quadrotor_mimu.yaml");
-    REQUIRE(s.groups.size() == 1);
+    REQUIRE(s.groups.size() == 2);
     const config::ServiceGroup& g = s.groups[0];
     CHECK(g.id == "quadrotor_mimu");
     CHECK(g.stamped);
@@ -121,8 +121,43 @@ TEST_CASE("the service config's timing, retiming and ros2_imu keys", "[stamped_u
     REQUIRE(g.ros2_imu_topics.size() == 4);
     CHECK(g.ros2_imu_topics[0] == "imu1/data");
     CHECK(g.ros2_imu_topics[3] == "imu4/data");
+    // the same messages' linear_acceleration: the accelerometer group, paired for /fdi/quadrotor_mimu/imu
+    const config::ServiceGroup& a = s.groups[1];
+    CHECK(a.id == "quadrotor_mimu_accel");
+    CHECK(a.quantity == config::Quantity::specific_force);
+    CHECK(a.ros2_imu_topics == g.ros2_imu_topics);
+    CHECK(g.paired_accelerometers == 1);
+    CHECK(a.paired_accelerometers == -1);
     CHECK(s.ros2_diagnostics);
     CHECK(s.ros2_imu);
+    CHECK(s.ros2_health);
+    CHECK(s.ros2_calibration);
+  }
+  SECTION("one topic feeds a gyro unit and an accelerometer unit, no more; paired_accelerometers names an accelerometer group") {
+    const std::string accel = std::string(FDI_SOURCE_DIR) + "/configs/groups/quadrotor_mimu_accel.yaml";
+    auto body = [&](const std::string& gyro_extra, const std::string& accel_qos, const std::string& second_quantity) {
+      return "service:\n  groups:\n    - id: imu\n      config: " + group +
+             "\n      ros2_imu: {topics: {imu1: /imu1/data}}\n" + gyro_extra + "    - id: acc\n      quantity: " + second_quantity +
+             "\n      config: " + (second_quantity == "specific_force" ? accel : group) + "\n      ros2_imu: {" + accel_qos +
+             "topics: {imu1: /imu1/data}}\n";
+    };
+    const config::ServiceConfig s = config::load_service(write_config("paired_ok.yaml", body("      paired_accelerometers: acc\n", "", "specific_force")));
+    CHECK(s.groups[0].paired_accelerometers == 1);
+    CHECK(s.groups[1].ros2_imu_topics[0] == "imu1/data");
+    auto fails = [&](const std::string& yaml, const std::string& what) {
+      const auto p = write_config("paired_bad.yaml", yaml);
+      try {
+        config::load_service(p);
+        FAIL("accepted: " << yaml);
+      } catch (const config::ConfigError& e) {
+        CHECK_THAT(std::string(e.what()), Catch::Contains(what));
+        CHECK_THAT(std::string(e.what()), Catch::Contains("paired_bad.yaml:"));
+      }
+    };
+    fails(body("", "", "angular_rate"), "of group imu, of the same quantity");
+    fails(body("", "qos: default, ", "specific_force"), "with another qos");
+    fails(body("      paired_accelerometers: nobody\n", "", "specific_force"), "no group 'nobody'");
+    fails(body("      paired_accelerometers: imu\n", "", "specific_force"), "is not an accelerometer group");
   }
   SECTION("timing stamp without ROS 2 topics; retiming's values") {
     const auto p = write_config("stamped_ok.yaml",

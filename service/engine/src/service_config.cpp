@@ -21,7 +21,7 @@ std::string ros2_topic_from(const Node& n) {
 }
 }  // namespace
 
-void group_inputs_from(const Node& item, const Node& cfg, std::set<std::string>& ros2_topics, ServiceGroup& g) {
+void group_inputs_from(const Node& item, const Node& cfg, std::map<std::string, Ros2TopicUse>& ros2_topics, ServiceGroup& g) {
   if (auto t = item.opt("timing")) {
     const std::string mode = t->text();
     if (mode != "epoch" && mode != "stamp") t->fail("unknown timing '" + mode + "' (expected epoch or stamp)");
@@ -51,7 +51,17 @@ void group_inputs_from(const Node& item, const Node& cfg, std::set<std::string>&
                (names.empty() ? std::string(": it has no 3-axis units") : " (its units: " + names + ")"));
       }
       g.ros2_imu_topics[u] = ros2_topic_from(n);
-      if (!ros2_topics.insert(g.ros2_imu_topics[u]).second) n.fail("topic '" + n.text() + "' is read for another unit already");
+      // one message feeds a gyro unit (angular_velocity) and an accelerometer unit (linear_acceleration)
+      auto [it, fresh] = ros2_topics.emplace(g.ros2_imu_topics[u], Ros2TopicUse{g.id, g.quantity, g.ros2_imu_reliable});
+      if (fresh) continue;
+      const Ros2TopicUse& other = it->second;
+      if (other.group_id == g.id || other.quantity == g.quantity)
+        n.fail("topic '" + n.text() + "' is read for another unit already" +
+               (other.group_id == g.id ? std::string() : " (of group " + other.group_id + ", of the same quantity)"));
+      if (other.reliable != g.ros2_imu_reliable)
+        n.fail("topic '" + n.text() + "' is read by group " + other.group_id + " with another qos: one topic, one QoS");
+      it->second.group_id = g.id;  // (a third group of either quantity is refused above)
+      it->second.quantity = g.quantity;
     }
   }
   if (g.stamped && g.group.units.empty())
@@ -89,16 +99,29 @@ ServiceConfig service_from(const Node& c) {
   s.alignment.stale_ns = s.deadline_ms * 1'000'000;
   const Node groups = c.at("groups");
   std::set<std::string> ids;
-  std::set<std::string> ros2_topics;
+  std::map<std::string, Ros2TopicUse> ros2_topics;
+  std::vector<std::pair<std::size_t, Node>> pairings;  // (gyro group, its paired_accelerometers node)
   for (const auto& item : groups.items()) {
-    item.allow_only({"id", "quantity", "config", "timing", "retiming", "ros2_imu"});
+    item.allow_only({"id", "quantity", "config", "timing", "retiming", "ros2_imu", "paired_accelerometers"});
     ServiceGroup g;
     const Node cfg = wire_group_from(item, ids, g);
     g.source = item.source().file + ":" + std::to_string(item.line());
     group_inputs_from(item, cfg, ros2_topics, g);
+    if (auto p = item.opt("paired_accelerometers")) {
+      if (g.quantity != Quantity::angular_rate) p->fail("paired_accelerometers belongs to a gyro group (quantity angular_rate)");
+      pairings.emplace_back(s.groups.size(), *p);
+    }
     s.groups.push_back(std::move(g));
   }
   if (s.groups.empty()) groups.fail("the service needs at least one group");
+  for (const auto& [gi, p] : pairings) {
+    std::size_t a = 0;
+    while (a < s.groups.size() && s.groups[a].id != p.text()) ++a;
+    if (a == s.groups.size()) p.fail("no group '" + p.text() + "' in this config");
+    if (s.groups[a].quantity != Quantity::specific_force)
+      p.fail("group '" + p.text() + "' is not an accelerometer group (quantity specific_force)");
+    s.groups[gi].paired_accelerometers = static_cast<int>(a);
+  }
   if (auto sec = c.opt("security")) s.security = security_value(*sec);
   if (auto d = c.opt("state_dir")) {
     if (d->text().empty()) d->fail("an empty state directory");
@@ -121,9 +144,11 @@ ServiceConfig service_from(const Node& c) {
   if (auto w = c.opt("takeover_warmup_ms")) s.takeover_warmup_ms = w->integer(0, 600000);
   if (auto a = c.opt("adopt_unsecured_isolations")) s.adopt_unsecured_isolations = a->boolean();
   if (auto r = c.opt("ros2")) {  // ROS 2 outputs beside the native topics (docs/ros2.md)
-    r->allow_only({"diagnostics", "imu", "frame_id"});
+    r->allow_only({"diagnostics", "imu", "health", "calibration", "frame_id"});
     if (auto d = r->opt("diagnostics")) s.ros2_diagnostics = d->boolean();
     if (auto i = r->opt("imu")) s.ros2_imu = i->boolean();
+    if (auto h = r->opt("health")) s.ros2_health = h->boolean();
+    if (auto k = r->opt("calibration")) s.ros2_calibration = k->boolean();
     if (auto f = r->opt("frame_id")) {
       s.ros2_frame_id = f->text();
       if (s.ros2_frame_id.empty()) f->fail("an empty frame id");

@@ -51,10 +51,32 @@ void stamp_diagnostics(diagnostic_msgs::msg::dds_::DiagnosticArray_& a);
 /// its covariance (rad/s)^2 from the estimate's (row-major; [0] = -1 when none is known yet);
 /// no orientation and no linear acceleration (their covariances' [0] = -1).
 void fill_ros2_imu(sensor_msgs::msg::dds_::Imu_& m, const RecoveredEstimate& e, const std::string& frame_id, double rate_hz);
+/// The instant an estimate is for [ns since the Unix epoch]: its newest sample's time less the
+/// filters' delay (input_epoch - epoch samples at rate_hz); 0 when it has no sample time.
+std::int64_t estimate_instant_ns(const RecoveredEstimate& e, double rate_hz);
+/// An accelerometer group's estimate `a` (m/s^2, rate_hz) as m's linear_acceleration with its
+/// covariance (m/s^2)^2, when it is for the instant of m's header.stamp within 2 of its periods
+/// (the paired group's latest estimate may lag the gyros' by an epoch or lead it); else m keeps
+/// no linear acceleration (covariance [0] = -1).
+void fill_ros2_imu_linear_acceleration(sensor_msgs::msg::dds_::Imu_& m, const RecoveredEstimate& a, double rate_hz);
+/// A group's health as fdi_msgs/msg/Health (rt/fdi/<group id>/health): the native message's
+/// fields as fill_health filled them, the enumerations as their fdi_msgs constants (the same
+/// numbers), the channels' names beside their numbers ("imu2 y", channel_label), header.stamp
+/// the native timestamp, frame_id the group id, `owner` the writing instance.
+void fill_ros2_health(fdi_msgs::msg::dds_::Health_& m, const fdi::msg::Health& h, const GroupModel& g, const std::string& owner);
+/// A group's calibration as fdi_msgs/msg/Calibration (rt/fdi/<group id>/calibration), from the
+/// native message as fill_calibration filled it.
+void fill_ros2_calibration(fdi_msgs::msg::dds_::Calibration_& m, const fdi::msg::Calibration& c, const std::string& owner);
 /// ROS 2's time as ns since the Unix epoch (builtin_interfaces/Time: sec, nanosec).
 std::int64_t ros_time_ns(const builtin_interfaces::msg::dds_::Time_& t);
 /// What a ROS 2 IMU driver's message gives a unit of a group: the angular velocity in deg/s
 /// (angular_rate) or the linear acceleration in m/s^2 (specific_force), in the unit's frame.
 std::array<double, 3> unit_values_of(const sensor_msgs::msg::dds_::Imu_& m, bool angular_rate);
+/// Whether the message gives that field: REP 145 marks one it does not give with its
+/// covariance's [0] = -1 (an IMU without accelerometers, or a driver splitting gyro and
+/// accelerometer samples into messages of their own); such a field feeds no group.
+inline bool gives(const sensor_msgs::msg::dds_::Imu_& m, bool angular_rate) {
+  return (angular_rate ? m.angular_velocity_covariance()[0] : m.linear_acceleration_covariance()[0]) != -1.0;
+}
 
 }  // namespace fdi::dds

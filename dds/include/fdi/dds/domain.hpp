@@ -148,6 +148,10 @@ class Domain {
   /// A group's rt/fdi/<group id>/imu (sensor_msgs/msg/Imu, ros2_imu_output_writer_qos: any ROS 2
   /// subscriber's profile matches); the type is registered on the first call.
   eprosima::fastdds::dds::DataWriter* make_ros2_imu_writer(const std::string& group_id);
+  /// A group's rt/fdi/<group id>/health and rt/fdi/<group id>/calibration (fdi_msgs/msg/Health
+  /// and Calibration, ros2_state_writer_qos); the types are registered on the first call.
+  eprosima::fastdds::dds::DataWriter* make_ros2_health_writer(const std::string& group_id);
+  eprosima::fastdds::dds::DataWriter* make_ros2_calibration_writer(const std::string& group_id);
   /// A writer of sensor_msgs/msg/Imu on `ros2_topic` ("/imu1/data": DDS topic rt/imu1/data), as
   /// a ROS 2 IMU driver writes it: the sensor-data profile, or ROS 2's default one (`reliable`).
   eprosima::fastdds::dds::DataWriter* make_ros2_imu_writer_on(
@@ -182,6 +186,7 @@ class Domain {
   eprosima::fastdds::dds::TypeSupport diagnostics_type_;
   eprosima::fastdds::dds::Topic* diagnostics_topic_ = nullptr;  // made by make_diagnostics_writer()
   eprosima::fastdds::dds::TypeSupport ros2_imu_type_;            // registered by ros2_imu_topic_named()
+  eprosima::fastdds::dds::TypeSupport ros2_health_type_, ros2_calibration_type_;  // by make_ros2_*_writer()
   /// A sensor_msgs/msg/Imu topic of this DDS name (the type registered on the first call).
   eprosima::fastdds::dds::Topic* ros2_imu_topic_named(const std::string& dds_name);
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;

@@ -35,6 +35,10 @@ inline constexpr const char* kCommandReplyTopic = "fdi/command_reply";
 inline constexpr const char* kDiagnosticsTopic = "rt/diagnostics";
 /// A group's recovered rate as ROS 2's sensor_msgs/msg/Imu: topic /fdi/<group id>/imu.
 inline std::string ros2_imu_topic(const std::string& group_id) { return "rt/fdi/" + group_id + "/imu"; }
+/// A group's health and calibration as the fdi_msgs ROS 2 interface package has them
+/// (ros2/fdi_msgs): topics /fdi/<group id>/health and /fdi/<group id>/calibration, keyless.
+inline std::string ros2_health_topic(const std::string& group_id) { return "rt/fdi/" + group_id + "/health"; }
+inline std::string ros2_calibration_topic(const std::string& group_id) { return "rt/fdi/" + group_id + "/calibration"; }
 /// The DDS topic of a ROS 2 topic name ("/imu1/data" or "imu1/data" -> "rt/imu1/data").
 inline std::string ros2_dds_topic(const std::string& ros2_name) {
   return "rt/" + (!ros2_name.empty() && ros2_name.front() == '/' ? ros2_name.substr(1) : ros2_name);
@@ -124,6 +128,11 @@ eprosima::fastdds::dds::DataWriterQos ros2_sensor_data_writer_qos();
 /// but RELIABLE offered, so that a subscriber with ROS 2's default profile (RELIABLE) matches as
 /// well as a sensor-data one (BEST_EFFORT): a BEST_EFFORT writer matches BEST_EFFORT readers only.
 eprosima::fastdds::dds::DataWriterQos ros2_imu_output_writer_qos();
+/// rt/fdi/<group>/health and .../calibration (fdi_msgs): RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1,
+/// SHARED, no key (one topic per group), the late-joiner heartbeat of fdi/health: a ROS 2
+/// subscriber asking for TRANSIENT_LOCAL gets the current state at once, a VOLATILE one (ROS 2's
+/// default profile) at the service's republish when it joins.
+eprosima::fastdds::dds::DataWriterQos ros2_state_writer_qos();
 
 /// A reader of a ROS 2 IMU driver's topic: ROS 2's sensor-data profile (BEST_EFFORT, VOLATILE,
 /// KEEP_LAST 5; it matches BEST_EFFORT and RELIABLE writers) or, `reliable`, the default one

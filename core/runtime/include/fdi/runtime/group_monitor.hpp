@@ -93,7 +93,7 @@ struct RecoveredEstimate {
   Eigen::Vector3d estimate = Eigen::Vector3d::Zero();
   std::uint64_t used_mask = 0;
   double gdop = 0.0;
-  Eigen::Matrix3d covariance_deg2_s2 = Eigen::Matrix3d::Zero();  // of `estimate` (PipelineOutput::estimate_cov_deg2_s2)
+  Eigen::Matrix3d covariance_deg2_s2 = Eigen::Matrix3d::Zero();  // of `estimate` (PipelineOutput::estimate_cov_deg2_s2), in the group's unit squared ((m/s^2)^2 for accelerometers)
   GroupState state = GroupState::nominal;
 };
 

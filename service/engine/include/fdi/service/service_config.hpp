@@ -1,6 +1,7 @@
 #pragma once
 // The service's config schema (configs/service.yaml), through the generic reader.
 #include <cstdint>
+#include <map>
 #include <set>
 #include <string>
 #include <vector>
@@ -32,6 +33,10 @@ struct ServiceGroup {
   /// stamp timing); per unit of the group model, "" = none (it comes on fdi/unit_sample).
   std::vector<std::string> ros2_imu_topics;
   bool ros2_imu_reliable = false;  // qos: default (RELIABLE, ROS 2's default profile); else sensor_data
+  /// `paired_accelerometers: <group id>` (a gyro group's entry): that accelerometer group's
+  /// estimate is the linear_acceleration of this group's rt/fdi/<id>/imu; its index in
+  /// ServiceConfig::groups, -1 none.
+  int paired_accelerometers = -1;
   bool reads_ros2_imu() const {
     for (const auto& t : ros2_imu_topics)
       if (!t.empty()) return true;
@@ -85,6 +90,11 @@ struct ServiceConfig {
   /// `ros2: {imu: true}`: each gyro group's recovered rate on rt/fdi/<group id>/imu
   /// (sensor_msgs/msg/Imu, ROS 2's sensor-data QoS), by the owner only; `frame_id` its frame.
   bool ros2_imu = false;
+  /// `ros2: {health: true, calibration: true}`: each group's health and calibration as the
+  /// fdi_msgs ROS 2 package has them, on rt/fdi/<group id>/health and .../calibration
+  /// (RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1, no key), by the owner only.
+  bool ros2_health = false;
+  bool ros2_calibration = false;
   std::string ros2_frame_id = "base_link";
 };
 
@@ -94,8 +104,15 @@ std::string listen_address_problem(const std::string& address);
 /// The value of a `service:` key.
 ServiceConfig service_from(const Node& c);
 /// A group entry's inputs (`timing`, `retiming`, `ros2_imu`) into g, whose group model is read;
-/// `cfg` is its `config` node (named in errors), `ros2_topics` the topics read so far (each once).
-void group_inputs_from(const Node& item, const Node& cfg, std::set<std::string>& ros2_topics, ServiceGroup& g);
+/// `cfg` is its `config` node (named in errors), `ros2_topics` the topics read so far, each with
+/// the group that reads it: a topic is read by one unit of a gyro group and one of an
+/// accelerometer group at most (its angular_velocity and its linear_acceleration), with one QoS.
+struct Ros2TopicUse {
+  std::string group_id;
+  Quantity quantity = Quantity::angular_rate;
+  bool reliable = false;
+};
+void group_inputs_from(const Node& item, const Node& cfg, std::map<std::string, Ros2TopicUse>& ros2_topics, ServiceGroup& g);
 ServiceConfig load_service(const std::string& path);
 ServiceConfig parse_service(const std::string& yaml, const std::string& file, const std::string& base_dir = ".");
 
