@@ -34,8 +34,7 @@ HealthPublisher::HealthPublisher(dds::Domain& domain, const config::ServiceConfi
     imu_writers_.assign(cfg.groups.size(), nullptr);
     for (std::size_t gi = 0; gi < cfg.groups.size(); ++gi)
       if (cfg.groups[gi].quantity == config::Quantity::angular_rate) imu_writers_[gi] = domain.make_ros2_imu_writer(cfg.groups[gi].id);
-    last_accel_.resize(cfg.groups.size());
-    has_accel_.assign(cfg.groups.size(), false);
+    accel_history_.resize(cfg.groups.size());
   }
   for (std::size_t gi = 0; gi < cfg.groups.size(); ++gi) {
     if (cfg.ros2_health) ros2_health_writers_.push_back(domain.make_ros2_health_writer(cfg.groups[gi].id));
@@ -45,19 +44,28 @@ HealthPublisher::HealthPublisher(dds::Domain& domain, const config::ServiceConfi
 }
 
 void HealthPublisher::write_imu(const EngineOutput& out, const std::function<bool(std::size_t)>& owns) {
-  for (const RecoveredOut& r : out.recovered)  // the accelerometers' first: a gyro estimate takes the newest
+  for (const RecoveredOut& r : out.recovered)  // the accelerometers' first: a gyro estimate of this step takes its own instant's
     if (cfg_.groups[r.group].quantity == config::Quantity::specific_force) {
-      last_accel_[r.group] = r.estimate;
-      has_accel_[r.group] = true;
+      auto& h = accel_history_[r.group];
+      h.push_back(r.estimate);
+      if (h.size() > kAccelHistory) h.pop_front();
     }
   for (const RecoveredOut& r : out.recovered) {
     eprosima::fastdds::dds::DataWriter* w = imu_writers_[r.group];
     if (!w || !owns(r.group)) continue;
     const config::ServiceGroup& g = cfg_.groups[r.group];
     dds::fill_ros2_imu(imu_, r.estimate, cfg_.ros2_frame_id, g.group.sample_rate_hz);
-    if (g.paired_accelerometers >= 0 && has_accel_[static_cast<std::size_t>(g.paired_accelerometers)]) {
+    if (g.paired_accelerometers >= 0) {
       const auto a = static_cast<std::size_t>(g.paired_accelerometers);
-      dds::fill_ros2_imu_linear_acceleration(imu_, last_accel_[a], cfg_.groups[a].group.sample_rate_hz);
+      const double rate_hz = cfg_.groups[a].group.sample_rate_hz;
+      const std::int64_t want = dds::ros_time_ns(imu_.header().stamp());
+      const RecoveredEstimate* best = nullptr;  // the accelerometer estimate nearest the gyros' instant
+      std::int64_t best_ns = 0;
+      for (const RecoveredEstimate& e : accel_history_[a]) {
+        const std::int64_t d = std::llabs(dds::estimate_instant_ns(e, rate_hz) - want);
+        if (!best || d < best_ns) best = &e, best_ns = d;
+      }
+      if (best) dds::fill_ros2_imu_linear_acceleration(imu_, *best, rate_hz);
     }
     w->write(&imu_);
   }

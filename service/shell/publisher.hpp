@@ -9,6 +9,7 @@
 #include "ros2_msgs.h"
 
 #include <cstdint>
+#include <deque>
 #include <functional>
 #include <vector>
 
@@ -67,9 +68,10 @@ class HealthPublisher {
   diagnostic_msgs::msg::dds_::DiagnosticArray_ diagnostics_;
   std::vector<eprosima::fastdds::dds::DataWriter*> imu_writers_;  // per group (ros2.imu; null: not a gyro group)
   sensor_msgs::msg::dds_::Imu_ imu_;
-  // per accelerometer group paired with a gyro group: its latest estimate (has_accel_: one came)
-  std::vector<RecoveredEstimate> last_accel_;
-  std::vector<bool> has_accel_;
+  // per accelerometer group: its latest estimates (a step can carry many epochs of each group:
+  // a gyro estimate takes the one of its own instant)
+  static constexpr std::size_t kAccelHistory = 64;
+  std::vector<std::deque<RecoveredEstimate>> accel_history_;
   // rt/fdi/<id>/health and .../calibration (ros2.health, ros2.calibration): per group
   std::vector<eprosima::fastdds::dds::DataWriter*> ros2_health_writers_, ros2_calibration_writers_;
   fdi_msgs::msg::dds_::Health_ ros2_health_;

@@ -428,9 +428,18 @@ int SimApp::run_ros2() {
       spdlog::info("group {}: unit {} on {}: {:.1f} Hz, phase {:.2f} ms, drift {:+.0f} ppm, bursts of {}", g.id, g.group.units[u].name,
                    ros2_topics_[wi], c.rate_hz, c.phase_s * 1e3, c.drift_ppm, c.burst);
       for (const fdi::StampedUnitSample& s : fdi::unit_samples(measured, static_cast<int>(u), rec->sample_rate_hz, c, spec, tc.seed, t0_wall_ns)) {
-        auto [it, fresh] = msg_at.emplace(std::make_pair(wi, s.stamp_ns), msgs.size());
-        if (fresh) msgs.push_back({s.arrival_ns, wi, s.stamp_ns, {}, {}, false, false});
-        Msg& m = msgs[it->second];
+        // the paired unit's sample of the same instant joins its message; any other sample (a
+        // repeated stamp the clock made, one of a unit alone on its topic) is a message of its own
+        const auto key = std::make_pair(wi, s.stamp_ns);
+        const auto it = msg_at.find(key);
+        std::size_t at = msgs.size();
+        if (it != msg_at.end() && !(rate ? msgs[it->second].has_w : msgs[it->second].has_a)) {
+          at = it->second;
+        } else {
+          msgs.push_back({s.arrival_ns, wi, s.stamp_ns, {}, {}, false, false});
+          if (it == msg_at.end()) msg_at.emplace(key, at);
+        }
+        Msg& m = msgs[at];
         (rate ? m.w : m.a) = {s.v[0], s.v[1], s.v[2]};
         (rate ? m.has_w : m.has_a) = true;
       }
@@ -538,7 +547,7 @@ std::vector<std::optional<fdi::Recording>> load_recordings(const fdi::config::Sc
   for (std::size_t i = 0; i < sc.groups.size(); ++i) {
     const auto& g = sc.groups[i];
     if (!g.recording) continue;
-    out[i] = fdi::recording::load_recording(g.recording->format, g.recording->path);
+    out[i] = fdi::recording::load_recording(g.recording->format, g.recording->path, g.quantity);  // rate or specific force columns
     const fdi::Recording& r = *out[i];
     spdlog::info("group {}: recording {} ({}), format {}: {} epochs at {} Hz ({:.1f} s)", g.id, r.name, r.source,
                  g.recording->format.name, r.epochs, r.sample_rate_hz, r.duration_s());

@@ -9,7 +9,13 @@
 # second group `clean` of the same service; Cyclone DDS programs read /diagnostics and
 # /fdi/<group>/imu as ROS 2 nodes do. THEN
 #  - an ERROR status `ISOLATED: imu2 y` arrives within 1.5 s of the step's onset;
-#  - no WARN or ERROR status of either group before the onset, none of `clean` at all;
+#  - no WARN or ERROR status of either group before the onset, none of `clean` at all, none of
+#    the accelerometer group quadrotor_mimu_accel (read from the same messages) at all;
+#  - rt/fdi/quadrotor_mimu/health (fdi_msgs) says ISOLATED naming imu2 y, and
+#    .../calibration reports TRACKING with its estimates before the onset;
+#  - /fdi/quadrotor_mimu/imu carries the accelerometer group's estimate as its linear_acceleration
+#    (paired_accelerometers) in 90 % of its messages after the accelerometers' calibration, with
+#    a known covariance, the median magnitude that of gravity in this flight (9.81 +- 1.5 m/s^2; 10.6 measured);
 #  - after the isolation the recovered rate is the fault-free flight's: the median 0.25 s window
 #    of their paired differences within 1 deg/s on every axis (keeping imu2 would shift y by
 #    2.5 deg/s), with the share of windows within 1 deg/s and the baseline before the onset logged;
@@ -37,6 +43,12 @@ scenario:
       recording: {format: $CONFIGS/recordings/quadrotor_mimu_paths.yaml, path: $FLIGHT}
 YAML
   [ -z "${3:-}" ] || echo "      faults: [$3]" >>"$1"
+  [ "$2" = clean ] || cat >>"$1" <<YAML
+    - id: $2_accel   # the same units' accelerometers: the same messages' linear_acceleration
+      quantity: specific_force
+      config: $CONFIGS/groups/quadrotor_mimu_accel.yaml
+      recording: {format: $CONFIGS/recordings/quadrotor_mimu_paths.yaml, path: $FLIGHT}
+YAML
 }
 scenario "$WORK/faulty.yaml" quadrotor_mimu "{type: step, unit: imu2, axis: y, onset_s: $ONSET_S, magnitude_deg_s: 10}"
 scenario "$WORK/clean.yaml" clean
@@ -87,6 +99,30 @@ clean_bad=$(awk -v end="$clean_end_ns" '/^diag / && / name=fdi\/clean / { split(
   if (a[2] < end && (l[2] == 1 || l[2] == 2)) print }' "$WORK/diag_clean.out" | head -3)
 [ -z "$clean_bad" ] || fail "WARN or ERROR on the fault-free flight: $clean_bad"
 grep -q 'level=0 name=fdi/clean' "$WORK/diag_clean.out" || fail "the fault-free flight was never OK"
+accel_bad=$(awk -v end="$((t0 + 15900000000))" '/^diag / && / name=fdi\/quadrotor_mimu_accel / { split($2, a, "="); split($4, l, "=");
+  if (a[2] < end && (l[2] == 1 || l[2] == 2)) print }' "$WORK/diag.out" | head -3)
+[ -z "$accel_bad" ] || fail "WARN or ERROR of the accelerometers (no fault there): $accel_bad"
+grep -q 'level=0 name=fdi/quadrotor_mimu_accel' "$WORK/diag.out" || fail "the accelerometer group was never OK"
+# fdi_msgs: the health names the isolated axis; the calibration tracks before the onset
+grep -Eq '^health .* group=quadrotor_mimu .*state=2 quantity=0 owner=fdi-service strategy=imu_array channels=12 isolated=imu2 y$' "$WORK/diag.out" ||
+  fail "no ISOLATED health naming imu2 y on rt/fdi/quadrotor_mimu/health: $(grep '^health ' "$WORK/diag.out" | tail -n 2)"
+calib=$(awk -v on="$onset_ns" '/^calib / && / group=quadrotor_mimu / && / state=2 / { split($2, a, "="); split($6, n, "=");
+  if (a[2] < on && n[2] > 0) { c++; last = $0 } } END { if (c) print c " " last }' "$WORK/diag.out")
+[ -n "$calib" ] || fail "no TRACKING calibration with estimates on rt/fdi/quadrotor_mimu/calibration before the onset"
+# the paired accelerometers in the recovered IMU, after their calibration (6 s)
+accel=$(awk -v from="$((t0 + 7000000000))" -v end="$((t0 + 15900000000))" '/^imu / { split($3, s, "="); if (s[2] < from || s[2] > end) next
+    n++; split($8, a, "[=,]"); split($9, c, "[=,]")
+    if (c[2] == -1) next
+    if (!(c[2] > 0 && c[6] > 0 && c[10] > 0)) { bad++; next }
+    given++; m[given] = sqrt(a[2] * a[2] + a[3] * a[3] + a[4] * a[4]) }
+  END { if (!given) { print "none"; exit }
+        for (i = 2; i <= given; i++) { x = m[i]; for (j = i - 1; j >= 1 && m[j] > x; j--) m[j + 1] = m[j]; m[j + 1] = x }
+        printf "%d %d %d %.3f\n", n, given, bad, m[int((given + 1) / 2)] }' "$WORK/diag.out")
+read -r imu_n accel_given accel_badcov accel_median <<<"$accel"
+[ "$accel" != none ] || fail "no linear_acceleration in /fdi/quadrotor_mimu/imu after the accelerometers' calibration"
+(( accel_badcov == 0 )) || fail "$accel_badcov IMU messages with an acceleration but no positive covariance diagonal"
+(( accel_given * 10 >= imu_n * 9 )) || fail "linear_acceleration given in $accel_given of $imu_n IMU messages (90 % expected)"
+awk -v m="$accel_median" 'BEGIN { exit !(m > 8.31 && m < 11.31) }' || fail "median |linear_acceleration| $accel_median m/s^2 (gravity, 9.81 +- 1.5, expected)"
 iso_s=$(( (t_err - t0) / 1000000 ))  # ms after the recording's start
 cmp=$(python3 "$(dirname "$0")/recovered_vs_clean.py" 120 "$WORK/diag.out" "$t0" "$WORK/diag_clean.out" "$t0_clean" \
   "$(awk -v m="$iso_s" 'BEGIN { print m / 1000 + 0.25 }')" 16) || fail "recovered_vs_clean.py failed: $cmp"
@@ -112,4 +148,4 @@ for k in out_of_range unknown_channel conflicting; do
 done
 bad=$(( $(field "$last" out_of_order) + $(field "$last" duplicate) + $(field "$last" nan) + $(field "$last" inf) ))
 (( bad > 0 )) || fail "no bad sample counted, though the drivers' clocks make some: $last"
-log "PASS: ERROR 'ISOLATED: imu2 y' on /diagnostics $delay_ms ms after the onset, no WARN/ERROR before it nor on the fault-free flight; recovered vs fault-free after the isolation: $cmp, before the onset: $base (deg/s, medians over 0.25 s); bad samples counted: $bad (out_of_order $(field "$last" out_of_order), duplicate $(field "$last" duplicate), nan $(field "$last" nan), inf $(field "$last" inf))"
+log "PASS: ERROR 'ISOLATED: imu2 y' on /diagnostics $delay_ms ms after the onset, no WARN/ERROR before it nor on the fault-free flight nor of the accelerometers; fdi_msgs health ISOLATED imu2 y, $(cut -d' ' -f1 <<<"$calib") TRACKING calibrations before the onset; linear_acceleration in $accel_given of $imu_n IMU messages after 7 s, median |a| $accel_median m/s^2; recovered vs fault-free after the isolation: $cmp, before the onset: $base (deg/s, medians over 0.25 s); bad samples counted: $bad (out_of_order $(field "$last" out_of_order), duplicate $(field "$last" duplicate), nan $(field "$last" nan), inf $(field "$last" inf))"
