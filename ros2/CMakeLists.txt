@@ -5,3 +5,6 @@
 # compares them).
 fdi_idl_library(fdi_ros2_idl ${CMAKE_CURRENT_SOURCE_DIR}/idl/ros2_msgs.idl)
 add_library(fdi::ros2_idl ALIAS fdi_ros2_idl)
+# The fdi_msgs ROS 2 interface package, as it is, for a ROS 2 workspace (docs/ros2.md, "fdi_msgs").
+include(GNUInstallDirs)
+install(DIRECTORY fdi_msgs DESTINATION ${CMAKE_INSTALL_DATADIR}/fdi/ros2)
