@@ -41,6 +41,18 @@ std::string write_config(const std::string& name, const std::string& text) {
   std::ofstream(path) << text;
   return path;
 }
+
+/// Loads `yaml` as service config file `name`: it must fail with `what`, naming the file.
+void expect_service_error(const std::string& name, const std::string& yaml, const std::string& what) {
+  const auto p = write_config(name, yaml);
+  try {
+    config::load_service(p);
+    FAIL("accepted: " << yaml);
+  } catch (const config::ConfigError& e) {
+    CHECK_THAT(std::string(e.what()), Catch::Contains(what));
+    CHECK_THAT(std::string(e.what()), Catch::Contains(name + ":"));
+  }
+}
 }  // namespace
 
 TEST_CASE("units at their own rates and phases reach the group on one grid", "[stamped_units]") {
@@ -144,16 +156,7 @@ TEST_CASE("the service config's timing, retiming and ros2_imu keys", "[stamped_u
     const config::ServiceConfig s = config::load_service(write_config("paired_ok.yaml", body("      paired_accelerometers: acc\n", "", "specific_force")));
     CHECK(s.groups[0].paired_accelerometers == 1);
     CHECK(s.groups[1].ros2_imu_topics[0] == "imu1/data");
-    auto fails = [&](const std::string& yaml, const std::string& what) {
-      const auto p = write_config("paired_bad.yaml", yaml);
-      try {
-        config::load_service(p);
-        FAIL("accepted: " << yaml);
-      } catch (const config::ConfigError& e) {
-        CHECK_THAT(std::string(e.what()), Catch::Contains(what));
-        CHECK_THAT(std::string(e.what()), Catch::Contains("paired_bad.yaml:"));
-      }
-    };
+    auto fails = [&](const std::string& yaml, const std::string& what) { expect_service_error("paired_bad.yaml", yaml, what); };
     fails(body("", "", "angular_rate"), "of group imu, of the same quantity");
     fails(body("", "qos: default, ", "specific_force"), "with another qos");
     fails(body("      paired_accelerometers: nobody\n", "", "specific_force"), "no group 'nobody'");
@@ -171,14 +174,7 @@ TEST_CASE("the service config's timing, retiming and ros2_imu keys", "[stamped_u
   }
   SECTION("errors name the file, line and key") {
     auto fails = [&](const std::string& body, const std::string& what) {
-      const auto p = write_config("stamped_bad.yaml", "service:\n  groups:\n    - id: imu\n      config: " + group + "\n" + body);
-      try {
-        config::load_service(p);
-        FAIL("accepted: " << body);
-      } catch (const config::ConfigError& e) {
-        CHECK_THAT(std::string(e.what()), Catch::Contains(what));
-        CHECK_THAT(std::string(e.what()), Catch::Contains("stamped_bad.yaml:"));
-      }
+      expect_service_error("stamped_bad.yaml", "service:\n  groups:\n    - id: imu\n      config: " + group + "\n" + body, what);
     };
     fails("      ros2_imu: {topics: {imu9: /imu9/data}}\n", "has no unit 'imu9'");
     fails("      ros2_imu: {topics: {imu1: /imu1/data, imu2: /imu1/data}}\n", "read for another unit already");
