@@ -13,6 +13,8 @@
 #include "fdi/model/reject_categories.hpp"
 #include "json_output.hpp"
 
+#include <nlohmann/json.hpp>
+
 using namespace eprosima::fastdds::dds;
 namespace fd = fdi::dds;
 
@@ -85,9 +87,24 @@ std::string used(std::uint64_t mask) {
 
 }  // namespace
 
-MonitorApp::MonitorApp(Options opt) : opt_(std::move(opt)) { join(); }
+MonitorApp::MonitorApp(Options opt) : opt_(std::move(opt)) {
+  if (!opt_.record_path.empty()) recorder_ = std::make_unique<Recorder>(opt_.record_path);
+  join();
+  if (!opt_.web_listen.empty()) {
+    web_ = std::make_unique<WebServer>(
+        opt_.web_listen, [this] { return status_json("status"); }, [this] { return status_json("snapshot"); });
+    std::cerr << "fdi-monitor: dashboard at " << web_->url() << std::endl;
+  }
+}
 
-MonitorApp::~MonitorApp() { leave(); }
+MonitorApp::~MonitorApp() {
+  web_.reset();  // first: its thread reads groups_
+  leave();
+  if (recorder_) {
+    recorder_->close();  // the summary and footer: the file is whole
+    std::cerr << "fdi-monitor: recorded " << recorder_->messages() << " message(s) to " << recorder_->path() << std::endl;
+  }
+}
 
 void MonitorApp::join() {
   // The services' lease, and a new participant after a stall longer than it: as fdi-sim
@@ -101,13 +118,19 @@ void MonitorApp::join() {
   health_reader_ = domain_->make_health_reader(this, StatusMask::data_available(), own);
   rec_reader_ = domain_->make_recovered_reader(this, StatusMask::data_available(), own);
   calibration_reader_ = domain_->make_calibration_reader(this, StatusMask::data_available(), own);
+  if (opt_.record_samples) {
+    fd::SampleQos q;
+    q.deadline_ms = 24L * 3600 * 1000;  // a recorder asks for no deadline of its own (any writer's offer matches)
+    sample_reader_ = domain_->make_sample_reader(q, this, StatusMask::data_available());
+    unit_sample_reader_ = domain_->make_unit_sample_reader(q, this, StatusMask::data_available());
+  }
 }
 
 void MonitorApp::leave() {
   // Domain::retire: every listener off, then each reader deleted; the pointers are kept until
   // then (on_data_available tells the readers apart by them)
-  fd::Domain::retire({health_reader_.load(), rec_reader_.load(), calibration_reader_.load()});
-  for (auto* r : {&health_reader_, &rec_reader_, &calibration_reader_}) r->store(nullptr);
+  fd::Domain::retire({health_reader_.load(), rec_reader_.load(), calibration_reader_.load(), sample_reader_.load(), unit_sample_reader_.load()});
+  for (auto* r : {&health_reader_, &rec_reader_, &calibration_reader_, &sample_reader_, &unit_sample_reader_}) r->store(nullptr);
   // taken out under mu_, destroyed outside it: a participant's teardown takes Fast DDS's locks,
   // which its data callbacks hold when they take mu_ (TSan: lock-order inversion)
   std::unique_ptr<fd::Domain> old;
@@ -128,41 +151,120 @@ void MonitorApp::on_data_available(DataReader* reader) {
   SampleInfo info;
   std::lock_guard<std::mutex> lock(mu_);
   const std::int64_t rx = fd::wall_ns();
+  const bool lines = opt_.json || web_;  // the --json lines, also what the dashboard is sent
   if (reader == health_reader_) {
     fdi::msg::Health h;
     while (reader->take_next_sample(&h, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data || !wanted(h.group_id().to_string())) continue;
+      if (recorder_) recorder_->health(h, rx);
       GroupView& v = groups_[h.group_id().to_string()];
       const bool changed = !v.has_health || v.health.state() != h.state() ||
                            v.health.isolated_channels().size() != h.isolated_channels().size();
       v.health = h;
       v.has_health = true;
-      if (opt_.json) lines_.push_back(health_json(h, rx, domain_->name_of(info.publication_handle)));
+      const std::string line = lines ? health_json(h, rx, domain_->name_of(info.publication_handle)) : std::string();
+      if (opt_.json) lines_.push_back(line);
       else if (changed) events_.push_back(event_line(h));
+      if (web_) {
+        v.health_line = line;
+        v.owner = domain_->name_of(info.publication_handle);
+        note_for_web(v, h, changed, rx);
+        web_->broadcast(line);
+      }
     }
   } else if (reader == calibration_reader_) {
     fdi::msg::Calibration c;
     while (reader->take_next_sample(&c, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data || !wanted(c.group_id().to_string())) continue;
+      if (recorder_) recorder_->calibration(c, rx);
       GroupView& v = groups_[c.group_id().to_string()];
       const bool changed = !v.has_calibration || v.calibration.state() != c.state();
       v.calibration = c;
       v.has_calibration = true;
-      if (opt_.json) lines_.push_back(calibration_json(c, rx));
+      const std::string line = lines ? calibration_json(c, rx) : std::string();
+      if (opt_.json) lines_.push_back(line);
       else if (changed) events_.push_back(calibration_event_line(c));
+      if (web_) {
+        v.calibration_line = line;
+        web_->broadcast(line);
+      }
     }
   } else if (reader == rec_reader_) {
     fdi::msg::Recovered m;
     while (reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data || !wanted(m.group_id().to_string())) continue;
+      if (recorder_) recorder_->recovered(m, rx);
       GroupView& v = groups_[m.group_id().to_string()];
       v.rec = m;
       v.has_rec = true;
       v.last_e2e_ns = rx - m.source_timestamp_ns();
-      if (opt_.json && v.rec_count % opt_.recovered_every == 0) lines_.push_back(recovered_json(m, rx, domain_->name_of(info.publication_handle)));
+      const bool printed = opt_.json && v.rec_count % opt_.recovered_every == 0;
+      constexpr std::int64_t kPagePeriodNs = 100'000'000;  // the page gets at most 10 estimates per s and group
+      const bool pushed = web_ && rx - v.recovered_pushed_ns >= kPagePeriodNs;
+      if (printed || pushed) {
+        const std::string line = recovered_json(m, rx, domain_->name_of(info.publication_handle));
+        if (printed) lines_.push_back(line);
+        if (pushed) {
+          v.recovered_line = line;
+          v.recovered_pushed_ns = rx;
+          web_->broadcast(line);
+        }
+      }
       ++v.rec_count;
     }
+  } else if (reader == sample_reader_) {
+    fdi::msg::Sample m;
+    while (reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK)
+      if (info.valid_data && recorder_ && wanted(m.group_id().to_string())) recorder_->sample(m, rx);
+  } else if (reader == unit_sample_reader_) {
+    fdi::msg::UnitSample m;
+    while (reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK)
+      if (info.valid_data && recorder_ && wanted(m.group_id().to_string())) recorder_->unit_sample(m, rx);
   }
+}
+
+void MonitorApp::note_for_web(GroupView& v, const fdi::msg::Health& h, bool changed, std::int64_t rx_ns) {
+  constexpr std::int64_t kHistoryNs = 60'000'000'000;  // the chart's 60 s
+  constexpr std::size_t kLogEntries = 200;
+  v.health_rx_ns = rx_ns;
+  v.history.push_back({rx_ns, h.statistic(), h.threshold()});
+  while (!v.history.empty() && rx_ns - v.history.front().t_ns > kHistoryNs) v.history.pop_front();
+  if (changed) {
+    v.log.push_back({rx_ns, fd::to_string(h.state()), h.isolated_channels()});
+    if (v.log.size() > kLogEntries) v.log.pop_front();
+  }
+}
+
+std::string MonitorApp::status_json(const char* type) {
+  constexpr std::int64_t kStaleNs = 3'000'000'000;  // no health for this long: shown as stale
+  auto parsed = [](const std::string& line) { return line.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json::parse(line); };
+  auto finite = [](double x) { return std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json(nullptr); };
+  nlohmann::ordered_json o;
+  o["schema"] = kJsonSchema;
+  o["type"] = type;
+  o["domain"] = opt_.domain;
+  const std::int64_t now = fd::wall_ns();
+  o["now_ns"] = now;
+  nlohmann::ordered_json groups = nlohmann::ordered_json::array();
+  std::lock_guard<std::mutex> lock(mu_);
+  for (const auto& [id, v] : groups_) {
+    nlohmann::ordered_json g;
+    g["group_id"] = id;
+    g["stale"] = !v.has_health || now - v.health_rx_ns > kStaleNs;
+    g["owner"] = v.owner;
+    g["health"] = parsed(v.health_line);
+    g["recovered"] = parsed(v.recovered_line);
+    g["calibration"] = parsed(v.calibration_line);
+    nlohmann::ordered_json history = nlohmann::ordered_json::array();
+    for (const HistoryPoint& p : v.history) history.push_back({{"t_ns", p.t_ns}, {"statistic", finite(p.statistic)}, {"threshold", finite(p.threshold)}});
+    g["history"] = history;
+    nlohmann::ordered_json log = nlohmann::ordered_json::array();
+    for (const LogEntry& e : v.log) log.push_back({{"t_ns", e.t_ns}, {"state", e.state}, {"isolated_channels", e.isolated_channels}});
+    g["log"] = log;
+    groups.push_back(g);
+  }
+  o["groups"] = groups;
+  return o.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
 }
 
 int MonitorApp::run() {
@@ -173,10 +275,16 @@ int MonitorApp::run() {
     std::cout << "fdi-monitor: domain " << opt_.domain << ", waiting for fdi/health, fdi/recovered and fdi/calibration..." << std::endl;
   bool met = false;  // --expect's state reached, as of the lines printed
   bool timed_out = false;
+  auto last_beat = t0 - std::chrono::seconds(10);
   while (!stop_.load()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
     if (const std::int64_t stalled_ns = stall_clock_.take_stall_past(domain_->announced_lease_ms())) rejoin(stalled_ns);
     const auto now = std::chrono::steady_clock::now();
+    if (web_ && now - last_beat >= std::chrono::seconds(1)) {  // the page tells a live feed from a dead one by it
+      nlohmann::ordered_json beat{{"type", "monitor"}, {"domain", opt_.domain}, {"now_ns", fd::wall_ns()}};
+      web_->broadcast(beat.dump());
+      last_beat = now;
+    }
     const double elapsed = std::chrono::duration<double>(now - t0).count();
     std::deque<std::string> lines, events;
     {

@@ -10,8 +10,12 @@
 #include <mutex>
 #include <string>
 
+#include <vector>
+
 #include "fdi/dds/domain.hpp"
 #include "fdi/dds/stall_clock.hpp"
+#include "recorder.hpp"
+#include "web_server.hpp"
 
 namespace fdi::monitor {
 
@@ -25,6 +29,22 @@ struct Options {
   std::string security_file;           // --security FILE
   bool exclusive = false;              // --ownership exclusive: the services' output_ownership
   fdi::config::SecurityConfig security; // loaded from it (off when none)
+  std::string web_listen;              // --web ADDR:PORT: the live dashboard ("" none)
+  std::string record_path;             // --record FILE.mcap ("" none)
+  bool record_samples = false;         // --record-samples: fdi/sample and fdi/unit_sample too
+};
+
+/// A point of the dashboard's chart: a health's statistic against its threshold.
+struct HistoryPoint {
+  std::int64_t t_ns = 0;
+  double statistic = 0.0;
+  double threshold = 0.0;
+};
+/// A state change or isolation, for the dashboard's log.
+struct LogEntry {
+  std::int64_t t_ns = 0;
+  std::string state;
+  std::vector<std::uint16_t> isolated_channels;
 };
 
 /// What the monitor last received of one group.
@@ -38,6 +58,14 @@ struct GroupView {
   std::int64_t last_e2e_ns = 0;
   fdi::msg::Calibration calibration;
   bool has_calibration = false;
+  // the dashboard's (--web): the last lines as --json prints them, when the health came, who
+  // wrote it, the last 60 s of statistic and threshold, the state changes
+  std::string health_line, recovered_line, calibration_line;
+  std::int64_t health_rx_ns = 0;
+  std::int64_t recovered_pushed_ns = 0;  // the last recovered sent to the page (at most 10 per s)
+  std::string owner;
+  std::deque<HistoryPoint> history;
+  std::deque<LogEntry> log;
 };
 
 class MonitorApp : public eprosima::fastdds::dds::DataReaderListener {
@@ -65,6 +93,11 @@ class MonitorApp : public eprosima::fastdds::dds::DataReaderListener {
   std::string states_seen();
   bool any_health();
   void draw(bool tty, double period_s);
+  /// GET /api/status and the WebSocket's first message (docs/dashboard.md): every group's last
+  /// health, recovered and calibration, owner, staleness, 60 s of history and its log.
+  std::string status_json(const char* type);
+  /// The dashboard's share of a received health (mu_ held): history, log, the line.
+  void note_for_web(GroupView& v, const fdi::msg::Health& h, bool changed, std::int64_t rx_ns);
 
   /// The participant and its readers (again after a stall longer than its lease: rejoin()).
   void join();
@@ -79,6 +112,10 @@ class MonitorApp : public eprosima::fastdds::dds::DataReaderListener {
   std::atomic<eprosima::fastdds::dds::DataReader*> health_reader_{nullptr};
   std::atomic<eprosima::fastdds::dds::DataReader*> rec_reader_{nullptr};
   std::atomic<eprosima::fastdds::dds::DataReader*> calibration_reader_{nullptr};
+  std::atomic<eprosima::fastdds::dds::DataReader*> sample_reader_{nullptr};       // --record-samples
+  std::atomic<eprosima::fastdds::dds::DataReader*> unit_sample_reader_{nullptr};  // --record-samples
+  std::unique_ptr<Recorder> recorder_;  // --record (written under mu_)
+  std::unique_ptr<WebServer> web_;      // --web
   std::atomic<bool> stop_{false};
   std::mutex mu_;
   std::map<std::string, GroupView> groups_;

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs the Debian (bookworm) packages this project builds with, only those missing.
+# Installs the Debian (bookworm) packages this project builds with, only those missing, and the
+# test-only JavaScript tools pinned in tests/js/package-lock.json (npm ci, once per lockfile).
 # Run as root (or with sudo available). Safe to run again: it does nothing when all are there.
 set -euo pipefail
 packages=(
@@ -20,12 +21,27 @@ packages=(
   clang libclang-rt-14-dev iproute2  # libFuzzer and ThreadSanitizer builds; network namespaces (multi-host tests)
   ccache              # the test command's four builds compile from the cache when it is warm
   rosidl-tools python3-rosidl python3-catkin-pkg python3-empy  # ROS 2's .msg -> IDL converter: a test checks ros2/idl against it
+  libzstd-dev         # zstd-compressed chunks of fdi-monitor's MCAP recordings
+  nodejs npm          # the test-only JavaScript tools (tests/js): MCAP's and Foxglove's readers, puppeteer-core
+  chromium            # the dashboard's browser test (headless, driven by puppeteer-core)
 )
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+# tests/js: npm ci from the lockfile (exact versions and hashes), again only when the lockfile
+# changed; puppeteer-core drives Debian's chromium, it downloads no browser
+npm_tools() {
+  local dir="$root/tests/js" stamp
+  stamp=$(sha256sum "$dir/package-lock.json" | cut -d' ' -f1)
+  [ "$(cat "$dir/node_modules/.fdi-lock-sha256" 2>/dev/null)" = "$stamp" ] && return 0
+  echo "bootstrap: npm ci in tests/js (test-only tools)" >&2
+  (cd "$dir" && PUPPETEER_SKIP_DOWNLOAD=1 npm ci --no-audit --no-fund --loglevel=error >&2)
+  echo "$stamp" >"$dir/node_modules/.fdi-lock-sha256"
+}
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")
 done
 if ((${#missing[@]} == 0)); then
+  npm_tools
   exit 0
 fi
 echo "bootstrap: installing ${missing[*]}" >&2
@@ -36,3 +52,4 @@ if [ "$(id -u)" -ne 0 ]; then
 fi
 "${sudo[@]}" apt-get update -qq
 DEBIAN_FRONTEND=noninteractive "${sudo[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2
+npm_tools

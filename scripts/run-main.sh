@@ -4,7 +4,12 @@
 # (configs/scenarios/step_fault_demo.yaml) on a private DDS domain. Gyro sensor 2 steps by
 # 0.1 deg/s at t = 8 s: the monitor shows the fault detected, sensor 2 isolated and the
 # recovered estimate continuing; then everything stops cleanly and the demo checks itself.
+# The JSON monitor also serves the live dashboard (its URL is printed; docs/dashboard.md) and
+# records everything, inputs included, to build/demo/demo.mcap (Foxglove Studio opens it).
 #   FDI_DEMO_DOMAIN=N  DDS domain id (default 42)
+#   FDI_DEMO_WEB=ADDR:PORT  the dashboard's address (default 127.0.0.1:8080; a free port if
+#                      that one is taken)
+#   FDI_DEMO_HOLD_S=S  keep the dashboard up S seconds after the demo (default 0)
 #   --secure           the same demo with DDS Security (docs/security.md): a fresh PKI in
 #                      build/demo/pki (scripts/make-pki.sh), each process with its role's files,
 #                      and an unsecured monitor that must receive nothing
@@ -52,9 +57,31 @@ echo "run-main: domain $domain; logs in build/demo/" >&2
 "$build/bin/fdi-service" --domain "$domain" "${sec_service[@]}" 2>"$out/service.log" &
 svc=$!
 pids+=("$svc")
-"$build/bin/fdi-monitor" --domain "$domain" "${sec_monitor[@]}" --json >"$out/monitor.jsonl" 2>&1 &
-json=$!
+# the JSON monitor serves the dashboard and records the run (a free port if the default is taken)
+web=${FDI_DEMO_WEB:-127.0.0.1:8080}
+# (secured, the monitor role reads no samples: docs/security.md)
+samples=(--record-samples) sample_readers=2
+[ "$secure" = 0 ] || samples=() sample_readers=1
+start_json_monitor() {
+  "$build/bin/fdi-monitor" --domain "$domain" "${sec_monitor[@]}" --json --web "$1" --record "$out/demo.mcap" "${samples[@]}" \
+    >"$out/monitor.jsonl" 2>"$out/monitor.log" &
+  json=$!
+}
+rm -f "$out/demo.mcap"
+start_json_monitor "$web"
+url=""
+for _ in $(seq 50); do
+  url=$(sed -n 's/^fdi-monitor: dashboard at \(.*\)$/\1/p' "$out/monitor.log")
+  [ -n "$url" ] && break
+  if ! kill -0 "$json" 2>/dev/null; then  # it could not listen there: any free port
+    wait "$json" 2>/dev/null || true
+    echo "run-main: $(tail -n 1 "$out/monitor.log"); the dashboard takes a free port instead" >&2
+    start_json_monitor "${web%:*}:0"
+  fi
+  sleep 0.1
+done
 pids+=("$json")
+echo "run-main: dashboard: ${url:-(not started: build/demo/monitor.log)}  (live while the demo runs)" >&2
 "$build/bin/fdi-monitor" --domain "$domain" "${sec_monitor[@]}" &
 mon=$!
 pids+=("$mon")
@@ -63,12 +90,18 @@ if [ "$secure" = 1 ]; then  # no credentials: must receive nothing
   plain=$!
   pids+=("$plain")
 fi
-"$build/bin/fdi-sim" --domain "$domain" "${sec_sim[@]}" --wait-readers 1 --quiet 2>"$out/sim.log" || {
+# (two readers of fdi/sample unless secured: the service's and the recording monitor's)
+"$build/bin/fdi-sim" --domain "$domain" "${sec_sim[@]}" --wait-readers "$sample_readers" --quiet 2>"$out/sim.log" || {
   echo "run-main: the simulator failed:" >&2
   cat "$out/sim.log" >&2
   exit 1
 }
 sleep 1
+hold=${FDI_DEMO_HOLD_S:-0}
+if [ "$hold" != 0 ]; then
+  echo "run-main: the dashboard stays up for $hold s: $url" >&2
+  sleep "$hold"
+fi
 stop "$mon"
 mon_status=$status
 stop "$json"
@@ -103,6 +136,7 @@ if [ "$ok" = 1 ]; then
   echo "      estimates published after it from sensors 1, 3, 4; $accel accelerometer estimates NOMINAL;"
   echo "      service, monitor and simulator stopped cleanly."
   [ "$secure" = 0 ] || echo "      Secured (DDS Security): an unsecured monitor on the same domain received nothing."
+  echo "      Recorded: build/demo/demo.mcap ($(sed -n 's/^fdi-monitor: recorded \([0-9]*\) message.*/\1/p' "$out/monitor.log") messages; Foxglove Studio opens it)."
 else
   echo "demo: FAIL (logs in build/demo/)" >&2
   exit 1

@@ -15,6 +15,6 @@ fdi_set_warnings(fdi_scenario_config)
 
 find_package(spdlog REQUIRED)
 add_executable(fdi-sim sim/main.cpp sim/sim_app.cpp)
-target_link_libraries(fdi-sim PRIVATE fdi_dds fdi_scenario_config fdi::recording spdlog::spdlog Threads::Threads)
+target_link_libraries(fdi-sim PRIVATE fdi_dds fdi_scenario_config fdi::recording fdi_mcap spdlog::spdlog Threads::Threads)
 fdi_set_warnings(fdi-sim)
 install(TARGETS fdi-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

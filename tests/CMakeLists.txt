@@ -164,3 +164,42 @@ foreach(part security/startup security/attacks commands/commands conflicts/confl
              latejoin/latejoin standby/standby multihost/multihost fleet/fleet metrics/metrics fuzz/fuzz chaos/chaos)
   include(${CMAKE_CURRENT_SOURCE_DIR}/${part}.cmake)
 endforeach()
+
+# ---- MCAP recordings: our writer (monitor/mcap_writer.hpp) read by the official readers ----
+# mcap_sample (a test tool, never installed) writes Health messages as fdi-monitor --record
+# will; tests/js/mcap_check.mjs reads them with @mcap/core (stream and indexed readers) and
+# decodes every one with Foxglove's OMG IDL deserializer; whole, truncated and corrupted files.
+add_executable(mcap_sample tools/mcap_sample.cpp)
+target_link_libraries(mcap_sample PRIVATE fdi_mcap fdi::idl)
+target_compile_definitions(mcap_sample PRIVATE FDI_IDL_FILE="${PROJECT_SOURCE_DIR}/idl/fdi.idl")
+fdi_set_warnings(mcap_sample)
+add_test(NAME mcap.writer_read_by_official_readers
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mcap/writer_read_by_official_readers.sh ${PROJECT_BINARY_DIR}
+          ${PROJECT_SOURCE_DIR} $<TARGET_FILE:mcap_sample>)
+set_tests_properties(mcap.writer_read_by_official_readers PROPERTIES TIMEOUT 120 LABELS mcap)
+
+# --- the live dashboard (fdi-monitor --web, docs/dashboard.md) -------------------------------
+# web_demo (never installed): the dashboard's server fed by a scripted fake monitor; the test
+# drives Debian's chromium headless on its page (tests/js/dashboard_check.mjs, puppeteer-core):
+# the isolation seen within 2 s, no request to another host, no console error, /api/status
+# agreeing, stale when the feed stops, back live by itself after a restart. It skips (exit 0,
+# "SKIP: ...") without node, tests/js/node_modules or /usr/bin/chromium.
+find_package(nlohmann_json 3 REQUIRED)
+add_executable(web_demo tools/web_demo.cpp)
+target_link_libraries(web_demo PRIVATE fdi_web nlohmann_json::nlohmann_json Threads::Threads)
+fdi_set_warnings(web_demo)
+add_test(NAME web.dashboard_in_chromium
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/web/dashboard_in_chromium.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(web.dashboard_in_chromium PROPERTIES TIMEOUT 90 LABELS web SKIP_REGULAR_EXPRESSION "SKIP: "
+  ENVIRONMENT "FDI_WEB_DEMO=$<TARGET_FILE:web_demo>")
+# --- end dashboard ----------------------------------------------------------------------------
+
+# fdi-monitor --record on the step demo: the recording read whole by @mcap/core and decoded by
+# Foxglove's deserializer, its counts those the monitor printed with --json, the isolation in it;
+# and a monitor killed with SIGKILL leaves a file readable up to its last whole chunk.
+fdi_add_dds_test(NAME dds.monitor_record_mcap_read_by_foxglove SCRIPT record/monitor_record_mcap.sh DOMAIN 221
+  ARGS ${PROJECT_SOURCE_DIR})
+# The dashboard on the real pipeline: fdi-monitor --web on the step demo, read by headless
+# chromium (sensor 2 ISOLATED within 2 s of the service's isolation, nothing from another host).
+fdi_add_dds_test(NAME dds.dashboard_shows_step_demo_isolation SCRIPT web/dashboard_step_demo.sh DOMAIN 222
+  ARGS ${PROJECT_SOURCE_DIR})

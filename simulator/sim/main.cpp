@@ -9,6 +9,7 @@
 #include <iostream>
 
 #include "fdi/dds/cli.hpp"
+#include "fdi/mcap/mcap_reader.hpp"
 #include "fdi/paths.hpp"
 #include "fdi/recording/recording_io.hpp"
 #include "fdi/dds/security_check.hpp"
@@ -62,16 +63,30 @@ int main(int argc, char** argv) {
   cli.add_option("--unit-rates", unit_rates, "with --unit-clocks: the units' rates, log-uniform in [MIN, MAX] Hz")
       ->expected(2)
       ->type_name("MIN MAX");
+  CLI::Option* replay = cli.add_option("--replay", opt.replay_path,
+                                       "publish the samples of a recording instead of a scenario: fdi/sample and\n"
+                                       "fdi/unit_sample of FILE.mcap (fdi-monitor --record FILE --record-samples), epochs and\n"
+                                       "values as recorded, at the pace they were received (--fast: as fast as the readers\n"
+                                       "take them)")
+                           ->type_name("FILE.mcap")
+                           ->check(CLI::ExistingFile);
   fd::add_security_option(cli, opt.security_file);
   if (int rc = fdi::cli::parse(cli, argc, argv); rc >= 0) return rc;
   spdlog::set_default_logger(spdlog::stderr_color_mt("fdi-sim"));  // logs on stderr, like any daemon
   spdlog::set_pattern("[%Y-%m-%d %H:%M:%S.%e] [fdi-sim] [%^%l%$] %v");
   fdi::StopSignal signals;
-  return fdi::run_main<fdi::config::ConfigError, fdi::recording::RecordingError, fd::SecurityError>("fdi-sim", [&] {
+  return fdi::run_main<fdi::config::ConfigError, fdi::recording::RecordingError, fd::SecurityError, fdi::mcap::McapError>("fdi-sim", [&] {
     fdi::config::ScenarioConfig sc;
     std::vector<std::optional<fdi::Recording>> recordings;
     fdi::setup([&] {
       opt.domain = fd::resolve_domain(domain_arg);
+      if (replay->count() > 0) {  // no scenario: the recording is what goes out
+        if (!opt.scenario.empty() || !opt.ros2_imu_pattern.empty() || opt.rate_hz > 0 || opt.duration_s > 0)
+          throw fdi::SetupError("--replay publishes a recording as it is: not with --scenario, --ros2-imu, --rate or --duration");
+        if (!opt.security_file.empty()) opt.security = fdi::config::load_security(opt.security_file);
+        fd::load_profiles();
+        return;
+      }
       if (opt.scenario.empty()) opt.scenario = fdi::paths::find_config("scenarios/step_fault_demo.yaml");
       sc = fdi::config::load_scenario(opt.scenario);
       if (opt.rate_hz > 0)

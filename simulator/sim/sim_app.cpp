@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <map>
 #include <fstream>
 #include <iostream>
@@ -13,6 +14,8 @@
 #include <thread>
 
 #include "fdi/dds/convert.hpp"
+#include "fdi/mcap/mcap_reader.hpp"
+#include "fdiPubSubTypes.h"
 #include "fdi/recording/recording_io.hpp"
 #include "fdi/simulation/retimed_recording.hpp"
 #include "fdi/model/units.hpp"
@@ -177,6 +180,7 @@ SimApp::SimApp(fdi::config::ScenarioConfig sc, Options opt, std::vector<std::opt
     for (const BadSampleSpec& b : g.bad_samples) uses_channel_ = uses_channel_ || b.kind != BadSampleSpec::Kind::unknown_unit;
   }
   if (!opt_.ros2_imu_pattern.empty()) uses_channel_ = uses_unit_ = false;  // the units go out as ROS 2 IMUs only
+  if (!opt_.replay_path.empty()) uses_channel_ = uses_unit_ = true;         // whatever the recording holds
   join();
   spdlog::info("fdi-sim on domain {} (participant id {} requested)", opt_.domain, domain_->requested_participant_id());
 }
@@ -243,8 +247,30 @@ void SimApp::on_publication_matched(DataWriter* w, const PublicationMatchedStatu
   if (!opt_.quiet) spdlog::info("readers of {} matched: {}", unit ? fd::kUnitSampleTopic : fd::kSampleTopic, s.current_count);
 }
 
+bool SimApp::wait_for_sample_readers(double start_delay_s) {
+  const auto t_wait = std::chrono::steady_clock::now();
+  auto readers_matched = [&] {
+    return (!writer_ || matched_.load() >= opt_.wait_readers) && (!unit_writer_ || unit_matched_.load() >= opt_.wait_readers);
+  };
+  while (!stop_.load()) {
+    const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_wait).count();
+    if (opt_.wait_readers > 0 ? (readers_matched() && waited >= 0.2) || waited > wait_limit_s() : waited >= start_delay_s) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  if (opt_.wait_readers > 0 && !readers_matched() && !stop_.load()) {
+    std::cerr << fmt::format("fdi-sim: only {} of {} sample readers{} matched within {:.0f} s on domain {}; nothing published",
+                             writer_ ? matched_.load() : unit_matched_.load(), opt_.wait_readers,
+                             writer_ && unit_writer_ ? fmt::format(" ({} unit sample readers)", unit_matched_.load()) : "",
+                             wait_limit_s(), opt_.domain)
+              << std::endl;
+    return false;
+  }
+  return true;
+}
+
 int SimApp::run() {
   if (!opt_.ros2_imu_pattern.empty()) return run_ros2();
+  if (!opt_.replay_path.empty()) return run_replay();
   const double rate = opt_.rate_hz > 0 ? opt_.rate_hz : sc_.effective_rate_hz();
   const double dt = 1.0 / rate;
   const bool real_time = sc_.real_time && !opt_.fast;
@@ -265,24 +291,7 @@ int SimApp::run() {
         spdlog::warn("group {}: the fault on channel {} starts at {} s, after the recording's {:.1f} s: it never shows",
                      sc_.groups[i].id, f.channel + 1, f.onset_s, r->duration_s());
   }
-  // discovery: wait for readers (or the scenario's start delay)
-  const auto t_wait = std::chrono::steady_clock::now();
-  auto readers_matched = [&] {
-    return (!writer_ || matched_.load() >= opt_.wait_readers) && (!unit_writer_ || unit_matched_.load() >= opt_.wait_readers);
-  };
-  while (!stop_.load()) {
-    const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_wait).count();
-    if (opt_.wait_readers > 0 ? (readers_matched() && waited >= 0.2) || waited > wait_limit_s() : waited >= sc_.start_delay_s) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  if (opt_.wait_readers > 0 && !readers_matched() && !stop_.load()) {
-    std::cerr << fmt::format("fdi-sim: only {} of {} sample readers{} matched within {:.0f} s on domain {}; nothing published",
-                             writer_ ? matched_.load() : unit_matched_.load(), opt_.wait_readers,
-                             writer_ && unit_writer_ ? fmt::format(" ({} unit sample readers)", unit_matched_.load()) : "",
-                             wait_limit_s(), opt_.domain)
-              << std::endl;
-    return 1;
-  }
+  if (!wait_for_sample_readers(sc_.start_delay_s)) return 1;
   if (!opt_.quiet)
     spdlog::info("scenario '{}': {} group(s), {} epochs at {} Hz ({}), {} s", sc_.name, sources.size(), epochs, rate,
                  real_time ? "real time" : "as fast as possible", static_cast<double>(epochs) * dt);
@@ -539,6 +548,85 @@ void SimApp::write_unit(fdi::msg::UnitSample& m, const std::string& group, int u
   m.value({xyz[0], xyz[1], xyz[2]});
   m.timestamp_ns(timestamp_ns);
   if (!unit_writer_->write(&m)) ++write_failures_;
+}
+
+/// --replay FILE.mcap: the fdi/sample and fdi/unit_sample messages of a recording (fdi-monitor
+/// --record-samples) published again as they were, epochs and values untouched, at the pace they
+/// were received (log_time) or, --fast, as fast as the readers take them; their timestamps moved
+/// by one offset so that the first is now.
+int SimApp::run_replay() {
+  fdi::mcap::McapReader reader(opt_.replay_path);
+  struct Item {
+    std::uint64_t log_ns;
+    bool unit;
+    fdi::msg::Sample sample;
+    fdi::msg::UnitSample unit_sample;
+  };
+  std::vector<Item> items;
+  std::map<std::string, long> skipped;  // the recording's other topics, by DDS topic
+  fdi::msg::SamplePubSubType sample_type;
+  fdi::msg::UnitSamplePubSubType unit_type;
+  fdi::mcap::McapMessage msg;
+  while (reader.next(msg)) {
+    const fdi::mcap::McapChannel& ch = reader.channels().at(msg.channel_id);
+    const auto t = ch.metadata.find("dds_topic");
+    const std::string topic = t != ch.metadata.end() ? t->second : ch.topic;
+    const bool unit = topic == fd::kUnitSampleTopic;
+    if (!unit && topic != fd::kSampleTopic) {
+      ++skipped[topic];
+      continue;
+    }
+    eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(msg.data.size()));
+    std::memcpy(payload.data, msg.data.data(), msg.data.size());
+    payload.length = static_cast<std::uint32_t>(msg.data.size());
+    Item it{msg.log_time_ns, unit, {}, {}};
+    const bool ok = unit ? unit_type.deserialize(&payload, &it.unit_sample) : sample_type.deserialize(&payload, &it.sample);
+    if (!ok) throw fdi::mcap::McapError(opt_.replay_path + ": a message of " + ch.topic + " that does not decode as " + topic + "'s type");
+    items.push_back(std::move(it));
+  }
+  for (const auto& [topic, n] : skipped) spdlog::info("replay: {} message(s) of {} not published (outputs, not inputs)", n, topic);
+  if (items.empty())
+    throw fdi::mcap::McapError(opt_.replay_path + " holds no fdi/sample or fdi/unit_sample message (record them with fdi-monitor --record-samples)");
+  if (!reader.complete()) spdlog::warn("replay: {} ends before its footer (a recorder killed?): replaying its {} whole samples", opt_.replay_path, items.size());
+  std::stable_sort(items.begin(), items.end(), [](const Item& a, const Item& b) { return a.log_ns < b.log_ns; });
+  if (!wait_for_sample_readers(0.0)) return 1;
+  const bool real_time = !opt_.fast;
+  const std::uint64_t first_ns = items.front().log_ns;
+  const double span_s = static_cast<double>(items.back().log_ns - first_ns) * 1e-9;
+  if (!opt_.quiet)
+    spdlog::info("replay of {}: {} sample message(s) over {:.1f} s, {}", opt_.replay_path, items.size(), span_s,
+                 real_time ? "at the pace they were received" : "as fast as possible");
+  const auto t0 = std::chrono::steady_clock::now();
+  // one offset for every timestamp: the first sample's is now, their spacing kept
+  const std::int64_t first_stamp_ns = items.front().unit ? items.front().unit_sample.timestamp_ns() : items.front().sample.timestamp_ns();
+  const std::int64_t shift_ns = fd::wall_ns() - first_stamp_ns;
+  long last_report = -1;
+  std::size_t i = 0;
+  for (; i < items.size() && !stop_.load(); ++i) {
+    Item& it = items[i];
+    const auto at = std::chrono::nanoseconds(static_cast<std::int64_t>(it.log_ns - first_ns));
+    if (real_time) std::this_thread::sleep_until(t0 + at);
+    if (const std::int64_t stalled_ns = stall_clock_.take_stall_past(domain_->announced_lease_ms())) rejoin(stalled_ns);
+    bool ok = true;
+    if (it.unit) {
+      it.unit_sample.timestamp_ns(it.unit_sample.timestamp_ns() + shift_ns);
+      ok = unit_writer_->write(&it.unit_sample);
+    } else {
+      it.sample.timestamp_ns(it.sample.timestamp_ns() + shift_ns);
+      ok = writer_->write(&it.sample);
+    }
+    if (!ok) ++write_failures_;
+    const long second = static_cast<long>(std::chrono::duration<double>(at).count());
+    if (!opt_.quiet && real_time && second != last_report) {
+      last_report = second;
+      spdlog::info("t = {:>5} s  sample {:>8} / {}", second, i, items.size());
+    }
+  }
+  if (!opt_.quiet) spdlog::info("replayed {} of {} sample message(s){}", i, items.size(), stop_.load() ? " (interrupted)" : "");
+  if (write_failures_ > 0) spdlog::warn("{} sample(s) could not be written (a reader stopped acknowledging)", write_failures_);
+  for (DataWriter* w : {writer_, unit_writer_})
+    if (w) w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2.0));
+  return 0;
 }
 
 /// Loads each group's recording, logging what the loader found; RecordingError names the file.

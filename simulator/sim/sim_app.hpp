@@ -37,6 +37,9 @@ struct Options {
   bool ros2_reliable = false;  // --ros2-qos default (else the sensor-data profile)
   bool unit_clocks = false;    // --unit-clocks: each unit on its own clock (RetimeSpec's draws)
   double unit_rate_min_hz = 0.0, unit_rate_max_hz = 0.0;  // --unit-rates MIN MAX (0: RetimeSpec's)
+  /// --replay FILE.mcap: the samples of a recording (fdi-monitor --record-samples) instead of a
+  /// scenario, at the pace they were received or with --fast as fast as the readers take them.
+  std::string replay_path;
 };
 
 class GroupSource;
@@ -57,6 +60,8 @@ class SimApp : public eprosima::fastdds::dds::DataWriterListener {
   int run();
   /// run() with --ros2-imu.
   int run_ros2();
+  /// run() with --replay.
+  int run_replay();
   /// From any thread or a signal handler.
   void stop() { stop_.store(true); }
   /// How long --wait-readers waits: --wait-timeout, else 10 s, 30 s with DDS Security (the
@@ -66,6 +71,9 @@ class SimApp : public eprosima::fastdds::dds::DataWriterListener {
 
  private:
   static int total_channels(const std::vector<GroupSource>& s);
+  /// --wait-readers: until that many readers of each sample topic written matched (at most
+  /// wait_limit_s(); false and one line on stderr when they did not), else start_delay_s.
+  bool wait_for_sample_readers(double start_delay_s);
   void write(fdi::msg::Sample& m, const std::string& group, int channel, std::uint64_t epoch, fdi::msg::Quantity q, double value,
              std::int64_t timestamp_ns);
   void write_unit(fdi::msg::UnitSample& m, const std::string& group, int unit, std::uint64_t epoch, fdi::msg::Quantity q,
