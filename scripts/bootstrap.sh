@@ -22,9 +22,12 @@ packages=(
   ccache              # the test command's four builds compile from the cache when it is warm
   rosidl-tools python3-rosidl python3-catkin-pkg python3-empy  # ROS 2's .msg -> IDL converter: a test checks ros2/idl against it
   libzstd-dev         # zstd-compressed chunks of fdi-monitor's MCAP recordings
-  nodejs npm          # the test-only JavaScript tools (tests/js): MCAP's and Foxglove's readers, puppeteer-core
+  nodejs              # the test-only JavaScript tools (tests/js): MCAP's and Foxglove's readers, puppeteer-core
   chromium            # the dashboard's browser test (headless, driven by puppeteer-core)
 )
+# Debian's nodejs comes without npm (its own package); a nodejs that brings npm (NodeSource's)
+# conflicts with that package: ask for it only where the command is missing
+command -v npm >/dev/null || packages+=(npm)
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 # tests/js: npm ci from the lockfile (exact versions and hashes), again only when the lockfile
 # changed; puppeteer-core drives Debian's chromium, it downloads no browser
