@@ -1,12 +1,11 @@
 // fdi-monitor: subscribes to fdi/health, fdi/recovered and fdi/calibration and shows a live
 // table per group, or (--json) prints one JSON object per received message, for scripts
 // (json_output.hpp); --expect STATE makes it a scripted health check. The app: monitor_app.hpp.
-#include <boost/asio/ip/address_v4.hpp>
-
 #include <iostream>
 
 #include "fdi/dds/cli.hpp"
 #include "monitor_app.hpp"
+#include "web_server.hpp"
 #include "fdi/dds/security_check.hpp"
 
 namespace fd = fdi::dds;
@@ -49,18 +48,7 @@ int main(int argc, char** argv) {
                  "interface): http://ADDR:PORT/, GET /api/status, WebSocket /ws; its URL goes to stderr\n"
                  "(docs/dashboard.md)")
       ->type_name("ADDR:PORT")
-      ->check(CLI::Validator(
-          [](std::string& v) {
-            const auto colon = v.rfind(':');
-            const std::string host = colon == std::string::npos ? "" : v.substr(0, colon);
-            const std::string port = colon == std::string::npos ? "" : v.substr(colon + 1);
-            boost::system::error_code ec;
-            boost::asio::ip::make_address_v4(host, ec);
-            const bool port_ok = !port.empty() && port.size() <= 5 && port.find_first_not_of("0123456789") == std::string::npos &&
-                                 std::stol(port) <= 65535;
-            return ec || !port_ok ? "expected IPV4:PORT, e.g. 127.0.0.1:8080 (port 0: any free one), got '" + v + "'" : std::string();
-          },
-          "ADDR:PORT"));
+      ->check(CLI::Validator([](std::string& v) { return fdi::monitor::listen_problem(v); }, "ADDR:PORT"));
   CLI::Option* record = cli.add_option("--record", opt.record_path,
                                        "record everything received to FILE.mcap (MCAP: Foxglove Studio, PlotJuggler and the\n"
                                        "ROS 2 tools open it; closed cleanly on SIGINT/SIGTERM, readable up to its last whole\n"

@@ -56,6 +56,15 @@ std::string_view to_sv(beast::string_view s) { return {s.data(), s.size()}; }
 
 }  // namespace
 
+std::string listen_problem(const std::string& listen) {
+  try {
+    parse_listen(listen);
+    return "";
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+}
+
 class HttpSession;
 class WsSession;
 

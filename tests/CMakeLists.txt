@@ -203,3 +203,20 @@ fdi_add_dds_test(NAME dds.monitor_record_mcap_read_by_foxglove SCRIPT record/mon
 # chromium (sensor 2 ISOLATED within 2 s of the service's isolation, nothing from another host).
 fdi_add_dds_test(NAME dds.dashboard_shows_step_demo_isolation SCRIPT web/dashboard_step_demo.sh DOMAIN 222
   ARGS ${PROJECT_SOURCE_DIR})
+
+# --- the Foxglove WebSocket server (fdi-monitor --foxglove, monitor/foxglove_server.hpp) -------
+# foxglove_demo (never installed): the server fed with real Health and Recovered samples (their
+# CDR, the IDL as schema), isolating channel 1 after 2 s. tests/js/foxglove_check.mjs reads it
+# with Foxglove's own client (@foxglove/ws-protocol over ws) and decoder: the advertised channels,
+# the isolation decoded within 2 s; a client without the subprotocol refused; a client killed
+# mid-stream leaves the server serving the next. Skips (exit 0, "SKIP: ...") without node or
+# tests/js/node_modules.
+add_executable(foxglove_demo tools/foxglove_demo.cpp)
+target_link_libraries(foxglove_demo PRIVATE fdi_foxglove fdi::idl Threads::Threads)
+target_compile_definitions(foxglove_demo PRIVATE FDI_IDL_FILE="${PROJECT_SOURCE_DIR}/idl/fdi.idl")
+fdi_set_warnings(foxglove_demo)
+add_test(NAME web.foxglove_ws_client_sees_isolation
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/web/foxglove_ws.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(web.foxglove_ws_client_sees_isolation PROPERTIES TIMEOUT 90 LABELS web SKIP_REGULAR_EXPRESSION "SKIP: "
+  ENVIRONMENT "FDI_FOXGLOVE_DEMO=$<TARGET_FILE:foxglove_demo>")
+# --- end Foxglove -----------------------------------------------------------------------------

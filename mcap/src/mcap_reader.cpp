@@ -3,6 +3,7 @@
 #include <zlib.h>
 #include <zstd.h>
 
+#include <cerrno>
 #include <cstring>
 #include <fstream>
 #include <iterator>
@@ -67,6 +68,15 @@ std::uint64_t le64(const std::uint8_t* p) {
   return v;
 }
 }  // namespace
+
+void check_is_mcap(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw McapError("cannot open " + path + ": " + std::strerror(errno));
+  char head[sizeof kMagic] = {};
+  in.read(head, sizeof head);
+  if (in.gcount() != static_cast<std::streamsize>(sizeof head) || std::memcmp(head, kMagic, sizeof kMagic) != 0)
+    throw McapError(path + " is not an MCAP file (no MCAP magic at its start)");
+}
 
 McapReader::McapReader(const std::string& path) : path_(path) {
   std::ifstream in(path, std::ios::binary);

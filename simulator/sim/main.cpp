@@ -83,6 +83,7 @@ int main(int argc, char** argv) {
       if (replay->count() > 0) {  // no scenario: the recording is what goes out
         if (!opt.scenario.empty() || !opt.ros2_imu_pattern.empty() || opt.rate_hz > 0 || opt.duration_s > 0)
           throw fdi::SetupError("--replay publishes a recording as it is: not with --scenario, --ros2-imu, --rate or --duration");
+        fdi::mcap::check_is_mcap(opt.replay_path);
         if (!opt.security_file.empty()) opt.security = fdi::config::load_security(opt.security_file);
         fd::load_profiles();
         return;

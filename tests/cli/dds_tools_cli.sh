@@ -47,6 +47,15 @@ usage_error "--deadline-ms: expected a whole number of ms >= 1, got '100ms'" "$S
 usage_error "--rate: expected a positive number, got '50x'" "$SIM" --rate 50x
 usage_error "--recovered-every: expected a whole number >= 1, got '1.5'" "$MONITOR" --recovered-every 1.5
 usage_error "--duration: expected seconds > 0, got '3s'" "$MONITOR" --duration 3s
+# the dashboard's address, the recording's options, the replay's file
+usage_error "--web: cannot listen on 'nonsense': expected IPV4:PORT" "$MONITOR" --web nonsense
+usage_error "--web: .*'70000' is not a port" "$MONITOR" --web 127.0.0.1:70000
+usage_error "--record-samples requires --record" "$MONITOR" --record-samples
+usage_error "--replay: File does not exist" "$SIM" --replay "$W/missing.mcap"
+printf 'not a recording\n' >"$W/plain.mcap"
+expect_status 2 "plain.mcap is not an MCAP file" "$SIM" --replay "$W/plain.mcap" --domain 232
+expect_status 2 "--replay publishes a recording as it is" "$SIM" --replay "$W/plain.mcap" --scenario "$C/scenarios/step_fault_demo.yaml"
+expect_status 1 "cannot create .*nowhere/x.mcap" "$MONITOR" --record "$W/nowhere/x.mcap" --duration 1 --domain 232
 cat >"$W/bad_key.yaml" <<'YAML'
 service:
   groups:

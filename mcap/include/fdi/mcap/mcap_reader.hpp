@@ -35,6 +35,10 @@ struct McapMessage {
   std::vector<std::uint8_t> data;
 };
 
+/// Throws McapError unless `path` can be read and starts with the MCAP magic (a cheap check
+/// before a program sets anything up).
+void check_is_mcap(const std::string& path);
+
 class McapReader {
  public:
   /// Reads `path` whole into memory (recordings of a run: megabytes) and checks its magic.
