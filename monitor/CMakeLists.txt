@@ -20,6 +20,11 @@ add_library(fdi_web STATIC web_server.cpp ${CMAKE_CURRENT_BINARY_DIR}/web_assets
 target_include_directories(fdi_web PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fdi_web PUBLIC Threads::Threads PRIVATE Boost::headers)
 fdi_set_warnings(fdi_web)
+# GCC 12 under -fsanitize=thread warns (-Wtsan) that Asio's atomic_thread_fence is invisible to
+# TSan: Asio's own fences, inside its headers, not ours (the TSan stage runs no dashboard)
+if(FDI_SANITIZE_THREAD AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(fdi_web PRIVATE -Wno-tsan)
+endif()
 # --- end fdi_web ------------------------------------------------------------------------------
 
 
@@ -49,7 +54,7 @@ install(TARGETS fdi-monitor RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # --- fdi_foxglove: the Foxglove WebSocket server (fdi-monitor --foxglove, issue 22 item 4) -----
 # foxglove_server.cpp: protocol foxglove.websocket.v1 over Boost.Beast (header-only), its JSON
 # with nlohmann_json; tested by tests/web/foxglove_ws.sh with Foxglove's own client.
-add_library(fdi_foxglove STATIC foxglove_server.cpp)
+add_library(fdi_foxglove STATIC EXCLUDE_FROM_ALL foxglove_server.cpp)  # built for what links it (not fdi-monitor yet)
 target_include_directories(fdi_foxglove PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fdi_foxglove PUBLIC Threads::Threads PRIVATE Boost::headers nlohmann_json::nlohmann_json)
 fdi_set_warnings(fdi_foxglove)

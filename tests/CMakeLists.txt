@@ -184,6 +184,9 @@ set_tests_properties(mcap.writer_read_by_official_readers PROPERTIES TIMEOUT 120
 # the isolation seen within 2 s, no request to another host, no console error, /api/status
 # agreeing, stale when the feed stops, back live by itself after a restart. It skips (exit 0,
 # "SKIP: ...") without node, tests/js/node_modules or /usr/bin/chromium.
+# Release only: under ASan the same server runs in fdi-monitor itself
+# (dds.dashboard_shows_step_demo_isolation), and each Beast TU costs a minute at -O0.
+if(NOT FDI_SANITIZE)
 find_package(nlohmann_json 3 REQUIRED)
 add_executable(web_demo tools/web_demo.cpp)
 target_link_libraries(web_demo PRIVATE fdi_web nlohmann_json::nlohmann_json Threads::Threads)
@@ -192,6 +195,7 @@ add_test(NAME web.dashboard_in_chromium
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/web/dashboard_in_chromium.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(web.dashboard_in_chromium PROPERTIES TIMEOUT 90 LABELS web SKIP_REGULAR_EXPRESSION "SKIP: "
   ENVIRONMENT "FDI_WEB_DEMO=$<TARGET_FILE:web_demo>")
+endif()
 # --- end dashboard ----------------------------------------------------------------------------
 
 # fdi-monitor --record on the step demo: the recording read whole by @mcap/core and decoded by
@@ -211,6 +215,7 @@ fdi_add_dds_test(NAME dds.dashboard_shows_step_demo_isolation SCRIPT web/dashboa
 # the isolation decoded within 2 s; a client without the subprotocol refused; a client killed
 # mid-stream leaves the server serving the next. Skips (exit 0, "SKIP: ...") without node or
 # tests/js/node_modules.
+if(NOT FDI_SANITIZE)  # release only, as the dashboard's fake feed above
 add_executable(foxglove_demo tools/foxglove_demo.cpp)
 target_link_libraries(foxglove_demo PRIVATE fdi_foxglove fdi::idl Threads::Threads)
 target_compile_definitions(foxglove_demo PRIVATE FDI_IDL_FILE="${PROJECT_SOURCE_DIR}/idl/fdi.idl")
@@ -219,4 +224,5 @@ add_test(NAME web.foxglove_ws_client_sees_isolation
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/web/foxglove_ws.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(web.foxglove_ws_client_sees_isolation PROPERTIES TIMEOUT 90 LABELS web SKIP_REGULAR_EXPRESSION "SKIP: "
   ENVIRONMENT "FDI_FOXGLOVE_DEMO=$<TARGET_FILE:foxglove_demo>")
+endif()
 # --- end Foxglove -----------------------------------------------------------------------------

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # fdi-monitor --record FILE.mcap, read by the official readers. GIVEN the service on the step
-# demo's gyro group (aux_sensor) and the simulator stepping gyro sensor 2 by 0.1 deg/s at 3 s, a
+# demo's gyro group (aux_sensor) and the simulator stepping gyro sensor 2 by 0.1 deg/s at 2 s (4 s), a
 # monitor with --json --record FILE.mcap --record-samples, and a second monitor recording too,
 # WHEN the first is stopped with SIGINT and the second killed with SIGKILL, THEN
 #  - the first file is whole: @mcap/core's stream reader (CRCs checked) and its indexed reader
@@ -23,7 +23,7 @@ if ! command -v node >/dev/null || [ ! -d "$REPO/tests/js/node_modules/@mcap/cor
 fi
 GROUP="$CONFIGS/groups/aux_sensor.yaml"
 service_config "$WORK/service.yaml" "$GROUP"
-step_scenario "$WORK/scenario.yaml" record 6 5 "$GROUP" 2 3.0   # sensor 2 (channel_id 1)
+step_scenario "$WORK/scenario.yaml" record 4 5 "$GROUP" 2 2.0   # sensor 2 (channel_id 1)
 start service "$SERVICE" --config "$WORK/service.yaml" --domain "$DOMAIN"
 start monitor "$MONITOR" --domain "$DOMAIN" --json --record "$WORK/run.mcap" --record-samples
 start killed "$MONITOR" --domain "$DOMAIN" --record "$WORK/killed.mcap" --record-samples
@@ -89,4 +89,4 @@ stop service2
 replayed=$(verdicts "$WORK/service2.err" "$WORK/monitor2.out")
 [[ "$live" == "detected "*" isolated "*'"isolated_channels":[1]' ]] || fail "the live run's verdict: '$live'"
 [ "$replayed" = "$live" ] || fail "replayed: '$replayed', live: '$live'"
-log "PASS: $report; after SIGKILL: $killed_n messages readable, every one decoded; replayed (--fast) into a fresh service: $replayed, as live"
+log "PASS: $report; after SIGKILL: $killed_n messages readable, every one decoded; replayed in real time into a fresh service: $replayed, as live"

@@ -2,7 +2,7 @@
 # The dashboard on the real pipeline. GIVEN the service on the step demo's gyro group
 # (aux_sensor), fdi-monitor --web 127.0.0.1:0 --json, and Debian's chromium headless on the URL
 # the monitor printed (tests/js/dashboard_check.mjs, puppeteer-core), WHEN the simulator steps
-# gyro sensor 2 by 0.1 deg/s at 4 s, THEN the page shows "sensor 2 ISOLATED" within 2 s of the
+# gyro sensor 2 by 0.1 deg/s at 3 s, THEN the page shows "sensor 2 ISOLATED" within 2 s of the
 # service's isolation (the first ISOLATED health's timestamp_ns, as the same monitor printed it
 # with --json), with no request to another host, no console error, and GET /api/status agreeing.
 # usage: dashboard_step_demo.sh BUILD_DIR CONFIG_DIR DOMAIN SOURCE_DIR
@@ -16,7 +16,7 @@ if ! command -v node >/dev/null || [ ! -d "$REPO/tests/js/node_modules/puppeteer
 fi
 GROUP="$CONFIGS/groups/aux_sensor.yaml"
 service_config "$WORK/service.yaml" "$GROUP"
-step_scenario "$WORK/scenario.yaml" dashboard 9 5 "$GROUP" 2 4.0   # sensor 2 (channel_id 1)
+step_scenario "$WORK/scenario.yaml" dashboard 6 5 "$GROUP" 2 3.0   # sensor 2 (channel_id 1)
 start service "$SERVICE" --config "$WORK/service.yaml" --domain "$DOMAIN"
 start monitor "$MONITOR" --domain "$DOMAIN" --json --web 127.0.0.1:0
 wait_for "$WORK/monitor.err" 'dashboard at http://' 10
