@@ -12,6 +12,10 @@ endif()
 option(FDI_WARNINGS_AS_ERRORS "Treat compiler warnings as errors (on in CI)" OFF)
 option(FDI_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(FDI_BUILD_TESTS "Build the Catch2 test suite" ON)
+# The Foxglove WebSocket server (monitor/foxglove_server.hpp) and its test: not wired into
+# fdi-monitor yet (docs/dashboard.md), so off by default: its Boost.Beast translation unit costs
+# a minute and a half of every cold build, which the test budget has not got.
+option(FDI_FOXGLOVE "Build the Foxglove WebSocket server library and its test" OFF)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(FdiWarnings)

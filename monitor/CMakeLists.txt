@@ -54,8 +54,10 @@ install(TARGETS fdi-monitor RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # --- fdi_foxglove: the Foxglove WebSocket server (fdi-monitor --foxglove, issue 22 item 4) -----
 # foxglove_server.cpp: protocol foxglove.websocket.v1 over Boost.Beast (header-only), its JSON
 # with nlohmann_json; tested by tests/web/foxglove_ws.sh with Foxglove's own client.
-add_library(fdi_foxglove STATIC EXCLUDE_FROM_ALL foxglove_server.cpp)  # built for what links it (not fdi-monitor yet)
+if(FDI_FOXGLOVE)  # (CMakeLists.txt: not in fdi-monitor yet)
+add_library(fdi_foxglove STATIC foxglove_server.cpp)
 target_include_directories(fdi_foxglove PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fdi_foxglove PUBLIC Threads::Threads PRIVATE Boost::headers nlohmann_json::nlohmann_json)
 fdi_set_warnings(fdi_foxglove)
+endif()
 # --- end fdi_foxglove -------------------------------------------------------------------------

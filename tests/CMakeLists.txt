@@ -215,7 +215,7 @@ fdi_add_dds_test(NAME dds.dashboard_shows_step_demo_isolation SCRIPT web/dashboa
 # the isolation decoded within 2 s; a client without the subprotocol refused; a client killed
 # mid-stream leaves the server serving the next. Skips (exit 0, "SKIP: ...") without node or
 # tests/js/node_modules.
-if(NOT FDI_SANITIZE)  # release only, as the dashboard's fake feed above
+if(FDI_FOXGLOVE AND NOT FDI_SANITIZE)  # release only, as the dashboard's fake feed above; -DFDI_FOXGLOVE=ON
 add_executable(foxglove_demo tools/foxglove_demo.cpp)
 target_link_libraries(foxglove_demo PRIVATE fdi_foxglove fdi::idl Threads::Threads)
 target_compile_definitions(foxglove_demo PRIVATE FDI_IDL_FILE="${PROJECT_SOURCE_DIR}/idl/fdi.idl")

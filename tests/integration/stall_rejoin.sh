@@ -19,7 +19,7 @@ start sim "$SIM" --scenario "$WORK/scenario.yaml" --domain "$DOMAIN" --wait-read
 wait_for "$WORK/monitor.out" '"group_id":"gyro","state":"NOMINAL"' 15
 
 # the simulator: stopped longer than its lease, the group goes STALE, then NOMINAL again
-before=$(wc -l <"$WORK/monitor.out")
+t_stop=$(date +%s%N)
 kill -STOP "$(pid_of sim)"
 sleep "$STALL_S"
 lines=$(wc -l <"$WORK/monitor.out")
@@ -27,7 +27,11 @@ kill -CONT "$(pid_of sim)"
 t_cont=$(date +%s%N)
 wait_for "$WORK/sim.err" 'did not run for [0-9]+ ms, longer than its participant lease \(1000 ms\).*joining again with a new participant' 5
 wait_for "$WORK/sim.err" 'joined domain [0-9]+ again' 5
-sed -n "$((before + 1)),${lines}p" "$WORK/monitor.out" | grep -q '"group_id":"gyro","state":"STALE"' ||
+# a STALE health received while the simulator was stopped (by its received_ns: the monitor may
+# print a line a moment after it received it, and the group may have been STALE already)
+awk -v a="$t_stop" -v b="$t_cont" '/"type":"health","group_id":"gyro","state":"STALE"/ {
+    if (match($0, /"received_ns":[0-9]+/)) { t = substr($0, RSTART + 14, RLENGTH - 14) + 0; if (t >= a && t <= b) found = 1 } }
+  END { exit !found }' "$WORK/monitor.out" ||
   fail "the group never went STALE while the simulator was stopped"
 back=$(wait_for_after "$WORK/monitor.out" "$lines" '"group_id":"gyro","state":"NOMINAL"' 5)
 sim_ms=$(( ($(field "$back" received_ns) - t_cont) / 1000000 ))
