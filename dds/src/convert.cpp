@@ -284,16 +284,12 @@ void fill_ros2_health(fdi_msgs::msg::dds_::Health_& m, const fdi::msg::Health& h
   }
   const fdi::msg::RejectCounts& r = h.rejected();
   fdi_msgs::msg::dds_::RejectCounts_& o = m.rejected();
-  o.nan(r.nan());
-  o.inf(r.inf());
-  o.out_of_range(r.out_of_range());
-  o.duplicate(r.duplicate());
-  o.out_of_order(r.out_of_order());
-  o.unknown_channel(r.unknown_channel());
+#define FDI_COPY_REJECTED(name) o.name(r.name());
+  FDI_SAMPLE_REJECT_CATEGORIES(FDI_COPY_REJECTED)  // the per-sample categories, then the other counts
+#undef FDI_COPY_REJECTED
   o.unknown_group(r.unknown_group());
   o.incomplete_epochs(r.incomplete_epochs());
   o.queue_overrun(r.queue_overrun());
-  o.conflicting(r.conflicting());
   o.undecodable(r.undecodable());
   m.gdop(h.gdop());
   const fdi::msg::FaultEstimate& f = h.fault();
